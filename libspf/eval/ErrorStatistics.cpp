@@ -1,0 +1,35 @@
+#include "libspf/eval/ErrorStatistics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "libspf/core/Error.h"
+
+namespace spf::eval
+{
+ErrorStatistics computeStatistics(const std::vector<double>& errors)
+{
+	if (errors.empty()) throw Error("error statistics: no errors to summarise");
+	ErrorStatistics s;
+	const auto n = static_cast<double>(errors.size());
+	s.count = errors.size();
+	double sum = 0;
+	for (double e : errors)
+	{
+		sum += e;
+		s.sse += e * e;
+	}
+	s.mean = sum / n;
+	s.rmse = std::sqrt(s.sse / n);
+	double var = 0;
+	for (double e : errors) var += (e - s.mean) * (e - s.mean);
+	s.std = std::sqrt(var / n);
+	std::vector<double> sorted(errors);
+	std::sort(sorted.begin(), sorted.end());
+	s.min = sorted.front();
+	s.max = sorted.back();
+	const std::size_t mid = sorted.size() / 2;
+	s.median = sorted.size() % 2 ? sorted[mid] : 0.5 * (sorted[mid - 1] + sorted[mid]);
+	return s;
+}
+}  // namespace spf::eval
