@@ -12,6 +12,7 @@ PACKAGES=(
   libcli11-dev
   catch2
   libeigen3-dev
+  nlohmann-json3-dev
   zlib1g-dev
   python3
 )

@@ -1,0 +1,151 @@
+// `spf eval`: APE / RPE of an estimated trajectory against a reference, computed as evo 1.38.1
+// does (so the numbers compare with published ones), plus planar and world-frame variants.
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "CommandRegistry.h"
+#include "libspf/core/Error.h"
+#include "libspf/eval/TrajectoryEvaluation.h"
+#include "libspf/io/TumTrajectory.h"
+
+namespace
+{
+using namespace spf::eval;
+
+struct EvalArgs
+{
+	std::string ref, est, map, json;
+	bool align = false, correctScale = false, planar = false;
+	double tMaxDiff = 0.01, tOffset = 0.0;
+	double rpeDelta = 1;
+	std::string deltaUnit = "f";
+};
+
+nlohmann::json toJson(const ErrorStatistics& s)
+{
+	return {{"n", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"std", s.std},
+			{"min", s.min}, {"max", s.max}, {"sse", s.sse}};
+}
+
+void printRow(const char* name, const ErrorStatistics& s)
+{
+	std::printf(
+		"%-30s %6zu %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %12.4f\n", name, s.count, s.rmse, s.mean, s.median, s.std,
+		s.min, s.max, s.sse);
+}
+
+std::string alignmentName(const EvalArgs& a)
+{
+	if (!a.align) return a.correctScale ? "scale only" : "none";
+	if (a.planar) return a.correctScale ? "Sim(2) Umeyama (xy)" : "SE(2) Umeyama (xy)";
+	return a.correctScale ? "Sim(3) Umeyama" : "SE(3) Umeyama";
+}
+
+void runEval(const EvalArgs& a)
+{
+	EvaluationOptions opts;
+	opts.association.tMaxDiff = a.tMaxDiff;
+	opts.association.tOffset = a.tOffset;
+	opts.align = a.align;
+	opts.correctScale = a.correctScale;
+	opts.planar = a.planar;
+	opts.rpeDelta = a.rpeDelta;
+	if (a.deltaUnit == "f")
+		opts.rpeUnit = DeltaUnit::Frames;
+	else if (a.deltaUnit == "m")
+		opts.rpeUnit = DeltaUnit::Meters;
+	else
+		throw spf::Error("--delta-unit must be 'f' (frames) or 'm' (metres), not '" + a.deltaUnit + "'");
+
+	const auto ref = spf::readTum(a.ref);
+	if (ref.empty()) throw spf::Error(a.ref + ": no poses");
+	const auto est = spf::readTum(a.est);
+	if (est.empty()) throw spf::Error(a.est + ": no poses");
+	const EvaluationResult r = evaluateTrajectories(ref, est, opts);
+
+	std::printf("reference : %s (%zu poses)\n", a.ref.c_str(), r.refPoses);
+	std::printf("estimate  : %s (%zu poses)\n", a.est.c_str(), r.estPoses);
+	std::printf(
+		"associated: %zu pairs (t_max_diff %g s, t_offset %g s, matched from the %s)\n", r.association.size(),
+		a.tMaxDiff, a.tOffset, r.association.estimateIsShort ? "estimate" : "reference");
+	std::printf("mode      : %s, alignment %s\n", a.planar ? "planar (xy)" : "3D", alignmentName(a).c_str());
+	if (r.alignment)
+	{
+		const auto& T = *r.alignment;
+		std::printf(
+			"alignment : yaw %.4f deg, t (%.4f, %.4f, %.4f) m, scale %.6f\n",
+			std::atan2(T.R(1, 0), T.R(0, 0)) * 180 / M_PI, T.t.x(), T.t.y(), T.t.z(), T.scale);
+	}
+	std::printf(
+		"\n%-30s %6s %9s %9s %9s %9s %9s %9s %12s\n", "metric", "n", "rmse", "mean", "median", "std", "min", "max",
+		"sse");
+	printRow("APE translation [m]", r.apeTranslation);
+	printRow("APE rotation [deg]", r.apeRotationDeg);
+	printRow("RPE translation [m]", r.rpeTranslation);
+	printRow("RPE rotation [deg]", r.rpeRotationDeg);
+	printRow("RPE world-frame trans. [m]", r.rpeTranslationWorld);
+	std::printf("RPE pairs: %zu, delta %g %s\n", r.rpePairs.size(), a.rpeDelta, a.deltaUnit == "f" ? "frames" : "m");
+
+	if (!a.json.empty())
+	{
+		nlohmann::json j;
+		j["reference"] = {{"file", a.ref}, {"poses", r.refPoses}};
+		j["estimate"] = {{"file", a.est}, {"poses", r.estPoses}};
+		j["association"] = {
+			{"pairs", r.association.size()},
+			{"t_max_diff", a.tMaxDiff},
+			{"t_offset", a.tOffset},
+			{"matched_from", r.association.estimateIsShort ? "estimate" : "reference"}};
+		j["planar"] = a.planar;
+		j["alignment"] = {{"method", alignmentName(a)}};
+		if (r.alignment)
+		{
+			const auto& T = *r.alignment;
+			j["alignment"]["rotation"] = {
+				{T.R(0, 0), T.R(0, 1), T.R(0, 2)}, {T.R(1, 0), T.R(1, 1), T.R(1, 2)}, {T.R(2, 0), T.R(2, 1), T.R(2, 2)}};
+			j["alignment"]["translation"] = {T.t.x(), T.t.y(), T.t.z()};
+			j["alignment"]["scale"] = T.scale;
+		}
+		j["ape"] = {{"translation_m", toJson(r.apeTranslation)}, {"rotation_deg", toJson(r.apeRotationDeg)}};
+		j["rpe"] = {
+			{"delta", a.rpeDelta},
+			{"delta_unit", a.deltaUnit == "f" ? "frames" : "m"},
+			{"pairs", r.rpePairs.size()},
+			{"translation_m", toJson(r.rpeTranslation)},
+			{"rotation_deg", toJson(r.rpeRotationDeg)},
+			{"translation_world_m", toJson(r.rpeTranslationWorld)}};
+		std::ofstream out(a.json);
+		if (!out) throw spf::Error(a.json + ": cannot write JSON output");
+		out << j.dump(2) << "\n";
+		if (!out) throw spf::Error(a.json + ": write error");
+		std::printf("written: %s\n", a.json.c_str());
+	}
+}
+
+void setupEvalCommand(CLI::App& app)
+{
+	auto args = std::make_shared<EvalArgs>();
+	auto* cmd = app.add_subcommand(
+		"eval", "APE and RPE of an estimated trajectory against a reference (evo 1.38.1 definitions)");
+	cmd->add_option("--ref", args->ref, "reference (ground-truth) trajectory, TUM")->required();
+	cmd->add_option("--est", args->est, "estimated trajectory, TUM")->required();
+	cmd->add_flag("--align,-a", args->align, "Umeyama alignment of the estimate onto the reference (evo -a)");
+	cmd->add_flag("--correct-scale,-s", args->correctScale, "also estimate a scale (evo -s)");
+	cmd->add_flag(
+		"--planar", args->planar, "project both onto the xy plane; alignment becomes SE(2) (Sim(2) with -s)");
+	cmd->add_option("--t-max-diff", args->tMaxDiff, "max timestamp difference for association [s]")->capture_default_str();
+	cmd->add_option("--t-offset", args->tOffset, "time offset added to the estimate's stamps [s]")->capture_default_str();
+	cmd->add_option("--rpe-delta", args->rpeDelta, "RPE delta (frames or metres, see --delta-unit)")->capture_default_str();
+	cmd->add_option("--delta-unit,-u", args->deltaUnit, "RPE delta unit: f (frames) or m (metres)")->capture_default_str()
+		->check(CLI::IsMember({"f", "m"}));
+	cmd->add_option("--json", args->json, "write all results to this JSON file");
+	cmd->callback([args] { runEval(*args); });
+}
+}  // namespace
+
+SPF_REGISTER_COMMANDS(setupEvalCommand)
