@@ -1,0 +1,333 @@
+#include "libspf/geo/SurveyReader.h"
+
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <strings.h>
+
+#include "libspf/core/Error.h"
+#include "libspf/geo/GdalErrors.h"
+
+namespace spf
+{
+std::string SurveyFeature::label() const
+{
+	std::string s = "feature FID " + std::to_string(fid);
+	if (!name.empty()) s += " (" + name + ")";
+	return s;
+}
+
+std::optional<std::string> SurveyFeature::attribute(const std::string& key) const
+{
+	const auto it = attributes.find(key);
+	if (it == attributes.end()) return std::nullopt;
+	return it->second;
+}
+
+void Survey::fail(const SurveyFeature& f, const std::string& reason) const
+{
+	throw Error(path + ": " + f.label() + ": " + reason);
+}
+
+const std::string& Survey::requireAttribute(const SurveyFeature& f, const std::string& key) const
+{
+	const auto it = f.attributes.find(key);
+	if (it == f.attributes.end() || it->second.empty()) fail(f, "missing attribute '" + key + "'");
+	return it->second;
+}
+
+namespace
+{
+struct DatasetCloser
+{
+	void operator()(GDALDataset* ds) const { GDALClose(ds); }
+};
+using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
+
+struct TransformDeleter
+{
+	void operator()(OGRCoordinateTransformation* ct) const
+	{
+		OGRCoordinateTransformation::DestroyCT(ct);
+	}
+};
+using TransformPtr = std::unique_ptr<OGRCoordinateTransformation, TransformDeleter>;
+
+std::string joined(const std::vector<std::string>& names)
+{
+	std::string s;
+	for (const auto& n : names) s += (s.empty() ? "" : ",") + n;
+	return s;
+}
+
+bool isCsv(const std::string& path)
+{
+	GDALDriverH drv = GDALIdentifyDriverEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr);
+	return drv && std::string(GDALGetDriverShortName(drv)) == "CSV";
+}
+
+DatasetPtr openDataset(const std::string& path, const SurveyReadOptions& opt, GdalErrorCapture& gdal)
+{
+	std::error_code ec;
+	if (!std::filesystem::exists(path, ec)) throw Error(path + ": cannot read survey: no such file");
+
+	// The CSV open options would be warned about ("unsupported open option") by other
+	// drivers, so they are passed only when the CSV driver is the one opening the file.
+	const bool csv = isCsv(path);
+	const std::string xs = "X_POSSIBLE_NAMES=" + joined(opt.csvXColumns);
+	const std::string ys = "Y_POSSIBLE_NAMES=" + joined(opt.csvYColumns);
+	const std::string gs = "GEOM_POSSIBLE_NAMES=" + joined(opt.csvGeometryColumns);
+	std::vector<const char*> openOpts;
+	if (csv)
+	{
+		if (!opt.csvXColumns.empty() && !opt.csvYColumns.empty())
+		{
+			openOpts.push_back(xs.c_str());
+			openOpts.push_back(ys.c_str());
+		}
+		if (!opt.csvGeometryColumns.empty()) openOpts.push_back(gs.c_str());
+	}
+	openOpts.push_back(nullptr);
+
+	DatasetPtr ds(static_cast<GDALDataset*>(GDALOpenEx(
+		path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, openOpts.data(), nullptr)));
+	if (!ds)
+	{
+		const std::string why = gdal.failureText();
+		throw Error(
+			path + ": cannot read survey: " +
+			(why.empty() ? "not a vector format GDAL/OGR can open" : why));
+	}
+	// E.g. GeoJSON with an unknown "crs" name: GDAL reports it, then falls back to WGS84.
+	gdal.throwIfFailed(path + ": error while opening the survey");
+	return ds;
+}
+
+OGRLayer* selectLayer(GDALDataset& ds, const std::string& path, const std::string& wanted)
+{
+	if (ds.GetLayerCount() == 0) throw Error(path + ": no layer in the survey file");
+	if (!wanted.empty())
+	{
+		OGRLayer* l = ds.GetLayerByName(wanted.c_str());
+		if (!l) throw Error(path + ": no layer named '" + wanted + "'");
+		return l;
+	}
+	std::vector<OGRLayer*> nonEmpty;
+	for (int i = 0; i < ds.GetLayerCount(); ++i)
+	{
+		OGRLayer* l = ds.GetLayer(i);
+		if (l && l->GetFeatureCount(TRUE) != 0) nonEmpty.push_back(l);
+	}
+	if (nonEmpty.size() > 1)
+	{
+		std::string names;
+		for (auto* l : nonEmpty) names += std::string(names.empty() ? "" : ", ") + l->GetName();
+		throw Error(path + ": several non-empty layers (" + names + "): choose one with the layer option");
+	}
+	return nonEmpty.empty() ? ds.GetLayer(0) : nonEmpty.front();
+}
+
+/** Source CRS (declared, assumed or WGS84) with lon/lat (x/y) axis order. */
+OGRSpatialReference sourceCrs(OGRLayer& layer, const std::string& path, const SurveyReadOptions& opt, bool& declared)
+{
+	OGRSpatialReference srs;
+	const OGRSpatialReference* layerSrs = layer.GetSpatialRef();
+	declared = layerSrs != nullptr;
+	if (layerSrs)
+		srs = *layerSrs;
+	else if (!opt.assumedCrs.empty())
+	{
+		if (srs.SetFromUserInput(opt.assumedCrs.c_str()) != OGRERR_NONE)
+			throw Error(path + ": unknown CRS '" + opt.assumedCrs + "' (assumed CRS option)");
+	}
+	else
+		srs.importFromEPSG(4326);
+	srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+	return srs;
+}
+
+void collectAttributes(OGRFeature& feat, SurveyFeature& out)
+{
+	const OGRFeatureDefn* defn = feat.GetDefnRef();
+	for (int i = 0; i < defn->GetFieldCount(); ++i)
+	{
+		if (!feat.IsFieldSetAndNotNull(i)) continue;
+		out.attributes[defn->GetFieldDefn(i)->GetNameRef()] = feat.GetFieldAsString(i);
+	}
+}
+
+std::string fmt(double v)
+{
+	std::ostringstream ss;
+	ss.precision(12);
+	ss << v;
+	return ss.str();
+}
+
+class FeatureConverter
+{
+   public:
+	FeatureConverter(const Survey& survey, OGRCoordinateTransformation* ct, bool checkLonLat)
+		: m_survey(survey), m_ct(ct), m_checkLonLat(checkLonLat)
+	{
+	}
+
+	void convertGeometry(const OGRGeometry* g, SurveyFeature& f, const std::string& rawCoords) const
+	{
+		if (!g)
+			m_survey.fail(
+				f, "no geometry (missing coordinates" +
+					   (rawCoords.empty() ? std::string(")") : ", source values " + rawCoords + ")"));
+		if (g->IsEmpty()) m_survey.fail(f, "empty geometry (no coordinates)");
+		f.hasHeight = g->Is3D();
+		switch (wkbFlatten(g->getGeometryType()))
+		{
+			case wkbPoint:
+				f.kind = SurveyFeature::Kind::Points;
+				f.parts.push_back({point(*g->toPoint(), f)});
+				break;
+			case wkbMultiPoint:
+				f.kind = SurveyFeature::Kind::Points;
+				for (const OGRPoint* p : *g->toMultiPoint())
+				{
+					if (p->IsEmpty()) m_survey.fail(f, "empty point in MultiPoint");
+					f.parts.push_back({point(*p, f)});
+				}
+				break;
+			case wkbLineString:
+				f.kind = SurveyFeature::Kind::Lines;
+				f.parts.push_back(line(*g->toLineString(), f));
+				break;
+			case wkbMultiLineString:
+				f.kind = SurveyFeature::Kind::Lines;
+				for (const OGRLineString* l : *g->toMultiLineString()) f.parts.push_back(line(*l, f));
+				break;
+			default:
+				m_survey.fail(
+					f, std::string("unsupported geometry type ") + OGRGeometryTypeToName(g->getGeometryType()) +
+						   " (expected Point, MultiPoint, LineString or MultiLineString)");
+		}
+	}
+
+   private:
+	GeodeticPoint point(const OGRPoint& p, const SurveyFeature& f) const
+	{
+		return convert(p.getX(), p.getY(), p.Is3D() ? p.getZ() : 0.0, f);
+	}
+
+	std::vector<GeodeticPoint> line(const OGRLineString& l, const SurveyFeature& f) const
+	{
+		if (l.getNumPoints() < 2)
+			m_survey.fail(f, "line with " + std::to_string(l.getNumPoints()) + " vertex (needs at least 2)");
+		std::vector<GeodeticPoint> out;
+		for (int i = 0; i < l.getNumPoints(); ++i) out.push_back(convert(l.getX(i), l.getY(i), l.getZ(i), f));
+		return out;
+	}
+
+	GeodeticPoint convert(double x, double y, double z, const SurveyFeature& f) const
+	{
+		const std::string src = "(" + fmt(x) + ", " + fmt(y) + ")";
+		if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+			m_survey.fail(f, "non-finite coordinate " + src);
+		if (m_checkLonLat && (std::abs(x) > 180.0 || std::abs(y) > 90.0))
+			m_survey.fail(
+				f, "coordinate " + src +
+					   " is not WGS84 lon/lat, and the file declares no CRS (declare it in the file or "
+					   "set the survey's assumed CRS)");
+		if (m_ct && (!m_ct->Transform(1, &x, &y, &z) || !std::isfinite(x) || !std::isfinite(y)))
+			m_survey.fail(f, "coordinate " + src + " cannot be transformed to WGS84");
+		if (std::abs(y) > 90.0 || std::abs(x) > 180.0)
+			m_survey.fail(f, "coordinate " + src + " gives an invalid WGS84 position");
+		return GeodeticPoint{y, x, z};
+	}
+
+	const Survey& m_survey;
+	OGRCoordinateTransformation* m_ct;
+	bool m_checkLonLat;
+};
+
+/** For messages about CSV rows without geometry: the raw values of the coordinate columns. */
+std::string rawCoordinateValues(const SurveyFeature& f, const SurveyReadOptions& opt)
+{
+	std::string out;
+	auto add = [&](const std::vector<std::string>& cols) {
+		for (const auto& [k, v] : f.attributes)
+			for (const auto& c : cols)
+				if (strcasecmp(k.c_str(), c.c_str()) == 0) out += (out.empty() ? "" : ", ") + k + "='" + v + "'";
+	};
+	add(opt.csvXColumns);
+	add(opt.csvYColumns);
+	add(opt.csvGeometryColumns);
+	return out;
+}
+}  // namespace
+
+Survey readSurvey(const std::string& path, const SurveyReadOptions& opt)
+{
+	ensureGdalRegistered();
+	GdalErrorCapture gdal;
+
+	DatasetPtr ds = openDataset(path, opt, gdal);
+	OGRLayer* layer = selectLayer(*ds, path, opt.layer);
+
+	Survey survey;
+	survey.path = path;
+	survey.layerName = layer->GetName();
+
+	if (layer->GetGeomType() == wkbNone)
+		throw Error(
+			path + ": layer '" + survey.layerName + "' has no geometry (for CSV: no lon/lat columns among [" +
+			joined(opt.csvXColumns) + "]/[" + joined(opt.csvYColumns) + "] and no WKT column among [" +
+			joined(opt.csvGeometryColumns) + "])");
+
+	OGRSpatialReference src = sourceCrs(*layer, path, opt, survey.crsDeclared);
+	survey.sourceCrs = src.GetName() ? src.GetName() : "(unnamed CRS)";
+	OGRSpatialReference wgs84;
+	wgs84.importFromEPSG(4326);
+	wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+
+	TransformPtr ct;
+	const bool alreadyWgs84 = src.IsSame(&wgs84) == TRUE;
+	if (!alreadyWgs84)
+	{
+		if (!src.IsGeographic() && !src.IsProjected())
+			throw Error(path + ": CRS '" + survey.sourceCrs + "' is neither geographic nor projected: cannot georeference it");
+		ct.reset(OGRCreateCoordinateTransformation(&src, &wgs84));
+		if (!ct)
+			throw Error(
+				path + ": cannot transform CRS '" + survey.sourceCrs + "' to WGS84" +
+				(gdal.failures().empty() ? std::string() : ": " + gdal.failureText()));
+	}
+	gdal.throwIfFailed(path + ": CRS '" + survey.sourceCrs + "'");
+
+	// Without a declared or assumed CRS the data must look like lon/lat: UTM metres read as
+	// degrees would otherwise pass unnoticed on a lucky range check.
+	const bool checkLonLat = !survey.crsDeclared && opt.assumedCrs.empty();
+	const FeatureConverter converter(survey, ct.get(), checkLonLat);
+
+	layer->ResetReading();
+	for (;;)
+	{
+		std::unique_ptr<OGRFeature> feat(layer->GetNextFeature());
+		gdal.throwIfFailed(path + ": error while reading features");
+		if (!feat) break;
+		SurveyFeature f;
+		f.fid = feat->GetFID();
+		collectAttributes(*feat, f);
+		if (!opt.nameAttribute.empty())
+			if (auto n = f.attribute(opt.nameAttribute)) f.name = *n;
+		converter.convertGeometry(feat->GetGeometryRef(), f, rawCoordinateValues(f, opt));
+		survey.features.push_back(std::move(f));
+	}
+	if (survey.features.empty()) throw Error(path + ": empty survey (layer '" + survey.layerName + "' has no features)");
+	survey.warnings = gdal.warnings();
+	return survey;
+}
+
+}  // namespace spf
