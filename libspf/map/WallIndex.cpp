@@ -1,0 +1,283 @@
+#include "libspf/map/WallIndex.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "libspf/core/Error.h"
+
+// Correctness of the early stop (why the grid returns exactly what brute force returns):
+// every wall is registered in every cell that comes within `margin` of it, and margin is far
+// larger than the kernel's tolerances and the rounding of the traversal. A wall hit at range
+// t lies within a few 1e-9 m of the ray point at t, so once every cell along [0, tExit] has
+// been tested, any wall not yet tested can only be hit beyond tExit + margin. The traversal
+// therefore stops at the first cell whose best hit is no farther than its exit, and ties in
+// range (a ray through the vertex of two walls) are all seen and resolved by wall index.
+
+namespace spf
+{
+namespace
+{
+constexpr double kBaseMargin = 1e-6;  // [m]
+
+// Does the segment (x0,y0)-(x1,y1) touch the box [bx0,bx1]x[by0,by1]? (Liang-Barsky clip)
+bool segmentTouchesBox(
+	double x0, double y0, double x1, double y1, double bx0, double by0, double bx1, double by1)
+{
+	double tLo = 0.0, tHi = 1.0;
+	const double dx = x1 - x0, dy = y1 - y0;
+	const double p[4] = {-dx, dx, -dy, dy};
+	const double q[4] = {x0 - bx0, bx1 - x0, y0 - by0, by1 - y0};
+	for (int i = 0; i < 4; ++i)
+	{
+		if (p[i] == 0.0)
+		{
+			if (q[i] < 0.0) return false;
+			continue;
+		}
+		const double r = q[i] / p[i];
+		if (p[i] < 0.0)
+			tLo = std::max(tLo, r);
+		else
+			tHi = std::min(tHi, r);
+		if (tLo > tHi) return false;
+	}
+	return true;
+}
+
+inline bool betterHit(double t, int wall, double bestT, int bestWall)
+{
+	return t < bestT || (t == bestT && wall < bestWall);
+}
+
+inline bool finite(double v) { return std::isfinite(v); }
+
+// Narrows [tEnter, tLeave] to the part of the ray o + t*d within [lo, hi] on one axis;
+// false when the ray never is (parallel to the slab and outside it).
+bool clipToSlab(double d, double o, double lo, double hi, double& tEnter, double& tLeave)
+{
+	if (d == 0.0) return o >= lo && o <= hi;
+	const double inv = 1.0 / d;
+	double a = (lo - o) * inv, b = (hi - o) * inv;
+	if (a > b) std::swap(a, b);
+	tEnter = std::max(tEnter, a);
+	tLeave = std::min(tLeave, b);
+	return true;
+}
+
+// Amanatides-Woo state along one axis: the step direction, the ray parameter at which the
+// ray leaves the current cell on this axis, and the parameter length of one cell.
+struct AxisWalk
+{
+	int step = 0;
+	double tMax = std::numeric_limits<double>::infinity();
+	double tDelta = std::numeric_limits<double>::infinity();
+};
+
+AxisWalk startAxis(double d, double o, double gridMin, int cellIdx, double cell)
+{
+	AxisWalk a;
+	if (d > 0.0)
+	{
+		a.step = 1;
+		a.tDelta = cell / d;
+		a.tMax = (gridMin + (cellIdx + 1) * cell - o) / d;
+	}
+	else if (d < 0.0)
+	{
+		a.step = -1;
+		a.tDelta = -cell / d;
+		a.tMax = (gridMin + cellIdx * cell - o) / d;
+	}
+	return a;
+}
+}  // namespace
+
+WallIndex::WallIndex(const std::vector<Wall>& walls, double cellSize)
+{
+	if (!(cellSize > 0.0) || !std::isfinite(cellSize))
+		throw Error("WallIndex: the cell size must be a positive number of metres");
+	if (walls.size() > std::size_t(std::numeric_limits<std::int32_t>::max()))
+		throw Error("WallIndex: too many walls");
+	m_wallClass.reserve(walls.size());
+	double minX = std::numeric_limits<double>::infinity(), minY = minX;
+	double maxX = -minX, maxY = -minX, maxLen = 0.0;
+	for (std::size_t i = 0; i < walls.size(); ++i)
+	{
+		const Wall& w = walls[i];
+		if (!finite(w.x0) || !finite(w.y0) || !finite(w.x1) || !finite(w.y1))
+			throw Error("WallIndex: wall " + std::to_string(i) + " has a non-finite coordinate");
+		m_wallClass.push_back(w.cls);
+		minX = std::min({minX, w.x0, w.x1});
+		maxX = std::max({maxX, w.x0, w.x1});
+		minY = std::min({minY, w.y0, w.y1});
+		maxY = std::max({maxY, w.y0, w.y1});
+		maxLen = std::max(maxLen, std::hypot(w.x1 - w.x0, w.y1 - w.y0));
+	}
+	if (walls.empty()) return;
+
+	// Registration margin: covers the kernel's endpoint tolerance on the longest wall, its
+	// collinearity tolerance and rounding, with a wide safety factor.
+	const double margin = kBaseMargin + 4.0 * raykernel::kEndpointTol * maxLen;
+	// The grid box leaves half a cell (at least 2 margins) around the walls, so that no hit
+	// can lie outside it.
+	double cell = cellSize;
+	const double width = maxX - minX, height = maxY - minY;
+	for (;;)
+	{
+		const double pad = std::max(0.5 * cell, 2.0 * margin);
+		const double nx = std::ceil((width + 2 * pad) / cell), ny = std::ceil((height + 2 * pad) / cell);
+		if (nx * ny <= double(kMaxCells))
+		{
+			m_cell = cell;
+			m_invCell = 1.0 / cell;
+			m_nx = std::max(1, int(nx));
+			m_ny = std::max(1, int(ny));
+			m_minX = minX - pad;
+			m_minY = minY - pad;
+			m_maxX = m_minX + m_nx * cell;
+			m_maxY = m_minY + m_ny * cell;
+			break;
+		}
+		cell *= 2.0;
+	}
+
+	auto cellRange = [&](double lo, double hi, double origin, int n) {
+		const int a = std::clamp(int(std::floor((lo - margin - origin) * m_invCell)), 0, n - 1);
+		const int b = std::clamp(int(std::floor((hi + margin - origin) * m_invCell)), 0, n - 1);
+		return std::pair<int, int>(a, b);
+	};
+	auto forEachCell = [&](const Wall& w, auto&& fn) {
+		const auto [ix0, ix1] = cellRange(std::min(w.x0, w.x1), std::max(w.x0, w.x1), m_minX, m_nx);
+		const auto [iy0, iy1] = cellRange(std::min(w.y0, w.y1), std::max(w.y0, w.y1), m_minY, m_ny);
+		for (int iy = iy0; iy <= iy1; ++iy)
+			for (int ix = ix0; ix <= ix1; ++ix)
+			{
+				const double bx0 = m_minX + ix * m_cell - margin, by0 = m_minY + iy * m_cell - margin;
+				if (segmentTouchesBox(
+						w.x0, w.y0, w.x1, w.y1, bx0, by0, bx0 + m_cell + 2 * margin,
+						by0 + m_cell + 2 * margin))
+					fn(std::size_t(iy) * m_nx + ix);
+			}
+	};
+
+	// Counting pass, then fill: each cell's entries contiguous, in wall order.
+	const std::size_t nCells = std::size_t(m_nx) * m_ny;
+	std::vector<std::uint32_t> counts(nCells + 1, 0);
+	for (const Wall& w : walls) forEachCell(w, [&](std::size_t c) { ++counts[c + 1]; });
+	for (std::size_t c = 0; c < nCells; ++c) counts[c + 1] += counts[c];
+	if (counts[nCells] > std::numeric_limits<std::uint32_t>::max() / 2)
+		throw Error("WallIndex: too many wall/cell registrations; use a larger cell size");
+	m_cellStart = counts;
+	m_entries.resize(counts[nCells]);
+	std::vector<std::uint32_t> next(counts.begin(), counts.end() - 1);
+	for (std::size_t i = 0; i < walls.size(); ++i)
+	{
+		const Wall& w = walls[i];
+		const Entry e{raykernel::makeSegment(w.x0, w.y0, w.x1, w.y1), std::int32_t(i)};
+		forEachCell(w, [&](std::size_t c) { m_entries[next[c]++] = e; });
+	}
+}
+
+RayHit WallIndex::cast(double ox, double oy, double angle, double maxRange) const
+{
+	return castDirection(ox, oy, std::cos(angle), std::sin(angle), maxRange);
+}
+
+RayHit WallIndex::castDirection(double ox, double oy, double dx, double dy, double maxRange) const
+{
+	RayHit out;
+	out.range = maxRange;
+	if (m_nx == 0 || !(maxRange >= 0.0) || !finite(ox) || !finite(oy) || !finite(dx) ||
+		!finite(dy))
+		return out;
+
+	// Clip [0, maxRange] to the grid box: outside it there is nothing to hit.
+	double tEnter = 0.0, tLeave = maxRange;
+	if (!clipToSlab(dx, ox, m_minX, m_maxX, tEnter, tLeave) ||
+		!clipToSlab(dy, oy, m_minY, m_maxY, tEnter, tLeave))
+		return out;
+	if (tEnter > tLeave) return out;
+
+	// Amanatides-Woo traversal from the cell where the ray enters the box.
+	const double sx = ox + tEnter * dx, sy = oy + tEnter * dy;
+	int ix = std::clamp(int(std::floor((sx - m_minX) * m_invCell)), 0, m_nx - 1);
+	int iy = std::clamp(int(std::floor((sy - m_minY) * m_invCell)), 0, m_ny - 1);
+	const AxisWalk ax = startAxis(dx, ox, m_minX, ix, m_cell);
+	const AxisWalk ay = startAxis(dy, oy, m_minY, iy, m_cell);
+	const int stepX = ax.step, stepY = ay.step;
+	const double tDeltaX = ax.tDelta, tDeltaY = ay.tDelta;
+	double tMaxX = ax.tMax, tMaxY = ay.tMax;
+
+	double bestT = std::numeric_limits<double>::infinity();
+	int bestWall = -1;
+	const Entry* const entries = m_entries.data();
+	const std::uint32_t* const starts = m_cellStart.data();
+	for (;;)
+	{
+		const std::size_t c = std::size_t(iy) * m_nx + ix;
+		for (std::uint32_t k = starts[c], end = starts[c + 1]; k < end; ++k)
+		{
+			const Entry& e = entries[k];
+			const double t = raykernel::intersect(ox, oy, dx, dy, maxRange, e.seg);
+			if (t >= 0.0 && betterHit(t, e.wall, bestT, bestWall))
+			{
+				bestT = t;
+				bestWall = e.wall;
+			}
+		}
+		const double tExit = std::min(tMaxX, tMaxY);
+		if (bestT <= tExit || tExit >= tLeave) break;
+		if (tMaxX < tMaxY)
+		{
+			ix += stepX;
+			if (ix < 0 || ix >= m_nx) break;
+			tMaxX += tDeltaX;
+		}
+		else
+		{
+			iy += stepY;
+			if (iy < 0 || iy >= m_ny) break;
+			tMaxY += tDeltaY;
+		}
+	}
+	if (bestWall >= 0)
+	{
+		out.hit = true;
+		out.range = bestT;
+		out.wall = bestWall;
+		out.cls = m_wallClass[std::size_t(bestWall)];
+	}
+	return out;
+}
+
+RayHit castRayBruteForce(
+	const std::vector<Wall>& walls, double ox, double oy, double angle, double maxRange)
+{
+	RayHit out;
+	out.range = maxRange;
+	if (!(maxRange >= 0.0) || !finite(ox) || !finite(oy) || !finite(angle)) return out;
+	const double dx = std::cos(angle), dy = std::sin(angle);
+	double bestT = std::numeric_limits<double>::infinity();
+	int bestWall = -1;
+	for (std::size_t i = 0; i < walls.size(); ++i)
+	{
+		const Wall& w = walls[i];
+		const double t = raykernel::intersect(
+			ox, oy, dx, dy, maxRange, raykernel::makeSegment(w.x0, w.y0, w.x1, w.y1));
+		if (t >= 0.0 && betterHit(t, int(i), bestT, bestWall))
+		{
+			bestT = t;
+			bestWall = int(i);
+		}
+	}
+	if (bestWall >= 0)
+	{
+		out.hit = true;
+		out.range = bestT;
+		out.wall = bestWall;
+		out.cls = walls[std::size_t(bestWall)].cls;
+	}
+	return out;
+}
+}  // namespace spf

@@ -1,0 +1,68 @@
+#pragma once
+// Exact first intersection of a 2D ray with the semantic walls, through a uniform grid so
+// that the cost of a cast depends on the ray's length, not on the size of the vineyard.
+//
+// The index is immutable after construction: cast() is const, allocates nothing and can be
+// called from any number of threads at once.
+
+#include <cstdint>
+#include <vector>
+
+#include "libspf/core/Types.h"
+#include "libspf/map/RaySegment.h"
+
+namespace spf
+{
+/** Result of a ray cast. On a miss: hit=false, range=maxRange, cls=Background, wall=-1. */
+struct RayHit
+{
+	bool hit = false;
+	double range = 0;  //!< [m] distance from the ray origin to the first contact
+	LandmarkClass cls = LandmarkClass::Background;	//!< class of the wall hit
+	int wall = -1;	//!< index of the wall hit in the vector the index was built from
+};
+
+class WallIndex
+{
+   public:
+	static constexpr double kDefaultCellSize = 1.0;	 //!< [m]
+	/** Above this many cells the cell size is enlarged (maps spanning many kilometres). */
+	static constexpr std::size_t kMaxCells = std::size_t(1) << 24;
+
+	WallIndex() = default;	//!< an index of no walls: every cast misses
+	explicit WallIndex(const std::vector<Wall>& walls, double cellSize = kDefaultCellSize);
+
+	/** First wall hit by the ray from (ox, oy) at `angle` [rad, CCW from +x], within
+	 * maxRange [m]. Ties in range go to the lowest wall index. */
+	RayHit cast(double ox, double oy, double angle, double maxRange) const;
+	/** Same, with the direction given as a unit vector (dx, dy): callers that already have
+	 * the direction's cosine and sine save the trigonometry. */
+	RayHit castDirection(double ox, double oy, double dx, double dy, double maxRange) const;
+
+	std::size_t wallCount() const { return m_wallClass.size(); }
+	double cellSize() const { return m_cell; }
+	int cellsX() const { return m_nx; }
+	int cellsY() const { return m_ny; }
+	/** Total (wall, cell) registrations: a wall crossing three cells counts three times. */
+	std::size_t entryCount() const { return m_entries.size(); }
+
+   private:
+	struct Entry
+	{
+		raykernel::Segment seg;
+		std::int32_t wall;
+	};
+
+	double m_minX = 0, m_minY = 0, m_maxX = 0, m_maxY = 0;	//!< grid box [m]
+	double m_cell = kDefaultCellSize, m_invCell = 1.0 / kDefaultCellSize;
+	int m_nx = 0, m_ny = 0;
+	std::vector<std::uint32_t> m_cellStart;	 //!< entries of cell c: [m_cellStart[c], m_cellStart[c+1])
+	std::vector<Entry> m_entries;  //!< grouped by cell, row-major (iy * m_nx + ix)
+	std::vector<LandmarkClass> m_wallClass;	 //!< per wall
+};
+
+/** Reference implementation: the same intersection kernel against every wall. */
+RayHit castRayBruteForce(
+	const std::vector<Wall>& walls, double ox, double oy, double angle, double maxRange);
+
+}  // namespace spf
