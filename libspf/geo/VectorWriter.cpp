@@ -78,7 +78,9 @@ void writeVectorFile(const std::string& path, const VectorLayerSpec& spec, const
 			std::visit(
 				[&](const auto& v) {
 					using T = std::decay_t<decltype(v)>;
-					if constexpr (std::is_same_v<T, std::string>)
+					if constexpr (std::is_same_v<T, std::monostate>)
+						feat.SetFieldNull(idx);
+					else if constexpr (std::is_same_v<T, std::string>)
 						feat.SetField(idx, v.c_str());
 					else if constexpr (std::is_same_v<T, long long>)
 						feat.SetField(idx, static_cast<GIntBig>(v));

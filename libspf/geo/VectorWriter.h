@@ -10,7 +10,8 @@
 
 namespace spf
 {
-using FieldValue = std::variant<std::string, long long, double>;
+/** A field value; std::monostate writes a null. */
+using FieldValue = std::variant<std::monostate, std::string, long long, double>;
 
 struct VectorField
 {
