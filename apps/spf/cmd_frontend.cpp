@@ -1,0 +1,469 @@
+// `spf frontend ...`: tools around the semantic front-end.
+//   eval-lidar  recall / precision of the LiDAR landmark detector on a recorded traverse in the
+//               Riseholme dataset layout (data.csv + lidar/*.csv), against an RTK-surveyed map,
+//               with the RTK position and the heading of the RTK track as the reference pose.
+
+#include <gdal/ogrsf_frmts.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <mrpt/config/CConfigFile.h>
+
+#include <cmath>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "CommandRegistry.h"
+#include "libspf/core/Error.h"
+#include "libspf/frontend/DetectionEvaluation.h"
+#include "libspf/frontend/LidarLandmarkDetector.h"
+#include "libspf/geo/GeoOrigin.h"
+
+namespace
+{
+using namespace spf;
+using namespace spf::frontend;
+
+struct SurveyPoint
+{
+	GeodeticPoint geo;
+	LandmarkClass cls;
+};
+
+// Point features with `feature_type` vine (trunk) or row_post (pole).
+std::vector<SurveyPoint> readSurveyPoints(const std::string& path)
+{
+	GDALAllRegister();
+	std::unique_ptr<GDALDataset, void (*)(GDALDataset*)> ds(
+		static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr)),
+		[](GDALDataset* d) { GDALClose(d); });
+	if (!ds || ds->GetLayerCount() < 1) throw Error(path + ": cannot open as a vector dataset");
+	std::vector<SurveyPoint> out;
+	OGRLayer* layer = ds->GetLayer(0);
+	for (auto& f : *layer)
+	{
+		const OGRGeometry* g = f->GetGeometryRef();
+		if (!g || wkbFlatten(g->getGeometryType()) != wkbPoint)
+			throw Error(path + ": feature " + std::to_string(f->GetFID()) + " is not a Point");
+		const int fi = f->GetFieldIndex("feature_type");
+		if (fi < 0) throw Error(path + ": feature " + std::to_string(f->GetFID()) + " has no feature_type");
+		const std::string type = f->GetFieldAsString(fi);
+		LandmarkClass cls;
+		if (type == "vine") cls = LandmarkClass::Trunk;
+		else if (type == "row_post") cls = LandmarkClass::Pole;
+		else continue;
+		const auto* p = g->toPoint();
+		out.push_back({GeodeticPoint{p->getY(), p->getX(), 0}, cls});
+	}
+	if (out.empty()) throw Error(path + ": no vine/row_post point features");
+	return out;
+}
+
+struct Frame
+{
+	long index = 0;
+	std::string lidar;
+	GeodeticPoint gps;
+	double odomX = 0, odomY = 0, odomYaw = 0;
+};
+
+// Reads one line without its terminator (LF or CRLF).
+bool readLine(std::istream& in, std::string& line)
+{
+	if (!std::getline(in, line)) return false;
+	if (!line.empty() && line.back() == '\r') line.pop_back();
+	return true;
+}
+
+std::vector<std::string> splitCsv(const std::string& line)
+{
+	std::vector<std::string> out;
+	std::stringstream ss(line);
+	std::string cell;
+	while (std::getline(ss, cell, ',')) out.push_back(cell);
+	if (!line.empty() && line.back() == ',') out.emplace_back();
+	return out;
+}
+
+double toNumber(const std::string& s, const std::string& where)
+{
+	try
+	{
+		std::size_t used = 0;
+		const double v = std::stod(s, &used);
+		if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
+		return v;
+	}
+	catch (const std::exception&)
+	{
+		throw Error(where + ": not a number: '" + s + "'");
+	}
+}
+
+std::vector<Frame> readFrames(const std::string& dir)
+{
+	const std::string path = dir + "/data.csv";
+	std::ifstream in(path);
+	if (!in) throw Error(path + ": cannot open");
+	std::string line;
+	if (!readLine(in, line)) throw Error(path + ": empty");
+	const auto header = splitCsv(line);
+	auto col = [&](const char* name) {
+		for (std::size_t i = 0; i < header.size(); ++i)
+			if (header[i] == name) return i;
+		throw Error(path + ": missing column " + name);
+	};
+	const auto cIdx = col("index"), cLidar = col("lidar_csv"), cLat = col("latitude"), cLon = col("longitude"),
+			   cOx = col("odom_pos_x"), cOy = col("odom_pos_y"), cQx = col("odom_orient_x"),
+			   cQy = col("odom_orient_y"), cQz = col("odom_orient_z"), cQw = col("odom_orient_w");
+	std::vector<Frame> frames;
+	for (int lineNo = 2; readLine(in, line); ++lineNo)
+	{
+		if (line.empty()) continue;
+		const auto c = splitCsv(line);
+		const std::string where = path + ":" + std::to_string(lineNo);
+		if (c.size() < header.size()) throw Error(where + ": expected " + std::to_string(header.size()) + " columns");
+		Frame f;
+		f.index = long(toNumber(c[cIdx], where));
+		f.lidar = dir + "/" + c[cLidar];
+		f.gps = {toNumber(c[cLat], where), toNumber(c[cLon], where), 0};
+		f.odomX = toNumber(c[cOx], where);
+		f.odomY = toNumber(c[cOy], where);
+		const double qx = toNumber(c[cQx], where), qy = toNumber(c[cQy], where), qz = toNumber(c[cQz], where),
+					 qw = toNumber(c[cQw], where);
+		f.odomYaw = std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
+		frames.push_back(f);
+	}
+	if (frames.empty()) throw Error(path + ": no frames");
+	return frames;
+}
+
+// One scan file: "# key,value" header lines, a column header, then beam_index,angle_rad,range_m,...
+PlanarScan readLidarCsv(const std::string& path)
+{
+	std::ifstream in(path);
+	if (!in) throw Error(path + ": cannot open");
+	std::map<std::string, double> meta;
+	PlanarScan s;
+	std::string line;
+	bool haveHeader = false;
+	for (int lineNo = 1; readLine(in, line); ++lineNo)
+	{
+		const std::string where = path + ":" + std::to_string(lineNo);
+		if (line.empty()) continue;
+		if (line[0] == '#')
+		{
+			const auto kv = splitCsv(line.substr(1));
+			if (kv.size() == 2)
+			{
+				std::string k = kv[0];
+				k.erase(0, k.find_first_not_of(' '));
+				meta[k] = toNumber(kv[1], where);
+			}
+			continue;
+		}
+		if (!haveHeader)
+		{
+			haveHeader = true;
+			continue;
+		}
+		const auto c = splitCsv(line);
+		if (c.size() < 3) throw Error(where + ": expected beam_index,angle_rad,range_m");
+		s.angles.push_back(float(toNumber(c[1], where)));
+		// ROS drivers write NaN for beams without a return: keep them as invalid beams.
+		const bool noReturn = c[2] == "nan" || c[2] == "NaN" || c[2] == "-nan";
+		s.ranges.push_back(noReturn ? std::numeric_limits<float>::quiet_NaN() : float(toNumber(c[2], where)));
+	}
+	if (!meta.count("range_max_m") || !meta.count("range_min_m"))
+		throw Error(path + ": missing range_min_m / range_max_m header");
+	if (s.ranges.size() < 2) throw Error(path + ": fewer than 2 beams");
+	s.maxRange = float(meta["range_max_m"]);
+	s.valid.resize(s.ranges.size());
+	for (std::size_t i = 0; i < s.ranges.size(); ++i)
+		s.valid[i] = std::isfinite(s.ranges[i]) && s.ranges[i] >= meta["range_min_m"] && s.ranges[i] <= s.maxRange;
+	const double step = s.angularStep();
+	s.wrapsAround = (double(s.angles.back()) - s.angles.front()) + 1.5 * step >= 2 * M_PI;
+	s.validate(path.c_str());
+	return s;
+}
+
+struct EvalArgs
+{
+	std::string dataset, survey, config, section = "LidarLandmarkDetector", csv;
+	int stride = 1;
+	double gate = 0.3, minTrackStep = 0.3, lidarForward = 0, lidarYawDeg = 0, maxTurnDeg = 10;
+	double occluderRadius = 0.06;
+	bool align = false;
+	long plotFrame = -1;
+	std::string plotPath;
+};
+
+// Per-frame correction of the reference pose: the scan's returns (not the detections, so the
+// score stays independent of the detector) are aligned to the surveyed trunk/post surfaces by
+// a few robust point-to-circle ICP iterations with a shrinking gate. Returns false when too
+// few returns support it or the correction is implausibly large. On success `ref` is moved
+// into the corrected sensor frame.
+bool alignReferences(const PlanarScan& scan, double maxRange, std::vector<ReferenceLandmark>& ref)
+{
+	constexpr double kSurfaceRadius = 0.04;
+	double tx = 0, ty = 0, th = 0;	// correction: p_ref_frame = R(th) p + t
+	std::vector<std::pair<double, double>> pts;
+	for (std::size_t i = 0; i < scan.size(); ++i)
+		if (scan.valid[i] && scan.ranges[i] <= maxRange)
+			pts.emplace_back(scan.ranges[i] * std::cos(scan.angles[i]), scan.ranges[i] * std::sin(scan.angles[i]));
+	int support = 0;
+	for (double gate : {0.40, 0.30, 0.20, 0.15, 0.12, 0.10})
+	{
+		const double c = std::cos(th), s = std::sin(th);
+		// Procrustes on the associated pairs (point -> nearest landmark surface point).
+		double mpx = 0, mpy = 0, mqx = 0, mqy = 0;
+		std::vector<std::array<double, 4>> pairs;
+		for (const auto& [px, py] : pts)
+		{
+			const double x = c * px - s * py + tx, y = s * px + c * py + ty;
+			double best = gate;
+			const ReferenceLandmark* bl = nullptr;
+			for (const auto& r : ref)
+			{
+				const double d = std::abs(std::hypot(x - r.x, y - r.y) - kSurfaceRadius);
+				if (d < best) best = d, bl = &r;
+			}
+			if (!bl) continue;
+			const double dx = x - bl->x, dy = y - bl->y, dn = std::max(1e-9, std::hypot(dx, dy));
+			pairs.push_back({px, py, bl->x + kSurfaceRadius * dx / dn, bl->y + kSurfaceRadius * dy / dn});
+		}
+		support = int(pairs.size());
+		if (support < 12) return false;
+		for (const auto& q : pairs) mpx += q[0], mpy += q[1], mqx += q[2], mqy += q[3];
+		mpx /= support, mpy /= support, mqx /= support, mqy /= support;
+		double sxx = 0, sxy = 0;
+		for (const auto& q : pairs)
+		{
+			const double ax = q[0] - mpx, ay = q[1] - mpy, bx = q[2] - mqx, by = q[3] - mqy;
+			sxx += ax * bx + ay * by;
+			sxy += ax * by - ay * bx;
+		}
+		th = std::atan2(sxy, sxx);
+		tx = mqx - (std::cos(th) * mpx - std::sin(th) * mpy);
+		ty = mqy - (std::sin(th) * mpx + std::cos(th) * mpy);
+	}
+	if (std::hypot(tx, ty) > 0.5 || std::abs(th) > 6 * M_PI / 180) return false;
+	// References into the corrected sensor frame: p = R(th)^T (q - t).
+	const double c = std::cos(th), s = std::sin(th);
+	for (auto& r : ref)
+	{
+		const double dx = r.x - tx, dy = r.y - ty;
+		r.x = c * dx + s * dy;
+		r.y = -s * dx + c * dy;
+	}
+	return true;
+}
+
+// Top view of one frame in the sensor frame (x up, y left): returns grey, reference trunks
+// green, poles blue (hollow = occluded), detections red.
+void plotFrame(const std::string& path, const PlanarScan& scan, const std::vector<BevLandmark>& det,
+	const std::vector<ReferenceLandmark>& ref, double extent)
+{
+	const int px = 900;
+	const double scale = px / (2 * extent);
+	cv::Mat img(px, px, CV_8UC3, cv::Scalar(255, 255, 255));
+	auto toPx = [&](double x, double y) { return cv::Point(int(px / 2 - y * scale), int(px / 2 - x * scale)); };
+	for (int r = 1; r <= int(extent); ++r) cv::circle(img, toPx(0, 0), int(r * scale), cv::Scalar(230, 230, 230), 1);
+	for (std::size_t i = 0; i < scan.size(); ++i)
+		if (scan.valid[i] && scan.ranges[i] < extent * 1.5)
+			cv::circle(img, toPx(scan.ranges[i] * std::cos(scan.angles[i]), scan.ranges[i] * std::sin(scan.angles[i])),
+				1, cv::Scalar(90, 90, 90), cv::FILLED);
+	for (const auto& r : ref)
+		cv::circle(img, toPx(r.x, r.y), int(0.05 * scale),
+			r.cls == LandmarkClass::Pole ? cv::Scalar(255, 0, 0) : cv::Scalar(0, 160, 0), r.counted ? 2 : 1);
+	for (const auto& d : det)
+	{
+		const auto c = toPx(d.x, d.y);
+		cv::drawMarker(img, c, cv::Scalar(0, 0, 255), cv::MARKER_CROSS, 10, 1);
+	}
+	cv::arrowedLine(img, toPx(0, 0), toPx(0.5, 0), cv::Scalar(0, 0, 0), 2);
+	if (!cv::imwrite(path, img)) throw Error(path + ": cannot write image");
+}
+
+void runEvalLidar(const EvalArgs& a)
+{
+	TLidarLandmarkDetectorOptions opts;
+	if (!a.config.empty())
+	{
+		mrpt::config::CConfigFile cfg(a.config);
+		opts.loadFromConfigFile(cfg, a.section);
+	}
+	const LidarLandmarkDetector detector(opts);
+	const auto survey = readSurveyPoints(a.survey);
+	const auto frames = readFrames(a.dataset);
+	const GeoOrigin origin(survey.front().geo.lat_deg, survey.front().geo.lon_deg);
+	std::vector<ReferenceLandmark> mapLm;
+	for (const auto& p : survey)
+	{
+		const auto e = origin.toLocal(p.geo);
+		mapLm.push_back({e.x, e.y, p.cls, true});
+	}
+	std::vector<mrpt::math::TPoint3D> enu;
+	for (const auto& f : frames) enu.push_back(origin.toLocal(f.gps));
+
+	std::FILE* csv = nullptr;
+	if (!a.csv.empty())
+	{
+		csv = std::fopen(a.csv.c_str(), "w");
+		if (!csv) throw Error(a.csv + ": cannot write");
+		std::fprintf(csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn\n");
+	}
+	DetectionScore all, visible, observable;
+	LidarDetectionStats clusterStats;
+	int used = 0, skipped = 0, unaligned = 0;
+	const double maxR = opts.maxRange;
+	// Track window around each frame: the nearest frames at least minTrackStep away.
+	auto window = [&](std::size_t i) {
+		long j = long(i), l = long(i);
+		while (j > 0 && std::hypot(enu[i].x - enu[j].x, enu[i].y - enu[j].y) < a.minTrackStep && long(i) - j < 15) --j;
+		while (l + 1 < long(frames.size()) && std::hypot(enu[l].x - enu[i].x, enu[l].y - enu[i].y) < a.minTrackStep &&
+			   l - long(i) < 15)
+			++l;
+		return std::make_pair(std::size_t(j), std::size_t(l));
+	};
+	// Odometry tells forward from reverse motion, but its frame may face either way relative
+	// to the LiDAR: the direction the robot moves most of the time is taken as forward.
+	auto odomSign = [&](std::size_t j, std::size_t l) {
+		const double odx = frames[l].odomX - frames[j].odomX, ody = frames[l].odomY - frames[j].odomY;
+		return odx * std::cos(frames[j].odomYaw) + ody * std::sin(frames[j].odomYaw) >= 0 ? 1 : -1;
+	};
+	int votes = 0;
+	for (std::size_t i = 0; i < frames.size(); ++i)
+	{
+		const auto [j, l] = window(i);
+		if (std::hypot(enu[l].x - enu[j].x, enu[l].y - enu[j].y) >= 1.5 * a.minTrackStep) votes += odomSign(j, l);
+	}
+	const int forwardSign = votes >= 0 ? 1 : -1;
+	for (std::size_t i = 0; i < frames.size(); i += std::size_t(a.stride))
+	{
+		const auto [j, l] = window(i);
+		const double dx = enu[l].x - enu[j].x, dy = enu[l].y - enu[j].y;
+		const double turn = std::remainder(frames[l].odomYaw - frames[j].odomYaw, 2 * M_PI);
+		if (std::hypot(dx, dy) < 1.5 * a.minTrackStep || std::abs(turn) > a.maxTurnDeg * M_PI / 180)
+		{
+			++skipped;
+			continue;
+		}
+		double heading = std::atan2(dy, dx);
+		if (odomSign(j, l) != forwardSign) heading += M_PI;	 // reversing
+
+		PlanarScan scan = readLidarCsv(frames[i].lidar);
+		LidarDetectionStats st;
+		const auto det = detector.detectInSensorFrame(scan, &st);
+		clusterStats.clusters += st.clusters, clusterStats.tooFew += st.tooFew, clusterStats.tooLarge += st.tooLarge,
+			clusterStats.notIsolated += st.notIsolated, clusterStats.badFit += st.badFit, clusterStats.merged += st.merged, clusterStats.kept += st.kept;
+		// Reference landmarks in the sensor frame; "visible" = in range and not hidden behind a
+		// closer landmark (angular overlap of trunk-sized discs).
+		const double sx = enu[i].x + a.lidarForward * std::cos(heading),
+					 sy = enu[i].y + a.lidarForward * std::sin(heading);
+		const double sensorYaw = heading + a.lidarYawDeg * M_PI / 180;
+		const double c = std::cos(sensorYaw), s = std::sin(sensorYaw);
+		std::vector<ReferenceLandmark> ref, refVis;
+		std::vector<std::pair<double, double>> polar;  // range, bearing
+		for (const auto& m : mapLm)
+		{
+			const double ex = m.x - sx, ey = m.y - sy;
+			ReferenceLandmark r{c * ex + s * ey, -s * ex + c * ey, m.cls, true};
+			const double rr = std::hypot(r.x, r.y);
+			if (rr > maxR + 0.5) continue;
+			r.counted = rr >= opts.minRange + 0.1 && rr <= maxR - 0.1;	// near the limits: optional
+			ref.push_back(r);
+			polar.emplace_back(rr, std::atan2(r.y, r.x));
+		}
+		if (a.align && !alignReferences(scan, maxR, ref))
+		{
+			++unaligned;
+			continue;
+		}
+		refVis = ref;
+		for (std::size_t k = 0; k < ref.size(); ++k)
+			for (std::size_t m = 0; m < ref.size(); ++m)
+				if (m != k && polar[m].first < polar[k].first &&
+					std::abs(std::remainder(polar[m].second - polar[k].second, 2 * M_PI)) <
+						2 * a.occluderRadius / polar[m].first)
+					refVis[k].counted = false;
+		if (frames[i].index == a.plotFrame) plotFrame(a.plotPath, scan, det, refVis, maxR + 0.5);
+		// "Observable": at least 2 returns within 0.12 m of the landmark's centre — what any
+		// detector working on this scan could find.
+		auto refObs = refVis;
+		for (auto& r : refObs)
+		{
+			int nearPts = 0;
+			for (std::size_t b = 0; b < scan.size() && nearPts < 2; ++b)
+				if (scan.valid[b] && scan.ranges[b] <= maxR)
+					nearPts += std::hypot(scan.ranges[b] * std::cos(scan.angles[b]) - r.x,
+								   scan.ranges[b] * std::sin(scan.angles[b]) - r.y) < 0.12;
+			r.counted = r.counted && nearPts >= 2;
+		}
+		observable += scoreDetections(det, refObs, a.gate);
+		const DetectionScore sa = scoreDetections(det, ref, a.gate);
+		const DetectionScore sv = scoreDetections(det, refVis, a.gate);
+		all += sa;
+		visible += sv;
+		++used;
+		if (csv)
+		{
+			int nref = 0, nvis = 0;
+			for (std::size_t k = 0; k < ref.size(); ++k) nref += ref[k].counted, nvis += refVis[k].counted;
+			std::fprintf(csv, "%ld,%.3f,%.3f,%.4f,%d,%d,%zu,%d,%d,%d\n", frames[i].index, enu[i].x, enu[i].y, heading,
+				nref, nvis, det.size(), sv.truePositives, sv.falsePositives, sv.falseNegatives);
+		}
+		if (used % 200 == 0) std::fprintf(stderr, "  %d frames evaluated\n", used);
+	}
+	if (csv) std::fclose(csv);
+	auto pct = [](double v) { return 100.0 * v; };
+	std::printf("frames evaluated: %d (skipped %d: stationary or turning, no reliable track heading)\n", used, skipped);
+	if (a.align) std::printf("reference pose aligned per frame to the surveyed landmarks (%d frames could not be aligned, left out)\n", unaligned);
+	std::printf("match gate %.2f m, landmarks in [%.2f, %.2f] m of the sensor\n", a.gate, opts.minRange + 0.1, maxR - 0.1);
+	std::printf("all in range : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %%\n", pct(all.recall()),
+		all.truePositives, all.truePositives + all.falseNegatives, pct(all.classRecall(LandmarkClass::Trunk)),
+		pct(all.classRecall(LandmarkClass::Pole)));
+	std::printf("unoccluded   : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %%\n", pct(visible.recall()),
+		visible.truePositives, visible.truePositives + visible.falseNegatives,
+		pct(visible.classRecall(LandmarkClass::Trunk)), pct(visible.classRecall(LandmarkClass::Pole)));
+	std::printf("observable   : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %% (>= 2 returns within 0.12 m)\n",
+		pct(observable.recall()), observable.truePositives, observable.truePositives + observable.falseNegatives,
+		pct(observable.classRecall(LandmarkClass::Trunk)), pct(observable.classRecall(LandmarkClass::Pole)));
+	std::printf("precision    : %.1f %% (%d false of %d detections), mean match error %.3f m\n",
+		pct(visible.precision()), visible.falsePositives, visible.truePositives + visible.falsePositives,
+		visible.meanMatchError());
+	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d\n",
+		clusterStats.clusters, clusterStats.kept, clusterStats.tooFew, clusterStats.tooLarge, clusterStats.notIsolated,
+		clusterStats.badFit, clusterStats.merged);
+	std::printf("class by diameter: %d of %d matched detections classified, %.1f %% correct\n", visible.classified,
+		visible.truePositives, visible.classified ? pct(double(visible.classCorrect) / visible.classified) : 0.0);
+}
+
+void setupFrontendCommands(CLI::App& app)
+{
+	auto* fe = app.add_subcommand("frontend", "Semantic front-end tools");
+	fe->require_subcommand(1);
+	auto args = std::make_shared<EvalArgs>();
+	auto* ev = fe->add_subcommand("eval-lidar",
+		"Recall/precision of the LiDAR landmark detector on a dataset folder (data.csv + lidar/*.csv) "
+		"against a surveyed map, with the RTK track as the reference pose");
+	ev->add_option("--dataset", args->dataset, "Folder with data.csv")->required();
+	ev->add_option("--survey", args->survey, "GeoJSON survey (vine / row_post points)")->required();
+	ev->add_option("--config", args->config, "ini file with detector options");
+	ev->add_option("--section", args->section, "ini section of the detector options");
+	ev->add_option("--stride", args->stride, "Use every N-th frame")->check(CLI::PositiveNumber);
+	ev->add_option("--gate", args->gate, "Match distance [m]")->check(CLI::PositiveNumber);
+	ev->add_option("--lidar-forward", args->lidarForward, "LiDAR ahead of the GPS antenna [m]");
+	ev->add_option("--lidar-yaw", args->lidarYawDeg, "LiDAR yaw on the robot [deg]");
+	ev->add_option("--plot-frame", args->plotFrame, "Draw this frame (data.csv index) to --plot");
+	ev->add_option("--plot", args->plotPath, "PNG path for --plot-frame");
+	ev->add_flag("--align", args->align,
+		"Correct each reference pose by aligning the frame's LiDAR returns to the survey (ICP)");
+	ev->add_option("--csv", args->csv, "Per-frame results CSV");
+	ev->callback([args] { runEvalLidar(*args); });
+}
+SPF_REGISTER_COMMANDS(setupFrontendCommands)
+}  // namespace

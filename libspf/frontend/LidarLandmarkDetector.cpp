@@ -1,0 +1,301 @@
+#include "libspf/frontend/LidarLandmarkDetector.h"
+
+#include <mrpt/config/CConfigFileBase.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include "libspf/core/Error.h"
+#include "libspf/frontend/CircleFit.h"
+
+namespace spf::frontend
+{
+void TLidarLandmarkDetectorOptions::loadFromConfigFile(
+	const mrpt::config::CConfigFileBase& c, const std::string& s)
+{
+	MRPT_LOAD_CONFIG_VAR(minRange, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(maxRange, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(breakpointLambdaDeg, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(breakpointSigma, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(maxGapBeams, int, c, s);
+	MRPT_LOAD_CONFIG_VAR(minPoints, int, c, s);
+	MRPT_LOAD_CONFIG_VAR(maxDiameter, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(pointCountSlack, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(isolationMargin, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(isolationWidth, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(isolationMinBeams, int, c, s);
+	MRPT_LOAD_CONFIG_VAR(mergeDistance, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(freeFitMinPoints, int, c, s);
+	MRPT_LOAD_CONFIG_VAR(defaultRadius, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(minReliableRadius, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(maxReliableRadius, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(maxFitRms, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(minArcDeg, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(classifyByDiameter, bool, c, s);
+	MRPT_LOAD_CONFIG_VAR(poleMinDiameter, double, c, s);
+	validate();
+}
+
+void TLidarLandmarkDetectorOptions::dumpToTextStream(std::ostream& o) const
+{
+	o << "minRange=" << minRange << " maxRange=" << maxRange << " breakpointLambdaDeg="
+	  << breakpointLambdaDeg << " breakpointSigma=" << breakpointSigma << " maxGapBeams=" << maxGapBeams
+	  << " minPoints=" << minPoints << " maxDiameter=" << maxDiameter << " pointCountSlack="
+	  << pointCountSlack << " isolationMargin=" << isolationMargin << " isolationWidth=" << isolationWidth
+	  << " isolationMinBeams=" << isolationMinBeams << " mergeDistance=" << mergeDistance << " freeFitMinPoints=" << freeFitMinPoints
+	  << " defaultRadius=" << defaultRadius << " minReliableRadius=" << minReliableRadius
+	  << " maxReliableRadius=" << maxReliableRadius << " maxFitRms=" << maxFitRms
+	  << " minArcDeg=" << minArcDeg << " classifyByDiameter=" << classifyByDiameter
+	  << " poleMinDiameter=" << poleMinDiameter << "\n";
+}
+
+void TLidarLandmarkDetectorOptions::validate() const
+{
+	auto need = [](bool ok, const char* what) {
+		if (!ok) throw Error(std::string("LiDAR landmark detector options: ") + what);
+	};
+	need(minRange >= 0 && maxRange > minRange, "need 0 <= minRange < maxRange");
+	need(breakpointLambdaDeg > 0 && breakpointLambdaDeg < 90, "breakpointLambdaDeg must be in (0, 90)");
+	need(breakpointSigma >= 0, "breakpointSigma must be >= 0");
+	need(maxGapBeams >= 0, "maxGapBeams must be >= 0");
+	need(minPoints >= 1, "minPoints must be >= 1");
+	need(maxDiameter > 0, "maxDiameter must be > 0");
+	need(pointCountSlack >= 0, "pointCountSlack must be >= 0");
+	need(isolationMargin >= 0 && isolationWidth >= 0 && isolationMinBeams >= 0,
+		"isolation parameters must be >= 0");
+	need(mergeDistance >= 0, "mergeDistance must be >= 0");
+	need(freeFitMinPoints >= 3, "freeFitMinPoints must be >= 3");
+	need(defaultRadius > 0, "defaultRadius must be > 0");
+	need(minReliableRadius >= 0 && maxReliableRadius > minReliableRadius,
+		"need 0 <= minReliableRadius < maxReliableRadius");
+	need(maxFitRms > 0, "maxFitRms must be > 0");
+	need(poleMinDiameter > 0, "poleMinDiameter must be > 0");
+}
+
+LidarLandmarkDetector::LidarLandmarkDetector(TLidarLandmarkDetectorOptions opts) : m_opts(std::move(opts))
+{
+	m_opts.validate();
+}
+
+namespace
+{
+// Largest fixed-radius fit residual still accepted as "a round thing" [m].
+constexpr double kMaxFixedFitRms = 0.03;
+
+// Merges detections closer than `dist` (point-count weighted centre; the class survives only
+// if all merged parts agree). Quadratic, but a scan yields a few dozen detections.
+void mergeClose(std::vector<BevLandmark>& lms, double dist, int& merged)
+{
+	if (dist <= 0) return;
+	for (bool again = true; again;)
+	{
+		again = false;
+		for (std::size_t i = 0; i < lms.size() && !again; ++i)
+			for (std::size_t j = i + 1; j < lms.size() && !again; ++j)
+			{
+				if (std::hypot(lms[i].x - lms[j].x, lms[i].y - lms[j].y) > dist) continue;
+				BevLandmark& a = lms[i];
+				const BevLandmark& b = lms[j];
+				const double wa = a.numPoints, wb = b.numPoints, w = std::max(1.0, wa + wb);
+				a.x = (wa * a.x + wb * b.x) / w;
+				a.y = (wa * a.y + wb * b.y) / w;
+				if (a.cls != b.cls) a.cls.reset();
+				a.radiusReliable = a.radiusReliable && b.radiusReliable;
+				a.radius = std::max(a.radius, b.radius);
+				a.numPoints += b.numPoints;
+				lms.erase(lms.begin() + long(j));
+				++merged;
+				again = true;
+			}
+	}
+}
+
+struct Cluster
+{
+	std::vector<std::size_t> beams;	 // scan indices, in scan order
+};
+}  // namespace
+
+std::vector<BevLandmark> LidarLandmarkDetector::detectInSensorFrame(
+	const PlanarScan& scan, LidarDetectionStats* statsOut) const
+{
+	scan.validate("LiDAR scan");
+	LidarDetectionStats stats;
+	std::vector<BevLandmark> out;
+	const std::size_t n = scan.size();
+	if (n < 2)
+	{
+		if (statsOut) *statsOut = stats;
+		return out;
+	}
+	const double dphi = std::abs(scan.angularStep());
+	const bool wrap = scan.wrapsAround;
+	auto usable = [&](std::size_t i) {
+		return scan.valid[i] && scan.ranges[i] >= m_opts.minRange && scan.ranges[i] <= m_opts.maxRange;
+	};
+	auto point = [&](std::size_t i) {
+		return Point2{scan.ranges[i] * std::cos(double(scan.angles[i])),
+			scan.ranges[i] * std::sin(double(scan.angles[i]))};
+	};
+	const double lambda = m_opts.breakpointLambdaDeg * M_PI / 180.0;
+	auto joined = [&](std::size_t a, std::size_t b, std::size_t steps) {
+		const double dth = dphi * steps;
+		if (dth >= lambda) return false;
+		const double dmax = scan.ranges[a] * std::sin(dth) / std::sin(lambda - dth) + 3 * m_opts.breakpointSigma;
+		const Point2 pa = point(a), pb = point(b);
+		return std::hypot(pa.x - pb.x, pa.y - pb.y) <= dmax;
+	};
+
+	// Order of traversal: for a full-circle scan start right after a break so that no
+	// cluster is split across the seam.
+	std::vector<std::size_t> order;
+	order.reserve(n);
+	std::size_t start = 0;
+	if (wrap)
+	{
+		for (std::size_t i = 0; i < n; ++i)
+			if (!usable(i))
+			{
+				start = (i + 1) % n;
+				break;
+			}
+	}
+	for (std::size_t k = 0; k < n; ++k) order.push_back((start + k) % n);
+
+	std::vector<Cluster> clusters;
+	Cluster cur;
+	std::size_t lastPos = 0;  // position in `order` of the last usable beam of `cur`
+	for (std::size_t pos = 0; pos < n; ++pos)
+	{
+		const std::size_t i = order[pos];
+		if (!usable(i)) continue;
+		if (!cur.beams.empty())
+		{
+			const std::size_t steps = pos - lastPos;
+			if (steps - 1 > std::size_t(m_opts.maxGapBeams) || !joined(cur.beams.back(), i, steps))
+			{
+				clusters.push_back(std::move(cur));
+				cur = Cluster{};
+			}
+		}
+		cur.beams.push_back(i);
+		lastPos = pos;
+	}
+	if (!cur.beams.empty()) clusters.push_back(std::move(cur));
+	stats.clusters = int(clusters.size());
+
+	// Is beam j (raw, any range) evidence against isolation of a cluster at range rmin?
+	auto blocks = [&](long j, double rmin) {
+		if (j < 0 || j >= long(n))
+		{
+			if (!wrap) return true;	 // beyond the field of view: cannot tell, reject
+			j = (j % long(n) + long(n)) % long(n);
+		}
+		const auto jj = std::size_t(j);
+		if (!scan.valid[jj] || !std::isfinite(scan.ranges[jj])) return false;
+		const double r = scan.ranges[jj];
+		if (r < m_opts.minRange) return false;	// body/noise returns are not occluders
+		return r < rmin + m_opts.isolationMargin;
+	};
+
+	for (const auto& c : clusters)
+	{
+		const std::size_t np = c.beams.size();
+		if (np < std::size_t(m_opts.minPoints))
+		{
+			++stats.tooFew;
+			continue;
+		}
+		std::vector<Point2> pts;
+		pts.reserve(np);
+		double rmin = 1e9;
+		for (auto i : c.beams)
+		{
+			pts.push_back(point(i));
+			rmin = std::min<double>(rmin, scan.ranges[i]);
+		}
+		const double extent = std::hypot(pts.front().x - pts.back().x, pts.front().y - pts.back().y);
+		// Beams spanned (including tolerated gaps), against those an object of maxDiameter fills.
+		const long first = long(c.beams.front());
+		long last = long(c.beams.back());
+		if (last < first) last += long(n);	// cluster across the seam of a full-circle scan
+		const long span = last - first + 1;
+		const double halfD = 0.5 * m_opts.maxDiameter;
+		const double expected = 2 * std::asin(std::min(1.0, halfD / (rmin + halfD))) / dphi + 1;
+		if (extent > m_opts.maxDiameter || span > expected + m_opts.pointCountSlack)
+		{
+			++stats.tooLarge;
+			continue;
+		}
+		const long w = std::max<long>(m_opts.isolationMinBeams,
+			long(std::ceil(m_opts.isolationWidth / std::max(1e-6, rmin * dphi))));
+		bool isolated = true;
+		for (long k = 1; k <= w && isolated; ++k)
+			isolated = !blocks(first - k, rmin) && !blocks(last + k, rmin);
+		if (!isolated)
+		{
+			++stats.notIsolated;
+			continue;
+		}
+
+		BevLandmark lm;
+		lm.numPoints = int(np);
+		bool haveFree = false;
+		if (int(np) >= m_opts.freeFitMinPoints)
+		{
+			const CircleFitResult f = refineCircleGeometric(pts, fitCircleKasa(pts));
+			if (f.ok && f.r >= m_opts.minReliableRadius && f.r <= m_opts.maxReliableRadius &&
+				f.rmsResidual <= m_opts.maxFitRms)
+			{
+				const double a0 = std::atan2(pts.front().y - f.cy, pts.front().x - f.cx);
+				const double a1 = std::atan2(pts.back().y - f.cy, pts.back().x - f.cx);
+				double arc = std::abs(std::remainder(a1 - a0, 2 * M_PI));
+				// The centre must lie behind the points, as seen from the sensor.
+				const double mx = 0.5 * (pts.front().x + pts.back().x), my = 0.5 * (pts.front().y + pts.back().y);
+				const bool behind = std::hypot(f.cx, f.cy) > std::hypot(mx, my);
+				if (behind && arc * 180 / M_PI >= m_opts.minArcDeg)
+				{
+					lm.x = f.cx;
+					lm.y = f.cy;
+					lm.radius = f.r;
+					lm.radiusReliable = true;
+					haveFree = true;
+				}
+			}
+		}
+		if (!haveFree)
+		{
+			const CircleFitResult f = fitCircleFixedRadius(pts, m_opts.defaultRadius);
+			if (!f.ok || f.rmsResidual > kMaxFixedFitRms)
+			{
+				++stats.badFit;
+				continue;
+			}
+			lm.x = f.cx;
+			lm.y = f.cy;
+			lm.radius = f.r;
+		}
+		if (lm.radiusReliable && m_opts.classifyByDiameter)
+			lm.cls = 2 * lm.radius >= m_opts.poleMinDiameter ? LandmarkClass::Pole : LandmarkClass::Trunk;
+		out.push_back(lm);
+	}
+	mergeClose(out, m_opts.mergeDistance, stats.merged);
+	stats.kept = int(out.size());
+	if (statsOut) *statsOut = stats;
+	return out;
+}
+
+std::vector<BevLandmark> LidarLandmarkDetector::detect(const PlanarScan& scan, LidarDetectionStats* stats) const
+{
+	auto lms = detectInSensorFrame(scan, stats);
+	for (auto& lm : lms)
+	{
+		double gx, gy, gz;
+		scan.sensorPose.composePoint(lm.x, lm.y, 0.0, gx, gy, gz);
+		lm.x = gx;
+		lm.y = gy;
+	}
+	return lms;
+}
+}  // namespace spf::frontend

@@ -1,0 +1,114 @@
+#include "libspf/frontend/SemanticScanBuilder.h"
+
+#include <mrpt/config/CConfigFileBase.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include "libspf/core/Error.h"
+
+namespace spf::frontend
+{
+UnknownClassPolicy parseUnknownClassPolicy(const std::string& s)
+{
+	if (s == "drop") return UnknownClassPolicy::Drop;
+	if (s == "trunk") return UnknownClassPolicy::Trunk;
+	if (s == "pole") return UnknownClassPolicy::Pole;
+	throw Error("unknownClass must be drop, trunk or pole (got '" + s + "')");
+}
+
+void TSemanticScanBuilderOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s)
+{
+	MRPT_LOAD_CONFIG_VAR(maxRange, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(minRange, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(semanticRadius, double, c, s);
+	const int cap = c.read_int(s, "maxBackgroundBeams", int(maxBackgroundBeams));
+	if (cap < 0) throw Error("[" + s + "] maxBackgroundBeams must be >= 0 (0 = no cap)");
+	maxBackgroundBeams = unsigned(cap);
+	const std::string u = c.read_string(s, "unknownClass", "");
+	if (!u.empty()) unknownClass = parseUnknownClassPolicy(u);
+	validate();
+}
+
+void TSemanticScanBuilderOptions::dumpToTextStream(std::ostream& o) const
+{
+	o << "maxRange=" << maxRange << " minRange=" << minRange << " semanticRadius=" << semanticRadius
+	  << " maxBackgroundBeams=" << maxBackgroundBeams << " unknownClass="
+	  << (unknownClass == UnknownClassPolicy::Drop ? "drop" : unknownClass == UnknownClassPolicy::Trunk ? "trunk" : "pole")
+	  << "\n";
+}
+
+void TSemanticScanBuilderOptions::validate() const
+{
+	if (!(maxRange > 0) || !(minRange >= 0) || !(minRange < maxRange))
+		throw Error("semantic scan builder: need 0 <= minRange < maxRange");
+	if (!(semanticRadius > 0)) throw Error("semantic scan builder: semanticRadius must be > 0");
+}
+
+SemanticScanBuilder::SemanticScanBuilder(TSemanticScanBuilderOptions opts) : m_opts(std::move(opts))
+{
+	m_opts.validate();
+}
+
+SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::vector<BevLandmark>& landmarks) const
+{
+	scan.validate("semantic scan builder");
+	SemanticScanData out;
+	out.sensorPose = scan.sensorPose;
+	out.maxRange = float(scan.maxRange > 0 ? std::min<double>(m_opts.maxRange, scan.maxRange) : m_opts.maxRange);
+
+	struct Lm
+	{
+		double x, y;
+		LandmarkClass cls;
+	};
+	std::vector<Lm> lms;
+	for (const auto& l : landmarks)
+	{
+		if (!std::isfinite(l.x) || !std::isfinite(l.y)) throw Error("semantic scan builder: landmark with non-finite position");
+		std::optional<LandmarkClass> c = l.cls;
+		if (!c && m_opts.unknownClass == UnknownClassPolicy::Trunk) c = LandmarkClass::Trunk;
+		if (!c && m_opts.unknownClass == UnknownClassPolicy::Pole) c = LandmarkClass::Pole;
+		if (!c || *c == LandmarkClass::Background) continue;
+		lms.push_back({l.x, l.y, *c});
+	}
+
+	const double r2max = m_opts.semanticRadius * m_opts.semanticRadius;
+	std::vector<LabelledBeam> background;
+	out.beams.reserve(scan.size());
+	for (std::size_t i = 0; i < scan.size(); ++i)
+	{
+		const double r = scan.ranges[i];
+		if (!scan.valid[i] || !(r >= m_opts.minRange) || !(r <= out.maxRange)) continue;
+		LabelledBeam b{float(r), scan.angles[i], LandmarkClass::Background};
+		if (!lms.empty())
+		{
+			double gx, gy, gz;
+			scan.sensorPose.composePoint(r * std::cos(double(b.bearing)), r * std::sin(double(b.bearing)), 0.0, gx, gy, gz);
+			double best = r2max;
+			for (const auto& l : lms)
+			{
+				const double d2 = (gx - l.x) * (gx - l.x) + (gy - l.y) * (gy - l.y);
+				if (d2 <= best) best = d2, b.cls = l.cls;
+			}
+		}
+		if (b.cls == LandmarkClass::Background) background.push_back(b);
+		else out.beams.push_back(b);
+	}
+	// Evenly spaced subset of the background beams (in scan order).
+	const std::size_t cap = m_opts.maxBackgroundBeams;
+	if (cap > 0 && background.size() > cap)
+	{
+		std::vector<LabelledBeam> kept;
+		kept.reserve(cap);
+		for (std::size_t k = 0; k < cap; ++k) kept.push_back(background[k * background.size() / cap]);
+		background.swap(kept);
+	}
+	out.beams.insert(out.beams.end(), background.begin(), background.end());
+	// Scan order (by bearing) makes the result easy to read and to compare.
+	std::stable_sort(out.beams.begin(), out.beams.end(),
+		[](const LabelledBeam& a, const LabelledBeam& b) { return a.bearing < b.bearing; });
+	return out;
+}
+}  // namespace spf::frontend

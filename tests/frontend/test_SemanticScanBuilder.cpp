@@ -1,0 +1,144 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <mrpt/config/CConfigFileMemory.h>
+
+#include "libspf/core/Error.h"
+#include "libspf/frontend/SemanticScanBuilder.h"
+#include "libspf/frontend/SyntheticScan.h"
+
+using namespace spf;
+using namespace spf::frontend;
+
+namespace
+{
+// A ring of returns at 3 m, 360 beams.
+PlanarScan ringScan(int n = 360, float r = 3.f)
+{
+	PlanarScan s;
+	for (int i = 0; i < n; ++i)
+	{
+		s.angles.push_back(float(-M_PI + (i + 0.5) * 2 * M_PI / n));
+		s.ranges.push_back(r);
+		s.valid.push_back(1);
+	}
+	s.maxRange = 30;
+	s.wrapsAround = true;
+	return s;
+}
+BevLandmark lm(double x, double y, std::optional<LandmarkClass> c)
+{
+	BevLandmark l;
+	l.x = x, l.y = y, l.cls = c;
+	return l;
+}
+}  // namespace
+
+TEST_CASE("Beams within R_sem of a landmark take its class, the others are background", "[frontend]")
+{
+	TSemanticScanBuilderOptions o;
+	o.maxBackgroundBeams = 0;
+	const auto out = SemanticScanBuilder(o).build(ringScan(), {lm(3, 0, LandmarkClass::Pole), lm(0, -3, LandmarkClass::Trunk)});
+	REQUIRE(out.beams.size() == 360);
+	int poles = 0, trunks = 0;
+	for (const auto& b : out.beams)
+	{
+		const double x = b.range * std::cos(b.bearing), y = b.range * std::sin(b.bearing);
+		const bool nearPole = std::hypot(x - 3, y) <= 0.5, nearTrunk = std::hypot(x, y + 3) <= 0.5;
+		CHECK(b.cls == (nearPole ? LandmarkClass::Pole : nearTrunk ? LandmarkClass::Trunk : LandmarkClass::Background));
+		poles += b.cls == LandmarkClass::Pole;
+		trunks += b.cls == LandmarkClass::Trunk;
+	}
+	// Chord of 0.5 m at 3 m: 2*asin(0.25/3)... about +-9.6 deg -> ~19 beams of 1 deg.
+	CHECK(poles >= 17);
+	CHECK(poles <= 21);
+	CHECK(trunks == poles);
+}
+
+TEST_CASE("Nearest landmark wins; unknown classes follow the policy", "[frontend]")
+{
+	TSemanticScanBuilderOptions o;
+	o.maxBackgroundBeams = 0;
+	const std::vector<BevLandmark> lms = {lm(3, 0.2, LandmarkClass::Pole), lm(3, -0.2, LandmarkClass::Trunk)};
+	const auto out = SemanticScanBuilder(o).build(ringScan(), lms);
+	for (const auto& b : out.beams)
+	{
+		const double y = b.range * std::sin(b.bearing), x = b.range * std::cos(b.bearing);
+		if (x > 2.5 && std::abs(y) > 0.05 && std::abs(y) < 0.4)
+			CHECK(b.cls == (y > 0 ? LandmarkClass::Pole : LandmarkClass::Trunk));
+	}
+	const std::vector<BevLandmark> unk = {lm(3, 0, std::nullopt)};
+	CHECK(SemanticScanBuilder(o).build(ringScan(), unk).numSemantic() == 0);
+	o.unknownClass = UnknownClassPolicy::Trunk;
+	const auto t = SemanticScanBuilder(o).build(ringScan(), unk);
+	CHECK(t.numSemantic() > 10);
+	for (const auto& b : t.beams) CHECK(b.cls != LandmarkClass::Pole);
+}
+
+TEST_CASE("No detection: every valid return within range is a background beam", "[frontend]")
+{
+	TSemanticScanBuilderOptions o;
+	o.maxBackgroundBeams = 0;
+	auto scan = ringScan();
+	for (int i = 0; i < 360; i += 3) scan.ranges[std::size_t(i)] = 4.5f;	 // beyond 4 m
+	scan.valid[1] = 0;
+	const auto out = SemanticScanBuilder(o).build(scan, {});
+	CHECK(out.beams.size() == 360 - 120 - 1);
+	CHECK(out.numSemantic() == 0);
+	CHECK(out.maxRange == Approx(4.0));
+}
+
+TEST_CASE("Background cap keeps an evenly spaced subset and all semantic beams", "[frontend]")
+{
+	TSemanticScanBuilderOptions o;
+	o.maxBackgroundBeams = 60;
+	const auto out = SemanticScanBuilder(o).build(ringScan(), {lm(3, 0, LandmarkClass::Pole)});
+	const std::size_t sem = out.numSemantic();
+	CHECK(sem >= 17);
+	CHECK(out.beams.size() == sem + 60);
+	// Evenly spaced: the gaps between consecutive background bearings are all similar.
+	std::vector<float> bg;
+	for (const auto& b : out.beams)
+		if (b.cls == LandmarkClass::Background) bg.push_back(b.bearing);
+	double maxGap = 0;
+	for (std::size_t i = 1; i < bg.size(); ++i)
+		if (std::abs(bg[i]) > 0.5 && std::abs(bg[i - 1]) > 0.5) maxGap = std::max<double>(maxGap, bg[i] - bg[i - 1]);
+	CHECK(maxGap < 2 * (2 * M_PI / 60));
+	// 0 = no cap.
+	o.maxBackgroundBeams = 0;
+	CHECK(SemanticScanBuilder(o).build(ringScan(), {}).beams.size() == 360);
+}
+
+TEST_CASE("The LiDAR's pose on the robot is applied before the distance test", "[frontend]")
+{
+	TSemanticScanBuilderOptions o;
+	o.maxBackgroundBeams = 0;
+	o.semanticRadius = 0.2;
+	auto scan = ringScan();
+	// LiDAR mounted 1 m ahead of the base, looking backwards.
+	scan.sensorPose = mrpt::poses::CPose3D(1.0, 0, 0.3, M_PI, 0, 0);
+	// Landmark 2 m behind the base = 3 m behind... i.e. straight ahead of the sensor at 3 m.
+	const auto out = SemanticScanBuilder(o).build(scan, {lm(-2, 0, LandmarkClass::Trunk)});
+	REQUIRE(out.numSemantic() > 0);
+	for (const auto& b : out.beams)
+		if (b.cls == LandmarkClass::Trunk) CHECK(std::abs(b.bearing) < 0.1);	 // sensor-frame bearing
+	CHECK(out.sensorPose.x() == Approx(1.0));
+}
+
+TEST_CASE("Scan builder rejects bad input", "[frontend]")
+{
+	CHECK_THROWS_AS(SemanticScanBuilder(TSemanticScanBuilderOptions{}).build(ringScan(), {lm(std::nan(""), 0, LandmarkClass::Pole)}),
+		spf::Error);
+	auto scan = ringScan();
+	scan.valid.pop_back();
+	CHECK_THROWS_AS(SemanticScanBuilder().build(scan, {}), spf::Error);
+	TSemanticScanBuilderOptions o;
+	o.semanticRadius = 0;
+	CHECK_THROWS_AS(SemanticScanBuilder(o), spf::Error);
+	mrpt::config::CConfigFileMemory cfg;
+	cfg.write("s", "unknownClass", "tree");
+	CHECK_THROWS_AS(o.loadFromConfigFile(cfg, "s"), spf::Error);
+	cfg.write("s", "unknownClass", "pole");
+	cfg.write("s", "maxBackgroundBeams", -1);
+	CHECK_THROWS_AS(o.loadFromConfigFile(cfg, "s"), spf::Error);
+}
