@@ -3,6 +3,8 @@
 #include <mrpt/core/initializer.h>
 #include <mrpt/rtti/CObject.h>
 
+#include "libspf/obs/CObservationSemanticScan.h"
+
 // Every serializable class of the library is registered here, in the library's single
 // MRPT_INITIALIZER, so that loading the .so (LD_PRELOAD, rawlog-edit -p) is enough.
 
@@ -14,6 +16,7 @@ void registerClassesOnce()
 {
 	using mrpt::rtti::registerClass;
 	// registerClass(CLASS_ID(spf::CSomething)); -- one line per serializable class
+	registerClass(CLASS_ID(spf::CObservationSemanticScan));
 }
 }  // namespace
 

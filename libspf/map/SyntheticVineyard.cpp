@@ -1,6 +1,7 @@
 #include "libspf/map/SyntheticVineyard.h"
 
 #include "libspf/core/Error.h"
+#include "libspf/map/SurveyMapBuilder.h"
 
 namespace spf
 {
@@ -20,7 +21,6 @@ MapGeometry makeSyntheticVineyard(const SyntheticVineyardSpec& spec)
 	{
 		g.rowNames.push_back("row_" + std::to_string(r + 1));
 		const double y = r * spec.rowSpacing;
-		const std::size_t first = g.landmarks.size();
 		for (int i = 0; i <= intervals; ++i)
 		{
 			Landmark lm;
@@ -32,15 +32,8 @@ MapGeometry makeSyntheticVineyard(const SyntheticVineyardSpec& spec)
 					std::to_string(i);
 			g.landmarks.push_back(std::move(lm));
 		}
-		for (std::size_t i = first + 1; i < g.landmarks.size(); ++i)
-		{
-			const Landmark& a = g.landmarks[i - 1];
-			const Landmark& b = g.landmarks[i];
-			const bool pole = a.cls == LandmarkClass::Pole || b.cls == LandmarkClass::Pole;
-			g.walls.push_back(
-				{a.x, a.y, b.x, b.y, pole ? LandmarkClass::Pole : LandmarkClass::Trunk, r});
-		}
 	}
+	g.walls = wallsFromOrderedLandmarks(g.landmarks);
 	return g;
 }
 }  // namespace spf

@@ -1,0 +1,48 @@
+#pragma once
+// A semantic scan: 2D beams labelled pole / trunk / background, with the GPS fix of the
+// same instant riding along. The fix travels inside this observation because MRPT's filter
+// asks the map for one observation at a time: carried here, the map can weight GPS against
+// the semantic hits of the very same particle in one call, identically in our own driver
+// and in the stock pf-localization app (see docs/likelihood.md).
+
+#include <mrpt/obs/CObservation.h>
+#include <mrpt/poses/CPose3D.h>
+
+#include <array>
+#include <vector>
+
+#include "libspf/core/Types.h"
+#include "libspf/geo/GeoOrigin.h"
+
+namespace spf
+{
+struct SemanticBeam
+{
+	float range = 0;  //!< [m], a return within the scan's maxRange
+	float bearing = 0;	//!< [rad] in the sensor frame, counter-clockwise from +x
+	LandmarkClass cls = LandmarkClass::Background;
+};
+
+class CObservationSemanticScan : public mrpt::obs::CObservation
+{
+	DEFINE_SERIALIZABLE(CObservationSemanticScan, spf)
+
+   public:
+	/** Only returns within maxRange; beams without a return are not stored. */
+	std::vector<SemanticBeam> beams;
+	mrpt::poses::CPose3D sensorPose;  //!< the sensor on the robot
+	float maxRange = 5.0f;	//!< [m]
+
+	/** The GPS fix of the same instant, if any. */
+	bool hasGps = false;
+	GeodeticPoint gps;
+	double gpsSigma = 0;  //!< stated 1-sigma per horizontal axis [m]
+
+	/** Number of beams of each class, indexed by classIndex(). */
+	std::array<std::size_t, kNumClasses> beamCountByClass() const;
+
+	void getSensorPose(mrpt::poses::CPose3D& out) const override { out = sensorPose; }
+	void setSensorPose(const mrpt::poses::CPose3D& p) override { sensorPose = p; }
+	void getDescriptionAsText(std::ostream& o) const override;
+};
+}  // namespace spf
