@@ -6,12 +6,15 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "CommandRegistry.h"
 #include "libspf/core/Error.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
+#include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/TumTrajectory.h"
+#include "libspf/map/SurveyMapBuilder.h"
 
 namespace
 {
@@ -19,7 +22,8 @@ using namespace spf::eval;
 
 struct EvalArgs
 {
-	std::string ref, est, map, json;
+	std::string ref, est, map, surveyConfig, json, csv;
+	double headlandMargin = 0.0;
 	bool align = false, correctScale = false, planar = false;
 	double tMaxDiff = 0.01, tOffset = 0.0;
 	double rpeDelta = 1;
@@ -37,6 +41,78 @@ void printRow(const char* name, const ErrorStatistics& s)
 	std::printf(
 		"%-30s %6zu %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %12.4f\n", name, s.count, s.rmse, s.mean, s.median, s.std,
 		s.min, s.max, s.sse);
+}
+
+/** The map's geometry: a survey (any format the map builder reads), built with the given
+ * survey configuration (default: the built-in Riseholme schema). */
+spf::MapGeometry loadEvaluationMap(const EvalArgs& a)
+{
+	const spf::SurveyConfig cfg = a.surveyConfig.empty() ? spf::SurveyConfig{} : spf::loadSurveyConfig(a.surveyConfig);
+	return spf::buildMapFromSurvey(a.map, cfg);
+}
+
+nlohmann::json vineyardJson(const VineyardMetrics& v)
+{
+	nlohmann::json j = {
+		{"poses", v.poses},
+		{"in_row_poses", v.inRowPoses},
+		{"headland_poses", v.headlandPoses},
+		{"published",
+		 {{"row_correct_fraction", v.rowCorrectFraction}, {"cross_track_to_row_line_m", toJson(v.crossTrackToRowLine)}}},
+		{"corridor",
+		 {{"correct_fraction", v.corridorCorrectFraction},
+		  {"cross_track_error_m", toJson(v.crossTrackError)},
+		  {"estimate_to_centre_line_m", toJson(v.estimateToCentreLine)},
+		  {"wrong_poses", v.wrongCorridorPoses},
+		  {"wrong_episodes", v.wrongCorridorEpisodes},
+		  {"wrong_length_m", v.wrongCorridorLength}}}};
+	if (v.apeInRows) j["ape_in_rows_m"] = toJson(*v.apeInRows);
+	if (v.apeHeadland) j["ape_headland_m"] = toJson(*v.apeHeadland);
+	return j;
+}
+
+void printVineyard(const VineyardMetrics& v, std::size_t rows)
+{
+	std::printf("\nvineyard (%zu rows, %zu corridors incl. the 2 outer ones)\n", rows, rows + 1);
+	std::printf(
+		"  poses: %zu in rows, %zu in headlands (reported apart)\n", v.inRowPoses, v.headlandPoses);
+	std::printf(
+		"  published (all poses): row correct %.3f, cross-track to nearest row line mean %.3f m, rmse %.3f m\n",
+		v.rowCorrectFraction, v.crossTrackToRowLine.mean, v.crossTrackToRowLine.rmse);
+	if (v.inRowPoses)
+	{
+		std::printf(
+			"  corridor (in-row poses): correct %.3f, cross-track error mean %.3f m, rmse %.3f m, max %.3f m\n",
+			v.corridorCorrectFraction, v.crossTrackError.mean, v.crossTrackError.rmse, v.crossTrackError.max);
+		std::printf(
+			"  wrong corridor: %zu episodes, %zu poses, %.2f m of path\n", v.wrongCorridorEpisodes,
+			v.wrongCorridorPoses, v.wrongCorridorLength);
+	}
+	if (v.apeInRows) std::printf("  APE in rows      rmse %.4f m (n %zu)\n", v.apeInRows->rmse, v.apeInRows->count);
+	if (v.apeHeadland)
+		std::printf("  APE in headlands rmse %.4f m (n %zu)\n", v.apeHeadland->rmse, v.apeHeadland->count);
+}
+
+void writeCsv(const std::string& path, const EvaluationResult& r, const VineyardMetrics* v)
+{
+	std::ofstream out(path);
+	if (!out) throw spf::Error(path + ": cannot write CSV output");
+	out << "t,ref_x,ref_y,ref_z,est_x,est_y,est_z,ape_m";
+	if (v) out << ",gt_corridor,est_corridor,headland";
+	out << "\n";
+	char buf[256];
+	for (std::size_t i = 0; i < r.ref.size(); ++i)
+	{
+		const auto& p = r.ref[i].translation();
+		const auto& q = r.est[i].translation();
+		std::snprintf(
+			buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", r.stamps[i], p.x(), p.y(), p.z(), q.x(), q.y(),
+			q.z(), r.apeErrors[i]);
+		out << buf;
+		if (v) out << "," << v->gtCorridor[i] << "," << v->estCorridor[i] << "," << (v->headland[i] ? 1 : 0);
+		out << "\n";
+	}
+	if (!out) throw spf::Error(path + ": write error");
 }
 
 std::string alignmentName(const EvalArgs& a)
@@ -91,6 +167,27 @@ void runEval(const EvalArgs& a)
 	printRow("RPE world-frame trans. [m]", r.rpeTranslationWorld);
 	std::printf("RPE pairs: %zu, delta %g %s\n", r.rpePairs.size(), a.rpeDelta, a.deltaUnit == "f" ? "frames" : "m");
 
+	std::optional<VineyardMetrics> vineyard;
+	if (!a.map.empty())
+	{
+		const VineyardLayout layout(loadEvaluationMap(a));
+		std::vector<Eigen::Vector2d> gtXy, estXy;
+		for (std::size_t i = 0; i < r.ref.size(); ++i)
+		{
+			gtXy.push_back(r.ref[i].translation().head<2>());
+			estXy.push_back(r.est[i].translation().head<2>());
+		}
+		VineyardMetricsOptions vo;
+		vo.headlandMargin = a.headlandMargin;
+		vineyard = computeVineyardMetrics(layout, gtXy, estXy, vo);
+		printVineyard(*vineyard, layout.rows().size());
+	}
+	if (!a.csv.empty())
+	{
+		writeCsv(a.csv, r, vineyard ? &*vineyard : nullptr);
+		std::printf("written: %s\n", a.csv.c_str());
+	}
+
 	if (!a.json.empty())
 	{
 		nlohmann::json j;
@@ -119,6 +216,12 @@ void runEval(const EvalArgs& a)
 			{"translation_m", toJson(r.rpeTranslation)},
 			{"rotation_deg", toJson(r.rpeRotationDeg)},
 			{"translation_world_m", toJson(r.rpeTranslationWorld)}};
+		if (vineyard)
+		{
+			j["vineyard"] = vineyardJson(*vineyard);
+			j["vineyard"]["map"] = a.map;
+			j["vineyard"]["headland_margin_m"] = a.headlandMargin;
+		}
 		std::ofstream out(a.json);
 		if (!out) throw spf::Error(a.json + ": cannot write JSON output");
 		out << j.dump(2) << "\n";
@@ -143,7 +246,16 @@ void setupEvalCommand(CLI::App& app)
 	cmd->add_option("--rpe-delta", args->rpeDelta, "RPE delta (frames or metres, see --delta-unit)")->capture_default_str();
 	cmd->add_option("--delta-unit,-u", args->deltaUnit, "RPE delta unit: f (frames) or m (metres)")->capture_default_str()
 		->check(CLI::IsMember({"f", "m"}));
+	cmd->add_option(
+		"--map", args->map,
+		"vineyard survey (any format `spf map build` reads): adds the row and corridor metrics");
+	cmd->add_option("--survey-config", args->surveyConfig, "survey configuration YAML for --map (default: built-in)");
+	cmd->add_option(
+		   "--headland-margin", args->headlandMargin,
+		   "GT poses farther than this beyond the row ends are headland poses [m]")
+		->capture_default_str();
 	cmd->add_option("--json", args->json, "write all results to this JSON file");
+	cmd->add_option("--csv", args->csv, "write per-pose errors (and corridors with --map) to this CSV file");
 	cmd->callback([args] { runEval(*args); });
 }
 }  // namespace

@@ -1,6 +1,5 @@
 #include "libspf/eval/VineyardLayout.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,6 +7,7 @@
 #include <string>
 
 #include "libspf/core/Error.h"
+#include "libspf/map/RowGeometry.h"
 
 namespace spf::eval
 {
@@ -31,18 +31,21 @@ VineyardLayout::VineyardLayout(const MapGeometry& map)
 
 	for (const auto& [row, pts] : byRow)
 	{
-		Eigen::Vector2d c = Eigen::Vector2d::Zero();
-		for (const auto& p : pts) c += p;
-		c /= static_cast<double>(pts.size());
-		Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-		for (const auto& p : pts) scatter += (p - c) * (p - c).transpose();
-		Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
-		if (pts.size() < 2 || !(eig.eigenvalues()[1] > 1e-12))
+		std::vector<rows::P2> p2;
+		for (const auto& p : pts) p2.push_back({p.x(), p.y()});
+		const rows::Axis axis = rows::principalAxis(p2);
+		double lo = 0, hi = 0;
+		for (const auto& p : p2)
+		{
+			lo = std::min(lo, axis.along(p));
+			hi = std::max(hi, axis.along(p));
+		}
+		if (pts.size() < 2 || !(hi - lo > 1e-9))
 			throw Error("vineyard layout: " + rowLabel(map, row) + " has fewer than 2 distinct landmarks");
 		RowLine r;
 		r.row = row;
-		r.centre = c;
-		r.dir = eig.eigenvectors().col(1).normalized();	 // largest spread
+		r.centre = Eigen::Vector2d(axis.centre.x, axis.centre.y);
+		r.dir = Eigen::Vector2d(axis.dir.x, axis.dir.y).normalized();
 		m_rows.push_back(r);
 	}
 	// One row axis for all rows: orient every direction like the first, then order the rows

@@ -22,7 +22,7 @@ struct RowLine
 class VineyardLayout
 {
    public:
-	/** Fits the rows of the map (total least squares per row). Throws spf::Error if a row has
+	/** Fits the rows of the map (principal axis of its landmarks). Throws spf::Error if a row has
 	 * fewer than 2 distinct landmarks or the map has fewer than 2 rows. */
 	explicit VineyardLayout(const MapGeometry& map);
 

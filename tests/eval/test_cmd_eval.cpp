@@ -10,6 +10,7 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "libspf/geo/GeoOrigin.h"
 #include "libspf/io/TumTrajectory.h"
 
 namespace
@@ -85,4 +86,70 @@ TEST_CASE("spf eval: bad input files fail with file and line", "[eval][cli]")
 	r = runCli("eval --ref " + tempPath("good.tum") + " --est " + tempPath("later.tum"));
 	CHECK(r.status == 1);
 	CHECK(r.output.find("no matching timestamps") != std::string::npos);
+}
+
+namespace
+{
+/** A 3-row survey (GeoJSON, Riseholme schema): rows at y = -2.5, 0, 2.5 m, x = -5..5 m, about
+ * a made-up origin; the map builder's origin is the centroid, i.e. (0, 0) here. */
+std::string writeSurvey()
+{
+	const spf::GeoOrigin origin(45.0, 7.0, 0.0);
+	std::string features;
+	for (int r = 0; r < 3; ++r)
+		for (int k = -5; k <= 5; ++k)
+		{
+			const auto g = origin.toGeodetic({double(k), 2.5 * (r - 1), 0.0});
+			char buf[512];
+			std::snprintf(
+				buf, sizeof buf,
+				R"({"type":"Feature","properties":{"feature_type":"vine","vine_vine_row_id":"row_%d",)"
+				R"("feature_name":"ROW%02dVINE%02d"},"geometry":{"type":"Point","coordinates":[%.10f,%.10f]}})",
+				r + 1, r + 1, k + 6, g.lon_deg, g.lat_deg);
+			if (!features.empty()) features += ",\n";
+			features += buf;
+		}
+	const auto path = tempPath("survey.geojson");
+	std::ofstream(path) << "{\"type\":\"FeatureCollection\",\"features\":[\n" << features << "\n]}\n";
+	return path;
+}
+}  // namespace
+
+TEST_CASE("spf eval --map: corridor metrics from a survey", "[eval][cli]")
+{
+	// GT down the corridor between rows 2 and 3 (y = 1.2, nearest to row 2) and 2 m into the headland; the
+	// estimate 0.2 m off, and one corridor over at x = 0 and x = 1.
+	std::vector<spf::TumPose> ref, est;
+	for (int k = -4; k <= 7; ++k)
+	{
+		ref.push_back(spf::TumPose::planar(100 + k, k, 1.2, 0));
+		est.push_back(spf::TumPose::planar(100 + k, k, (k == 0 || k == 1) ? -1.25 : 1.0, 0));
+	}
+	spf::writeTum(tempPath("vref.tum"), ref);
+	spf::writeTum(tempPath("vest.tum"), est);
+	const auto r = runCli(
+		"eval --ref " + tempPath("vref.tum") + " --est " + tempPath("vest.tum") + " --map " + writeSurvey() +
+		" --json " + tempPath("v.json") + " --csv " + tempPath("v.csv"));
+	INFO(r.output);
+	REQUIRE(r.status == 0);
+	nlohmann::json j;
+	std::ifstream(tempPath("v.json")) >> j;
+	const auto& v = j["vineyard"];
+	CHECK(v["poses"] == 12);
+	CHECK(v["headland_poses"] == 2);  // x = 6, 7
+	CHECK(v["corridor"]["wrong_episodes"] == 1);
+	CHECK(v["corridor"]["wrong_poses"] == 2);
+	CHECK(v["corridor"]["wrong_length_m"].get<double>() == Approx(2.0).margin(1e-3));
+	CHECK(v["corridor"]["correct_fraction"].get<double>() == Approx(0.8));
+	CHECK(v["corridor"]["cross_track_error_m"]["median"].get<double>() == Approx(0.2).margin(1e-3));
+	CHECK(v["published"]["cross_track_to_row_line_m"]["min"].get<double>() == Approx(1.0).margin(1e-3));
+	std::ifstream csv(tempPath("v.csv"));
+	std::string header;
+	std::getline(csv, header);
+	CHECK(header == "t,ref_x,ref_y,ref_z,est_x,est_y,est_z,ape_m,gt_corridor,est_corridor,headland");
+
+	const auto bad = runCli(
+		"eval --ref " + tempPath("vref.tum") + " --est " + tempPath("vest.tum") + " --map " + tempPath("nomap.geojson"));
+	CHECK(bad.status == 1);
+	CHECK(bad.output.find("nomap.geojson") != std::string::npos);
 }
