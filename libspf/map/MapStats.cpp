@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 namespace spf
 {
 MapStats computeMapStats(const MapGeometry& g)
@@ -59,32 +61,6 @@ std::string f(const char* fmt, double v)
 	return buf;
 }
 
-std::string jsonString(const std::string& s)
-{
-	std::string out = "\"";
-	for (const char c : s)
-	{
-		if (c == '"' || c == '\\')
-			out += std::string("\\") + c;
-		else if (static_cast<unsigned char>(c) < 0x20)
-		{
-			char buf[8];
-			std::snprintf(buf, sizeof buf, "\\u%04x", c);
-			out += buf;
-		}
-		else
-			out += c;
-	}
-	return out + "\"";
-}
-
-/** {"trunk": a, "pole": b} from a per-class array (background has no landmarks/walls). */
-template <typename T>
-std::string byClassJson(const std::array<T, kNumClasses>& v, const char* fmt)
-{
-	return std::string("{\"trunk\": ") + f(fmt, static_cast<double>(v[classIndex(LandmarkClass::Trunk)])) +
-		   ", \"pole\": " + f(fmt, static_cast<double>(v[classIndex(LandmarkClass::Pole)])) + "}";
-}
 }  // namespace
 
 std::string formatMapStats(const MapStats& s)
@@ -109,27 +85,22 @@ std::string formatMapStats(const MapStats& s)
 
 std::string formatMapStatsJson(const MapStats& s)
 {
-	std::ostringstream o;
-	o << "{\n  \"rows\": " << s.rows.size() << ",\n";
-	o << "  \"landmarks\": " << byClassJson(s.landmarks, "%.0f") << ",\n";
-	o << "  \"walls\": " << byClassJson(s.walls, "%.0f") << ",\n";
-	o << "  \"wall_length_m\": " << byClassJson(s.wallLength, "%.6f") << ",\n";
-	o << "  \"total_wall_length_m\": " << f("%.6f", s.totalWallLength) << ",\n";
-	o << "  \"extent_local_m\": {\"min_x\": " << f("%.6f", s.minX) << ", \"max_x\": " << f("%.6f", s.maxX)
-	  << ", \"min_y\": " << f("%.6f", s.minY) << ", \"max_y\": " << f("%.6f", s.maxY) << "},\n";
-	o << "  \"extent_wgs84_deg\": {\"min_lat\": " << f("%.9f", s.minLat) << ", \"max_lat\": " << f("%.9f", s.maxLat)
-	  << ", \"min_lon\": " << f("%.9f", s.minLon) << ", \"max_lon\": " << f("%.9f", s.maxLon) << "},\n";
-	o << "  \"origin\": {\"lat\": " << f("%.10f", s.origin.latDeg()) << ", \"lon\": " << f("%.10f", s.origin.lonDeg())
-	  << ", \"height\": " << f("%.4f", s.origin.heightM()) << "},\n";
-	o << "  \"row_list\": [";
-	for (std::size_t i = 0; i < s.rows.size(); ++i)
-	{
-		const auto& r = s.rows[i];
-		o << (i ? ",\n    " : "\n    ") << "{\"name\": " << jsonString(r.name) << ", \"landmarks\": " << r.landmarks
-		  << ", \"walls\": " << r.walls << ", \"wall_length_m\": " << f("%.6f", r.wallLength) << "}";
-	}
-	o << (s.rows.empty() ? "]\n}\n" : "\n  ]\n}\n");
-	return o.str();
+	const auto T = classIndex(LandmarkClass::Trunk), P = classIndex(LandmarkClass::Pole);
+	auto byClass = [&](const auto& v) { return nlohmann::json{{"trunk", v[T]}, {"pole", v[P]}}; };
+	nlohmann::json rows = nlohmann::json::array();
+	for (const auto& r : s.rows)
+		rows.push_back({{"name", r.name}, {"landmarks", r.landmarks}, {"walls", r.walls}, {"wall_length_m", r.wallLength}});
+	const nlohmann::json j = {
+		{"rows", s.rows.size()},
+		{"landmarks", byClass(s.landmarks)},
+		{"walls", byClass(s.walls)},
+		{"wall_length_m", byClass(s.wallLength)},
+		{"total_wall_length_m", s.totalWallLength},
+		{"extent_local_m", {{"min_x", s.minX}, {"max_x", s.maxX}, {"min_y", s.minY}, {"max_y", s.maxY}}},
+		{"extent_wgs84_deg", {{"min_lat", s.minLat}, {"max_lat", s.maxLat}, {"min_lon", s.minLon}, {"max_lon", s.maxLon}}},
+		{"origin", {{"lat", s.origin.latDeg()}, {"lon", s.origin.lonDeg()}, {"height", s.origin.heightM()}}},
+		{"row_list", rows}};
+	return j.dump(2) + "\n";
 }
 
 }  // namespace spf

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "libspf/geo/SurveyReader.h"
 #include "libspf/map/MapExport.h"
 #include "libspf/map/MapStats.h"
@@ -38,9 +40,15 @@ TEST_CASE("MapStats: Riseholme counts and lengths", "[map][stats]")
 	}
 	CHECK(s.maxLat > s.minLat);
 	CHECK(s.minLat == Approx(53.268).margin(0.001));
-	const std::string json = formatMapStatsJson(s);
-	CHECK(json.find("\"walls\": {\"trunk\": 90, \"pole\": 60}") != std::string::npos);
-	CHECK(json.find("{\"name\": \"row_10\", \"landmarks\": 16, \"walls\": 15") != std::string::npos);
+	const auto json = nlohmann::json::parse(formatMapStatsJson(s));
+	CHECK(json["walls"]["trunk"] == 90);
+	CHECK(json["walls"]["pole"] == 60);
+	CHECK(json["landmarks"]["pole"] == 40);
+	CHECK(json["rows"] == 10);
+	CHECK(json["row_list"][9]["name"] == "row_10");
+	CHECK(json["row_list"][9]["walls"] == 15);
+	CHECK(json["total_wall_length_m"].get<double>() == Approx(sum).epsilon(1e-12));
+	CHECK(json["origin"]["lat"].get<double>() == g.origin.latDeg());
 	CHECK(formatMapStats(s).find("walls: 150 (trunk 90, pole 60)") != std::string::npos);
 }
 
