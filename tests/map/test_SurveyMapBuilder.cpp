@@ -199,16 +199,25 @@ TEST_CASE("SurveyMapBuilder: Riseholme point survey", "[map][survey]")
 		}
 }
 
-TEST_CASE("SurveyMapBuilder: the same survey in UTM 30N gives the same local map to a millimetre", "[map][survey]")
+TEST_CASE("SurveyMapBuilder: the same survey in UTM 30N (GeoJSON, GeoPackage) and as lon/lat CSV gives the same local map to a millimetre", "[map][survey]")
 {
 	const MapGeometry ref = buildMapFromSurvey(kRiseholme, SurveyConfig{});
-	for (const auto& [driver, file] : std::vector<std::pair<std::string, std::string>>{{"GeoJSON", "utm.geojson"}, {"GPKG", "utm.gpkg"}})
+	struct Variant
 	{
-		const std::string path = tmp(file);
-		rewriteSurvey(readSurvey(kRiseholme), path, driver, "EPSG:32630", kRiseholmeFields);
+		std::string driver, file, crs, crsName;
+		std::vector<std::string> options;
+	};
+	for (const auto& v : std::vector<Variant>{
+			 {"GeoJSON", "utm.geojson", "EPSG:32630", "WGS 84 / UTM zone 30N", {}},
+			 {"GPKG", "utm.gpkg", "EPSG:32630", "WGS 84 / UTM zone 30N", {}},
+			 {"CSV", "lonlat.csv", "", "WGS 84", {"GEOMETRY=AS_XY"}}})
+	{
+		INFO(v.driver);
+		const std::string path = tmp(v.file);
+		rewriteSurvey(readSurvey(kRiseholme), path, v.driver, v.crs, kRiseholmeFields, v.options);
 		BuildReport report;
 		const MapGeometry g = buildMapFromSurvey(path, SurveyConfig{}, &report);
-		CHECK(report.sourceCrs == "WGS 84 / UTM zone 30N");
+		CHECK(report.sourceCrs == v.crsName);
 		REQUIRE(g.landmarks.size() == ref.landmarks.size());
 		CHECK(g.rowNames == ref.rowNames);
 		CHECK(std::abs(g.origin.latDeg() - ref.origin.latDeg()) < 1e-9);
