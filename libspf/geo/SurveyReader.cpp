@@ -128,7 +128,7 @@ OGRLayer* selectLayer(GDALDataset& ds, const std::string& path, const std::strin
 	{
 		std::string names;
 		for (auto* l : nonEmpty) names += std::string(names.empty() ? "" : ", ") + l->GetName();
-		throw Error(path + ": several non-empty layers (" + names + "): choose one with the layer option");
+		throw Error(path + ": several non-empty layers (" + names + "): choose one (survey configuration key 'layer')");
 	}
 	return nonEmpty.empty() ? ds.GetLayer(0) : nonEmpty.front();
 }
@@ -182,7 +182,7 @@ class FeatureConverter
 	{
 		if (!g)
 			m_survey.fail(
-				f, "no geometry (missing coordinates" +
+				f, "no geometry (missing or unreadable coordinates" +
 					   (rawCoords.empty() ? std::string(")") : ", source values " + rawCoords + ")"));
 		if (g->IsEmpty()) m_survey.fail(f, "empty geometry (no coordinates)");
 		f.hasHeight = g->Is3D();

@@ -233,7 +233,7 @@ TEST_CASE("SurveyReader: bad input is an error naming file, feature and reason",
 	{
 		const auto p = writeText("nan.csv", "feature_name,lon,lat\na,-0.5,53.2\nb,nan,53.2\n");
 		const std::string e = errorOf([&] { readSurvey(p); });
-		CHECK(e.find(p + ": feature FID 2 (b): no geometry (missing coordinates") != std::string::npos);
+		CHECK(e.find(p + ": feature FID 2 (b): no geometry (missing or unreadable coordinates") != std::string::npos);
 	}
 	SECTION("NaN coordinates in a GeoPackage")
 	{
