@@ -3,12 +3,13 @@
 //               Riseholme dataset layout (data.csv + lidar/*.csv), against an RTK-surveyed map,
 //               with the RTK position and the heading of the RTK track as the reference pose.
 
-#include <gdal/ogrsf_frmts.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <mrpt/config/CConfigFile.h>
+#include <mrpt/poses/CPose2D.h>
 
 #include <cmath>
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -21,46 +22,12 @@
 #include "libspf/frontend/DetectionEvaluation.h"
 #include "libspf/frontend/LidarLandmarkDetector.h"
 #include "libspf/geo/GeoOrigin.h"
+#include "libspf/map/SurveyMapBuilder.h"
 
 namespace
 {
 using namespace spf;
 using namespace spf::frontend;
-
-struct SurveyPoint
-{
-	GeodeticPoint geo;
-	LandmarkClass cls;
-};
-
-// Point features with `feature_type` vine (trunk) or row_post (pole).
-std::vector<SurveyPoint> readSurveyPoints(const std::string& path)
-{
-	GDALAllRegister();
-	std::unique_ptr<GDALDataset, void (*)(GDALDataset*)> ds(
-		static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr)),
-		[](GDALDataset* d) { GDALClose(d); });
-	if (!ds || ds->GetLayerCount() < 1) throw Error(path + ": cannot open as a vector dataset");
-	std::vector<SurveyPoint> out;
-	OGRLayer* layer = ds->GetLayer(0);
-	for (auto& f : *layer)
-	{
-		const OGRGeometry* g = f->GetGeometryRef();
-		if (!g || wkbFlatten(g->getGeometryType()) != wkbPoint)
-			throw Error(path + ": feature " + std::to_string(f->GetFID()) + " is not a Point");
-		const int fi = f->GetFieldIndex("feature_type");
-		if (fi < 0) throw Error(path + ": feature " + std::to_string(f->GetFID()) + " has no feature_type");
-		const std::string type = f->GetFieldAsString(fi);
-		LandmarkClass cls;
-		if (type == "vine") cls = LandmarkClass::Trunk;
-		else if (type == "row_post") cls = LandmarkClass::Pole;
-		else continue;
-		const auto* p = g->toPoint();
-		out.push_back({GeodeticPoint{p->getY(), p->getX(), 0}, cls});
-	}
-	if (out.empty()) throw Error(path + ": no vine/row_post point features");
-	return out;
-}
 
 struct Frame
 {
@@ -192,10 +159,10 @@ PlanarScan readLidarCsv(const std::string& path)
 
 struct EvalArgs
 {
-	std::string dataset, survey, config, section = "LidarLandmarkDetector", csv;
+	std::string dataset, survey, surveyConfig = "cfg/survey/riseholme.yaml", config, section = "LidarLandmarkDetector", csv;
 	int stride = 1;
-	double gate = 0.3, minTrackStep = 0.3, lidarForward = 0, lidarYawDeg = 0, maxTurnDeg = 10;
-	double occluderRadius = 0.06;
+	double gate = 0.3, minTrackStep = 1.0, lidarForward = 0, lidarYawDeg = 0, maxTurnDeg = 10;
+	double occluderRadius = 0.06, wallGate = 0.3;
 	bool align = false;
 	long plotFrame = -1;
 	std::string plotPath;
@@ -206,7 +173,8 @@ struct EvalArgs
 // a few robust point-to-circle ICP iterations with a shrinking gate. Returns false when too
 // few returns support it or the correction is implausibly large. On success `ref` is moved
 // into the corrected sensor frame.
-bool alignReferences(const PlanarScan& scan, double maxRange, std::vector<ReferenceLandmark>& ref)
+bool alignReferences(const PlanarScan& scan, double maxRange, std::vector<ReferenceLandmark>& ref,
+	mrpt::poses::CPose2D& correction)
 {
 	constexpr double kSurfaceRadius = 0.04;
 	double tx = 0, ty = 0, th = 0;	// correction: p_ref_frame = R(th) p + t
@@ -215,6 +183,27 @@ bool alignReferences(const PlanarScan& scan, double maxRange, std::vector<Refere
 		if (scan.valid[i] && scan.ranges[i] <= maxRange)
 			pts.emplace_back(scan.ranges[i] * std::cos(scan.angles[i]), scan.ranges[i] * std::sin(scan.angles[i]));
 	int support = 0;
+	// The track heading can be off by tens of degrees near turns: coarse search of the
+	// rotation first (score: returns within 0.1 m of a landmark surface).
+	{
+		int bestScore = -1;
+		for (int deg = -45; deg <= 45; ++deg)
+		{
+			const double a = deg * M_PI / 180, c = std::cos(a), s = std::sin(a);
+			int score = 0;
+			for (const auto& [px, py] : pts)
+			{
+				const double x = c * px - s * py, y = s * px + c * py;
+				for (const auto& r : ref)
+					if (std::abs(std::hypot(x - r.x, y - r.y) - kSurfaceRadius) < 0.1)
+					{
+						++score;
+						break;
+					}
+			}
+			if (score > bestScore || (score == bestScore && std::abs(a) < std::abs(th))) bestScore = score, th = a;
+		}
+	}
 	for (double gate : {0.40, 0.30, 0.20, 0.15, 0.12, 0.10})
 	{
 		const double c = std::cos(th), s = std::sin(th);
@@ -250,7 +239,7 @@ bool alignReferences(const PlanarScan& scan, double maxRange, std::vector<Refere
 		tx = mqx - (std::cos(th) * mpx - std::sin(th) * mpy);
 		ty = mqy - (std::sin(th) * mpx + std::cos(th) * mpy);
 	}
-	if (std::hypot(tx, ty) > 0.5 || std::abs(th) > 6 * M_PI / 180) return false;
+	if (std::hypot(tx, ty) > 0.5 || std::abs(th) > 50 * M_PI / 180) return false;
 	// References into the corrected sensor frame: p = R(th)^T (q - t).
 	const double c = std::cos(th), s = std::sin(th);
 	for (auto& r : ref)
@@ -259,6 +248,7 @@ bool alignReferences(const PlanarScan& scan, double maxRange, std::vector<Refere
 		r.x = c * dx + s * dy;
 		r.y = -s * dx + c * dy;
 	}
+	correction = mrpt::poses::CPose2D(tx, ty, th);
 	return true;
 }
 
@@ -297,15 +287,11 @@ void runEvalLidar(const EvalArgs& a)
 		opts.loadFromConfigFile(cfg, a.section);
 	}
 	const LidarLandmarkDetector detector(opts);
-	const auto survey = readSurveyPoints(a.survey);
+	const MapGeometry map = buildMapFromSurvey(a.survey, loadSurveyConfig(a.surveyConfig));
 	const auto frames = readFrames(a.dataset);
-	const GeoOrigin origin(survey.front().geo.lat_deg, survey.front().geo.lon_deg);
+	const GeoOrigin& origin = map.origin;
 	std::vector<ReferenceLandmark> mapLm;
-	for (const auto& p : survey)
-	{
-		const auto e = origin.toLocal(p.geo);
-		mapLm.push_back({e.x, e.y, p.cls, true});
-	}
+	for (const auto& l : map.landmarks) mapLm.push_back({l.x, l.y, l.cls, true});
 	std::vector<mrpt::math::TPoint3D> enu;
 	for (const auto& f : frames) enu.push_back(origin.toLocal(f.gps));
 
@@ -318,14 +304,15 @@ void runEvalLidar(const EvalArgs& a)
 	}
 	DetectionScore all, visible, observable;
 	LidarDetectionStats clusterStats;
+	long onWall = 0, detections = 0;
 	int used = 0, skipped = 0, unaligned = 0;
 	const double maxR = opts.maxRange;
 	// Track window around each frame: the nearest frames at least minTrackStep away.
 	auto window = [&](std::size_t i) {
 		long j = long(i), l = long(i);
-		while (j > 0 && std::hypot(enu[i].x - enu[j].x, enu[i].y - enu[j].y) < a.minTrackStep && long(i) - j < 15) --j;
+		while (j > 0 && std::hypot(enu[i].x - enu[j].x, enu[i].y - enu[j].y) < a.minTrackStep && long(i) - j < 40) --j;
 		while (l + 1 < long(frames.size()) && std::hypot(enu[l].x - enu[i].x, enu[l].y - enu[i].y) < a.minTrackStep &&
-			   l - long(i) < 15)
+			   l - long(i) < 40)
 			++l;
 		return std::make_pair(std::size_t(j), std::size_t(l));
 	};
@@ -378,7 +365,8 @@ void runEvalLidar(const EvalArgs& a)
 			ref.push_back(r);
 			polar.emplace_back(rr, std::atan2(r.y, r.x));
 		}
-		if (a.align && !alignReferences(scan, maxR, ref))
+		mrpt::poses::CPose2D correction;  // scan frame -> reference frame
+		if (a.align && !alignReferences(scan, maxR, ref, correction))
 		{
 			++unaligned;
 			continue;
@@ -404,6 +392,23 @@ void runEvalLidar(const EvalArgs& a)
 			r.counted = r.counted && nearPts >= 2;
 		}
 		observable += scoreDetections(det, refObs, a.gate);
+		// Detections on the semantic walls (the map the filter uses) within the wall gate:
+		// a false positive there (a stake, an unsurveyed plant) still agrees with the map.
+		for (const auto& d : det)
+		{
+			double qx, qy;
+			correction.composePoint(d.x, d.y, qx, qy);
+			const double wx = sx + c * qx - s * qy, wy = sy + s * qx + c * qy;
+			double best = 1e9;
+			for (const auto& w : map.walls)
+			{
+				const double ex = w.x1 - w.x0, ey = w.y1 - w.y0, len2 = ex * ex + ey * ey;
+				const double t = len2 > 0 ? std::clamp(((wx - w.x0) * ex + (wy - w.y0) * ey) / len2, 0.0, 1.0) : 0.0;
+				best = std::min(best, std::hypot(wx - w.x0 - t * ex, wy - w.y0 - t * ey));
+			}
+			onWall += best <= a.wallGate;
+			++detections;
+		}
 		const DetectionScore sa = scoreDetections(det, ref, a.gate);
 		const DetectionScore sv = scoreDetections(det, refVis, a.gate);
 		all += sa;
@@ -435,6 +440,8 @@ void runEvalLidar(const EvalArgs& a)
 	std::printf("precision    : %.1f %% (%d false of %d detections), mean match error %.3f m\n",
 		pct(visible.precision()), visible.falsePositives, visible.truePositives + visible.falsePositives,
 		visible.meanMatchError());
+	std::printf("on the map's walls: %.1f %% of detections within %.2f m of a semantic wall (%ld / %ld)\n",
+		detections ? 100.0 * onWall / detections : 0.0, a.wallGate, onWall, detections);
 	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d\n",
 		clusterStats.clusters, clusterStats.kept, clusterStats.tooFew, clusterStats.tooLarge, clusterStats.notIsolated,
 		clusterStats.badFit, clusterStats.merged);
@@ -451,7 +458,8 @@ void setupFrontendCommands(CLI::App& app)
 		"Recall/precision of the LiDAR landmark detector on a dataset folder (data.csv + lidar/*.csv) "
 		"against a surveyed map, with the RTK track as the reference pose");
 	ev->add_option("--dataset", args->dataset, "Folder with data.csv")->required();
-	ev->add_option("--survey", args->survey, "GeoJSON survey (vine / row_post points)")->required();
+	ev->add_option("--survey", args->survey, "Landmark survey (GeoJSON, ...; see docs/survey.md)")->required();
+	ev->add_option("--survey-config", args->surveyConfig, "Survey interpretation (YAML)")->capture_default_str();
 	ev->add_option("--config", args->config, "ini file with detector options");
 	ev->add_option("--section", args->section, "ini section of the detector options");
 	ev->add_option("--stride", args->stride, "Use every N-th frame")->check(CLI::PositiveNumber);

@@ -30,7 +30,7 @@ struct TLidarLandmarkDetectorOptions : public mrpt::config::CLoadableOptions
 	// --- segmentation ---
 	double breakpointLambdaDeg = 10;  //!< adaptive breakpoint: worst incidence angle [deg]
 	double breakpointSigma = 0.015;	 //!< range noise [m]; 3 sigma is added to the breakpoint
-	int maxGapBeams = 1;  //!< missing returns tolerated inside one cluster
+	int maxGapBeams = 3;  //!< missing returns (no echo) tolerated inside one cluster
 
 	// --- which clusters are landmarks ---
 	int minPoints = 2;	//!< fewer returns: ignored
@@ -42,7 +42,7 @@ struct TLidarLandmarkDetectorOptions : public mrpt::config::CLoadableOptions
 
 	/** [m] detections closer than this are one landmark (a trunk and its stake, a cluster
 	 * split by a missing return): merged, weighted by point count. 0 = no merging. */
-	double mergeDistance = 0.25;
+	double mergeDistance = 0.35;
 
 	// --- circle fit and class ---
 	int freeFitMinPoints = 6;  //!< free (centre + radius) fit from this many points
