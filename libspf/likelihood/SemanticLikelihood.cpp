@@ -1,0 +1,245 @@
+#include "libspf/likelihood/SemanticLikelihood.h"
+
+#include <mrpt/config/CConfigFileBase.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "libspf/core/Error.h"
+
+namespace spf
+{
+void TSemanticLikelihoodOptions::validate() const
+{
+	auto require = [](bool ok, const char* what) {
+		if (!ok) throw Error(std::string("semantic likelihood options: ") + what);
+	};
+	require(std::isfinite(sigma_obs) && sigma_obs > 0, "sigma_obs must be > 0");
+	require(std::isfinite(lambda_h) && lambda_h >= 0, "lambda_h must be >= 0");
+	require(std::isfinite(lambda_m) && lambda_m >= 0, "lambda_m must be >= 0");
+	require(std::isfinite(max_range) && max_range > 0, "max_range must be > 0");
+	require(std::isfinite(weight_pole) && weight_pole >= 0, "weight_pole must be >= 0");
+	require(std::isfinite(weight_trunk) && weight_trunk >= 0, "weight_trunk must be >= 0");
+	require(std::isfinite(weight_background) && weight_background >= 0,
+			"weight_background must be >= 0");
+	require(!std::isnan(gps_sigma), "gps_sigma must be a number");
+	require(std::isfinite(alpha_K) && alpha_K > 0, "alpha_K must be > 0");
+	require(alpha_min >= 0 && alpha_max <= 1 && alpha_min <= alpha_max,
+			"need 0 <= alpha_min <= alpha_max <= 1");
+	require(static_alpha >= 0 && static_alpha <= 1, "static_alpha must be in [0, 1]");
+}
+
+double TSemanticLikelihoodOptions::classWeight(LandmarkClass c) const
+{
+	switch (c)
+	{
+		case LandmarkClass::Pole: return weight_pole;
+		case LandmarkClass::Trunk: return weight_trunk;
+		case LandmarkClass::Background: return weight_background;
+	}
+	return 0;
+}
+
+void TSemanticLikelihoodOptions::loadFromConfigFile(
+	const mrpt::config::CConfigFileBase& source, const std::string& section)
+{
+	MRPT_LOAD_CONFIG_VAR(sigma_obs, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(lambda_h, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(lambda_m, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(max_range, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(weight_pole, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(weight_trunk, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(weight_background, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(use_background, bool, source, section);
+	MRPT_LOAD_CONFIG_VAR(use_gps, bool, source, section);
+	MRPT_LOAD_CONFIG_VAR(gps_sigma, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(alpha_K, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(alpha_min, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(alpha_max, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(adaptive_alpha, bool, source, section);
+	MRPT_LOAD_CONFIG_VAR(static_alpha, double, source, section);
+	try
+	{
+		validate();
+	}
+	catch (const Error& e)
+	{
+		throw Error(std::string(e.what()) + " (section [" + section + "])");
+	}
+}
+
+void TSemanticLikelihoodOptions::saveToConfigFile(
+	mrpt::config::CConfigFileBase& c, const std::string& s) const
+{
+	MRPT_SAVE_CONFIG_VAR_COMMENT(sigma_obs, "[m] std. dev. of the range error of a correct hit");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(lambda_h, "[m] penalty of a hit on a wall of another class");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(lambda_m, "[m] penalty of a miss");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(max_range, "[m] ray length");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(weight_pole, "class weight of pole beams");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(weight_trunk, "class weight of trunk beams");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(weight_background, "class weight of background beams");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(use_background, "use background beams (hit/miss only)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(use_gps, "fuse the GPS fix carried by the scan");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(gps_sigma, "[m] GPS sigma per axis; <= 0: the fix's stated sigma");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_K, "K of alpha = 1 / (1 + N_sem / K)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_min, "lower clamp of alpha");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_max, "upper clamp of alpha");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(adaptive_alpha, "alpha per particle from N_sem (else static_alpha)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(static_alpha, "alpha when adaptive_alpha = false");
+}
+
+bool operator==(const TSemanticLikelihoodOptions& a, const TSemanticLikelihoodOptions& b)
+{
+	return a.sigma_obs == b.sigma_obs && a.lambda_h == b.lambda_h && a.lambda_m == b.lambda_m &&
+		   a.max_range == b.max_range && a.weight_pole == b.weight_pole &&
+		   a.weight_trunk == b.weight_trunk && a.weight_background == b.weight_background &&
+		   a.use_background == b.use_background && a.use_gps == b.use_gps &&
+		   a.gps_sigma == b.gps_sigma && a.alpha_K == b.alpha_K && a.alpha_min == b.alpha_min &&
+		   a.alpha_max == b.alpha_max && a.adaptive_alpha == b.adaptive_alpha &&
+		   a.static_alpha == b.static_alpha;
+}
+
+namespace
+{
+// The filter evaluates one scan for hundreds of particles in a row. Each thread keeps the
+// cosine and sine of the last scan's bearings and the last fix in local coordinates, and
+// reuses them while the *contents* match (compared, not identified by address), so the
+// cache can never be stale and threads never share it.
+struct ScanCache
+{
+	std::vector<float> bearings;
+	std::vector<double> cosB, sinB;
+	bool gpsValid = false;
+	GeodeticPoint gps;
+	GeoOrigin origin;
+	double gpsX = 0, gpsY = 0;
+
+	void updateBearings(const std::vector<SemanticBeam>& beams)
+	{
+		const std::size_t n = beams.size();
+		bool same = bearings.size() == n;
+		for (std::size_t i = 0; same && i < n; ++i)
+			same = std::memcmp(&bearings[i], &beams[i].bearing, sizeof(float)) == 0;
+		if (same) return;
+		bearings.resize(n);
+		cosB.resize(n);
+		sinB.resize(n);
+		for (std::size_t i = 0; i < n; ++i)
+		{
+			bearings[i] = beams[i].bearing;
+			cosB[i] = std::cos(double(beams[i].bearing));
+			sinB[i] = std::sin(double(beams[i].bearing));
+		}
+	}
+
+	void updateGps(const GeodeticPoint& g, const GeoOrigin& o)
+	{
+		if (gpsValid && g.lat_deg == gps.lat_deg && g.lon_deg == gps.lon_deg &&
+			g.height_m == gps.height_m && o == origin)
+			return;
+		const auto local = o.toLocal(g);
+		gps = g;
+		origin = o;
+		gpsX = local.x;
+		gpsY = local.y;
+		gpsValid = true;
+	}
+};
+
+thread_local ScanCache t_cache;
+}  // namespace
+
+double semanticLogLikelihood(
+	const WallIndex& index, const TSemanticLikelihoodOptions& opt, const GeoOrigin& origin,
+	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+	LikelihoodBreakdown* breakdown)
+{
+	opt.validate();
+	LikelihoodBreakdown b;
+	const double x = robotPose.x(), y = robotPose.y(), phi = robotPose.phi();
+	if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(phi))
+	{
+		b.total = kUnusablePoseLogLikelihood;
+		if (breakdown) *breakdown = b;
+		return b.total;
+	}
+
+	// Sensor pose in the map: robot (+) the sensor's planar offset and yaw.
+	const double c = std::cos(phi), s = std::sin(phi);
+	const double sx = obs.sensorPose.x(), sy = obs.sensorPose.y(), syaw = obs.sensorPose.yaw();
+	const double ox = x + c * sx - s * sy, oy = y + s * sx + c * sy;
+	const double cs = std::cos(phi + syaw), ss = std::sin(phi + syaw);
+
+	const double range = std::min(opt.max_range, double(obs.maxRange));
+	const double inv2s2 = 1.0 / (2.0 * opt.sigma_obs * opt.sigma_obs);
+	const double penaltyHit = -opt.lambda_h * opt.lambda_h * inv2s2;
+	const double penaltyMiss = -opt.lambda_m * opt.lambda_m * inv2s2;
+	const double weight[kNumClasses] = {
+		opt.weight_background, opt.weight_trunk, opt.weight_pole};
+
+	ScanCache& cache = t_cache;
+	cache.updateBearings(obs.beams);
+	const std::size_t n = obs.beams.size();
+	double sum = 0;
+	for (std::size_t i = 0; i < n; ++i)
+	{
+		const SemanticBeam& beam = obs.beams[i];
+		const double r = beam.range;
+		// Beams beyond the ray length, or unusable, are not part of N.
+		if (!(r >= 0.0 && r <= range) || !std::isfinite(cache.cosB[i])) continue;
+		const bool background = beam.cls == LandmarkClass::Background;
+		if (background && !opt.use_background) continue;
+		const double dx = cs * cache.cosB[i] - ss * cache.sinB[i];
+		const double dy = ss * cache.cosB[i] + cs * cache.sinB[i];
+		const RayHit hit = index.castDirection(ox, oy, dx, dy, range);
+		double lp;
+		if (hit.hit && (background || hit.cls == beam.cls))
+		{
+			const double dr = r - hit.range;
+			lp = -dr * dr * inv2s2;
+			if (background)
+				++b.backgroundHits;
+			else
+				++b.correctHits;
+		}
+		else if (hit.hit)
+		{
+			lp = penaltyHit;
+			++b.wrongHits;
+		}
+		else
+		{
+			lp = penaltyMiss;
+			if (background)
+				++b.backgroundMisses;
+			else
+				++b.misses;
+		}
+		sum += weight[classIndex(beam.cls)] * lp;
+		++b.beamsUsed;
+	}
+	b.logPObs = b.beamsUsed > 0 ? sum / b.beamsUsed : 0.0;
+	b.nSem = b.correctHits;
+	b.total = b.logPObs;
+
+	const double gpsSigma = opt.gps_sigma > 0 ? opt.gps_sigma : obs.gpsSigma;
+	if (opt.use_gps && obs.hasGps && std::isfinite(gpsSigma) && gpsSigma > 0 &&
+		std::isfinite(obs.gps.lat_deg) && std::isfinite(obs.gps.lon_deg) &&
+		std::isfinite(obs.gps.height_m))
+	{
+		cache.updateGps(obs.gps, origin);
+		const double ex = x - cache.gpsX, ey = y - cache.gpsY;
+		b.logPGps = -(ex * ex + ey * ey) / (2.0 * gpsSigma * gpsSigma);
+		b.alpha = opt.adaptive_alpha
+					  ? std::clamp(1.0 / (1.0 + b.nSem / opt.alpha_K), opt.alpha_min, opt.alpha_max)
+					  : opt.static_alpha;
+		b.gpsUsed = true;
+		b.total = (1.0 - b.alpha) * b.logPObs + b.alpha * b.logPGps;
+	}
+	if (!std::isfinite(b.total)) b.total = kUnusablePoseLogLikelihood;
+	if (breakdown) *breakdown = b;
+	return b.total;
+}
+}  // namespace spf

@@ -1,0 +1,74 @@
+#pragma once
+// The semantic + GPS observation likelihood of the paper (eqs. 3-7), per particle.
+// Exact formulas, the N_sem definition and every option: docs/likelihood.md.
+
+#include <mrpt/config/CLoadableOptions.h>
+#include <mrpt/poses/CPose2D.h>
+
+#include "libspf/geo/GeoOrigin.h"
+#include "libspf/map/WallIndex.h"
+#include "libspf/obs/CObservationSemanticScan.h"
+
+namespace spf
+{
+/** Options of the likelihood; ini keys are the member names (section e.g.
+ * `[MetricMap_semanticWalls_00_likelihoodOpts]`). Defaults are the paper's. */
+struct TSemanticLikelihoodOptions : public mrpt::config::CLoadableOptions
+{
+	double sigma_obs = 0.05;  //!< [m] range error std. dev. of a correct hit
+	double lambda_h = 4.0;	//!< [m] penalty "range error" of a wrong-class hit
+	double lambda_m = 4.0;	//!< [m] penalty "range error" of a miss
+	double max_range = 5.0;	 //!< [m] ray length (also limited by the scan's maxRange)
+	/** Class weights omega: artificial poles are trusted most, then trunks, then the
+	 * unlabelled background. */
+	double weight_pole = 1.0, weight_trunk = 0.7, weight_background = 0.2;
+	bool use_background = true;	 //!< use background beams (hit / miss only)
+
+	bool use_gps = true;  //!< add the GPS term when the scan carries a fix
+	double gps_sigma = 0;  //!< [m] per axis; <= 0: the fix's own stated sigma
+	double alpha_K = 4;	 //!< K of eq. (7)
+	double alpha_min = 0.05, alpha_max = 0.95;	//!< clamp of alpha
+	bool adaptive_alpha = true;	 //!< alpha from N_sem per particle (eq. 7), else static_alpha
+	double static_alpha = 0.5;
+
+	/** Throws spf::Error naming the bad option. */
+	void validate() const;
+	double classWeight(LandmarkClass c) const;
+
+	void loadFromConfigFile(
+		const mrpt::config::CConfigFileBase& source, const std::string& section) override;
+	void saveToConfigFile(
+		mrpt::config::CConfigFileBase& target, const std::string& section) const override;
+};
+
+bool operator==(const TSemanticLikelihoodOptions& a, const TSemanticLikelihoodOptions& b);
+inline bool operator!=(const TSemanticLikelihoodOptions& a, const TSemanticLikelihoodOptions& b)
+{
+	return !(a == b);
+}
+
+/** What one evaluation counted and computed, for diagnostics. */
+struct LikelihoodBreakdown
+{
+	int correctHits = 0;  //!< semantic beams hitting a wall of their class
+	int wrongHits = 0;	//!< semantic beams hitting a wall of another class
+	int misses = 0;	 //!< semantic beams hitting nothing within range
+	int backgroundHits = 0, backgroundMisses = 0;
+	int beamsUsed = 0;	//!< N of eq. (4)
+	int nSem = 0;  //!< N_sem of eq. (7): = correctHits
+	double alpha = 0;  //!< the GPS weight used (0 when no GPS term)
+	bool gpsUsed = false;
+	double logPObs = 0, logPGps = 0, total = 0;
+};
+
+/** log L of eq. (6) for a robot at `robotPose` (map frame); beams are cast from
+ * robotPose (+) the 2D part of obs.sensorPose. Always finite. No allocation once warm. */
+double semanticLogLikelihood(
+	const WallIndex& index, const TSemanticLikelihoodOptions& options, const GeoOrigin& origin,
+	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+	LikelihoodBreakdown* breakdown = nullptr);
+
+/** Returned for poses the likelihood cannot evaluate (non-finite coordinates): far below
+ * any real value, yet finite so that sums over maps and observations stay finite. */
+constexpr double kUnusablePoseLogLikelihood = -1e30;
+}  // namespace spf

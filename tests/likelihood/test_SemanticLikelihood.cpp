@@ -1,0 +1,324 @@
+#include <catch2/catch.hpp>
+
+#include <mrpt/config/CConfigFileMemory.h>
+
+#include <cmath>
+
+#include "libspf/core/Error.h"
+#include "libspf/likelihood/SemanticLikelihood.h"
+
+using spf::CObservationSemanticScan;
+using spf::LandmarkClass;
+using spf::LikelihoodBreakdown;
+using spf::semanticLogLikelihood;
+using spf::TSemanticLikelihoodOptions;
+using mrpt::poses::CPose2D;
+
+namespace
+{
+// A pole wall 2 m ahead (x = 2) and a trunk wall 2 m behind (x = -2) of the origin; nothing
+// to the sides within 5 m.
+const std::vector<spf::Wall> kWalls = {{2, -1, 2, 1, LandmarkClass::Pole, 0},
+									   {-2, -1, -2, 1, LandmarkClass::Trunk, 1}};
+const spf::WallIndex kIndex(kWalls);
+const spf::GeoOrigin kOrigin(53.268, -0.5245, 10.0);
+
+// With the default sigma_obs = 0.05 m: 1 / (2 sigma^2) = 200.
+constexpr double kInv2s2 = 200.0;
+constexpr double kPenalty = -16.0 * kInv2s2;  // lambda = 4 m: -3200
+
+CObservationSemanticScan scan(std::vector<spf::SemanticBeam> beams)
+{
+	CObservationSemanticScan s;
+	s.beams = std::move(beams);
+	return s;
+}
+
+double eval(const CObservationSemanticScan& s, const TSemanticLikelihoodOptions& o = {},
+			const CPose2D& pose = CPose2D(0, 0, 0), LikelihoodBreakdown* b = nullptr)
+{
+	return semanticLogLikelihood(kIndex, o, kOrigin, s, pose, b);
+}
+
+void addGps(CObservationSemanticScan& s, double east, double north, double sigma)
+{
+	s.hasGps = true;
+	s.gps = kOrigin.toGeodetic({east, north, 0.0});
+	s.gpsSigma = sigma;
+}
+}  // namespace
+
+TEST_CASE("Likelihood: correct hit is Gaussian in the range error", "[likelihood]")
+{
+	LikelihoodBreakdown b;
+	const double v = eval(scan({{2.1f, 0.0f, LandmarkClass::Pole}}), {}, CPose2D(0, 0, 0), &b);
+	const double dr = double(2.1f) - 2.0;
+	CHECK(v == Approx(-dr * dr * kInv2s2 * 1.0).epsilon(1e-9));	 // pole weight 1
+	CHECK(v == Approx(-2.0).epsilon(1e-5));
+	CHECK(b.correctHits == 1);
+	CHECK(b.nSem == 1);
+	CHECK(b.beamsUsed == 1);
+	CHECK(b.wrongHits + b.misses + b.backgroundHits + b.backgroundMisses == 0);
+	CHECK_FALSE(b.gpsUsed);
+
+	// Trunk beam on the trunk wall behind: weight 0.7.
+	const double t = eval(scan({{1.8f, float(M_PI), LandmarkClass::Trunk}}));
+	const double dt = double(1.8f) - 2.0;
+	CHECK(t == Approx(-dt * dt * kInv2s2 * 0.7).epsilon(1e-6));
+}
+
+TEST_CASE("Likelihood: wrong class and miss penalties", "[likelihood]")
+{
+	LikelihoodBreakdown b;
+	// A trunk beam hitting the pole wall: -lambda_h^2 / (2 sigma^2) * w_trunk.
+	double v = eval(scan({{2.0f, 0.0f, LandmarkClass::Trunk}}), {}, CPose2D(0, 0, 0), &b);
+	CHECK(v == Approx(kPenalty * 0.7));
+	CHECK(b.wrongHits == 1);
+	CHECK(b.nSem == 0);
+
+	// A pole beam to the side, where there is no wall: -lambda_m^2 / (2 sigma^2) * w_pole.
+	v = eval(scan({{2.0f, float(M_PI / 2), LandmarkClass::Pole}}), {}, CPose2D(0, 0, 0), &b);
+	CHECK(v == Approx(kPenalty * 1.0));
+	CHECK(b.misses == 1);
+
+	// The penalties follow lambda_h and lambda_m separately.
+	TSemanticLikelihoodOptions o;
+	o.lambda_h = 1.0;
+	o.lambda_m = 2.0;
+	CHECK(eval(scan({{2.0f, 0.0f, LandmarkClass::Trunk}}), o) == Approx(-1.0 * kInv2s2 * 0.7));
+	CHECK(eval(scan({{2.0f, 1.5f, LandmarkClass::Pole}}), o) == Approx(-4.0 * kInv2s2));
+}
+
+TEST_CASE("Likelihood: background beams only hit or miss", "[likelihood]")
+{
+	LikelihoodBreakdown b;
+	// Background beams on a pole wall and on a trunk wall: both hits (range error).
+	double v = eval(scan({{1.9f, 0.0f, LandmarkClass::Background}}), {}, CPose2D(0, 0, 0), &b);
+	double d = double(1.9f) - 2.0;
+	CHECK(v == Approx(-d * d * kInv2s2 * 0.2).epsilon(1e-6));
+	CHECK(b.backgroundHits == 1);
+	CHECK(b.nSem == 0);	 // background hits are not semantic hits
+	v = eval(scan({{2.05f, float(M_PI), LandmarkClass::Background}}));
+	d = double(2.05f) - 2.0;
+	CHECK(v == Approx(-d * d * kInv2s2 * 0.2).epsilon(1e-6));
+
+	v = eval(scan({{3.0f, -float(M_PI / 2), LandmarkClass::Background}}), {}, CPose2D(0, 0, 0), &b);
+	CHECK(v == Approx(kPenalty * 0.2));
+	CHECK(b.backgroundMisses == 1);
+}
+
+TEST_CASE("Likelihood: weighted mean over the beams used", "[likelihood]")
+{
+	const auto s = scan({{2.0f, 0.0f, LandmarkClass::Pole},	 // correct, dr = 0
+						 {2.0f, 0.0f, LandmarkClass::Trunk},  // wrong: 0.7 * -3200
+						 {2.0f, 1.5f, LandmarkClass::Pole},	 // miss: 1.0 * -3200
+						 {3.0f, -1.5f, LandmarkClass::Background},	// bg miss: 0.2 * -3200
+						 {4.9f, 0.0f, LandmarkClass::Pole}});  // correct, dr = 2.9
+	LikelihoodBreakdown b;
+	const double v = eval(s, {}, CPose2D(0, 0, 0), &b);
+	const double dr = double(4.9f) - 2.0;
+	const double expected = (0 + 0.7 * kPenalty + kPenalty + 0.2 * kPenalty - dr * dr * kInv2s2) / 5;
+	CHECK(v == Approx(expected).epsilon(1e-9));
+	CHECK(b.beamsUsed == 5);
+	CHECK(b.correctHits == 2);
+	CHECK(b.wrongHits == 1);
+	CHECK(b.misses == 1);
+	CHECK(b.backgroundMisses == 1);
+	CHECK(b.logPObs == v);
+
+	// Class weights: halving the pole weight changes exactly the pole terms.
+	TSemanticLikelihoodOptions o;
+	o.weight_pole = 0.5;
+	const double w = eval(s, o);
+	CHECK(w == Approx((0 + 0.7 * kPenalty + 0.5 * kPenalty + 0.2 * kPenalty -
+					   0.5 * dr * dr * kInv2s2) / 5).epsilon(1e-9));
+	// The default weights order poles > trunks > background.
+	const TSemanticLikelihoodOptions def;
+	CHECK(def.weight_pole > def.weight_trunk);
+	CHECK(def.weight_trunk > def.weight_background);
+}
+
+TEST_CASE("Likelihood: background off, beams beyond range, bad beams", "[likelihood]")
+{
+	TSemanticLikelihoodOptions o;
+	o.use_background = false;
+	LikelihoodBreakdown b;
+	const auto s = scan({{2.0f, 0.0f, LandmarkClass::Pole},
+						 {3.0f, -1.5f, LandmarkClass::Background},
+						 {1.0f, 0.3f, LandmarkClass::Background}});
+	CHECK(eval(s, o, CPose2D(0, 0, 0), &b) == Approx(0.0).margin(1e-12));
+	CHECK(b.beamsUsed == 1);
+	CHECK(b.backgroundMisses + b.backgroundHits == 0);
+	// With background: the beam at 0.3 rad hits the pole wall at 2 / cos(0.3) m.
+	const double dr = 2.0 / std::cos(double(0.3f)) - 1.0;
+	CHECK(eval(s) == Approx((0.2 * kPenalty - 0.2 * dr * dr * kInv2s2) / 3).epsilon(1e-9));
+
+	// Beyond max_range (5 m by default) or beyond the scan's own maxRange: not used.
+	auto far = scan({{6.0f, 0.0f, LandmarkClass::Pole}, {2.0f, 0.0f, LandmarkClass::Pole}});
+	CHECK(eval(far, {}, CPose2D(0, 0, 0), &b) == Approx(0.0).margin(1e-12));
+	CHECK(b.beamsUsed == 1);
+	far.maxRange = 1.5f;  // now the wall at 2 m is out of reach too
+	CHECK(eval(far, {}, CPose2D(0, 0, 0), &b) == 0.0);
+	CHECK(b.beamsUsed == 0);
+
+	const auto bad = scan({{std::nanf(""), 0.0f, LandmarkClass::Pole},
+						   {2.0f, std::nanf(""), LandmarkClass::Pole},
+						   {-1.0f, 0.0f, LandmarkClass::Pole}});
+	CHECK(eval(bad, {}, CPose2D(0, 0, 0), &b) == 0.0);
+	CHECK(b.beamsUsed == 0);
+}
+
+TEST_CASE("Likelihood: beams are cast from robot pose (+) sensor pose", "[likelihood]")
+{
+	auto s = scan({{1.5f, 0.0f, LandmarkClass::Pole}});
+	s.sensorPose = mrpt::poses::CPose3D(0.5, 0.0, 0.3, 0.0, 0.0, 0.0);
+	CHECK(eval(s) == Approx(0.0).margin(1e-9));	 // 2 m - 0.5 m offset = 1.5 m
+
+	// Sensor 1 m to the robot's left, yawed -90 deg. Robot at (2, -3) facing north: the sensor
+	// is at (1, -3) facing east, and its ray passes below the pole wall (y in [-1, 1]): a miss.
+	s.beams = {{1.0f, 0.0f, LandmarkClass::Pole}};
+	s.sensorPose = mrpt::poses::CPose3D(0.0, 1.0, 0.0, -M_PI / 2, 0.0, 0.0);
+	LikelihoodBreakdown b;
+	CHECK(eval(s, {}, CPose2D(2, -3, M_PI / 2), &b) == Approx(kPenalty));
+	CHECK(b.misses == 1);
+	// Robot at (2, 0) facing north: the sensor at (1, 0) facing east sees the wall at 1 m.
+	CHECK(eval(s, {}, CPose2D(2, 0, M_PI / 2), &b) == Approx(0.0).margin(1e-9));
+	CHECK(b.correctHits == 1);
+}
+
+TEST_CASE("Likelihood: GPS term and alpha from N_sem", "[likelihood]")
+{
+	// A GPS fix 3 m east and 4 m north of the robot, sigma 2 m: log p_gps = -25 / 8.
+	const double logGps = -25.0 / 8.0;
+	for (int nSem : {0, 4, 100})
+	{
+		std::vector<spf::SemanticBeam> beams(std::size_t(nSem), {2.1f, 0.0f, LandmarkClass::Pole});
+		beams.push_back({2.0f, 1.5f, LandmarkClass::Pole});	 // one miss
+		auto s = scan(beams);
+		addGps(s, 3.0, 4.0, 2.0);
+		LikelihoodBreakdown b;
+		const double v = eval(s, {}, CPose2D(0, 0, 0), &b);
+		const double dr = double(2.1f) - 2.0;
+		const double logObs = (nSem * -dr * dr * kInv2s2 + kPenalty) / (nSem + 1);
+		const double alpha = nSem == 0 ? 0.95 : nSem == 4 ? 0.5 : 0.05;	// 1/(1+N/4) clamped
+		INFO("N_sem = " << nSem);
+		CHECK(b.nSem == nSem);
+		CHECK(b.gpsUsed);
+		CHECK(b.alpha == Approx(alpha));
+		CHECK(b.logPGps == Approx(logGps).epsilon(1e-9));
+		CHECK(b.logPObs == Approx(logObs).epsilon(1e-9));
+		CHECK(v == Approx((1 - alpha) * logObs + alpha * logGps).epsilon(1e-9));
+	}
+	// Unclamped alpha between the limits: N_sem = 12 -> 1 / (1 + 3) = 0.25.
+	auto s = scan(std::vector<spf::SemanticBeam>(12, {2.0f, 0.0f, LandmarkClass::Pole}));
+	addGps(s, 3.0, 4.0, 2.0);
+	LikelihoodBreakdown b;
+	eval(s, {}, CPose2D(0, 0, 0), &b);
+	CHECK(b.alpha == Approx(0.25));
+
+	// Alpha is per particle: a particle that sees the wall gets a lower GPS weight than
+	// one that does not, for the same scan.
+	eval(s, {}, CPose2D(0, 5, 0), &b);	// off the wall's extent: all misses
+	CHECK(b.nSem == 0);
+	CHECK(b.alpha == Approx(0.95));
+	CHECK(b.logPGps == Approx(-(9.0 + 1.0) / 8.0).epsilon(1e-9));
+}
+
+TEST_CASE("Likelihood: GPS options", "[likelihood]")
+{
+	auto s = scan({{2.0f, 0.0f, LandmarkClass::Pole}});	 // N_sem = 1: alpha = 0.8
+	addGps(s, 3.0, 4.0, 2.0);
+	TSemanticLikelihoodOptions o;
+	LikelihoodBreakdown b;
+	o.gps_sigma = 1.0;	// override the fix's sigma
+	eval(s, o, CPose2D(0, 0, 0), &b);
+	CHECK(b.logPGps == Approx(-12.5).epsilon(1e-9));
+	CHECK(b.alpha == Approx(0.8));
+	CHECK(b.total == Approx(0.8 * -12.5).epsilon(1e-9));
+
+	o = {};
+	o.adaptive_alpha = false;
+	o.static_alpha = 0.3;
+	eval(s, o, CPose2D(0, 0, 0), &b);
+	CHECK(b.alpha == 0.3);
+
+	o = {};
+	o.use_gps = false;
+	CHECK(eval(s, o, CPose2D(0, 0, 0), &b) == Approx(0.0).margin(1e-9));
+	CHECK_FALSE(b.gpsUsed);
+
+	s.gpsSigma = 0;	 // a fix without a usable sigma and no override: no GPS term
+	eval(s, {}, CPose2D(0, 0, 0), &b);
+	CHECK_FALSE(b.gpsUsed);
+}
+
+TEST_CASE("Likelihood: always finite", "[likelihood]")
+{
+	LikelihoodBreakdown b;
+	const CObservationSemanticScan empty;
+	CHECK(eval(empty, {}, CPose2D(0, 0, 0), &b) == 0.0);
+	CHECK(b.beamsUsed == 0);
+
+	auto withGps = empty;
+	addGps(withGps, 3.0, 4.0, 2.0);
+	CHECK(eval(withGps) == Approx(0.95 * -25.0 / 8.0));
+
+	CHECK(std::isfinite(eval(withGps, {}, CPose2D(std::nan(""), 0, 0))));
+	CHECK(eval(withGps, {}, CPose2D(0, std::nan(""), 0)) == spf::kUnusablePoseLogLikelihood);
+	CHECK(std::isfinite(eval(withGps, {}, CPose2D(1e300, -1e300, 0))));
+
+	// An empty map: every semantic beam is a miss.
+	const spf::WallIndex none;
+	const auto s = scan({{2.0f, 0.0f, LandmarkClass::Pole}});
+	CHECK(semanticLogLikelihood(none, {}, kOrigin, s, CPose2D(0, 0, 0)) == Approx(kPenalty));
+}
+
+TEST_CASE("Likelihood options: ini round trip and validation", "[likelihood]")
+{
+	TSemanticLikelihoodOptions o;
+	o.sigma_obs = 0.1;
+	o.lambda_h = 3;
+	o.lambda_m = 2.5;
+	o.max_range = 4;
+	o.weight_pole = 0.9;
+	o.weight_trunk = 0.6;
+	o.weight_background = 0.1;
+	o.use_background = false;
+	o.use_gps = false;
+	o.gps_sigma = 1.5;
+	o.alpha_K = 6;
+	o.alpha_min = 0.1;
+	o.alpha_max = 0.9;
+	o.adaptive_alpha = false;
+	o.static_alpha = 0.4;
+	mrpt::config::CConfigFileMemory ini;
+	o.saveToConfigFile(ini, "lik");
+	// Read back through the text, as from a file (MRPT's in-memory ini does not find keys it
+	// wrote itself with padding and comments).
+	const mrpt::config::CConfigFileMemory reread(ini.getContent());
+	TSemanticLikelihoodOptions r;
+	REQUIRE(r != o);
+	r.loadFromConfigFile(reread, "lik");
+	INFO(ini.getContent());
+	CHECK(r == o);
+
+	// Missing keys keep the defaults.
+	mrpt::config::CConfigFileMemory partial;
+	partial.write("lik", "lambda_h", 2.0);
+	TSemanticLikelihoodOptions p;
+	p.loadFromConfigFile(partial, "lik");
+	CHECK(p.lambda_h == 2.0);
+	CHECK(p.sigma_obs == 0.05);
+	CHECK(p.lambda_m == 4.0);
+	CHECK(p.max_range == 5.0);
+
+	mrpt::config::CConfigFileMemory bad;
+	bad.write("lik", "sigma_obs", 0.0);
+	TSemanticLikelihoodOptions q;
+	CHECK_THROWS_WITH(q.loadFromConfigFile(bad, "lik"),
+					  Catch::Contains("sigma_obs") && Catch::Contains("[lik]"));
+	TSemanticLikelihoodOptions q2;
+	q2.alpha_min = 0.9;
+	q2.alpha_max = 0.1;
+	CHECK_THROWS_AS(eval(scan({}), q2), spf::Error);
+}
