@@ -1,0 +1,152 @@
+// `spf import DATASET_DIR -o RUN.rawlog ...`: dataset folder -> rawlog + TUM files.
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "CommandRegistry.h"
+#include "libspf/core/Error.h"
+#include "libspf/io/DatasetImporter.h"
+
+namespace
+{
+std::vector<double> parseNumbers(const std::string& text, const std::string& option)
+{
+	std::vector<double> v;
+	std::stringstream ss(text);
+	std::string item;
+	while (std::getline(ss, item, ','))
+	{
+		char* end = nullptr;
+		const double d = std::strtod(item.c_str(), &end);
+		if (item.empty() || *end != '\0' || !std::isfinite(d))
+			throw spf::Error(option + " '" + text + "': not a finite number: '" + item + "'");
+		v.push_back(d);
+	}
+	return v;
+}
+
+struct ImportArgs
+{
+	std::string dataset, output, gt, map, origin, noise = "none", noisyTum, frames, lidarPose, camera;
+	std::uint64_t seed = 0;
+	std::size_t every = 1;
+	double rate = 3.4;
+	bool skipBad = false;
+	double headingWindow = 1.0;
+	double odomYawOffsetDeg = 0;
+	// Overrides of the gm model's parameters (NaN = keep).
+	double white = NAN, bias = NAN, tau = NAN, outRate = NAN, outDof = NAN, outScale = NAN, stated = NAN;
+};
+
+void applyNoiseOverrides(const ImportArgs& a, spf::GpsNoiseParams& p)
+{
+	const bool anyGm = !std::isnan(a.white) || !std::isnan(a.bias) || !std::isnan(a.tau) ||
+					   !std::isnan(a.outRate) || !std::isnan(a.outDof) || !std::isnan(a.outScale);
+	if (anyGm && p.kind != spf::GpsNoiseParams::Kind::GaussMarkov)
+		throw spf::Error("--gps-white-sigma/--gps-bias-*/--gps-outlier-* apply to --gps-noise gm only");
+	if (!std::isnan(a.white)) p.whiteSigma = a.white;
+	if (!std::isnan(a.bias)) p.biasSigma = a.bias;
+	if (!std::isnan(a.tau)) p.biasTau = a.tau;
+	if (!std::isnan(a.outRate)) p.outlierRate = a.outRate;
+	if (!std::isnan(a.outDof)) p.outlierDof = a.outDof;
+	if (!std::isnan(a.outScale)) p.outlierScale = a.outScale;
+	if (!std::isnan(a.stated))
+	{
+		if (a.stated < 0) throw spf::Error("--gps-stated-sigma must be >= 0");
+		p.statedSigma = a.stated;
+	}
+	spf::validate(p);
+}
+
+void runImport(const ImportArgs& a)
+{
+	spf::ImportOptions o;
+	o.datasetDir = a.dataset;
+	o.rawlogPath = a.output;
+	o.gtTumPath = a.gt;
+	o.noisyGpsTumPath = a.noisyTum;
+	if (!a.map.empty()) throw spf::Error("--map: loading semantic maps is not available in this build; use --origin");
+	if (!a.origin.empty())
+	{
+		const auto v = parseNumbers(a.origin, "--origin");
+		if (v.size() != 2 && v.size() != 3) throw spf::Error("--origin needs lat,lon[,h]");
+		o.origin = spf::GeoOrigin(v[0], v[1], v.size() == 3 ? v[2] : 0.0);
+		o.originSource = "--origin";
+	}
+	o.gpsNoise = spf::parseGpsNoiseSpec(a.noise);
+	applyNoiseOverrides(a, o.gpsNoise);
+	o.seed = a.seed;
+	o.rate = a.rate;
+	o.every = a.every;
+	if (!a.frames.empty())
+	{
+		const auto colon = a.frames.find(':');
+		if (colon == std::string::npos) throw spf::Error("--frames needs A:B (frame index range [A, B))");
+		auto bound = [&](const std::string& s) -> std::optional<long long> {
+			if (s.empty()) return std::nullopt;
+			char* end = nullptr;
+			const long long v = std::strtoll(s.c_str(), &end, 10);
+			if (*end != '\0') throw spf::Error("--frames '" + a.frames + "': not an integer: '" + s + "'");
+			return v;
+		};
+		o.firstIndex = bound(a.frames.substr(0, colon));
+		o.endIndex = bound(a.frames.substr(colon + 1));
+	}
+	if (!a.lidarPose.empty())
+	{
+		const auto v = parseNumbers(a.lidarPose, "--lidar-pose");
+		if (v.size() != 6) throw spf::Error("--lidar-pose needs x,y,z,yaw,pitch,roll (m, degrees)");
+		const double d = M_PI / 180.0;
+		o.lidarPose = mrpt::poses::CPose3D(v[0], v[1], v[2], v[3] * d, v[4] * d, v[5] * d);
+	}
+	if (!a.camera.empty()) o.camera = spf::loadCameraConfig(a.camera);
+	o.skipBad = a.skipBad;
+	o.odomYawOffset = a.odomYawOffsetDeg * M_PI / 180.0;
+	o.heading.window = a.headingWindow;
+	o.progress = &std::cerr;
+
+	const auto summary = spf::importDataset(o);
+	std::cout << "wrote " << a.output << "\n" << spf::formatSummary(summary);
+	if (!a.gt.empty()) std::cout << "wrote " << a.gt << "\n";
+	if (!a.noisyTum.empty()) std::cout << "wrote " << a.noisyTum << "\n";
+}
+
+void setupImportCommands(CLI::App& app)
+{
+	auto args = std::make_shared<ImportArgs>();
+	auto* cmd = app.add_subcommand(
+		"import", "Convert a dataset folder (data.csv + LiDAR CSVs [+ images]) into an MRPT rawlog");
+	cmd->add_option("DATASET_DIR", args->dataset, "Folder with data.csv")->required();
+	cmd->add_option("-o,--output", args->output, "Output rawlog (gzip)")->required();
+	cmd->add_option("--gt", args->gt, "Write the RTK ground truth (TUM, map frame)");
+	cmd->add_option("--map", args->map, "Semantic map whose georeference defines the local frame");
+	cmd->add_option("--origin", args->origin, "Local frame origin lat,lon[,h] (WGS84 degrees, m)");
+	cmd->add_option("--gps-noise", args->noise, "GPS degradation: none | iid:CEP_M | gm[:key=value,...]")
+		->capture_default_str();
+	cmd->add_option("--gps-white-sigma", args->white, "gm: white noise sigma per axis [m] (1.0)");
+	cmd->add_option("--gps-bias-sigma", args->bias, "gm: Gauss-Markov bias sigma per axis [m] (1.0)");
+	cmd->add_option("--gps-bias-tau", args->tau, "gm: bias correlation time [s] (30)");
+	cmd->add_option("--gps-outlier-rate", args->outRate, "gm: outlier probability (0.005)");
+	cmd->add_option("--gps-outlier-dof", args->outDof, "gm: Student-t degrees of freedom (3)");
+	cmd->add_option("--gps-outlier-scale", args->outScale, "gm: Student-t scale [m] (4)");
+	cmd->add_option("--gps-stated-sigma", args->stated, "1-sigma the fixes state [m] (default: the model's)");
+	cmd->add_option("--noisy-gps-tum", args->noisyTum, "Write the degraded fixes (TUM, map frame)");
+	cmd->add_option("--seed", args->seed, "Seed of the GPS noise")->capture_default_str();
+	cmd->add_option("--every", args->every, "Keep every N-th frame")->capture_default_str();
+	cmd->add_option("--frames", args->frames, "Frame index range A:B (A included, B excluded; either may be empty)");
+	cmd->add_option("--rate", args->rate, "Nominal frame rate for synthesised timestamps [Hz]")->capture_default_str();
+	cmd->add_option("--lidar-pose", args->lidarPose, "LiDAR on the robot: x,y,z,yaw,pitch,roll (m, deg)");
+	cmd->add_option("--camera", args->camera, "Camera YAML (default: built-in cfg/camera/d435i.yaml values)");
+	cmd->add_option("--heading-window", args->headingWindow, "GT heading smoothing window [m]")
+		->capture_default_str();
+	cmd->add_option("--odom-yaw-offset", args->odomYawOffsetDeg,
+		"Add to the odometry heading [deg] (180: odometry x axis points backwards)")
+		->capture_default_str();
+	cmd->add_flag("--skip-bad", args->skipBad, "Skip and count bad frames instead of failing");
+	cmd->callback([args] { runImport(*args); });
+}
+}  // namespace
+
+SPF_REGISTER_COMMANDS(setupImportCommands)

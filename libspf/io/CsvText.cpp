@@ -1,0 +1,90 @@
+#include "libspf/io/CsvText.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+#include "libspf/core/Error.h"
+
+namespace spf::csv
+{
+void stripCr(std::string& line)
+{
+	if (!line.empty() && line.back() == '\r') line.pop_back();
+}
+
+void split(const std::string& line, std::vector<std::string>& out)
+{
+	out.clear();
+	std::size_t start = 0;
+	while (true)
+	{
+		const auto comma = line.find(',', start);
+		if (comma == std::string::npos)
+		{
+			out.emplace_back(line, start);
+			return;
+		}
+		out.emplace_back(line, start, comma - start);
+		start = comma + 1;
+	}
+}
+
+void splitViews(std::string_view line, std::vector<std::string_view>& out)
+{
+	out.clear();
+	std::size_t start = 0;
+	while (true)
+	{
+		const auto comma = line.find(',', start);
+		if (comma == std::string_view::npos)
+		{
+			out.push_back(line.substr(start));
+			return;
+		}
+		out.push_back(line.substr(start, comma - start));
+		start = comma + 1;
+	}
+}
+
+std::string_view trimView(std::string_view s)
+{
+	const auto b = s.find_first_not_of(" \t");
+	if (b == std::string_view::npos) return {};
+	const auto e = s.find_last_not_of(" \t");
+	return s.substr(b, e - b + 1);
+}
+
+std::string trim(const std::string& s)
+{
+	const auto b = s.find_first_not_of(" \t");
+	if (b == std::string::npos) return {};
+	const auto e = s.find_last_not_of(" \t");
+	return s.substr(b, e - b + 1);
+}
+
+double parseDouble(std::string_view field, const std::function<std::string()>& context)
+{
+	const std::string_view t = trimView(field);
+	double v = 0;
+	const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+	if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
+	{
+		// from_chars rejects a leading '+' and out-of-range values that strtod accepts.
+		return parseDouble(std::string(field), context());
+	}
+	if (!std::isfinite(v)) throw NonFiniteError(context() + ": non-finite value '" + std::string(t) + "'");
+	return v;
+}
+
+double parseDouble(const std::string& field, const std::string& context)
+{
+	const std::string t = trim(field);
+	char* end = nullptr;
+	const double v = std::strtod(t.c_str(), &end);
+	if (t.empty() || end == t.c_str() || *end != '\0')
+		throw Error(context + ": not a number: '" + t + "'");
+	if (!std::isfinite(v)) throw NonFiniteError(context + ": non-finite value '" + t + "'");
+	return v;
+}
+}  // namespace spf::csv

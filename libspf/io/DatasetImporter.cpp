@@ -1,0 +1,419 @@
+#include "libspf/io/DatasetImporter.h"
+
+#include <mrpt/core/Clock.h>
+#include <mrpt/math/wrap2pi.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+#include "libspf/core/Error.h"
+#include "libspf/io/CsvText.h"
+#include "libspf/io/RawlogWriter.h"
+#include "libspf/io/TumTrajectory.h"
+#include "libspf/obs/DatasetObservations.h"
+#include "libspf/obs/GpsFix.h"
+
+namespace spf
+{
+namespace fs = std::filesystem;
+
+namespace
+{
+// A frame-level problem raised while reading a frame's files.
+struct FrameError
+{
+	SkipReason reason;
+	std::string message;
+};
+
+double frameTime(const DatasetFrame& f, double rate)
+{
+	return f.timestamp ? *f.timestamp : kSyntheticEpoch + double(f.index) / rate;
+}
+
+cv::Mat readImage(const std::string& path, int flags, const char* what)
+{
+	cv::Mat img;
+	try
+	{
+		img = cv::imread(path, flags);
+	}
+	catch (const cv::Exception& e)
+	{
+		throw FrameError{SkipReason::BadImage, path + ": cannot decode " + what + " image: " + e.what()};
+	}
+	if (img.empty()) throw FrameError{SkipReason::BadImage, path + ": cannot decode " + what + " image"};
+	return img;
+}
+
+// Mask layout (docs/import.md): PNG of instance ids (8 or 16 bit, 0 = none) aligned with the
+// depth image, plus an optional sidecar "<same name>.csv" with lines "instance,class".
+InstanceMask readInstanceMask(const std::string& png)
+{
+	InstanceMask m;
+	cv::Mat raw;
+	try
+	{
+		raw = cv::imread(png, cv::IMREAD_UNCHANGED);
+	}
+	catch (const cv::Exception& e)
+	{
+		throw FrameError{SkipReason::BadMask, png + ": cannot decode instance mask: " + e.what()};
+	}
+	if (raw.empty()) throw FrameError{SkipReason::BadMask, png + ": cannot decode instance mask"};
+	if (raw.channels() != 1 || (raw.depth() != CV_8U && raw.depth() != CV_16U))
+		throw FrameError{SkipReason::BadMask, png + ": instance mask must be a single-channel 8- or 16-bit PNG"};
+	raw.convertTo(m.ids, CV_16U);
+	std::set<int> present;
+	for (int r = 0; r < m.ids.rows; ++r)
+	{
+		const auto* row = m.ids.ptr<uint16_t>(r);
+		for (int c = 0; c < m.ids.cols; ++c)
+			if (row[c]) present.insert(row[c]);
+	}
+	for (int id : present) m.classOf[id] = "instance";
+	const std::string sidecar = fs::path(png).replace_extension(".csv").string();
+	std::ifstream in(sidecar);
+	if (!in) return m;
+	std::string line;
+	std::vector<std::string> fields;
+	for (std::size_t lineNo = 1; std::getline(in, line); ++lineNo)
+	{
+		csv::stripCr(line);
+		if (csv::trim(line).empty() || line[0] == '#') continue;
+		csv::split(line, fields);
+		const std::string where = sidecar + ":" + std::to_string(lineNo);
+		if (fields.size() != 2) throw FrameError{SkipReason::BadMask, where + ": expected 'instance,class'"};
+		if (lineNo == 1 && csv::trim(fields[0]) == "instance") continue;
+		double id = 0;
+		try
+		{
+			id = csv::parseDouble(fields[0], where + ": instance");
+		}
+		catch (const Error& e)
+		{
+			throw FrameError{SkipReason::BadMask, e.what()};
+		}
+		const std::string cls = csv::trim(fields[1]);
+		if (id < 1 || id > 65535 || id != std::floor(id) || cls.empty() || cls.find('/') != std::string::npos)
+			throw FrameError{SkipReason::BadMask, where + ": need an instance id in 1..65535 and a class name"};
+		if (m.classOf.count(int(id))) m.classOf[int(id)] = cls;
+	}
+	return m;
+}
+
+// Everything of one frame, built before anything is written (a bad frame writes nothing).
+struct BuiltFrame
+{
+	mrpt::obs::CObservation2DRangeScan::Ptr scan;
+	mrpt::obs::CObservationOdometry::Ptr odometry;
+	mrpt::obs::CObservation3DRangeScan::Ptr camera;
+	bool hasColor = false, hasMask = false;
+	std::size_t nonFiniteBeams = 0, invalidBeams = 0;
+};
+
+BuiltFrame buildFrame(const DatasetFrame& f, mrpt::Clock::time_point t, const ImportOptions& opts, bool& missingImages)
+{
+	BuiltFrame b;
+	if (!fs::exists(f.lidarPath))
+		throw FrameError{SkipReason::MissingLidar, f.lidarPath + ": missing LiDAR file (data.csv line " +
+													   std::to_string(f.line) + ")"};
+	try
+	{
+		const auto csv = readLidarCsv(f.lidarPath);
+		b.scan = makeScanObservation(csv, opts.lidarPose, t, opts.lidarStdError);
+		b.nonFiniteBeams = csv.nonFiniteRanges;
+		for (std::size_t i = 0; i < b.scan->getScanSize(); ++i) b.invalidBeams += !b.scan->getScanRangeValidity(i);
+	}
+	catch (const Error& e)
+	{
+		throw FrameError{SkipReason::BadLidar, e.what()};
+	}
+	b.odometry = makeOdometryObservation(f.odomX, f.odomY, f.odomYaw() + opts.odomYawOffset, t);
+
+	missingImages = f.depthPath.empty() || !fs::exists(f.depthPath);
+	if (!missingImages)
+	{
+		const cv::Mat depth = readImage(f.depthPath, cv::IMREAD_ANYDEPTH, "depth");
+		if (depth.type() != CV_16UC1)
+			throw FrameError{SkipReason::BadImage, f.depthPath + ": depth image must be 16-bit single-channel"};
+		cv::Mat color;
+		if (!f.rgbPath.empty() && fs::exists(f.rgbPath)) color = readImage(f.rgbPath, cv::IMREAD_COLOR, "colour");
+		std::optional<InstanceMask> mask;
+		if (fs::exists(f.maskPath)) mask = readInstanceMask(f.maskPath);
+		if (mask && mask->ids.size() != depth.size())
+			throw FrameError{SkipReason::BadMask, f.maskPath + ": mask size differs from the depth image"};
+		try
+		{
+			b.camera = makeRgbdObservation(depth, color, mask ? &*mask : nullptr, opts.camera, t);
+		}
+		catch (const Error& e)
+		{
+			throw FrameError{mask && std::string(e.what()).find("mask") != std::string::npos ? SkipReason::BadMask
+																								: SkipReason::BadImage,
+							 f.depthPath + ": " + e.what()};
+		}
+		b.hasColor = !color.empty();
+		b.hasMask = mask.has_value();
+	}
+	return b;
+}
+
+std::vector<const DatasetFrame*> selectFrames(const DatasetReader& reader, const ImportOptions& opts)
+{
+	std::vector<const DatasetFrame*> inRange;
+	for (const auto& f : reader.frames())
+		if ((!opts.firstIndex || f.index >= *opts.firstIndex) && (!opts.endIndex || f.index < *opts.endIndex))
+			inRange.push_back(&f);
+	std::vector<const DatasetFrame*> out;
+	for (std::size_t i = 0; i < inRange.size(); i += opts.every) out.push_back(inRange[i]);
+	return out;
+}
+
+std::string formatOrigin(const GeoOrigin& o)
+{
+	char buf[128];
+	std::snprintf(buf, sizeof(buf), "lat %.10f lon %.10f h %.3f", o.latDeg(), o.lonDeg(), o.heightM());
+	return buf;
+}
+
+void throwOrRecord(const FrameProblem& p, const ImportOptions& opts, ImportSummary& s)
+{
+	if (!opts.skipBad) throw Error(p.message);
+	s.skipped.push_back(p);
+}
+}  // namespace
+
+ImportSummary importDataset(const ImportOptions& opts)
+{
+	const auto start = std::chrono::steady_clock::now();
+	if (!(opts.rate > 0) || !std::isfinite(opts.rate)) throw Error("--rate must be > 0 Hz");
+	if (opts.every < 1) throw Error("--every must be >= 1");
+	if (opts.firstIndex && opts.endIndex && *opts.endIndex <= *opts.firstIndex)
+		throw Error("--frames A:B needs A < B");
+	if ((!opts.gtTumPath.empty() || !opts.noisyGpsTumPath.empty()) && !opts.origin)
+		throw Error("--gt and --noisy-gps-tum need the map's local frame: give --map MAP or --origin lat,lon[,h]");
+
+	ImportSummary s;
+	DatasetReader reader(opts.datasetDir, !opts.skipBad);
+	s.rows = reader.rowCount();
+	s.skipped = reader.problems();
+	s.validFrames = reader.frames().size();
+	if (reader.frames().empty()) throw Error(reader.csvPath() + ": no valid frame (all rows bad)");
+	s.timestampSource = reader.hasTimestampColumn()
+							? std::string("data.csv column 'timestamp'")
+							: "synthesised: t = " + std::to_string(int(kSyntheticEpoch)) + " s + index / " +
+								  std::to_string(opts.rate) + " Hz (the layout has no timestamps)";
+	if (opts.origin)
+	{
+		s.origin = *opts.origin;
+		s.originSource = opts.originSource;
+	}
+	else
+	{
+		const auto& p = reader.frames().front().rtk;
+		s.origin = GeoOrigin(p.lat_deg, p.lon_deg, p.height_m);
+		s.originSource = "first fix (no --map/--origin; only used to apply the GPS noise)";
+	}
+	const GeoOrigin& origin = s.origin;
+
+	// Headings of the whole valid RTK track (denser than the selection: better smoothing).
+	std::vector<double> tt, xx, yy;
+	std::map<const DatasetFrame*, std::size_t> trackIndex;
+	for (const auto& f : reader.frames())
+	{
+		GeodeticPoint g = f.rtk;
+		if (!f.hasAltitude) g.height_m = origin.heightM();
+		const auto p = origin.toLocal(g);
+		trackIndex[&f] = tt.size();
+		tt.push_back(frameTime(f, opts.rate));
+		xx.push_back(p.x);
+		yy.push_back(p.y);
+	}
+	const TrackHeading heading = computeTrackHeading(tt, xx, yy, opts.heading);
+	s.gtReliableHeadings = heading.reliableCount;
+
+	const auto selected = selectFrames(reader, opts);
+	s.selected = selected.size();
+	if (selected.empty()) throw Error(reader.csvPath() + ": --frames/--every select no frame");
+
+	GpsNoiseModel noise(opts.gpsNoise, opts.seed);
+	s.noiseDescription = opts.gpsNoise.describe();
+	s.statedSigma = opts.gpsNoise.effectiveStatedSigma();
+	RawlogWriter out(opts.rawlogPath);
+	std::vector<TumPose> gt, noisy;
+	std::vector<double> radii, odomAngles;
+	std::optional<mrpt::poses::CPose2D> lastOdom;
+	double sumE2 = 0, sumN2 = 0;
+	std::size_t framesWithoutImages = 0;
+	std::string firstMissingImage;
+	const std::size_t progressStep = std::max<std::size_t>(1, selected.size() / 10);
+
+	for (std::size_t k = 0; k < selected.size(); ++k)
+	{
+		const DatasetFrame& f = *selected[k];
+		const double tSec = frameTime(f, opts.rate);
+		const auto t = mrpt::Clock::fromDouble(tSec);
+		BuiltFrame b;
+		bool missingImages = false;
+		try
+		{
+			b = buildFrame(f, t, opts, missingImages);
+		}
+		catch (const FrameError& e)
+		{
+			throwOrRecord({f.line, std::to_string(f.index), e.reason, e.message}, opts, s);
+			continue;
+		}
+		if (missingImages && reader.hasImageColumns())
+		{
+			if (framesWithoutImages++ == 0) firstMissingImage = f.depthPath;
+		}
+
+		// The degraded fix: true ENU position + noise, back to WGS84.
+		const std::size_t ti = trackIndex.at(&f);
+		const auto n = noise.sample(tSec);
+		GpsFix fix;
+		fix.timestamp = t;
+		const double hTrue = f.hasAltitude ? f.rtk.height_m : origin.heightM();
+		const auto trueEnu = origin.toLocal({f.rtk.lat_deg, f.rtk.lon_deg, hTrue});
+		fix.position = origin.toGeodetic({trueEnu.x + n.east, trueEnu.y + n.north, trueEnu.z});
+		fix.sigma_m = n.statedSigma;
+		fix.fixQuality = opts.gpsNoise.kind == GpsNoiseParams::Kind::None ? 4 : 1;
+
+		out.write(*b.scan);
+		out.write(*b.odometry);
+		out.write(*makeGpsObservation(fix));
+		s.observations += 3;
+		++s.scans, ++s.odometry, ++s.gpsFixes;
+		s.beams += b.scan->getScanSize();
+		s.invalidBeams += b.invalidBeams;
+		s.nonFiniteBeams += b.nonFiniteBeams;
+		if (b.camera)
+		{
+			out.write(*b.camera);
+			++s.observations, ++s.cameraFrames;
+			s.colorImages += b.hasColor, s.masks += b.hasMask;
+		}
+		++s.written;
+		const auto& od = b.odometry->odometry;
+		if (lastOdom && std::hypot(od.x() - lastOdom->x(), od.y() - lastOdom->y()) > 0.2)
+		{
+			const double motion = std::atan2(od.y() - lastOdom->y(), od.x() - lastOdom->x());
+			odomAngles.push_back(std::abs(mrpt::math::wrapToPi(motion - lastOdom->phi())) * 180.0 / M_PI);
+		}
+		lastOdom = od;
+
+		gt.push_back(TumPose::planar(tSec, xx[ti], yy[ti], heading.yaw[ti]));
+		noisy.push_back(TumPose::planar(tSec, trueEnu.x + n.east, trueEnu.y + n.north, 0.0));
+		sumE2 += n.east * n.east;
+		sumN2 += n.north * n.north;
+		radii.push_back(std::hypot(n.east, n.north));
+		s.noiseOutliers += n.outlier;
+
+		if (opts.progress && ((k + 1) % progressStep == 0 || k + 1 == selected.size()))
+			*opts.progress << "import: " << (k + 1) << "/" << selected.size() << " frames\n" << std::flush;
+	}
+	if (s.written == 0) throw Error(reader.csvPath() + ": every selected frame was bad, nothing imported");
+	out.close();
+
+	if (reader.hasImageColumns() && framesWithoutImages > 0)
+		s.imageNote = framesWithoutImages == s.written
+						  ? "no images: the depth images of all " + std::to_string(s.written) +
+								" frames are absent (e.g. " + firstMissingImage + "): no CAMERA observations"
+						  : std::to_string(framesWithoutImages) + " of " + std::to_string(s.written) +
+								" frames have no depth image (first: " + firstMissingImage + ")";
+	else if (!reader.hasImageColumns())
+		s.imageNote = "no image columns in data.csv: no CAMERA observations";
+
+	const std::vector<std::string> frameNote = {
+		"frame: local ENU of origin " + formatOrigin(origin) + " (" + s.originSource + ")",
+		"timestamps: " + s.timestampSource};
+	if (!opts.gtTumPath.empty())
+	{
+		auto comments = frameNote;
+		comments.insert(comments.begin(), "spf import: RTK ground truth, heading from the direction of motion");
+		writeTum(opts.gtTumPath, gt, comments);
+		s.gtPoses = gt.size();
+	}
+	if (!opts.noisyGpsTumPath.empty())
+	{
+		auto comments = frameNote;
+		comments.insert(
+			comments.begin(), "spf import: degraded GPS fixes (" + s.noiseDescription + ", seed " +
+								  std::to_string(opts.seed) + "); orientation not observed (identity)");
+		writeTum(opts.noisyGpsTumPath, noisy, comments);
+		s.noisyGpsPoses = noisy.size();
+	}
+
+	const double n = double(radii.size());
+	s.noiseRmsEast = std::sqrt(sumE2 / n);
+	s.noiseRmsNorth = std::sqrt(sumN2 / n);
+	s.noiseMaxRadius = *std::max_element(radii.begin(), radii.end());
+	std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+	s.noiseMedianRadius = radii[radii.size() / 2];
+	s.odomMovingSteps = odomAngles.size();
+	if (!odomAngles.empty())
+	{
+		std::nth_element(odomAngles.begin(), odomAngles.begin() + odomAngles.size() / 2, odomAngles.end());
+		s.odomMotionVsHeadingDeg = odomAngles[odomAngles.size() / 2];
+	}
+	s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+	return s;
+}
+
+std::string formatSummary(const ImportSummary& s)
+{
+	std::ostringstream o;
+	o.setf(std::ios::fixed);
+	o.precision(3);
+	o << "frames: " << s.written << " written of " << s.rows << " rows (" << s.selected << " selected)\n";
+	o << "observations: " << s.observations << " (LIDAR scans " << s.scans << ", ODOMETRY " << s.odometry
+	  << ", GPS fixes " << s.gpsFixes << ", CAMERA " << s.cameraFrames << " with colour " << s.colorImages
+	  << ", masks " << s.masks << ")\n";
+	o << "beams: " << s.beams << ", invalid " << s.invalidBeams << " (no return or out of range; " << s.nonFiniteBeams
+	  << " written as nan/inf)\n";
+	if (!s.imageNote.empty()) o << "images: " << s.imageNote << "\n";
+	o << "timestamps: " << s.timestampSource << "\n";
+	o << "origin: " << formatOrigin(s.origin) << " (" << s.originSource << ")\n";
+	o << "gps noise: " << s.noiseDescription << ", stated sigma " << s.statedSigma << " m; applied: rms east "
+	  << s.noiseRmsEast << " m, rms north " << s.noiseRmsNorth << " m, CEP " << s.noiseMedianRadius << " m, max "
+	  << s.noiseMaxRadius << " m, outliers " << s.noiseOutliers << "\n";
+	if (s.odomMovingSteps)
+	{
+		o << "odometry: median |motion direction - heading| " << std::setprecision(1) << s.odomMotionVsHeadingDeg
+		  << " deg over " << s.odomMovingSteps << " moving steps";
+		if (s.odomMotionVsHeadingDeg > 90)
+			o << " -- WARNING: the odometry moves backwards along its own x axis; if the robot drives "
+				 "forwards (as the LiDAR/RTK heading says), re-import with --odom-yaw-offset 180";
+		o << "\n" << std::setprecision(3);
+	}
+	if (s.gtPoses)
+		o << "ground truth: " << s.gtPoses << " poses; heading from motion at " << s.gtReliableHeadings << " of "
+		  << s.validFrames << " valid frames, held at the others (standing)\n";
+	if (s.noisyGpsPoses) o << "noisy gps: " << s.noisyGpsPoses << " poses\n";
+	o << "skipped: " << s.skipped.size() << "\n";
+	std::map<SkipReason, std::vector<const FrameProblem*>> byReason;
+	for (const auto& p : s.skipped) byReason[p.reason].push_back(&p);
+	for (const auto& [reason, list] : byReason)
+	{
+		o << "  " << toString(reason) << ": " << list.size() << " (data.csv lines";
+		for (const auto* p : list) o << " " << p->line;
+		o << ")\n";
+		for (std::size_t i = 0; i < list.size() && i < 5; ++i) o << "    " << list[i]->message << "\n";
+		if (list.size() > 5) o << "    ... " << list.size() - 5 << " more\n";
+	}
+	o << "time: " << s.seconds << " s\n";
+	return o.str();
+}
+}  // namespace spf

@@ -1,0 +1,190 @@
+#include "libspf/io/DatasetReader.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "libspf/core/Error.h"
+#include "libspf/io/CsvText.h"
+
+namespace spf
+{
+namespace fs = std::filesystem;
+
+const char* toString(SkipReason r)
+{
+	switch (r)
+	{
+		case SkipReason::MalformedLine: return "malformed line";
+		case SkipReason::NonFiniteValue: return "non-finite value";
+		case SkipReason::InvalidValue: return "invalid value";
+		case SkipReason::MissingLidar: return "missing LiDAR file";
+		case SkipReason::BadLidar: return "bad LiDAR file";
+		case SkipReason::BadImage: return "bad image";
+		case SkipReason::BadMask: return "bad instance mask";
+	}
+	return "?";
+}
+
+double DatasetFrame::odomYaw() const
+{
+	return std::atan2(2.0 * (odomQw * odomQz + odomQx * odomQy), 1.0 - 2.0 * (odomQy * odomQy + odomQz * odomQz));
+}
+
+namespace
+{
+// A row problem with its category, thrown inside the row parser and caught per row.
+struct RowError
+{
+	SkipReason reason;
+	std::string message;
+};
+
+const char* const kRequired[] = {"index",		  "lidar_csv",	   "latitude",		"longitude",
+								 "odom_pos_x",	  "odom_pos_y",	   "odom_orient_x", "odom_orient_y",
+								 "odom_orient_z", "odom_orient_w"};
+
+std::string resolve(const std::string& dir, const std::string& rel)
+{
+	return fs::path(rel).is_absolute() ? rel : (fs::path(dir) / rel).string();
+}
+}  // namespace
+
+DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
+{
+	if (!fs::is_directory(dir)) throw Error(dir + ": not a dataset folder (no such directory)");
+	m_csv = (fs::path(dir) / "data.csv").string();
+	if (!fs::exists(m_csv)) throw Error(dir + ": no data.csv (empty or not a dataset folder)");
+	std::ifstream in(m_csv);
+	if (!in) throw Error(m_csv + ": cannot open");
+
+	std::string line;
+	std::size_t lineNo = 0;
+	std::vector<std::string> fields;
+	// Header: skip blank lines before it.
+	while (std::getline(in, line))
+	{
+		++lineNo;
+		csv::stripCr(line);
+		if (!csv::trim(line).empty()) break;
+	}
+	if (csv::trim(line).empty()) throw Error(m_csv + ": empty file (no header line)");
+	csv::split(line, fields);
+	std::map<std::string, std::size_t> col;
+	std::vector<std::string> names;
+	for (std::size_t i = 0; i < fields.size(); ++i)
+	{
+		const std::string name = csv::trim(fields[i]);
+		names.push_back(name);
+		if (!col.emplace(name, i).second)
+			throw Error(m_csv + ":" + std::to_string(lineNo) + ": duplicate column '" + name + "'");
+	}
+	for (const char* name : kRequired)
+		if (!col.count(name))
+			throw Error(m_csv + ":" + std::to_string(lineNo) + ": missing column '" + std::string(name) + "'");
+	const std::size_t nCols = fields.size();
+	auto optCol = [&](const char* name) -> long { return col.count(name) ? long(col[name]) : -1; };
+	const long cTimestamp = optCol("timestamp"), cAlt = optCol("altitude"), cZ = optCol("odom_pos_z"),
+			   cRgb = optCol("rgb_image"), cDepth = optCol("depth_image"), cMask = optCol("mask_image");
+	m_hasTimestamp = cTimestamp >= 0;
+	m_hasImages = cRgb >= 0 || cDepth >= 0;
+
+	// Compared by value: m_frames reallocates as it grows.
+	std::optional<DatasetFrame> last;
+	while (std::getline(in, line))
+	{
+		++lineNo;
+		csv::stripCr(line);
+		if (csv::trim(line).empty()) continue;
+		++m_rows;
+		const std::string where = m_csv + ":" + std::to_string(lineNo);
+		csv::split(line, fields);
+		std::string frameName = fields.size() > col["index"] ? csv::trim(fields[col["index"]]) : "";
+		try
+		{
+			if (fields.size() != nCols)
+				throw RowError{
+					SkipReason::MalformedLine, where + ": expected " + std::to_string(nCols) + " fields, found " +
+												   std::to_string(fields.size())};
+			auto num = [&](std::size_t c) {
+				try
+				{
+					return csv::parseDouble(fields[c], where + ": column '" + names[c] + "'");
+				}
+				catch (const csv::NonFiniteError& e)
+				{
+					throw RowError{SkipReason::NonFiniteValue, e.what()};
+				}
+				catch (const Error& e)
+				{
+					throw RowError{SkipReason::MalformedLine, e.what()};
+				}
+			};
+			auto named = [&](const char* name) { return num(col[name]); };
+			DatasetFrame f;
+			f.line = lineNo;
+			const double index = named("index");
+			if (index != std::floor(index) || index < 0)
+				throw RowError{SkipReason::InvalidValue, where + ": index must be a non-negative integer"};
+			f.index = static_cast<long long>(index);
+			if (cTimestamp >= 0)
+			{
+				f.timestamp = num(std::size_t(cTimestamp));
+				if (*f.timestamp <= 0)
+					throw RowError{SkipReason::InvalidValue, where + ": timestamp must be > 0 s"};
+			}
+			f.rtk.lat_deg = named("latitude");
+			f.rtk.lon_deg = named("longitude");
+			if (std::abs(f.rtk.lat_deg) > 90 || std::abs(f.rtk.lon_deg) > 180)
+				throw RowError{SkipReason::InvalidValue, where + ": latitude/longitude out of range"};
+			if (cAlt >= 0)
+			{
+				f.rtk.height_m = num(std::size_t(cAlt));
+				f.hasAltitude = true;
+			}
+			f.odomX = named("odom_pos_x");
+			f.odomY = named("odom_pos_y");
+			if (cZ >= 0) f.odomZ = num(std::size_t(cZ));
+			f.odomQx = named("odom_orient_x");
+			f.odomQy = named("odom_orient_y");
+			f.odomQz = named("odom_orient_z");
+			f.odomQw = named("odom_orient_w");
+			const double qn = std::sqrt(f.odomQx * f.odomQx + f.odomQy * f.odomQy + f.odomQz * f.odomQz + f.odomQw * f.odomQw);
+			if (std::abs(qn - 1.0) > 1e-3)
+				throw RowError{SkipReason::InvalidValue, where + ": odometry quaternion not normalised (norm " +
+															 std::to_string(qn) + ")"};
+			const std::string lidar = csv::trim(fields[col["lidar_csv"]]);
+			if (lidar.empty()) throw RowError{SkipReason::MalformedLine, where + ": empty lidar_csv"};
+			f.lidarPath = resolve(dir, lidar);
+			if (cRgb >= 0 && !csv::trim(fields[cRgb]).empty()) f.rgbPath = resolve(dir, csv::trim(fields[cRgb]));
+			if (cDepth >= 0 && !csv::trim(fields[cDepth]).empty())
+				f.depthPath = resolve(dir, csv::trim(fields[cDepth]));
+			if (cMask >= 0 && !csv::trim(fields[cMask]).empty())
+				f.maskPath = resolve(dir, csv::trim(fields[cMask]));
+			else
+			{
+				char name[64];
+				std::snprintf(name, sizeof(name), "masks/mask_%05lld.png", f.index);
+				f.maskPath = resolve(dir, name);
+			}
+			if (last && f.index <= last->index)
+				throw RowError{SkipReason::InvalidValue, where + ": index " + std::to_string(f.index) +
+															 " not increasing (previous frame " +
+															 std::to_string(last->index) + ")"};
+			if (last && f.timestamp && *f.timestamp <= *last->timestamp)
+				throw RowError{SkipReason::InvalidValue, where + ": timestamp not increasing"};
+			last = f;
+			m_frames.push_back(std::move(f));
+		}
+		catch (const RowError& e)
+		{
+			if (strict) throw Error(e.message);
+			m_problems.push_back({lineNo, frameName, e.reason, e.message});
+		}
+	}
+	if (in.bad()) throw Error(m_csv + ": read error");
+	if (m_rows == 0) throw Error(m_csv + ":" + std::to_string(lineNo) + ": no frames (header only)");
+}
+}  // namespace spf

@@ -1,0 +1,124 @@
+#include "libspf/io/LidarCsv.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <map>
+
+#include "libspf/core/Error.h"
+#include "libspf/io/CsvText.h"
+
+namespace spf
+{
+namespace
+{
+// Beam angles are printed to 1e-9 rad from single-precision sums: allow far less than one
+// increment (0.0058 rad on the reference scanner) but more than float round-off.
+constexpr double kAngleTolerance = 1e-4;
+}  // namespace
+
+LidarScanCsv readLidarCsv(const std::string& path)
+{
+	std::ifstream in(path);
+	if (!in) throw Error(path + ": cannot open LiDAR scan file");
+
+	LidarScanCsv scan;
+	std::map<std::string, double> header;
+	std::string line;
+	std::size_t lineNo = 0;
+	bool sawTableHeader = false;
+	bool intensitiesComplete = true;
+	std::vector<std::string> fields;
+	std::vector<std::string_view> views;
+	auto where = [&] { return path + ":" + std::to_string(lineNo) + ": "; };
+
+	while (std::getline(in, line))
+	{
+		++lineNo;
+		csv::stripCr(line);
+		if (line.empty()) continue;
+		if (line[0] == '#')
+		{
+			if (sawTableHeader) throw Error(where() + "header line after the beam table");
+			csv::split(line.substr(1), fields);
+			if (fields.size() != 2) throw Error(where() + "expected '# key,value'");
+			const std::string key = csv::trim(fields[0]);
+			header[key] = csv::parseDouble(fields[1], where() + "header '" + key + "'");
+			continue;
+		}
+		if (!sawTableHeader)
+		{
+			csv::split(line, fields);
+			if (fields.size() < 3 || csv::trim(fields[0]) != "beam_index" || csv::trim(fields[1]) != "angle_rad" ||
+				csv::trim(fields[2]) != "range_m")
+				throw Error(where() + "expected the table header 'beam_index,angle_rad,range_m,intensity'");
+			sawTableHeader = true;
+			auto need = [&](const char* key) {
+				auto it = header.find(key);
+				if (it == header.end()) throw Error(path + ": missing header key '" + std::string(key) + "'");
+				return it->second;
+			};
+			scan.angleMin = need("angle_min_rad");
+			scan.angleMax = need("angle_max_rad");
+			scan.angleIncrement = need("angle_increment_rad");
+			scan.rangeMin = need("range_min_m");
+			scan.rangeMax = need("range_max_m");
+			if (header.count("time_increment_s")) scan.timeIncrement = header["time_increment_s"];
+			if (header.count("scan_time_s")) scan.scanTime = header["scan_time_s"];
+			if (!(scan.angleIncrement > 0)) throw Error(path + ": angle_increment_rad must be > 0");
+			if (!(scan.angleMax > scan.angleMin)) throw Error(path + ": angle_max_rad must exceed angle_min_rad");
+			if (!(scan.rangeMin >= 0 && scan.rangeMax > scan.rangeMin))
+				throw Error(path + ": need 0 <= range_min_m < range_max_m");
+			const double beams = (scan.angleMax - scan.angleMin) / scan.angleIncrement + 1.0;
+			scan.ranges.reserve(static_cast<std::size_t>(beams) + 1);
+			continue;
+		}
+
+		csv::splitViews(line, views);
+		if (views.size() != 3 && views.size() != 4)
+			throw Error(where() + "expected 'beam_index,angle_rad,range_m[,intensity]', found " +
+						std::to_string(views.size()) + " fields");
+		const double index = csv::parseDouble(views[0], [&] { return where() + "beam_index"; });
+		const double angle = csv::parseDouble(views[1], [&] { return where() + "angle_rad"; });
+		// Non-finite ranges are ROS's way (REP 117) of saying "no valid measurement": a beam
+		// that is invalid, not a broken file. They are counted and kept as NaN.
+		double range = 0;
+		try
+		{
+			range = csv::parseDouble(views[2], [&] { return where() + "range_m"; });
+		}
+		catch (const csv::NonFiniteError&)
+		{
+			range = std::numeric_limits<double>::quiet_NaN();
+			++scan.nonFiniteRanges;
+		}
+		const std::size_t i = scan.ranges.size();
+		if (index != double(i))
+			throw Error(where() + "beam_index " + std::string(csv::trimView(views[0])) + " out of sequence (expected " +
+						std::to_string(i) + ")");
+		if (std::abs(angle - scan.angle(i)) > kAngleTolerance)
+			throw Error(where() + "angle_rad " + std::string(csv::trimView(views[1])) +
+						" does not match angle_min + index * increment");
+		if (range < 0) throw Error(where() + "negative range");
+		scan.ranges.push_back(static_cast<float>(range));
+		if (views.size() == 4 && !csv::trimView(views[3]).empty())
+			scan.intensities.push_back(
+				static_cast<float>(csv::parseDouble(views[3], [&] { return where() + "intensity"; })));
+		else
+			intensitiesComplete = false;
+	}
+	if (in.bad()) throw Error(path + ": read error");
+	if (!sawTableHeader) throw Error(path + ": no beam table (empty or truncated file)");
+	if (scan.ranges.empty()) throw Error(path + ": no beams (truncated file)");
+	const double lastAngle = scan.angle(scan.ranges.size() - 1);
+	if (scan.angleMax - lastAngle >= scan.angleIncrement - kAngleTolerance)
+		throw Error(path + ":" + std::to_string(lineNo) + ": truncated scan: " + std::to_string(scan.ranges.size()) +
+					" beams end at " + std::to_string(lastAngle) + " rad, angle_max_rad is " +
+					std::to_string(scan.angleMax));
+	if (lastAngle > scan.angleMax + kAngleTolerance)
+		throw Error(path + ": more beams than angle_min..angle_max allows");
+	if (!intensitiesComplete) scan.intensities.clear();
+	return scan;
+}
+}  // namespace spf

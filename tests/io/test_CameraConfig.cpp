@@ -1,0 +1,49 @@
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "libspf/core/Error.h"
+#include "libspf/io/CameraConfig.h"
+
+TEST_CASE("Camera config: cfg/camera/d435i.yaml matches the built-in defaults", "[io]")
+{
+	const auto c = spf::loadCameraConfig(std::string(SPF_SOURCE_DIR) + "/cfg/camera/d435i.yaml");
+	const spf::CameraConfig d;
+	CHECK(c.depth.width == 848);
+	CHECK(c.depth.height == 480);
+	CHECK(c.depth.fx == 419.92);
+	CHECK(c.depth.fy == 419.92);
+	CHECK(c.depth.cx == 426.27);
+	CHECK(c.depth.cy == 241.27);
+	CHECK(c.depth.fx == d.depth.fx);
+	CHECK(c.color.width == d.color.width);
+	CHECK(c.color.fx == d.color.fx);
+	CHECK(c.color.cx == d.color.cx);
+	CHECK(c.depthUnits == d.depthUnits);
+	const auto cam = c.depth.toMrpt();
+	CHECK(cam.fx() == 419.92);
+	CHECK(cam.cy() == 241.27);
+	CHECK(cam.ncols == 848u);
+}
+
+TEST_CASE("Camera config: overrides and errors", "[io]")
+{
+	const std::string path = std::string(SPF_BINARY_DIR) + "/camera_test.yaml";
+	std::ofstream(path) << "color:\n  width: 640\n  height: 480\n  fx: 600\n  fy: 601\n  cx: 320\n  cy: 240\n"
+						   "sensor_pose: [0.2, 0, 0.5, 0, 10, 0]\n";
+	const auto c = spf::loadCameraConfig(path);
+	CHECK(c.color.width == 640);
+	CHECK(c.color.fy == 601);
+	CHECK(c.depth.fx == 419.92);  // untouched
+	CHECK(c.sensorPose3D().x() == Approx(0.2));
+	CHECK(c.sensorPose3D().pitch() == Approx(10 * M_PI / 180));
+
+	std::ofstream(path) << "depth:\n  fx: abc\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("depth.fx: not a number"));
+	std::ofstream(path) << "sensor_pose: [1, 2]\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("sensor_pose: expected a list of 6"));
+	std::ofstream(path) << "depth: [unclosed\n";
+	CHECK_THROWS_AS(spf::loadCameraConfig(path), spf::Error);
+	CHECK_THROWS_WITH(
+		spf::loadCameraConfig(std::string(SPF_BINARY_DIR) + "/no_such_camera.yaml"), Catch::Contains("cannot open"));
+}

@@ -1,0 +1,40 @@
+#include <catch2/catch.hpp>
+
+#include <regex>
+
+#include "SyntheticDataset.h"
+
+using namespace spf::test;
+
+// The stock MRPT tool (package mrpt-apps) must read our rawlogs completely: it stops at the
+// first unreadable object as if at the end of the file, so check its counts, not its exit code.
+TEST_CASE("rawlog-edit --info lists every sensor with the expected counts", "[io]")
+{
+	auto d = lShapedDataset("rawlog_edit", 6, 3, 6);  // 15 frames
+	d.write();
+	const std::string rawlog = d.dir + "/run.rawlog";
+	const auto imp = runCli("import " + quote(d.dir) + " -o " + quote(rawlog) + " --gps-noise gm --seed 4");
+	REQUIRE(imp.exitCode == 0);
+
+	const std::string lib = std::string(SPF_BINARY_DIR) + "/libspf/libspf.so";
+	REQUIRE(fs::exists(lib));
+	const std::string out = d.dir + "/info.txt";
+	const std::string cmd = "rawlog-edit -p " + quote(lib) + " --info -i " + quote(rawlog) + " >" + quote(out) + " 2>&1";
+	const int rc = std::system(cmd.c_str());
+	const std::string info = slurp(out);
+	INFO(info);
+	REQUIRE(WIFEXITED(rc));
+	REQUIRE(WEXITSTATUS(rc) != 127);  // the tool must be installed (scripts/setup.sh: mrpt-apps)
+
+	std::smatch m;
+	REQUIRE(std::regex_search(info, m, std::regex(R"(Overall number of objects\s*:\s*(\d+))")));
+	CHECK(std::stoi(m[1]) == 45);
+	CHECK(std::regex_search(info, std::regex(R"(All sensor labels\s*:\s*GPS, LIDAR, ODOMETRY)")));
+	for (const char* label : {"GPS", "LIDAR", "ODOMETRY"})
+	{
+		INFO(label);
+		REQUIRE(std::regex_search(info, m, std::regex(std::string(label) + R"(\s*/\s*(\d+)\s*/)")));
+		CHECK(std::stoi(m[1]) == 15);
+	}
+	CHECK(std::regex_search(info, std::regex(R"(Observations format\s*:\s*Yes)")));
+}
