@@ -1,0 +1,183 @@
+#include "libspf/sim/Trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "libspf/core/Error.h"
+
+namespace spf::sim
+{
+SerpentinePath::SerpentinePath(const Site& site, const TrajectoryParams& p)
+	: m_frame(site.frame), m_reverse(p.reverse)
+{
+	if (site.rows.empty()) throw Error("trajectory: the site has no rows");
+	if (p.corridors != "inner" && p.corridors != "all")
+		throw Error("trajectory: 'corridors' must be 'inner' or 'all', not '" + p.corridors + "'");
+	std::vector<double> lanes;
+	const auto& rows = site.rows;
+	for (std::size_t i = 0; i + 1 < rows.size(); ++i) lanes.push_back(0.5 * (rows[i].l + rows[i + 1].l));
+	if (p.corridors == "all" || lanes.empty())
+	{
+		const double spacing = rows.size() > 1 ? rows[1].l - rows[0].l : 2.5;
+		const double spacingEnd = rows.size() > 1 ? rows.back().l - rows[rows.size() - 2].l : 2.5;
+		lanes.insert(lanes.begin(), rows.front().l - 0.5 * spacing);
+		lanes.push_back(rows.back().l + 0.5 * spacingEnd);
+		if (rows.size() == 1) lanes.erase(lanes.begin() + 1, lanes.end() - 1);
+	}
+	double s0 = 1e300, s1 = -1e300;
+	for (const auto& r : rows) s0 = std::min(s0, r.sBegin), s1 = std::max(s1, r.sEnd);
+	s0 -= p.headlandExtension;
+	s1 += p.headlandExtension;
+	m_corridors = static_cast<int>(lanes.size());
+
+	double at = 0;
+	for (std::size_t k = 0; k < lanes.size(); ++k)
+	{
+		const bool forward = (k % 2 == 0);
+		Piece line{forward ? s0 : s1, lanes[k], forward ? 0.0 : M_PI, 0.0, s1 - s0, at};
+		m_pieces.push_back(line);
+		at += line.length;
+		if (k + 1 < lanes.size())
+		{
+			const double radius = 0.5 * (lanes[k + 1] - lanes[k]);
+			if (!(radius > 0)) throw Error("trajectory: corridors are not ordered across the rows");
+			// Heading +s turning towards +l is a positive turn in the (s, l) plane; heading -s
+			// towards +l a negative one.
+			const double kappa = (forward ? 1.0 : -1.0) / radius;
+			Piece arc{forward ? s1 : s0, lanes[k], forward ? 0.0 : M_PI, kappa, M_PI * radius, at};
+			m_pieces.push_back(arc);
+			at += arc.length;
+		}
+	}
+	m_length = at;
+	if (p.startAt < 0 || p.startAt >= m_length) throw Error("trajectory: 'start_at' outside the path");
+
+	for (double d = 0;; d += 0.05)
+	{
+		double x, y, yaw;
+		pose(std::min(d, m_length), x, y, yaw);
+		m_sampleX.push_back(x);
+		m_sampleY.push_back(y);
+		if (d >= m_length) break;
+	}
+	m_bx0 = *std::min_element(m_sampleX.begin(), m_sampleX.end());
+	m_bx1 = *std::max_element(m_sampleX.begin(), m_sampleX.end());
+	m_by0 = *std::min_element(m_sampleY.begin(), m_sampleY.end());
+	m_by1 = *std::max_element(m_sampleY.begin(), m_sampleY.end());
+}
+
+void SerpentinePath::rowFramePoint(double d, double& s, double& l, double& ds, double& dl) const
+{
+	d = std::clamp(d, 0.0, m_length);
+	if (m_reverse) d = m_length - d;
+	auto it = std::upper_bound(
+		m_pieces.begin(), m_pieces.end(), d, [](double v, const Piece& pc) { return v < pc.start; });
+	const Piece& pc = *std::prev(it == m_pieces.begin() ? std::next(it) : it);
+	const double a = std::clamp(d - pc.start, 0.0, pc.length);
+	if (pc.kappa == 0)
+	{
+		ds = std::cos(pc.theta0);
+		dl = std::sin(pc.theta0);
+		s = pc.s0 + a * ds;
+		l = pc.l0 + a * dl;
+	}
+	else
+	{
+		const double th = pc.theta0 + pc.kappa * a;
+		s = pc.s0 + (std::sin(th) - std::sin(pc.theta0)) / pc.kappa;
+		l = pc.l0 - (std::cos(th) - std::cos(pc.theta0)) / pc.kappa;
+		ds = std::cos(th);
+		dl = std::sin(th);
+	}
+	if (m_reverse) ds = -ds, dl = -dl;
+}
+
+void SerpentinePath::pose(double d, double& x, double& y, double& yaw) const
+{
+	double s, l, ds, dl;
+	rowFramePoint(d, s, l, ds, dl);
+	m_frame.toLocal(s, l, x, y);
+	yaw = m_frame.heading(s, l, ds, dl);
+}
+
+bool SerpentinePath::inTurn(double d) const
+{
+	d = std::clamp(d, 0.0, m_length);
+	if (m_reverse) d = m_length - d;
+	for (const auto& pc : m_pieces)
+		if (d >= pc.start && d <= pc.start + pc.length) return pc.kappa != 0;
+	return false;
+}
+
+bool SerpentinePath::near(double x, double y, double clearance) const
+{
+	if (x < m_bx0 - clearance || x > m_bx1 + clearance || y < m_by0 - clearance || y > m_by1 + clearance)
+		return false;
+	const double c2 = clearance * clearance;
+	for (std::size_t i = 0; i < m_sampleX.size(); ++i)
+	{
+		const double dx = x - m_sampleX[i], dy = y - m_sampleY[i];
+		if (dx * dx + dy * dy < c2) return true;
+	}
+	return false;
+}
+
+std::vector<TruthSample> simulateMotion(
+	const SerpentinePath& path, const TrajectoryParams& p, std::vector<MotionEvent> events, double rate)
+{
+	if (!(rate > 0)) throw Error("trajectory: the frame rate must be positive");
+	if (!(p.speed > 0) || !(p.turnSpeed > 0)) throw Error("trajectory: speeds must be positive");
+	std::stable_sort(events.begin(), events.end(), [](const MotionEvent& a, const MotionEvent& b) { return a.at < b.at; });
+	std::vector<TruthSample> out;
+	const double dt = 1.0 / rate;
+	double pos = p.startAt;
+	double stopUntil = -1, reverseLeft = 0;
+	bool teleported = false;
+	std::size_t nextEvent = 0;
+	const double maxT = p.maxDuration > 0 ? p.maxDuration : 1e9;
+	for (long k = 0;; ++k)
+	{
+		const double t = k * dt;
+		if (t > maxT) break;
+		TruthSample s;
+		s.t = t;
+		s.pathPos = pos;
+		s.teleported = teleported;
+		s.inTurn = path.inTurn(pos);
+		path.pose(pos, s.x, s.y, s.yaw);
+		out.push_back(s);
+		teleported = false;
+		if (pos >= path.length() && reverseLeft <= 0) break;
+		if (k > 100000000) throw Error("trajectory: motion does not terminate");
+
+		// Events due before the next frame take effect from the next frame on.
+		const double tNext = t + dt;
+		while (nextEvent < events.size() && events[nextEvent].at < tNext)
+		{
+			const MotionEvent& e = events[nextEvent++];
+			switch (e.type)
+			{
+				case MotionEvent::Type::Stop: stopUntil = std::max(stopUntil, e.at + e.duration); break;
+				case MotionEvent::Type::Reverse: reverseLeft += e.distance; break;
+				case MotionEvent::Type::Kidnap:
+					pos = std::clamp(e.absolute ? e.to : pos + e.to, 0.0, path.length());
+					teleported = true;
+					break;
+			}
+		}
+		if (teleported) continue;
+		if (tNext <= stopUntil) continue;
+		const double v = path.inTurn(pos) ? p.turnSpeed : p.speed;
+		if (reverseLeft > 0)
+		{
+			const double step = std::min(reverseLeft, v * dt);
+			reverseLeft -= step;
+			pos = std::max(0.0, pos - step);
+			if (pos == 0.0) reverseLeft = 0;
+		}
+		else
+			pos = std::min(path.length(), pos + v * dt);
+	}
+	return out;
+}
+}  // namespace spf::sim
