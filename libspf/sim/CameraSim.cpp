@@ -111,6 +111,7 @@ CameraFrame CameraSim::renderTruth(const TruthSample& pose, std::mt19937_64& rng
 			}
 	}
 	f.detections = trueInstances(f);
+	f.visibleInstances = static_cast<int>(f.detections.size());
 	return f;
 }
 

@@ -57,6 +57,7 @@ struct CameraFrame
 	cv::Mat depth;	//!< CV_16U, millimetres, 0 = no valid depth
 	cv::Mat cylinderIds;  //!< CV_32S, index+1 into World::cylinders of the visible cylinder, 0 = none
 	std::vector<Detection> detections;	//!< nearest first, at most maxInstances
+	int visibleInstances = 0;  //!< true landmark instances large enough to be detectable
 };
 
 class CameraSim

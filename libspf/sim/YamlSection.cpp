@@ -17,17 +17,18 @@ bool YamlSection::has(const std::string& key) const
 	return m_node && m_node.IsMap() && m_node[key] && !m_node[key].IsNull();
 }
 
-YAML::Node YamlSection::get(const std::string& key)
+bool YamlSection::fetch(const std::string& key, YAML::Node& out)
 {
 	m_used.insert(key);
-	if (!has(key)) return YAML::Node();
-	return m_node[key];
+	if (!has(key)) return false;
+	out = m_node[key];
+	return true;
 }
 
 double YamlSection::getDouble(const std::string& key, double def)
 {
-	const YAML::Node n = get(key);
-	if (!n) return def;
+	YAML::Node n;
+	if (!fetch(key, n)) return def;
 	double v = 0;
 	try
 	{
@@ -43,8 +44,8 @@ double YamlSection::getDouble(const std::string& key, double def)
 
 int YamlSection::getInt(const std::string& key, int def)
 {
-	const YAML::Node n = get(key);
-	if (!n) return def;
+	YAML::Node n;
+	if (!fetch(key, n)) return def;
 	try
 	{
 		return n.as<int>();
@@ -57,8 +58,8 @@ int YamlSection::getInt(const std::string& key, int def)
 
 bool YamlSection::getBool(const std::string& key, bool def)
 {
-	const YAML::Node n = get(key);
-	if (!n) return def;
+	YAML::Node n;
+	if (!fetch(key, n)) return def;
 	try
 	{
 		return n.as<bool>();
@@ -71,16 +72,16 @@ bool YamlSection::getBool(const std::string& key, bool def)
 
 std::string YamlSection::getString(const std::string& key, const std::string& def)
 {
-	const YAML::Node n = get(key);
-	if (!n) return def;
+	YAML::Node n;
+	if (!fetch(key, n)) return def;
 	if (!n.IsScalar()) throw Error(m_where + ": '" + key + "' must be a string");
 	return n.as<std::string>();
 }
 
 void YamlSection::getRange(const std::string& key, double& lo, double& hi)
 {
-	const YAML::Node n = get(key);
-	if (!n) return;
+	YAML::Node n;
+	if (!fetch(key, n)) return;
 	if (!n.IsSequence() || n.size() != 2)
 		throw Error(m_where + ": '" + key + "' must be a [min, max] pair");
 	try
@@ -98,14 +99,16 @@ void YamlSection::getRange(const std::string& key, double& lo, double& hi)
 
 YamlSection YamlSection::section(const std::string& key)
 {
-	return YamlSection(get(key), m_where + " [" + key + "]");
+	YAML::Node n;
+	fetch(key, n);	// absent: an empty section
+	return YamlSection(n, m_where + " [" + key + "]");
 }
 
 std::vector<YamlSection> YamlSection::list(const std::string& key)
 {
 	std::vector<YamlSection> out;
-	const YAML::Node n = get(key);
-	if (!n) return out;
+	YAML::Node n;
+	if (!fetch(key, n)) return out;
 	if (!n.IsSequence()) throw Error(m_where + ": '" + key + "' must be a list");
 	for (std::size_t i = 0; i < n.size(); ++i)
 		out.emplace_back(n[i], m_where + " [" + key + " #" + std::to_string(i + 1) + "]");

@@ -35,7 +35,8 @@ class YamlSection
 	const std::string& where() const { return m_where; }
 
    private:
-	YAML::Node get(const std::string& key);
+	/** Marks `key` read; false if absent or null. */
+	bool fetch(const std::string& key, YAML::Node& out);
 	YAML::Node m_node;
 	std::string m_where;
 	std::set<std::string> m_used;

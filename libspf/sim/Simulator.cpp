@@ -1,0 +1,235 @@
+#include "libspf/sim/Simulator.h"
+
+#include <mrpt/core/Clock.h>
+#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "libspf/core/Error.h"
+#include "libspf/io/TumTrajectory.h"
+#include "libspf/sim/CameraSim.h"
+#include "libspf/sim/DatasetExport.h"
+#include "libspf/sim/GpsSim.h"
+#include "libspf/sim/LidarSim.h"
+#include "libspf/sim/OdometrySim.h"
+#include "libspf/sim/SurveyExport.h"
+#include "libspf/sim/Trajectory.h"
+#include "libspf/sim/World.h"
+
+namespace spf::sim
+{
+namespace fs = std::filesystem;
+
+namespace
+{
+enum Stream : std::uint64_t
+{
+	kWorld = 1,
+	kLidar = 2,
+	kCamera = 3,
+	kGps = 4,
+	kOdometry = 5,
+	kSurvey = 6
+};
+
+const char* kindName(CylinderKind k)
+{
+	switch (k)
+	{
+		case CylinderKind::Trunk: return "trunk";
+		case CylinderKind::Pole: return "pole";
+		case CylinderKind::Weed: return "weed";
+		case CylinderKind::Foliage: return "foliage";
+		case CylinderKind::HeadlandObject: return "headland_object";
+	}
+	return "?";
+}
+
+void writeWorldCsv(const std::string& path, const World& w)
+{
+	FILE* f = std::fopen(path.c_str(), "w");
+	if (!f) throw Error(path + ": cannot write");
+	std::fprintf(f, "kind,x,y,radius,z0,z1,landmark\n");
+	for (const auto& c : w.cylinders)
+		std::fprintf(
+			f, "%s,%.4f,%.4f,%.4f,%.3f,%.3f,%s\n", kindName(c.kind), c.x, c.y, c.r, c.z0, c.z1,
+			c.landmark >= 0 ? w.site.landmarks[c.landmark].name.c_str() : "");
+	for (std::size_t i = 0; i < w.site.landmarks.size(); ++i)
+		if (!w.landmarkPresent[i])
+		{
+			const auto& lm = w.site.landmarks[i];
+			std::fprintf(f, "missing,%.4f,%.4f,0,0,0,%s\n", lm.x, lm.y, lm.name.c_str());
+		}
+	if (std::fclose(f) != 0) throw Error(path + ": write failed");
+}
+void writeSummaryJson(const std::string& path, const Scenario& sc, std::uint64_t seed, const SimulationSummary& s)
+{
+	// No wall-clock time here: the outputs of a seed are byte-identical.
+	std::ofstream f(path);
+	if (!f) throw Error(path + ": cannot write");
+	char buf[2048];
+	std::snprintf(
+		buf, sizeof(buf),
+		"{\n  \"scenario\": \"%s\",\n  \"seed\": %llu,\n  \"origin\": {\"lat\": %.10f, \"lon\": %.10f, \"height\": %.4f},\n"
+		"  \"frames\": %d,\n  \"frame_rate\": %.6f,\n  \"duration_s\": %.3f,\n  \"path_length_m\": %.3f,\n"
+		"  \"travelled_m\": %.3f,\n  \"corridors\": %d,\n  \"lidar_scans\": %d,\n  \"odometry\": %d,\n"
+		"  \"gps_fixes\": %d,\n  \"gps_outage_frames\": %d,\n  \"camera_frames\": %d,\n"
+		"  \"visible_instances\": %ld,\n  \"detections\": %ld,\n  \"false_positives\": %ld,\n"
+		"  \"confused_detections\": %ld,\n  \"landmarks\": %d,\n  \"landmarks_present\": %d,\n"
+		"  \"landmarks_surveyed\": %d,\n  \"clutter_objects\": %d\n}\n",
+		sc.name.c_str(), static_cast<unsigned long long>(seed), s.groundTruthOrigin.latDeg(), s.groundTruthOrigin.lonDeg(),
+		s.groundTruthOrigin.heightM(), s.frames, sc.frameRate, s.duration, s.pathLength, s.travelled, s.corridors,
+		s.lidarScans, s.odometry, s.gpsFixes, s.gpsOutageFrames, s.cameraFrames, s.visibleInstances, s.detections,
+		s.falsePositives, s.confusedDetections, s.landmarks, s.landmarksPresent, s.surveyed, s.clutter);
+	f << buf;
+	if (!f) throw Error(path + ": write failed");
+}
+}  // namespace
+
+std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream, std::uint64_t index)
+{
+	std::seed_seq seq{
+		static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), static_cast<std::uint32_t>(stream),
+		static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(index >> 32)};
+	std::uint32_t out[2];
+	seq.generate(out, out + 2);
+	return (static_cast<std::uint64_t>(out[0]) << 32) | out[1];
+}
+
+SimulationSummary runSimulation(
+	const Site& site, const Scenario& sc, std::uint64_t seed, const std::string& outDir,
+	const std::function<void(double)>& progress)
+{
+	const auto wallStart = std::chrono::steady_clock::now();
+	SimulationSummary sum;
+	std::error_code ec;
+	fs::create_directories(outDir, ec);
+	if (ec) throw Error(outDir + ": cannot create the output folder: " + ec.message());
+
+	const SerpentinePath path(site, sc.trajectory);
+	std::mt19937_64 worldRng(streamSeed(seed, kWorld));
+	const double clearance = sc.world.pathClearance;
+	const World world = buildWorld(site, sc.world, worldRng, [&](double x, double y, double r) {
+		return path.near(x, y, clearance + r);
+	});
+	const std::vector<TruthSample> truth = simulateMotion(path, sc.trajectory, sc.events, sc.frameRate);
+
+	const LidarSim lidar(world, sc.lidar);
+	const CameraSim camera(world, sc.camera);
+	GpsSim gps(sc.gps, streamSeed(seed, kGps), site);
+	OdometrySim odometry(sc.odometry);
+	std::mt19937_64 odoRng(streamSeed(seed, kOdometry));
+	std::mt19937_64 surveyRng(streamSeed(seed, kSurvey));
+
+	// Survey first: it fixes the frame the ground truth is written in.
+	const auto surveyed = surveyLandmarks(site, sc.survey, surveyRng);
+	writeSurveyGeoJson((fs::path(outDir) / "survey.geojson").string(), site, surveyed);
+	writeWorldCsv((fs::path(outDir) / "world.csv").string(), world);
+	sum.groundTruthOrigin = site.origin;
+
+	const std::string rawlogPath = (fs::path(outDir) / "run.rawlog").string();
+	mrpt::io::CFileGZOutputStream rawlogFile;
+	if (!rawlogFile.open(rawlogPath, sc.output.rawlogCompression)) throw Error(rawlogPath + ": cannot write");
+	auto arch = mrpt::serialization::archiveFrom(rawlogFile);
+	std::unique_ptr<DatasetWriter> dataset;
+	if (sc.output.dataset) dataset = std::make_unique<DatasetWriter>((fs::path(outDir) / "dataset").string(), lidar);
+
+	std::vector<TumPose> gt, noisyGps;
+	for (std::size_t i = 0; i < truth.size(); ++i)
+	{
+		const TruthSample& s = truth[i];
+		const auto stamp = mrpt::Clock::fromDouble(sc.timeOrigin + s.t);
+		const double tumTime = mrpt::Clock::toDouble(stamp);
+		gt.push_back(TumPose::planar(tumTime, s.x, s.y, s.yaw));
+		if (i > 0 && !s.teleported) sum.travelled += std::hypot(s.x - truth[i - 1].x, s.y - truth[i - 1].y);
+
+		std::mt19937_64 lidarRng(streamSeed(seed, kLidar, i));
+		const LidarScan scan = lidar.scan(s, lidarRng);
+		auto scanObs = lidar.toObservation(scan);
+		scanObs->timestamp = stamp;
+		arch << *scanObs;
+		++sum.lidarScans;
+
+		const mrpt::poses::CPose2D odo = odometry.step(s, odoRng);
+		auto odoObs = mrpt::obs::CObservationOdometry::Create();
+		odoObs->sensorLabel = "ODOMETRY";
+		odoObs->timestamp = stamp;
+		odoObs->odometry = odo;
+		arch << *odoObs;
+		++sum.odometry;
+
+		if (auto fix = gps.step(static_cast<int>(i), s, stamp))
+		{
+			arch << *makeGpsObservation(fix->fix);
+			noisyGps.push_back(TumPose::planar(tumTime, fix->east, fix->north, 0.0));
+			++sum.gpsFixes;
+		}
+		else if (sc.gps.enabled && static_cast<int>(i) % sc.gps.every == 0)
+			++sum.gpsOutageFrames;
+
+		CameraFrame frame;
+		const bool cameraFrame = sc.camera.enabled && static_cast<int>(i) % sc.camera.every == 0;
+		if (cameraFrame)
+		{
+			std::mt19937_64 camRng(streamSeed(seed, kCamera, i));
+			frame = camera.render(s, camRng);
+			sum.visibleInstances += frame.visibleInstances;
+			auto camObs = camera.toObservation(frame);
+			camObs->timestamp = stamp;
+			arch << *camObs;
+			++sum.cameraFrames;
+			for (const auto& d : frame.detections)
+			{
+				++sum.detections;
+				if (d.landmark < 0) ++sum.falsePositives;
+				else if (d.cls != d.trueCls)
+					++sum.confusedDetections;
+			}
+		}
+		if (dataset)
+		{
+			double ax, ay;
+			gps.antenna(s, ax, ay);
+			const cv::Mat mask = cameraFrame ? camera.instanceImage(frame) : cv::Mat();
+			DatasetWriter::Frame df;
+			df.index = static_cast<int>(i);
+			df.timestamp = tumTime;
+			df.rtk = site.origin.toGeodetic({ax, ay, sc.gps.z});
+			df.odomX = odo.x();
+			df.odomY = odo.y();
+			df.odomYaw = odo.phi();
+			df.scan = &scan;
+			df.depth = cameraFrame ? &frame.depth : nullptr;
+			df.mask = cameraFrame ? &mask : nullptr;
+			dataset->write(df);
+		}
+		if (progress && (i % 50 == 0 || i + 1 == truth.size())) progress(static_cast<double>(i + 1) / truth.size());
+	}
+	rawlogFile.close();
+
+	const std::vector<std::string> comments{
+		"ground truth of simulated scenario '" + sc.name + "', seed " + std::to_string(seed),
+		"local ENU frame at lat " + std::to_string(site.origin.latDeg()) + " lon " + std::to_string(site.origin.lonDeg())};
+	writeTum((fs::path(outDir) / "ground_truth.tum").string(), gt, comments);
+	writeTum((fs::path(outDir) / "noisy_gps.tum").string(), noisyGps, {"noisy GPS fixes given to the filter, same frame"});
+
+	sum.frames = static_cast<int>(truth.size());
+	sum.landmarks = static_cast<int>(site.landmarks.size());
+	for (bool b : world.landmarkPresent) sum.landmarksPresent += b ? 1 : 0;
+	sum.surveyed = static_cast<int>(surveyed.size());
+	sum.clutter = static_cast<int>(world.cylinders.size()) - sum.landmarksPresent;
+	sum.corridors = path.corridorCount();
+	sum.pathLength = path.length();
+	sum.duration = truth.empty() ? 0 : truth.back().t;
+	writeSummaryJson((fs::path(outDir) / "summary.json").string(), sc, seed, sum);
+	sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+	return sum;
+}
+}  // namespace spf::sim
