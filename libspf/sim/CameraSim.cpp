@@ -22,9 +22,39 @@ std::vector<Circle> allCircles(const World& w)
 	return out;
 }
 
-// The pixel-label carrier: 32 instance bits per pixel.
-using LabelInfo = mrpt::obs::TPixelLabelInfo<4>;
+// The pixel-label carrier holds one bit per detection; at most 32 bits per pixel here.
 constexpr int kMaxLabelBits = 32;
+
+template <unsigned BYTES>
+mrpt::obs::TPixelLabelInfoBase::Ptr fillPixelLabels(const std::vector<Detection>& dets, int rows, int cols)
+{
+	using Info = mrpt::obs::TPixelLabelInfo<BYTES>;
+	auto labels = std::make_shared<Info>();
+	labels->setSize(rows, cols);
+	for (std::size_t k = 0; k < dets.size(); ++k)
+	{
+		const Detection& d = dets[k];
+		labels->setLabelName(static_cast<unsigned>(k), std::string(className(d.cls)));
+		const auto bit = static_cast<typename Info::bitmask_t>(static_cast<typename Info::bitmask_t>(1) << k);
+		for (int r = 0; r < d.box.height; ++r)
+		{
+			const auto* m = d.mask.ptr<std::uint8_t>(r);
+			for (int c = 0; c < d.box.width; ++c)
+				if (m[c]) labels->pixelLabels(d.box.y + r, d.box.x + c) |= bit;
+		}
+	}
+	return labels;
+}
+
+// The smallest bit field that holds the frame's detections: the label matrix is the bulk of a
+// camera observation (a 32-bit field is twice the size of the depth image), and readers go
+// through the virtual TPixelLabelInfoBase interface whatever the width.
+mrpt::obs::TPixelLabelInfoBase::Ptr makePixelLabels(const std::vector<Detection>& dets, int rows, int cols)
+{
+	if (dets.size() <= 8) return fillPixelLabels<1>(dets, rows, cols);
+	if (dets.size() <= 16) return fillPixelLabels<2>(dets, rows, cols);
+	return fillPixelLabels<4>(dets, rows, cols);
+}
 
 double minDepthUnder(const cv::Mat& depth, const cv::Rect& box, const cv::Mat& mask)
 {
@@ -72,6 +102,16 @@ CameraFrame CameraSim::renderTruth(const TruthSample& pose, std::mt19937_64& rng
 	std::normal_distribution<double> n01(0.0, 1.0);
 	std::vector<CircleHit> hits;
 	std::vector<char> filled(m_p.height);
+	// The ground's depth depends on the image row only.
+	std::vector<std::uint16_t> groundMm(m_p.height, 0);
+	if (m_p.ground)
+		for (int v = 0; v < m_p.height; ++v)
+			if (v > m_p.cy)
+			{
+				const double depth = m_p.z * m_p.fy / (v - m_p.cy);
+				if (depth >= m_p.minDepth && depth <= m_p.maxDepth)
+					groundMm[v] = static_cast<std::uint16_t>(std::lround(depth * 1000.0));
+			}
 	for (int u = 0; u < m_p.width; ++u)
 	{
 		// Column u is the vertical plane through the direction (1, a) of the sensor frame.
@@ -102,13 +142,8 @@ CameraFrame CameraSim::renderTruth(const TruthSample& pose, std::mt19937_64& rng
 			}
 		}
 		if (m_p.ground)
-			for (int v = std::max(0, static_cast<int>(std::floor(m_p.cy)) + 1); v < m_p.height; ++v)  // below the horizon
-			{
-				if (filled[v]) continue;
-				const double depth = m_p.z * m_p.fy / (v - m_p.cy);
-				if (depth >= m_p.minDepth && depth <= m_p.maxDepth)
-					f.depth.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(std::lround(depth * 1000.0));
-			}
+			for (int v = 0; v < m_p.height; ++v)
+				if (!filled[v] && groundMm[v]) f.depth.at<std::uint16_t>(v, u) = groundMm[v];
 	}
 	f.detections = trueInstances(f);
 	f.visibleInstances = static_cast<int>(f.detections.size());
@@ -256,21 +291,7 @@ mrpt::obs::CObservation3DRangeScan::Ptr CameraSim::toObservation(const CameraFra
 	obs->cameraParamsIntensity = obs->cameraParams;
 	obs->maxRange = static_cast<float>(m_p.maxDepth);
 	obs->sensorPose = sensorPose();
-	auto labels = std::make_shared<LabelInfo>();
-	labels->setSize(m_p.height, m_p.width);
-	for (std::size_t k = 0; k < f.detections.size(); ++k)
-	{
-		const Detection& d = f.detections[k];
-		labels->setLabelName(static_cast<unsigned>(k), std::string(className(d.cls)));
-		const LabelInfo::bitmask_t bit = static_cast<LabelInfo::bitmask_t>(1) << k;
-		for (int r = 0; r < d.box.height; ++r)
-		{
-			const auto* m = d.mask.ptr<std::uint8_t>(r);
-			for (int c = 0; c < d.box.width; ++c)
-				if (m[c]) labels->pixelLabels(d.box.y + r, d.box.x + c) |= bit;
-		}
-	}
-	obs->pixelLabels = labels;
+	obs->pixelLabels = makePixelLabels(f.detections, m_p.height, m_p.width);
 	return obs;
 }
 

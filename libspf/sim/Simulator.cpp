@@ -2,6 +2,7 @@
 
 #include <mrpt/core/Clock.h>
 #include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/io/CMemoryStream.h>
 #include <mrpt/obs/CObservationOdometry.h>
 #include <mrpt/serialization/CArchive.h>
 
@@ -137,7 +138,16 @@ SimulationSummary runSimulation(
 	const std::string rawlogPath = (fs::path(outDir) / "run.rawlog").string();
 	mrpt::io::CFileGZOutputStream rawlogFile;
 	if (!rawlogFile.open(rawlogPath, sc.output.rawlogCompression)) throw Error(rawlogPath + ": cannot write");
-	auto arch = mrpt::serialization::archiveFrom(rawlogFile);
+	// Observations are serialised into memory and written to the gzip stream in one piece:
+	// MRPT writes images element by element, and per-element gzip writes dominate otherwise.
+	mrpt::io::CMemoryStream buffer;
+	auto memArch = mrpt::serialization::archiveFrom(buffer);
+	const auto writeObs = [&](const mrpt::serialization::CSerializable& obs) {
+		buffer.clear();
+		memArch << obs;
+		const auto n = buffer.getTotalBytesCount();
+		if (rawlogFile.Write(buffer.getRawBufferData(), n) != n) throw Error(rawlogPath + ": write failed");
+	};
 	std::unique_ptr<DatasetWriter> dataset;
 	if (sc.output.dataset) dataset = std::make_unique<DatasetWriter>((fs::path(outDir) / "dataset").string(), lidar);
 
@@ -154,7 +164,7 @@ SimulationSummary runSimulation(
 		const LidarScan scan = lidar.scan(s, lidarRng);
 		auto scanObs = lidar.toObservation(scan);
 		scanObs->timestamp = stamp;
-		arch << *scanObs;
+		writeObs(*scanObs);
 		++sum.lidarScans;
 
 		const mrpt::poses::CPose2D odo = odometry.step(s, odoRng);
@@ -162,12 +172,12 @@ SimulationSummary runSimulation(
 		odoObs->sensorLabel = "ODOMETRY";
 		odoObs->timestamp = stamp;
 		odoObs->odometry = odo;
-		arch << *odoObs;
+		writeObs(*odoObs);
 		++sum.odometry;
 
 		if (auto fix = gps.step(static_cast<int>(i), s, stamp))
 		{
-			arch << *makeGpsObservation(fix->fix);
+			writeObs(*makeGpsObservation(fix->fix));
 			noisyGps.push_back(TumPose::planar(tumTime, fix->east, fix->north, 0.0));
 			++sum.gpsFixes;
 		}
@@ -183,7 +193,7 @@ SimulationSummary runSimulation(
 			sum.visibleInstances += frame.visibleInstances;
 			auto camObs = camera.toObservation(frame);
 			camObs->timestamp = stamp;
-			arch << *camObs;
+			writeObs(*camObs);
 			++sum.cameraFrames;
 			for (const auto& d : frame.detections)
 			{

@@ -1,0 +1,184 @@
+#include <catch2/catch.hpp>
+
+#include <mrpt/maps/CSimplePointsMap.h>
+#include <mrpt/obs/T3DPointsProjectionParams.h>
+
+#include <cmath>
+#include <random>
+
+#include "SimTestWorlds.h"
+#include "libspf/sim/CameraSim.h"
+#include "libspf/sim/World.h"
+
+using namespace spf::sim;
+
+namespace
+{
+struct Scene
+{
+	World world;
+	TruthSample pose;
+	double trunkX = 0, trunkY = 0, radius = 0;
+};
+
+// A robot at (2, -1) heading 100 deg; a trunk `fwd` m ahead and `left` m to its left.
+Scene sceneWithTrunk(double fwd, double left, double diameter, spf::LandmarkClass cls = spf::LandmarkClass::Trunk)
+{
+	Scene s;
+	s.pose.x = 2;
+	s.pose.y = -1;
+	s.pose.yaw = 100 * M_PI / 180;
+	const double c = std::cos(s.pose.yaw), sn = std::sin(s.pose.yaw);
+	s.trunkX = s.pose.x + c * fwd - sn * left;
+	s.trunkY = s.pose.y + sn * fwd + c * left;
+	s.radius = diameter / 2;
+	WorldParams wp;
+	wp.trunkDiameterMin = wp.trunkDiameterMax = diameter;
+	wp.postDiameterMin = wp.postDiameterMax = diameter;
+	std::mt19937_64 rng(1);
+	s.world = buildWorld(test::siteWithLandmarks({{s.trunkX, s.trunkY}}, cls), wp, rng);
+	return s;
+}
+
+CameraParams exactCamera()
+{
+	CameraParams p;
+	p.depthNoiseAt1m = 0;
+	p.missTrunk = p.missPole = p.confusion = p.falsePositives = 0;
+	p.maskMorphPx = 0;
+	p.x = 0.35;
+	p.y = 0.05;	 // off-centre mount: a sign error in y would show
+	p.z = 0.7;
+	return p;
+}
+}  // namespace
+
+TEST_CASE("CameraSim: a trunk's mask and minimum depth project back to its position (pinhole)", "[sim]")
+{
+	for (const auto& [fwd, left] : {std::pair{3.0, 0.6}, std::pair{2.0, -0.9}, std::pair{5.5, 1.3}})
+	{
+		const Scene s = sceneWithTrunk(fwd, left, 0.08);
+		const CameraParams cp = exactCamera();
+		const CameraSim cam(s.world, cp);
+		std::mt19937_64 rng(5);
+		const CameraFrame f = cam.render(s.pose, rng);
+		REQUIRE(f.detections.size() == 1);
+		const Detection& d = f.detections.front();
+		CHECK(d.cls == spf::LandmarkClass::Trunk);
+		CHECK(d.landmark == 0);
+		// The paper's BEV projection: min depth under the mask, bearing of the mask centroid.
+		double sumU = 0;
+		int n = 0;
+		for (int r = 0; r < d.box.height; ++r)
+			for (int c = 0; c < d.box.width; ++c)
+				if (d.mask.at<std::uint8_t>(r, c)) sumU += d.box.x + c, ++n;
+		REQUIRE(n > 100);
+		const double u = sumU / n;
+		const double depth = d.minDepth;
+		// Camera frame (MRPT: x forward, y left): x = depth, y = (cx - u) depth / fx.
+		const double camFwd = depth, camLeft = (cp.cx - u) * depth / cp.fx;
+		// Robot frame, then the world.
+		const double rf = cp.x + camFwd, rl = cp.y + camLeft;
+		const double c = std::cos(s.pose.yaw), sn = std::sin(s.pose.yaw);
+		const double px = s.pose.x + c * rf - sn * rl, py = s.pose.y + sn * rf + c * rl;
+		// The minimum depth is the depth of the trunk's front (closest to the image plane), so the
+		// centre is at depth d_min + r on the ray through the mask centroid.
+		const double cDepth = depth + s.radius;
+		const double crf = cp.x + cDepth, crl = cp.y + (cp.cx - u) * cDepth / cp.fx;
+		const double cxw = s.pose.x + c * crf - sn * crl, cyw = s.pose.y + sn * crf + c * crl;
+		INFO("trunk at fwd " << fwd << " left " << left);
+		CHECK(std::hypot(cxw - s.trunkX, cyw - s.trunkY) < 0.02);
+		// The paper's BEV point (depth d_min on the centroid ray) lies on the trunk's front side:
+		// within r + 2 cm of the centre, and nearer to the camera than the centre.
+		const double camX = s.pose.x + c * cp.x - sn * cp.y, camY = s.pose.y + sn * cp.x + c * cp.y;
+		const double dist = std::hypot(s.trunkX - camX, s.trunkY - camY);
+		CHECK(std::hypot(px - s.trunkX, py - s.trunkY) < s.radius + 0.02);
+		CHECK(std::hypot(px - camX, py - camY) < dist);
+		CHECK(dist > depth);
+
+		// MRPT's own unprojection of the min-depth pixel, with the observation's sensorPose,
+		// lands on the trunk's surface: the observation's conventions are MRPT's.
+		const auto obs = cam.toObservation(f);
+		REQUIRE(obs->hasPixelLabels());
+		CHECK(obs->pixelLabels->getLabelName(0) == "trunk");
+		mrpt::maps::CSimplePointsMap pts;
+		mrpt::obs::T3DPointsProjectionParams pp;
+		pp.takeIntoAccountSensorPoseOnRobot = true;
+		obs->unprojectInto(pts, pp);
+		double best = 1e9;
+		int labelled = 0;
+		for (int r = 0; r < cp.height; ++r)
+			for (int col = 0; col < cp.width; ++col)
+				if (obs->pixelLabels->checkLabel(r, col, 0)) ++labelled;
+		CHECK(labelled == n);
+		for (std::size_t i = 0; i < pts.size(); ++i)
+		{
+			float x, y, z;
+			pts.getPoint(i, x, y, z);
+			if (z < 0.05) continue;	 // ground points
+			const double wx = s.pose.x + c * x - sn * y, wy = s.pose.y + sn * x + c * y;
+			best = std::min(best, std::abs(std::hypot(wx - s.trunkX, wy - s.trunkY) - s.radius));
+			CHECK(std::abs(std::hypot(wx - s.trunkX, wy - s.trunkY) - s.radius) < 0.01);
+		}
+		CHECK(best < 0.005);
+	}
+}
+
+TEST_CASE("CameraSim: trunks are as tall as they are, the ground is below the horizon", "[sim]")
+{
+	const Scene s = sceneWithTrunk(3.0, 0.0, 0.1, spf::LandmarkClass::Pole);
+	CameraParams cp = exactCamera();
+	cp.y = 0;
+	const CameraSim cam(s.world, cp);
+	std::mt19937_64 rng(1);
+	const CameraFrame f = cam.render(s.pose, rng);
+	REQUIRE(f.detections.size() == 1);
+	const Detection& d = f.detections.front();
+	CHECK(d.cls == spf::LandmarkClass::Pole);
+	const double z1 = s.world.cylinders[0].z1;
+	const double depth = d.minDepth;
+	// Top row of the mask: where the ray reaches the top of the pole.
+	const double vTop = cp.cy - (z1 - cp.z) * cp.fy / depth;
+	CHECK(std::abs(d.box.y - vTop) <= 2.0);
+	// Bottom of the mask: the ground line of the pole's front.
+	const double vBottom = cp.cy + cp.z * cp.fy / depth;
+	CHECK(std::abs(d.box.y + d.box.height - 1 - std::min<double>(vBottom, cp.height - 1)) <= 2.0);
+	// Above the horizon and beside the pole there is nothing: depth 0; below, the ground.
+	CHECK(f.depth.at<std::uint16_t>(10, 5) == 0);
+	const int v = cp.height - 1;
+	const double groundDepth = cp.z * cp.fy / (v - cp.cy);
+	CHECK(f.depth.at<std::uint16_t>(v, 5) == static_cast<std::uint16_t>(std::lround(groundDepth * 1000)));
+}
+
+TEST_CASE("CameraSim: detector error rates follow their configuration", "[sim]")
+{
+	// A row of 40 trunks beside the robot's line of sight.
+	std::vector<std::pair<double, double>> row;
+	for (int k = 0; k < 40; ++k) row.emplace_back(1.2, 1.0 + 0.2 * k);
+	WorldParams wp;
+	std::mt19937_64 wrng(2);
+	const World w = buildWorld(test::siteWithLandmarks(row), wp, wrng);
+	CameraParams cp = exactCamera();
+	cp.maxInstances = 32;
+	cp.missTrunk = 0.4;
+	cp.confusion = 0.1;
+	const CameraSim cam(w, cp);
+	TruthSample pose;
+	pose.yaw = M_PI / 2;  // looking along +y, the row 1.2 m to the right
+	long visible = 0, detected = 0, confused = 0;
+	for (int k = 0; k < 300; ++k)
+	{
+		std::mt19937_64 rng(100 + k);
+		const CameraFrame f = cam.render(pose, rng);
+		visible += f.visibleInstances;
+		for (const auto& d : f.detections)
+		{
+			REQUIRE(d.landmark >= 0);
+			++detected;
+			if (d.cls != d.trueCls) ++confused;
+		}
+	}
+	REQUIRE(visible > 2000);
+	CHECK(1.0 - static_cast<double>(detected) / visible == Approx(0.4).margin(0.03));
+	CHECK(static_cast<double>(confused) / detected == Approx(0.1).margin(0.02));
+}

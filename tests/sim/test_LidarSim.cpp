@@ -1,0 +1,108 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "SimTestWorlds.h"
+#include "libspf/sim/LidarSim.h"
+#include "libspf/sim/World.h"
+
+using namespace spf::sim;
+
+namespace
+{
+World worldOf(const Site& site, double trunkDiameter)
+{
+	WorldParams wp;
+	wp.trunkDiameterMin = wp.trunkDiameterMax = trunkDiameter;
+	std::mt19937_64 rng(1);
+	return buildWorld(site, wp, rng);
+}
+}  // namespace
+
+TEST_CASE("LidarSim: a beam towards a known trunk returns the range to its surface", "[sim]")
+{
+	// Trunk 4 m ahead and 1 m to the left of a robot at (1, 2) heading 30 deg.
+	const double yaw = M_PI / 6;
+	const double fx = 4.0, fy = 1.0;
+	const double tx = 1 + std::cos(yaw) * fx - std::sin(yaw) * fy, ty = 2 + std::sin(yaw) * fx + std::cos(yaw) * fy;
+	const World w = worldOf(test::siteWithLandmarks({{tx, ty}}), 0.08);
+	LidarParams lp;
+	lp.rangeSigma = 0;
+	lp.dropout = 0;
+	lp.x = 0.2;	 // mounted 20 cm forward of the base
+	const LidarSim lidar(w, lp);
+	TruthSample pose;
+	pose.x = 1;
+	pose.y = 2;
+	pose.yaw = yaw;
+	// The beam nearest to the trunk's bearing from the sensor.
+	const double bearing = std::atan2(fy, fx - lp.x);
+	int best = 0;
+	for (int i = 0; i < lp.beams; ++i)
+		if (std::abs(lidar.beamAngles()[i] - bearing) < std::abs(lidar.beamAngles()[best] - bearing)) best = i;
+	const double beamErr = lidar.beamAngles()[best] - bearing;
+	// Exact expected range along that beam: entry into the 4 cm-radius circle.
+	const double d = std::hypot(fx - lp.x, fy);
+	const double off = d * std::sin(beamErr);
+	const double expected = d * std::cos(beamErr) - std::sqrt(0.04 * 0.04 - off * off);
+	std::mt19937_64 rng(3);
+	const LidarScan scan = lidar.scan(pose, rng);
+	REQUIRE(scan.valid[best]);
+	CHECK(scan.ranges[best] == Approx(expected).margin(1e-5));
+	CHECK(std::abs(scan.ranges[best] - (d - 0.04)) < 0.002);
+	// Every other beam sees nothing: no return, flagged invalid at max range.
+	int valid = 0;
+	for (int i = 0; i < lp.beams; ++i) valid += scan.valid[i];
+	CHECK(valid >= 1);
+	CHECK(valid <= 4);	// an 8 cm trunk at 4.1 m subtends 3.4 beam spacings (0.0058 rad)
+	for (int i = 0; i < lp.beams; ++i)
+		if (!scan.valid[i]) CHECK(scan.ranges[i] == Approx(lp.maxRange));
+
+	// The MRPT observation carries the same ranges, beam angles and mounting.
+	const auto obs = lidar.toObservation(scan);
+	CHECK(obs->getScanSize() == 1083u);
+	CHECK(obs->sensorLabel == "LIDAR");
+	CHECK(obs->getScanAngle(best) == Approx(lidar.beamAngles()[best]).margin(1e-5));
+	CHECK(obs->getScanRange(best) == Approx(expected).margin(1e-5));
+	CHECK(obs->sensorPose.x() == Approx(0.2));
+}
+
+TEST_CASE("LidarSim: range noise and dropouts follow their configuration", "[sim]")
+{
+	// A ring of trunks around the robot so that every beam has a target.
+	std::vector<std::pair<double, double>> ring;
+	for (int k = 0; k < 720; ++k) ring.emplace_back(3 * std::cos(k * M_PI / 360), 3 * std::sin(k * M_PI / 360));
+	const World w = worldOf(test::siteWithLandmarks(ring), 0.03);
+	LidarParams exact;
+	exact.rangeSigma = 0;
+	exact.dropout = 0;
+	LidarParams noisy;
+	noisy.rangeSigma = 0.02;
+	noisy.dropout = 0.1;
+	const LidarSim a(w, exact), b(w, noisy);
+	TruthSample pose;
+	double sum2 = 0;
+	long n = 0, dropped = 0, total = 0;
+	for (int f = 0; f < 20; ++f)
+	{
+		std::mt19937_64 ra(f), rb(f);
+		const LidarScan sa = a.scan(pose, ra), sb = b.scan(pose, rb);
+		for (std::size_t i = 0; i < sa.ranges.size(); ++i)
+		{
+			if (!sa.valid[i]) continue;
+			++total;
+			if (!sb.valid[i])
+			{
+				++dropped;
+				continue;
+			}
+			const double e = sb.ranges[i] - sa.ranges[i];
+			sum2 += e * e;
+			++n;
+		}
+	}
+	REQUIRE(total > 15000);
+	CHECK(std::sqrt(sum2 / n) == Approx(0.02).epsilon(0.05));
+	CHECK(static_cast<double>(dropped) / total == Approx(0.1).margin(0.01));
+}

@@ -1,0 +1,169 @@
+#include <catch2/catch.hpp>
+
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservation3DRangeScan.h>
+#include <mrpt/obs/CObservationGPS.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CRawlog.h>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+
+#include "libspf/io/TumTrajectory.h"
+#include "libspf/obs/GpsFix.h"
+
+namespace fs = std::filesystem;
+
+namespace
+{
+std::string readFile(const fs::path& p)
+{
+	std::ifstream in(p, std::ios::binary);
+	return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+int runCli(const std::string& args, const std::string& log)
+{
+	const std::string cmd = std::string(SPF_CLI) + " " + args + " > " + log + " 2>&1";
+	return std::system(cmd.c_str());
+}
+
+fs::path simulateSmall(const std::string& name, int seed, const std::string& extra = "")
+{
+	const fs::path out = fs::path(SPF_BINARY_DIR) / "test-sim" / name;
+	fs::remove_all(out);
+	fs::create_directories(out.parent_path());
+	const std::string scenario = std::string(SPF_SOURCE_DIR) + "/cfg/sim/small.yaml";
+	const int rc = runCli(
+		"simulate --scenario " + scenario + " -o " + out.string() + " --seed " + std::to_string(seed) + " " + extra,
+		(out.string() + ".log"));
+	INFO(readFile(out.string() + ".log"));
+	REQUIRE(rc == 0);
+	return out;
+}
+
+std::vector<mrpt::obs::CObservation::Ptr> readRawlog(const std::string& path)
+{
+	mrpt::io::CFileGZInputStream in(path);
+	auto arch = mrpt::serialization::archiveFrom(in);
+	std::vector<mrpt::obs::CObservation::Ptr> out;
+	mrpt::obs::CActionCollection::Ptr actions;
+	mrpt::obs::CSensoryFrame::Ptr sf;
+	mrpt::obs::CObservation::Ptr obs;
+	std::size_t entry = 0;
+	while (mrpt::obs::CRawlog::getActionObservationPairOrObservation(arch, actions, sf, obs, entry))
+	{
+		if (obs) out.push_back(obs);
+		obs.reset();
+	}
+	return out;
+}
+}  // namespace
+
+TEST_CASE("spf simulate: byte-identical outputs for a seed, different for another", "[sim]")
+{
+	const fs::path a = simulateSmall("det-a", 7, "--dataset");
+	const fs::path b = simulateSmall("det-b", 7, "--dataset");
+	const fs::path c = simulateSmall("det-c", 8);
+	int compared = 0;
+	for (const auto& entry : fs::recursive_directory_iterator(a))
+	{
+		if (!entry.is_regular_file()) continue;
+		const fs::path rel = fs::relative(entry.path(), a);
+		INFO(rel.string());
+		REQUIRE(fs::exists(b / rel));
+		CHECK(readFile(entry.path()) == readFile(b / rel));
+		++compared;
+	}
+	CHECK(compared > 100);	// rawlog, TUMs, survey, summary and the dataset files
+	CHECK(readFile(a / "run.rawlog") != readFile(c / "run.rawlog"));
+	// Same motion for any seed (the seed is only named in a comment line).
+	const auto ga = spf::readTum((a / "ground_truth.tum").string()), gc = spf::readTum((c / "ground_truth.tum").string());
+	REQUIRE(ga.size() == gc.size());
+	for (std::size_t i = 0; i < ga.size(); ++i) CHECK((ga[i].x == gc[i].x && ga[i].y == gc[i].y && ga[i].t == gc[i].t));
+	CHECK(readFile(a / "survey.geojson") != readFile(c / "survey.geojson"));	 // survey noise
+}
+
+TEST_CASE("spf simulate: the rawlog reads back with MRPT's reader, frame by frame", "[sim]")
+{
+	const fs::path out = simulateSmall("readback", 3);
+	const auto obs = readRawlog((out / "run.rawlog").string());
+	const auto gt = spf::readTum((out / "ground_truth.tum").string());
+	REQUIRE(!gt.empty());
+	std::map<std::string, int> counts;
+	std::map<double, int> perStamp;
+	int labelled = 0;
+	for (const auto& o : obs)
+	{
+		counts[o->sensorLabel]++;
+		REQUIRE(o->timestamp != INVALID_TIMESTAMP);
+		perStamp[mrpt::Clock::toDouble(o->timestamp)]++;
+		if (auto scan = std::dynamic_pointer_cast<mrpt::obs::CObservation2DRangeScan>(o))
+		{
+			CHECK(o->sensorLabel == "LIDAR");
+			CHECK(scan->getScanSize() == 1083u);
+		}
+		else if (auto cam = std::dynamic_pointer_cast<mrpt::obs::CObservation3DRangeScan>(o))
+		{
+			CHECK(o->sensorLabel == "CAMERA");
+			REQUIRE(cam->hasRangeImage);
+			CHECK(cam->rangeImage.cols() == 848);
+			CHECK(cam->rangeImage.rows() == 480);
+			CHECK(cam->cameraParams.fx() == Approx(419.92));
+			REQUIRE(cam->hasPixelLabels());
+			for (const auto& [bit, name] : cam->pixelLabels->pixelLabelNames)
+			{
+				CHECK((name == "trunk" || name == "pole"));
+				++labelled;
+			}
+		}
+		else if (auto gps = std::dynamic_pointer_cast<mrpt::obs::CObservationGPS>(o))
+		{
+			CHECK(o->sensorLabel == "GPS");
+			const auto fix = spf::readGpsFix(*gps, 1.0);
+			REQUIRE(fix);
+			CHECK(fix->sigma_m > 0);
+		}
+		else
+			CHECK(std::dynamic_pointer_cast<mrpt::obs::CObservationOdometry>(o) != nullptr);
+	}
+	CHECK(counts["LIDAR"] == static_cast<int>(gt.size()));
+	CHECK(counts["ODOMETRY"] == static_cast<int>(gt.size()));
+	CHECK(counts["GPS"] == static_cast<int>(gt.size()));
+	CHECK(counts["CAMERA"] == static_cast<int>((gt.size() + 1) / 2));  // every 2nd frame
+	CHECK(labelled > 0);
+	// Every observation's timestamp is a ground-truth timestamp.
+	// (TUM files hold microseconds.)
+	REQUIRE(perStamp.size() == gt.size());
+	auto it = perStamp.begin();
+	for (const auto& p : gt) CHECK(std::abs((it++)->first - p.t) < 2e-6);
+}
+
+TEST_CASE("spf simulate: bad scenarios are clear errors", "[sim]")
+{
+	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test-sim" / "bad";
+	fs::create_directories(dir);
+	const std::string layout = std::string(SPF_SOURCE_DIR) + "/cfg/sim/layout-small.yaml";
+	auto expectError = [&](const std::string& yaml, const std::string& needle) {
+		std::ofstream(dir / "s.yaml") << yaml;
+		const std::string log = (dir / "log.txt").string();
+		const int rc = runCli(
+			"simulate --layout " + layout + " --scenario " + (dir / "s.yaml").string() + " -o " + (dir / "out").string(), log);
+		const std::string text = readFile(log);
+		INFO(text);
+		CHECK(rc != 0);
+		CHECK(text.find(needle) != std::string::npos);
+	};
+	expectError("lidar: {beams: 1083, bemas: 3}\n", "unknown key 'bemas'");
+	expectError("camera: {detection: {miss: 1.5}}\n", "detection probabilities");
+	expectError("events: [{type: teleport, at: 3}]\n", "unknown event type 'teleport'");
+	expectError("gps: {model: 'iid:abc'}\n", "gps");
+	expectError("frame_rate: [1, 2]\n", "'frame_rate' must be a number");
+	expectError("world: {foliage_per_m: 5\n", "malformed YAML");
+}
