@@ -3,6 +3,7 @@
 #include <mrpt/core/initializer.h>
 #include <mrpt/rtti/CObject.h>
 
+#include "libspf/map/CSemanticWallMap.h"
 #include "libspf/obs/CObservationSemanticScan.h"
 
 // Every serializable class of the library is registered here, in the library's single
@@ -17,6 +18,7 @@ void registerClassesOnce()
 	using mrpt::rtti::registerClass;
 	// registerClass(CLASS_ID(spf::CSomething)); -- one line per serializable class
 	registerClass(CLASS_ID(spf::CObservationSemanticScan));
+	registerClass(CLASS_ID(spf::CSemanticWallMap));
 }
 }  // namespace
 

@@ -1,0 +1,338 @@
+#include "libspf/map/CSemanticWallMap.h"
+
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/opengl/CPointCloud.h>
+#include <mrpt/opengl/CSetOfLines.h>
+#include <mrpt/opengl/CSetOfObjects.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "libspf/core/Error.h"
+#include "libspf/map/SurveyMapBuilder.h"
+
+IMPLEMENTS_SERIALIZABLE(CSemanticWallMap, mrpt::maps::CMetricMap, spf)
+MAP_DEFINITION_REGISTER("spf::CSemanticWallMap,semanticWalls", spf::CSemanticWallMap)
+
+namespace spf
+{
+namespace
+{
+// Counts beyond these in a map file mean the file is corrupt (the Riseholme map has 160
+// landmarks; a 100 ha vineyard about a million).
+constexpr std::uint32_t kMaxRecords = 50'000'000;
+
+std::uint32_t readCount(mrpt::serialization::CArchive& in, const char* what)
+{
+	const auto n = in.ReadAs<std::uint32_t>();
+	if (n > kMaxRecords)
+		throw Error(std::string("semantic wall map: corrupt ") + what + " count " + std::to_string(n));
+	return n;
+}
+
+LandmarkClass readClass(mrpt::serialization::CArchive& in, const char* what, std::size_t i)
+{
+	const auto c = in.ReadAs<std::uint8_t>();
+	if (c >= kNumClasses)
+		throw Error(std::string("semantic wall map: ") + what + " " + std::to_string(i) +
+					" has unknown class " + std::to_string(int(c)));
+	return static_cast<LandmarkClass>(c);
+}
+
+void writeOptions(mrpt::serialization::CArchive& out, const TSemanticLikelihoodOptions& o)
+{
+	out << o.sigma_obs << o.lambda_h << o.lambda_m << o.max_range << o.weight_pole
+		<< o.weight_trunk << o.weight_background << o.use_background << o.use_gps << o.gps_sigma
+		<< o.alpha_K << o.alpha_min << o.alpha_max << o.adaptive_alpha << o.static_alpha;
+}
+
+void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& o)
+{
+	in >> o.sigma_obs >> o.lambda_h >> o.lambda_m >> o.max_range >> o.weight_pole >>
+		o.weight_trunk >> o.weight_background >> o.use_background >> o.use_gps >> o.gps_sigma >>
+		o.alpha_K >> o.alpha_min >> o.alpha_max >> o.adaptive_alpha >> o.static_alpha;
+	o.validate();
+}
+
+std::string resolve(const std::string& path, const std::string& baseDir)
+{
+	if (path.empty() || baseDir.empty() || std::filesystem::path(path).is_absolute()) return path;
+	return (std::filesystem::path(baseDir) / path).string();
+}
+}  // namespace
+
+CSemanticWallMap::CSemanticWallMap(MapGeometry geometry) { setGeometry(std::move(geometry)); }
+
+void CSemanticWallMap::setGeometry(MapGeometry geometry)
+{
+	WallIndex index(geometry.walls);  // may throw: leave the map unchanged then
+	m_geometry = std::move(geometry);
+	m_index = std::move(index);
+}
+
+double CSemanticWallMap::evaluate(
+	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+	LikelihoodBreakdown* breakdown) const
+{
+	return semanticLogLikelihood(
+		m_index, likelihoodOptions, m_geometry.origin, obs, robotPose, breakdown);
+}
+
+// ---------------------------------------------------------------- CMetricMap
+
+void CSemanticWallMap::internal_clear() { setGeometry(MapGeometry{}); }
+
+bool CSemanticWallMap::internal_insertObservation(
+	const mrpt::obs::CObservation&, const std::optional<const mrpt::poses::CPose3D>&)
+{
+	return false;
+}
+
+double CSemanticWallMap::internal_computeObservationLikelihood(
+	const mrpt::obs::CObservation& obs, const mrpt::poses::CPose3D& takenFrom) const
+{
+	const auto* scan = dynamic_cast<const CObservationSemanticScan*>(&obs);
+	if (!scan) return 0.0;
+	return evaluate(*scan, mrpt::poses::CPose2D(takenFrom));
+}
+
+bool CSemanticWallMap::internal_canComputeObservationLikelihood(
+	const mrpt::obs::CObservation& obs) const
+{
+	return dynamic_cast<const CObservationSemanticScan*>(&obs) != nullptr;
+}
+
+bool CSemanticWallMap::isEmpty() const
+{
+	return m_geometry.walls.empty() && m_geometry.landmarks.empty();
+}
+
+void CSemanticWallMap::saveMetricMapRepresentationToFile(const std::string& prefix) const
+{
+	auto open = [](const std::string& path) {
+		std::ofstream f(path);
+		if (!f) throw Error(path + ": cannot open for writing");
+		f << std::setprecision(10);
+		return f;
+	};
+	const std::string wallsPath = prefix + "_walls.csv", landmarksPath = prefix + "_landmarks.csv";
+	std::ofstream w = open(wallsPath);
+	w << "x0,y0,x1,y1,class,row\n";
+	for (const Wall& s : m_geometry.walls)
+		w << s.x0 << ',' << s.y0 << ',' << s.x1 << ',' << s.y1 << ',' << spf::className(s.cls) << ','
+		  << m_geometry.rowNames.at(std::size_t(s.row)) << '\n';
+	std::ofstream l = open(landmarksPath);
+	l << "x,y,class,row,id\n";
+	for (const Landmark& m : m_geometry.landmarks)
+		l << m.x << ',' << m.y << ',' << spf::className(m.cls) << ','
+		  << m_geometry.rowNames.at(std::size_t(m.row)) << ',' << m.id << '\n';
+	if (!w.flush() || !l.flush()) throw Error(prefix + "_*.csv: write failed");
+}
+
+void CSemanticWallMap::getVisualizationInto(mrpt::opengl::CSetOfObjects& o) const
+{
+	if (!genericMapParams.enableSaveAs3DObject) return;
+	auto lines = [&](LandmarkClass c, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+		auto set = mrpt::opengl::CSetOfLines::Create();
+		set->setName(std::string("walls_") + std::string(spf::className(c)));
+		set->setColor_u8(r, g, b);
+		set->setLineWidth(3.0f);
+		for (const Wall& w : m_geometry.walls)
+			if (w.cls == c) set->appendLine(w.x0, w.y0, 0.0, w.x1, w.y1, 0.0);
+		o.insert(set);
+	};
+	lines(LandmarkClass::Pole, 220, 30, 30);
+	lines(LandmarkClass::Trunk, 140, 90, 40);
+	auto points = mrpt::opengl::CPointCloud::Create();
+	points->setName("landmarks");
+	points->setColor_u8(20, 20, 20);
+	points->setPointSize(6.0f);
+	for (const Landmark& m : m_geometry.landmarks)
+		points->insertPoint(float(m.x), float(m.y), 0.0f);
+	o.insert(points);
+}
+
+std::string CSemanticWallMap::asString() const
+{
+	std::size_t lm[kNumClasses] = {}, walls[kNumClasses] = {};
+	for (const Landmark& m : m_geometry.landmarks) ++lm[classIndex(m.cls)];
+	for (const Wall& w : m_geometry.walls) ++walls[classIndex(w.cls)];
+	std::ostringstream s;
+	s << std::setprecision(10) << "CSemanticWallMap: " << m_geometry.rowNames.size() << " rows, "
+	  << m_geometry.landmarks.size() << " landmarks (" << lm[classIndex(LandmarkClass::Trunk)]
+	  << " trunks, " << lm[classIndex(LandmarkClass::Pole)] << " poles), "
+	  << m_geometry.walls.size() << " walls (" << walls[classIndex(LandmarkClass::Trunk)]
+	  << " trunk, " << walls[classIndex(LandmarkClass::Pole)] << " pole), origin lat "
+	  << m_geometry.origin.latDeg() << " lon " << m_geometry.origin.lonDeg() << " h "
+	  << m_geometry.origin.heightM();
+	return s.str();
+}
+
+// ---------------------------------------------------------------- serialization
+
+uint8_t CSemanticWallMap::serializeGetVersion() const { return 0; }
+
+void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
+{
+	const MapGeometry& g = m_geometry;
+	out << genericMapParams;
+	out << g.origin.latDeg() << g.origin.lonDeg() << g.origin.heightM();
+	out.WriteAs<std::uint32_t>(g.rowNames.size());
+	for (const std::string& r : g.rowNames) out << r;
+	out.WriteAs<std::uint32_t>(g.landmarks.size());
+	for (const Landmark& m : g.landmarks)
+	{
+		out << m.x << m.y;
+		out.WriteAs<std::uint8_t>(classIndex(m.cls));
+		out.WriteAs<std::int32_t>(m.row);
+		out << m.id;
+	}
+	out.WriteAs<std::uint32_t>(g.walls.size());
+	for (const Wall& w : g.walls)
+	{
+		out << w.x0 << w.y0 << w.x1 << w.y1;
+		out.WriteAs<std::uint8_t>(classIndex(w.cls));
+		out.WriteAs<std::int32_t>(w.row);
+	}
+	writeOptions(out, likelihoodOptions);
+}
+
+void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t version)
+{
+	switch (version)
+	{
+		case 0:
+		{
+			MapGeometry g;
+			in >> genericMapParams;
+			double lat = 0, lon = 0, h = 0;
+			in >> lat >> lon >> h;
+			g.origin = GeoOrigin(lat, lon, h);
+			g.rowNames.resize(readCount(in, "row"));
+			for (std::string& r : g.rowNames) in >> r;
+			auto checkRow = [&](int row, const char* what, std::size_t i) {
+				if (row < 0 || std::size_t(row) >= g.rowNames.size())
+					throw Error(std::string("semantic wall map: ") + what + " " + std::to_string(i) +
+								" has row " + std::to_string(row) + " of " +
+								std::to_string(g.rowNames.size()));
+			};
+			g.landmarks.resize(readCount(in, "landmark"));
+			for (std::size_t i = 0; i < g.landmarks.size(); ++i)
+			{
+				Landmark& m = g.landmarks[i];
+				in >> m.x >> m.y;
+				m.cls = readClass(in, "landmark", i);
+				m.row = in.ReadAs<std::int32_t>();
+				checkRow(m.row, "landmark", i);
+				in >> m.id;
+			}
+			g.walls.resize(readCount(in, "wall"));
+			for (std::size_t i = 0; i < g.walls.size(); ++i)
+			{
+				Wall& w = g.walls[i];
+				in >> w.x0 >> w.y0 >> w.x1 >> w.y1;
+				w.cls = readClass(in, "wall", i);
+				w.row = in.ReadAs<std::int32_t>();
+				checkRow(w.row, "wall", i);
+			}
+			TSemanticLikelihoodOptions opts;
+			readOptions(in, opts);
+			setGeometry(std::move(g));
+			likelihoodOptions = opts;
+			break;
+		}
+		default: MRPT_THROW_UNKNOWN_SERIALIZATION_VERSION(version);
+	}
+}
+
+void CSemanticWallMap::saveToFile(const std::string& path) const
+{
+	mrpt::io::CFileGZOutputStream f;
+	if (!f.open(path)) throw Error(path + ": cannot open for writing");
+	try
+	{
+		auto arch = mrpt::serialization::archiveFrom(f);
+		arch << *this;
+	}
+	catch (const std::exception& e)
+	{
+		throw Error(path + ": writing the map failed: " + e.what());
+	}
+	f.close();
+}
+
+CSemanticWallMap::Ptr CSemanticWallMap::loadFromFile(const std::string& path)
+{
+	mrpt::io::CFileGZInputStream f;
+	if (!std::filesystem::is_regular_file(path) || !f.open(path))
+		throw Error(path + ": cannot open the map file");
+	mrpt::serialization::CSerializable::Ptr obj;
+	try
+	{
+		auto arch = mrpt::serialization::archiveFrom(f);
+		obj = arch.ReadObject();
+	}
+	catch (const std::exception& e)
+	{
+		throw Error(path + ": not a readable semantic wall map: " + e.what());
+	}
+	auto map = std::dynamic_pointer_cast<CSemanticWallMap>(obj);
+	if (!map)
+		throw Error(path + ": not a semantic wall map (the file holds a " +
+					(obj ? std::string(obj->GetRuntimeClass()->className) : "null object") + ")");
+	return map;
+}
+
+// ---------------------------------------------------------------- ini map definition
+
+CSemanticWallMap::TMapDefinition::TMapDefinition() = default;
+
+void CSemanticWallMap::TMapDefinition::loadFromConfigFile_map_specific(
+	const mrpt::config::CConfigFileBase& source, const std::string& sectionNamePrefix)
+{
+	const std::string creation = sectionNamePrefix + "_creationOpts";
+	MRPT_LOAD_CONFIG_VAR(map_file, string, source, creation);
+	MRPT_LOAD_CONFIG_VAR(survey_file, string, source, creation);
+	MRPT_LOAD_CONFIG_VAR(survey_config, string, source, creation);
+	if (const auto* file = dynamic_cast<const mrpt::config::CConfigFile*>(&source))
+		baseDirectory = std::filesystem::path(file->getAssociatedFile()).parent_path().string();
+	likelihoodOpts.loadFromConfigFile(source, sectionNamePrefix + "_likelihoodOpts");
+}
+
+void CSemanticWallMap::TMapDefinition::dumpToTextStream_map_specific(std::ostream& out) const
+{
+	out << "map_file      = " << map_file << "\n"
+		<< "survey_file   = " << survey_file << "\n"
+		<< "survey_config = " << survey_config << "\n";
+	likelihoodOpts.dumpToTextStream(out);
+}
+
+mrpt::maps::CMetricMap* CSemanticWallMap::internal_CreateFromMapDefinition(
+	const mrpt::maps::TMetricMapInitializer& initializer)
+{
+	const auto& def = dynamic_cast<const CSemanticWallMap::TMapDefinition&>(initializer);
+	const std::string mapFile = resolve(def.map_file, def.baseDirectory);
+	const std::string surveyFile = resolve(def.survey_file, def.baseDirectory);
+	if (mapFile.empty() == surveyFile.empty())
+		throw Error(
+			"semanticWalls map definition: give exactly one of map_file and survey_file in "
+			"its _creationOpts section");
+	auto map = std::make_unique<CSemanticWallMap>();
+	if (!mapFile.empty())
+		map->setGeometry(loadFromFile(mapFile)->geometry());
+	else
+	{
+		const std::string configFile = resolve(def.survey_config, def.baseDirectory);
+		const SurveyConfig config = configFile.empty() ? SurveyConfig{} : loadSurveyConfig(configFile);
+		map->setGeometry(buildMapFromSurvey(surveyFile, config));
+	}
+	map->likelihoodOptions = def.likelihoodOpts;
+	map->genericMapParams = def.genericMapParams;
+	return map.release();  // MRPT's factory takes ownership of a raw pointer
+}
+}  // namespace spf

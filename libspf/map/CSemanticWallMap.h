@@ -1,0 +1,80 @@
+#pragma once
+// The semantic wall map as an MRPT metric map: the filter (ours or the stock
+// pf-localization app) asks it for the likelihood of each CObservationSemanticScan.
+// File format and ini keys: docs/map-format.md; the likelihood: docs/likelihood.md.
+
+#include <mrpt/maps/CMetricMap.h>
+#include <mrpt/poses/CPose2D.h>
+
+#include <string>
+
+#include "libspf/likelihood/SemanticLikelihood.h"
+#include "libspf/map/MapGeometry.h"
+#include "libspf/map/WallIndex.h"
+
+namespace spf
+{
+class CSemanticWallMap : public mrpt::maps::CMetricMap
+{
+	DEFINE_SERIALIZABLE(CSemanticWallMap, spf)
+
+   public:
+	CSemanticWallMap() = default;
+	explicit CSemanticWallMap(MapGeometry geometry);
+
+	/** Replaces the map's content and rebuilds the ray-casting index. */
+	void setGeometry(MapGeometry geometry);
+	const MapGeometry& geometry() const { return m_geometry; }
+	const WallIndex& index() const { return m_index; }
+
+	/** Used by computeObservationLikelihood(); part of the map file. */
+	TSemanticLikelihoodOptions likelihoodOptions;
+
+	/** The likelihood of a semantic scan at a robot pose, with its breakdown. */
+	double evaluate(
+		const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+		LikelihoodBreakdown* breakdown = nullptr) const;
+
+	/** Writes the map (geometry, origin, likelihood options) as a gz-compressed MRPT
+	 * serialization. Throws spf::Error naming the file. */
+	void saveToFile(const std::string& path) const;
+	/** Reads a file written by saveToFile(). Throws spf::Error naming the file. */
+	static Ptr loadFromFile(const std::string& path);
+
+	// CMetricMap
+	bool isEmpty() const override;
+	/** Writes PREFIX_walls.csv and PREFIX_landmarks.csv (local ENU metres). */
+	void saveMetricMapRepresentationToFile(const std::string& prefix) const override;
+	/** Walls as coloured line segments per class (poles red, trunks brown), landmarks as
+	 * points. */
+	void getVisualizationInto(mrpt::opengl::CSetOfObjects& o) const override;
+	std::string asString() const override;
+
+	MAP_DEFINITION_START(CSemanticWallMap)
+	/** [..._creationOpts] map_file: a map written by saveToFile / `spf map build`. */
+	std::string map_file;
+	/** [..._creationOpts] survey_file (+ optional survey_config YAML): build from a survey. */
+	std::string survey_file, survey_config;
+	/** Directory of the ini file, for relative paths (empty: the working directory). */
+	std::string baseDirectory;
+	/** [..._likelihoodOpts] */
+	TSemanticLikelihoodOptions likelihoodOpts;
+	MAP_DEFINITION_END(CSemanticWallMap)
+
+   private:
+	MapGeometry m_geometry;
+	WallIndex m_index;
+
+	void internal_clear() override;
+	/** The map is static: observations are never inserted. */
+	bool internal_insertObservation(
+		const mrpt::obs::CObservation& obs,
+		const std::optional<const mrpt::poses::CPose3D>& robotPose) override;
+	/** semanticLogLikelihood for a CObservationSemanticScan, 0 for any other observation
+	 * (CMultiMetricMap adds every sub-map's value for every observation). */
+	double internal_computeObservationLikelihood(
+		const mrpt::obs::CObservation& obs, const mrpt::poses::CPose3D& takenFrom) const override;
+	bool internal_canComputeObservationLikelihood(
+		const mrpt::obs::CObservation& obs) const override;
+};
+}  // namespace spf
