@@ -1,0 +1,225 @@
+#include "libspf/frontend/CameraLandmarkProjector.h"
+
+#include <mrpt/config/CConfigFileBase.h>
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <ostream>
+
+#include "libspf/core/Error.h"
+
+namespace spf::frontend
+{
+std::optional<LandmarkClass> classFromLabelName(const std::string& name)
+{
+	std::string head;
+	for (char ch : name)
+	{
+		if (!std::isalpha(static_cast<unsigned char>(ch))) break;
+		head += ch;
+	}
+	const auto c = parseClassName(head);
+	if (!c || *c == LandmarkClass::Background) return std::nullopt;
+	return c;
+}
+
+void TCameraProjectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s)
+{
+	MRPT_LOAD_CONFIG_VAR(depthPercentile, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(minDepth, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(maxDepth, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(minValidPixels, int, c, s);
+	MRPT_LOAD_CONFIG_VAR(minScore, double, c, s);
+	MRPT_LOAD_CONFIG_VAR(surfaceToCentre, double, c, s);
+	const std::string b = c.read_string(s, "bearingPixel", "");
+	if (b == "centroid") bearingPixel = BearingPixel::MaskCentroid;
+	else if (b == "depth") bearingPixel = BearingPixel::DepthPixel;
+	else if (!b.empty()) throw Error("[" + s + "] bearingPixel must be centroid or depth (got '" + b + "')");
+	validate();
+}
+
+void TCameraProjectorOptions::dumpToTextStream(std::ostream& o) const
+{
+	o << "depthPercentile=" << depthPercentile << " minDepth=" << minDepth << " maxDepth=" << maxDepth
+	  << " minValidPixels=" << minValidPixels << " minScore=" << minScore
+	  << " bearingPixel=" << (bearingPixel == BearingPixel::MaskCentroid ? "centroid" : "depth")
+	  << " surfaceToCentre=" << surfaceToCentre << "\n";
+}
+
+void TCameraProjectorOptions::validate() const
+{
+	if (!(depthPercentile >= 0 && depthPercentile < 100))
+		throw Error("camera projector: depthPercentile must be in [0, 100) (0 = minimum)");
+	if (!(minDepth >= 0 && maxDepth > minDepth)) throw Error("camera projector: need 0 <= minDepth < maxDepth");
+	if (minValidPixels < 1) throw Error("camera projector: minValidPixels must be >= 1");
+	if (!std::isfinite(surfaceToCentre) || surfaceToCentre < 0) throw Error("camera projector: surfaceToCentre must be >= 0");
+}
+
+namespace
+{
+void requirePositiveIntrinsics(const mrpt::img::TCamera& cam, const char* which)
+{
+	if (!(cam.fx() > 0) || !(cam.fy() > 0) || cam.ncols == 0 || cam.nrows == 0)
+		throw Error(std::string("camera projector: ") + which + " camera intrinsics are not set (fx, fy, size)");
+}
+}  // namespace
+
+CameraFrame cameraFrameFrom(const mrpt::obs::CObservation3DRangeScan& obs)
+{
+	if (!obs.hasRangeImage) throw Error("camera observation '" + obs.sensorLabel + "' has no range image");
+	const auto& R = obs.rangeImage;
+	CameraFrame f;
+	f.depthCamera = obs.cameraParams;
+	f.colourCamera = obs.cameraParamsIntensity;
+	f.colourWrtDepth = obs.relativePoseIntensityWRTDepth;
+	f.depthOnRobot = obs.sensorPose;
+	if (std::size_t(R.cols()) != f.depthCamera.ncols || std::size_t(R.rows()) != f.depthCamera.nrows)
+		throw Error("camera observation '" + obs.sensorLabel + "': range image " + std::to_string(R.cols()) + "x" +
+					std::to_string(R.rows()) + " but cameraParams say " + std::to_string(f.depthCamera.ncols) + "x" +
+					std::to_string(f.depthCamera.nrows));
+	requirePositiveIntrinsics(f.depthCamera, "depth");
+	if (!(obs.rangeUnits > 0)) throw Error("camera observation '" + obs.sensorLabel + "': rangeUnits must be > 0");
+	f.depth = cv::Mat1f(int(R.rows()), int(R.cols()), 0.f);
+	const double fx = f.depthCamera.fx(), fy = f.depthCamera.fy(), cx = f.depthCamera.cx(), cy = f.depthCamera.cy();
+	for (int r = 0; r < f.depth.rows; ++r)
+		for (int c = 0; c < f.depth.cols; ++c)
+		{
+			const double v = double(R(r, c)) * obs.rangeUnits;
+			if (v <= 0) continue;
+			if (obs.range_is_depth) f.depth(r, c) = float(v);
+			else
+			{
+				const double ky = (cx - c) / fx, kz = (cy - r) / fy;
+				f.depth(r, c) = float(v / std::sqrt(1 + ky * ky + kz * kz));
+			}
+		}
+	return f;
+}
+
+cv::Mat1f registerDepthToColour(const CameraFrame& f)
+{
+	requirePositiveIntrinsics(f.depthCamera, "depth");
+	requirePositiveIntrinsics(f.colourCamera, "colour");
+	const auto& D = f.depthCamera;
+	const auto& C = f.colourCamera;
+	cv::Mat1f out(int(C.nrows), int(C.ncols), 0.f);
+	// A depth pixel covers about (colour f / depth f) colour pixels: splat that footprint so
+	// that a higher-resolution colour image has no holes.
+	const int half = std::max(0, int(std::ceil(0.5 * C.fx() / D.fx() - 0.5)));
+	for (int r = 0; r < f.depth.rows; ++r)
+		for (int c = 0; c < f.depth.cols; ++c)
+		{
+			const double d = f.depth(r, c);
+			if (!(d > 0)) continue;
+			double x, y, z;
+			f.colourWrtDepth.inverseComposePoint(d, (D.cx() - c) * d / D.fx(), (D.cy() - r) * d / D.fy(), x, y, z);
+			if (!(z > 0)) continue;
+			const int u = int(std::lround(C.fx() * x / z + C.cx())), v = int(std::lround(C.fy() * y / z + C.cy()));
+			for (int dv = -half; dv <= half; ++dv)
+				for (int du = -half; du <= half; ++du)
+				{
+					const int uu = u + du, vv = v + dv;
+					if (uu < 0 || vv < 0 || uu >= out.cols || vv >= out.rows) continue;
+					float& o = out(vv, uu);
+					if (o == 0.f || z < o) o = float(z);
+				}
+		}
+	return out;
+}
+
+CameraLandmarkProjector::CameraLandmarkProjector(TCameraProjectorOptions opts) : m_opts(std::move(opts))
+{
+	m_opts.validate();
+}
+
+std::vector<BevLandmark> CameraLandmarkProjector::project(
+	const CameraFrame& frame, const InstanceMaskSet& set, CameraProjectionStats* statsOut) const
+{
+	CameraProjectionStats stats;
+	std::vector<BevLandmark> out;
+	const bool colour = set.space == MaskImageSpace::Colour;
+	cv::Mat1f registered;
+	if (colour && !set.masks.empty()) registered = registerDepthToColour(frame);
+	else requirePositiveIntrinsics(frame.depthCamera, "depth");
+	const cv::Mat1f& depth = colour ? registered : frame.depth;
+	const mrpt::img::TCamera& cam = colour ? frame.colourCamera : frame.depthCamera;
+	const mrpt::poses::CPose3D camOnRobot = colour ? frame.depthOnRobot + frame.colourWrtDepth : frame.depthOnRobot;
+
+	struct Sample
+	{
+		float d;
+		int u, v;
+	};
+	std::vector<Sample> samples;
+	std::vector<cv::Point> pix;
+	for (const auto& m : set.masks)
+	{
+		++stats.masks;
+		if (m.mask.rows != depth.rows || m.mask.cols != depth.cols)
+			throw Error("instance mask " + std::to_string(m.id) + " is " + std::to_string(m.mask.cols) + "x" +
+						std::to_string(m.mask.rows) + " but the " + (colour ? "colour" : "depth") + " image is " +
+						std::to_string(depth.cols) + "x" + std::to_string(depth.rows));
+		if (m.score < m_opts.minScore)
+		{
+			++stats.lowScore;
+			continue;
+		}
+		pix.clear();
+		if (cv::countNonZero(m.mask) > 0) cv::findNonZero(m.mask, pix);
+		samples.clear();
+		double su = 0, sv = 0;
+		for (const auto& p : pix)
+		{
+			su += p.x, sv += p.y;
+			const float d = depth(p.y, p.x);
+			if (d >= m_opts.minDepth && d <= m_opts.maxDepth) samples.push_back({d, p.x, p.y});
+		}
+		if (int(samples.size()) < m_opts.minValidPixels)
+		{
+			++stats.tooFewDepthPixels;
+			continue;
+		}
+		// The statistic: minimum, or the p-th percentile (nearest rank).
+		std::size_t k = 0;
+		if (m_opts.depthPercentile > 0)
+			k = std::min(samples.size() - 1, std::size_t(std::floor(m_opts.depthPercentile / 100.0 * samples.size())));
+		std::nth_element(samples.begin(), samples.begin() + long(k), samples.end(),
+			[](const Sample& a, const Sample& b) { return a.d < b.d; });
+		const Sample sel = samples[k];
+		const double u = m_opts.bearingPixel == BearingPixel::MaskCentroid ? su / pix.size() : sel.u;
+		const double v = m_opts.bearingPixel == BearingPixel::MaskCentroid ? sv / pix.size() : sel.v;
+		const double d = sel.d;
+		// Point in the camera's own frame, then on the robot.
+		double px, py, pz;
+		if (colour)
+		{
+			const double xo = (u - cam.cx()) * d / cam.fx(), yo = (v - cam.cy()) * d / cam.fy();
+			camOnRobot.composePoint(xo, yo, d, px, py, pz);
+		}
+		else
+			camOnRobot.composePoint(d, (cam.cx() - u) * d / cam.fx(), (cam.cy() - v) * d / cam.fy(), px, py, pz);
+		if (m_opts.surfaceToCentre > 0)
+		{
+			const double ox = camOnRobot.x(), oy = camOnRobot.y();
+			const double n = std::hypot(px - ox, py - oy);
+			if (n > 1e-9)
+			{
+				px += m_opts.surfaceToCentre * (px - ox) / n;
+				py += m_opts.surfaceToCentre * (py - oy) / n;
+			}
+		}
+		BevLandmark lm;
+		lm.x = px;
+		lm.y = py;
+		lm.cls = m.cls;
+		lm.score = m.score;
+		lm.numPoints = int(samples.size());
+		out.push_back(lm);
+		++stats.projected;
+	}
+	if (statsOut) *statsOut = stats;
+	return out;
+}
+}  // namespace spf::frontend
