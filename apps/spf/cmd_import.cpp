@@ -8,6 +8,7 @@
 #include "CommandRegistry.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/DatasetImporter.h"
+#include "libspf/map/CSemanticWallMap.h"
 
 namespace
 {
@@ -67,7 +68,14 @@ void runImport(const ImportArgs& a)
 	o.rawlogPath = a.output;
 	o.gtTumPath = a.gt;
 	o.noisyGpsTumPath = a.noisyTum;
-	if (!a.map.empty()) throw spf::Error("--map: loading semantic maps is not available in this build; use --origin");
+	if (!a.map.empty() && !a.origin.empty())
+		throw spf::Error("give --map or --origin, not both (the map's georeference is the frame)");
+	if (!a.map.empty())
+	{
+		// The map's own georeference, so that ground truth, GPS and map share one frame.
+		o.origin = spf::CSemanticWallMap::loadFromFile(a.map)->geometry().origin;
+		o.originSource = "map " + a.map;
+	}
 	if (!a.origin.empty())
 	{
 		const auto v = parseNumbers(a.origin, "--origin");

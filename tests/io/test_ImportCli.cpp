@@ -3,6 +3,8 @@
 #include <regex>
 
 #include "SyntheticDataset.h"
+#include "libspf/io/TumTrajectory.h"
+#include "libspf/map/CSemanticWallMap.h"
 
 using namespace spf::test;
 
@@ -149,4 +151,32 @@ TEST_CASE("spf import --skip-bad: every skipped frame counted by reason", "[io]"
 
 	// Without --skip-bad the same folder fails at the first problem.
 	requireError(importCli(d, kOrigin), "data.csv:3: expected 14 fields, found 2");
+}
+
+TEST_CASE("spf import --map: ground truth in the map's own frame", "[io]")
+{
+	auto d = freshDataset("cli_map");
+	// A map whose origin is 100 m east and 50 m north of the dataset's test origin.
+	spf::MapGeometry g;
+	const auto shifted = testOrigin().toGeodetic({100.0, 50.0, 0.0});
+	g.origin = spf::GeoOrigin(shifted.lat_deg, shifted.lon_deg, 0.0);
+	spf::CSemanticWallMap map(g);
+	const std::string mapPath = d.dir + "/site.map";
+	map.saveToFile(mapPath);
+
+	const auto r = importCli(d, "--map " + quote(mapPath) + " --gt " + quote(d.dir + "/gt.tum"));
+	INFO(r.out << r.err);
+	REQUIRE(r.exitCode == 0);
+	CHECK(r.out.find("(map " + mapPath + ")") != std::string::npos);
+	const auto gt = spf::readTum(d.dir + "/gt.tum");
+	REQUIRE(gt.size() == d.frames.size());
+	for (std::size_t k = 0; k < gt.size(); ++k)
+	{
+		// Same points, in a frame whose origin is (100, 50) of the test frame (tangent planes
+		// 110 m apart differ by millimetres over this track).
+		CHECK(gt[k].x == Approx(d.frames[k].x - 100.0).margin(0.01));
+		CHECK(gt[k].y == Approx(d.frames[k].y - 50.0).margin(0.01));
+	}
+	requireError(importCli(d, "--map " + quote(d.dir + "/nope.map") + " --gt x.tum"), "nope.map");
+	requireError(importCli(d, "--map " + quote(mapPath) + " " + kOrigin), "not both");
 }
