@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "libspf/core/Types.h"
+#include "libspf/obs/CObservationSemanticScan.h"
 
 namespace spf::frontend
 {
@@ -25,21 +26,16 @@ struct BevLandmark
 	double score = 1;  //!< detector confidence in [0,1]
 };
 
-/** One beam of a semantic scan: bearing in the sensor frame (CCW rad), range [m]. */
-struct LabelledBeam
-{
-	float range = 0;
-	float bearing = 0;
-	LandmarkClass cls = LandmarkClass::Background;
-};
-
-/** The front-end's result for one frame: the content of a CObservationSemanticScan. */
+/** The front-end's result for one frame: the content of a CObservationSemanticScan
+ * (beams: bearing in the sensor frame, CCW rad; range [m]). */
 struct SemanticScanData
 {
-	std::vector<LabelledBeam> beams;
+	std::vector<SemanticBeam> beams;
 	mrpt::poses::CPose3D sensorPose;  //!< the LiDAR on the robot
 	float maxRange = 5;
 	std::size_t numSemantic() const;
+	/** Copies beams, sensor pose and max range into an observation (GPS fields untouched). */
+	void fillObservation(CObservationSemanticScan& obs) const;
 };
 
 }  // namespace spf::frontend

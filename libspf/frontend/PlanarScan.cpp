@@ -15,6 +15,13 @@ std::size_t SemanticScanData::numSemantic() const
 	return n;
 }
 
+void SemanticScanData::fillObservation(CObservationSemanticScan& obs) const
+{
+	obs.beams = beams;
+	obs.sensorPose = sensorPose;
+	obs.maxRange = maxRange;
+}
+
 double PlanarScan::angularStep() const
 {
 	if (angles.size() < 2) return 0;

@@ -75,13 +75,13 @@ SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::v
 	}
 
 	const double r2max = m_opts.semanticRadius * m_opts.semanticRadius;
-	std::vector<LabelledBeam> background;
+	std::vector<SemanticBeam> background;
 	out.beams.reserve(scan.size());
 	for (std::size_t i = 0; i < scan.size(); ++i)
 	{
 		const double r = scan.ranges[i];
 		if (!scan.valid[i] || !(r >= m_opts.minRange) || !(r <= out.maxRange)) continue;
-		LabelledBeam b{float(r), scan.angles[i], LandmarkClass::Background};
+		SemanticBeam b{float(r), scan.angles[i], LandmarkClass::Background};
 		if (!lms.empty())
 		{
 			double gx, gy, gz;
@@ -100,7 +100,7 @@ SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::v
 	const std::size_t cap = m_opts.maxBackgroundBeams;
 	if (cap > 0 && background.size() > cap)
 	{
-		std::vector<LabelledBeam> kept;
+		std::vector<SemanticBeam> kept;
 		kept.reserve(cap);
 		for (std::size_t k = 0; k < cap; ++k) kept.push_back(background[k * background.size() / cap]);
 		background.swap(kept);
@@ -108,7 +108,7 @@ SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::v
 	out.beams.insert(out.beams.end(), background.begin(), background.end());
 	// Scan order (by bearing) makes the result easy to read and to compare.
 	std::stable_sort(out.beams.begin(), out.beams.end(),
-		[](const LabelledBeam& a, const LabelledBeam& b) { return a.bearing < b.bearing; });
+		[](const SemanticBeam& a, const SemanticBeam& b) { return a.bearing < b.bearing; });
 	return out;
 }
 }  // namespace spf::frontend

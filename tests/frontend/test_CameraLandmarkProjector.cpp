@@ -6,6 +6,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/frontend/CameraLandmarkProjector.h"
+#include "libspf/frontend/MaskSourceFactory.h"
 #include "libspf/frontend/RawlogMaskSource.h"
 #include "libspf/frontend/SemanticScanBuilder.h"
 #include "libspf/frontend/SyntheticScan.h"
@@ -290,4 +291,44 @@ TEST_CASE("CObservation3DRangeScan -> camera frame: units, ranges vs depths, siz
 	CHECK(f.depth(0, 0) < 2.2f);
 	obs.cameraParams.ncols = 640;
 	CHECK_THROWS_AS(cameraFrameFrom(obs), spf::Error);
+}
+
+TEST_CASE("Rawlog observation with pixel labels -> mask source factory -> BEV landmark", "[frontend]")
+{
+	const Scene s;
+	cv::Mat1b mask;
+	const CameraFrame f = renderDepth(s, mask);
+	mrpt::obs::CObservation3DRangeScan obs;
+	obs.sensorLabel = "CAMERA";
+	obs.hasRangeImage = true;
+	obs.rangeUnits = 0.001f;
+	obs.rangeImage_setSize(f.depth.rows, f.depth.cols);
+	for (int r = 0; r < f.depth.rows; ++r)
+		for (int c = 0; c < f.depth.cols; ++c) obs.rangeImage(r, c) = uint16_t(std::lround(f.depth(r, c) * 1000));
+	obs.cameraParams = f.depthCamera;
+	obs.cameraParamsIntensity = f.colourCamera;
+	obs.sensorPose = CPose3D(0.3, 0, 0.6, 0, 0, 0);
+	auto labels = std::make_shared<mrpt::obs::TPixelLabelInfo<1>>();
+	labels->setSize(f.depth.rows, f.depth.cols);
+	labels->setLabelName(0, "trunk");
+	for (int r = 0; r < mask.rows; ++r)
+		for (int c = 0; c < mask.cols; ++c)
+			if (mask(r, c)) labels->setLabel(r, c, 0);
+	obs.pixelLabels = labels;
+
+	TMaskSourceOptions mo;	// rawlog by default
+	auto src = makeMaskSource(mo);
+	TCameraProjectorOptions po;
+	po.surfaceToCentre = s.r;
+	const auto lms = cameraLandmarks(obs, *src, CameraLandmarkProjector(po));
+	REQUIRE(lms.size() == 1);
+	CHECK(lms[0].x == Approx(3.3).margin(0.01));
+	CHECK(lms[0].y == Approx(0.4).margin(0.01));
+
+	mo.source = "png";
+	CHECK_THROWS_WITH(makeMaskSource(mo), Catch::Contains("directory"));
+	mo.source = "yolo";
+	CHECK_THROWS_WITH(makeMaskSource(mo), Catch::Contains("model"));
+	mo.source = "sam";
+	CHECK_THROWS_AS(makeMaskSource(mo), spf::Error);
 }
