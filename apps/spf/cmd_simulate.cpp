@@ -8,6 +8,7 @@
 #include "libspf/sim/Scenario.h"
 #include "libspf/sim/Simulator.h"
 #include "libspf/sim/Site.h"
+#include "libspf/sim/SurveySite.h"
 
 namespace
 {
@@ -27,7 +28,7 @@ void runSimulate(const SimulateOptions& o)
 	std::string worldFrom;
 	if (!o.survey.empty())
 	{
-		throw spf::Error("--survey: surveyed worlds need the survey map builder, not in this build");
+		site = siteFromSurvey(o.survey, o.surveyConfig);
 		worldFrom = "survey " + o.survey;
 	}
 	else
@@ -47,17 +48,20 @@ void runSimulate(const SimulateOptions& o)
 		std::fprintf(stderr, "simulate: %3d%%\n", pc);
 	};
 	const SimulationSummary s = runSimulation(site, sc, o.seed, o.outDir, progress);
+	for (const auto& w : s.warnings) std::fprintf(stderr, "simulate: warning: %s\n", w.c_str());
 	std::printf(
 		"simulated %d frames (%.1f s at %.2f Hz), %.1f m driven through %d corridors\n"
 		"  lidar scans %d, odometry %d, GPS fixes %d (%d frames in outages), camera frames %d\n"
 		"  landmarks %d (%d planted, %d surveyed), clutter objects %d\n"
 		"  detections %ld of %ld visible instances (%ld false positives, %ld class confusions)\n"
 		"  wrote %s/{run.rawlog, ground_truth.tum, noisy_gps.tum, survey.geojson, world.csv, summary.json%s}\n"
+		"  ground truth frame: origin %.10f, %.10f (%s)\n"
 		"  generation time %.2f s\n",
 		s.frames, s.duration, sc.frameRate, s.travelled, s.corridors, s.lidarScans, s.odometry, s.gpsFixes,
 		s.gpsOutageFrames, s.cameraFrames, s.landmarks, s.landmarksPresent, s.surveyed, s.clutter, s.detections,
 		s.visibleInstances, s.falsePositives, s.confusedDetections, o.outDir.c_str(), sc.output.dataset ? ", dataset/" : "",
-		s.seconds);
+		s.groundTruthOrigin.latDeg(), s.groundTruthOrigin.lonDeg(),
+		s.groundTruthInMapFrame ? "that of `spf map build survey.geojson`" : "the simulator's", s.seconds);
 }
 
 void setupSimulate(CLI::App& app)
@@ -65,7 +69,7 @@ void setupSimulate(CLI::App& app)
 	auto opts = std::make_shared<SimulateOptions>();
 	auto* cmd = app.add_subcommand("simulate", "Simulate a vineyard traverse: rawlog, ground truth, survey, dataset");
 	auto* survey = cmd->add_option("--survey", opts->survey, "world from a survey the map builder reads");
-	cmd->add_option("--survey-config", opts->surveyConfig, "survey reading config (default cfg/survey/riseholme.yaml)");
+	cmd->add_option("--survey-config", opts->surveyConfig, "survey reading config (default: the built-in Riseholme schema)");
 	auto* layout = cmd->add_option("--layout", opts->layout, "world from a parametric layout YAML");
 	survey->excludes(layout);
 	cmd->add_option("--scenario", opts->scenario, "scenario YAML (cfg/sim/*.yaml)")->required();

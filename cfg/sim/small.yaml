@@ -1,4 +1,5 @@
-# Small and fast (tests): 3 rows, 2 corridors, some clutter, every sensor and event kind.
+# Small and fast (tests): 3 rows, the first corridor, a headland turn and part of the second,
+# some clutter, every sensor, a stop and a reverse.
 name: small
 layout: layout-small.yaml
 frame_rate: 3.4
@@ -12,6 +13,7 @@ trajectory:
   direction: forward
   speed: 0.8
   turn_speed: 0.5
+  max_duration: 25
 events:
   - {type: stop, at: 4.0, duration: 2.0}
   - {type: reverse, at: 10.0, distance: 1.0}

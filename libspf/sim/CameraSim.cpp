@@ -22,40 +22,6 @@ std::vector<Circle> allCircles(const World& w)
 	return out;
 }
 
-// The pixel-label carrier holds one bit per detection; at most 32 bits per pixel here.
-constexpr int kMaxLabelBits = 32;
-
-template <unsigned BYTES>
-mrpt::obs::TPixelLabelInfoBase::Ptr fillPixelLabels(const std::vector<Detection>& dets, int rows, int cols)
-{
-	using Info = mrpt::obs::TPixelLabelInfo<BYTES>;
-	auto labels = std::make_shared<Info>();
-	labels->setSize(rows, cols);
-	for (std::size_t k = 0; k < dets.size(); ++k)
-	{
-		const Detection& d = dets[k];
-		labels->setLabelName(static_cast<unsigned>(k), std::string(className(d.cls)));
-		const auto bit = static_cast<typename Info::bitmask_t>(static_cast<typename Info::bitmask_t>(1) << k);
-		for (int r = 0; r < d.box.height; ++r)
-		{
-			const auto* m = d.mask.ptr<std::uint8_t>(r);
-			for (int c = 0; c < d.box.width; ++c)
-				if (m[c]) labels->pixelLabels(d.box.y + r, d.box.x + c) |= bit;
-		}
-	}
-	return labels;
-}
-
-// The smallest bit field that holds the frame's detections: the label matrix is the bulk of a
-// camera observation (a 32-bit field is twice the size of the depth image), and readers go
-// through the virtual TPixelLabelInfoBase interface whatever the width.
-mrpt::obs::TPixelLabelInfoBase::Ptr makePixelLabels(const std::vector<Detection>& dets, int rows, int cols)
-{
-	if (dets.size() <= 8) return fillPixelLabels<1>(dets, rows, cols);
-	if (dets.size() <= 16) return fillPixelLabels<2>(dets, rows, cols);
-	return fillPixelLabels<4>(dets, rows, cols);
-}
-
 double minDepthUnder(const cv::Mat& depth, const cv::Rect& box, const cv::Mat& mask)
 {
 	int best = 0;
@@ -76,17 +42,17 @@ CameraSim::CameraSim(const World& world, const CameraParams& p) : m_world(world)
 	if (p.every < 1) throw Error("camera: 'every' must be at least 1");
 	if (!(p.maxDepth > p.minDepth && p.minDepth >= 0) || p.maxDepth > 65.0)
 		throw Error("camera: need 0 <= min_depth < max_depth <= 65 m (16-bit millimetres)");
-	if (p.maxInstances < 1 || p.maxInstances > kMaxLabelBits)
-		throw Error("camera: max_instances must be in [1, " + std::to_string(kMaxLabelBits) + "]");
+	if (p.maxInstances < 1 || p.maxInstances > kMaxMaskInstances)
+		throw Error("camera: max_instances must be in [1, " + std::to_string(kMaxMaskInstances) + "]");
+	m_config.name = "simulated";
+	m_config.depth = CameraIntrinsics{p.width, p.height, p.fx, p.fy, p.cx, p.cy, {0, 0, 0, 0, 0}};
+	const double mount[6] = {p.x, p.y, p.z, p.yawDeg, 0, 0};
+	std::copy(mount, mount + 6, m_config.sensorPose);
+	m_config.maxDepth = p.maxDepth;
 	for (double v : {p.missTrunk, p.missPole, p.confusion})
 		if (v < 0 || v > 1) throw Error("camera: detection probabilities must be in [0, 1]");
 	if (p.falsePositives < 0 || p.maskMorphPx < 0 || p.depthNoiseAt1m < 0)
 		throw Error("camera: false_positives, mask_morph_px and depth_noise must be non-negative");
-}
-
-mrpt::poses::CPose3D CameraSim::sensorPose() const
-{
-	return mrpt::poses::CPose3D(m_p.x, m_p.y, m_p.z, m_p.yawDeg * M_PI / 180.0, 0, 0);
 }
 
 CameraFrame CameraSim::renderTruth(const TruthSample& pose, std::mt19937_64& rng) const
@@ -271,39 +237,30 @@ CameraFrame CameraSim::render(const TruthSample& pose, std::mt19937_64& rng) con
 	return f;
 }
 
-mrpt::obs::CObservation3DRangeScan::Ptr CameraSim::toObservation(const CameraFrame& f) const
+InstanceMask CameraSim::instanceMask(const CameraFrame& f) const
 {
-	auto obs = mrpt::obs::CObservation3DRangeScan::Create();
-	obs->sensorLabel = "CAMERA";
-	obs->hasRangeImage = true;
-	obs->range_is_depth = true;
-	obs->rangeUnits = 0.001f;
-	obs->rangeImage_setSize(m_p.height, m_p.width);
-	for (int v = 0; v < m_p.height; ++v)
-	{
-		const auto* d = f.depth.ptr<std::uint16_t>(v);
-		for (int u = 0; u < m_p.width; ++u) obs->rangeImage(v, u) = d[u];
-	}
-	obs->cameraParams.ncols = m_p.width;
-	obs->cameraParams.nrows = m_p.height;
-	obs->cameraParams.setIntrinsicParamsFromValues(m_p.fx, m_p.fy, m_p.cx, m_p.cy);
-	obs->cameraParams.dist.fill(0);
-	obs->cameraParamsIntensity = obs->cameraParams;
-	obs->maxRange = static_cast<float>(m_p.maxDepth);
-	obs->sensorPose = sensorPose();
-	obs->pixelLabels = makePixelLabels(f.detections, m_p.height, m_p.width);
-	return obs;
-}
-
-cv::Mat CameraSim::instanceImage(const CameraFrame& f) const
-{
-	cv::Mat out = cv::Mat::zeros(m_p.height, m_p.width, CV_16U);
-	for (std::size_t k = f.detections.size(); k-- > 0;)
+	InstanceMask m;
+	m.ids = cv::Mat::zeros(m_p.height, m_p.width, CV_16U);
+	for (std::size_t k = f.detections.size(); k-- > 0;)	 // farthest first: nearer ones overwrite
 	{
 		const Detection& d = f.detections[k];
-		const auto value = static_cast<std::uint16_t>(1000 * static_cast<int>(d.cls) + static_cast<int>(k) + 1);
-		out(d.box).setTo(value, d.mask);
+		m.ids(d.box).setTo(static_cast<int>(k + 1), d.mask);
 	}
-	return out;
+	// Only instances that kept at least one pixel are listed (as the importer reads masks).
+	std::vector<char> present(f.detections.size() + 1, 0);
+	for (int r = 0; r < m.ids.rows; ++r)
+	{
+		const auto* row = m.ids.ptr<std::uint16_t>(r);
+		for (int c = 0; c < m.ids.cols; ++c) present[row[c]] = 1;
+	}
+	for (std::size_t k = 0; k < f.detections.size(); ++k)
+		if (present[k + 1]) m.classOf[static_cast<int>(k + 1)] = std::string(className(f.detections[k].cls));
+	return m;
+}
+
+mrpt::obs::CObservation3DRangeScan::Ptr CameraSim::toObservation(const CameraFrame& f, mrpt::Clock::time_point t) const
+{
+	const InstanceMask mask = instanceMask(f);
+	return makeRgbdObservation(f.depth, cv::Mat(), &mask, m_config, t);
 }
 }  // namespace spf::sim

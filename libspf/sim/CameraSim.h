@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "libspf/core/Types.h"
+#include "libspf/io/CameraConfig.h"
+#include "libspf/obs/DatasetObservations.h"
 #include "libspf/sim/CylinderCaster.h"
 #include "libspf/sim/Trajectory.h"
 #include "libspf/sim/World.h"
@@ -70,19 +72,24 @@ class CameraSim
 	/** Rendering plus detector errors. */
 	CameraFrame render(const TruthSample& pose, std::mt19937_64& rng) const;
 
-	mrpt::obs::CObservation3DRangeScan::Ptr toObservation(const CameraFrame& frame) const;
-	/** One label per pixel (nearer detections drawn last): value 1000 * class + (k + 1) for
-	 * detection k; 0 where nothing was detected. For the flat dataset's mask PNGs. */
-	cv::Mat instanceImage(const CameraFrame& frame) const;
+	/** The detections as an instance mask (the dataset layout's and the importer's): instance
+	 * id k + 1 for detection k, one id per pixel (where masks overlap the nearer detection
+	 * wins), class "trunk" or "pole". */
+	InstanceMask instanceMask(const CameraFrame& frame) const;
+	/** The camera as the importer's camera config (intrinsics, mount, max depth). */
+	const CameraConfig& cameraConfig() const { return m_config; }
+	/** The rawlog observation, built by the importer's builder (identical layouts): depth as
+	 * the range image, the instance mask as pixelLabels. */
+	mrpt::obs::CObservation3DRangeScan::Ptr toObservation(const CameraFrame& frame, mrpt::Clock::time_point t) const;
 
 	const CameraParams& params() const { return m_p; }
-	mrpt::poses::CPose3D sensorPose() const;
 
    private:
 	std::vector<Detection> trueInstances(const CameraFrame& f) const;
 	void applyDetectorErrors(CameraFrame& f, std::mt19937_64& rng) const;
 	const World& m_world;
 	CameraParams m_p;
+	CameraConfig m_config;
 	CylinderCaster m_caster;
 };
 }  // namespace spf::sim

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "libspf/core/Error.h"
+#include "libspf/obs/DatasetObservations.h"
 
 namespace spf::sim
 {
@@ -62,21 +63,25 @@ LidarScan LidarSim::scan(const TruthSample& pose, std::mt19937_64& rng) const
 	return out;
 }
 
-mrpt::obs::CObservation2DRangeScan::Ptr LidarSim::toObservation(const LidarScan& scan) const
+LidarScanCsv LidarSim::toCsvScan(const LidarScan& scan) const
 {
-	auto obs = mrpt::obs::CObservation2DRangeScan::Create();
-	obs->sensorLabel = "LIDAR";
-	obs->aperture = static_cast<float>(m_increment * (m_angles.size() - 1));
-	obs->rightToLeft = true;
-	obs->maxRange = static_cast<float>(m_p.maxRange);
-	obs->stdError = static_cast<float>(m_p.rangeSigma);
-	obs->sensorPose = mrpt::poses::CPose3D(m_p.x, m_p.y, m_p.z, m_p.yawDeg * M_PI / 180.0, 0, 0);
-	obs->resizeScan(scan.ranges.size());
+	LidarScanCsv csv;
+	csv.angleMin = m_angles.front();
+	csv.angleMax = m_angles.back();
+	csv.angleIncrement = m_increment;
+	csv.scanTime = 1.0 / 30;
+	csv.rangeMin = m_p.minRange;
+	csv.rangeMax = m_p.maxRange;
+	csv.ranges.resize(scan.ranges.size());
 	for (std::size_t i = 0; i < scan.ranges.size(); ++i)
-	{
-		obs->setScanRange(i, scan.ranges[i]);
-		obs->setScanRangeValidity(i, scan.valid[i] != 0);
-	}
-	return obs;
+		csv.ranges[i] = scan.valid[i] ? scan.ranges[i] : static_cast<float>(m_p.maxRange + 1.0);
+	return csv;
 }
+
+mrpt::obs::CObservation2DRangeScan::Ptr LidarSim::toObservation(const LidarScan& scan, mrpt::Clock::time_point t) const
+{
+	const mrpt::poses::CPose3D mount(m_p.x, m_p.y, m_p.z, m_p.yawDeg * M_PI / 180.0, 0, 0);
+	return makeScanObservation(toCsvScan(scan), mount, t, static_cast<float>(m_p.rangeSigma));
+}
+
 }  // namespace spf::sim

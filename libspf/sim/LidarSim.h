@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "libspf/io/LidarCsv.h"
 #include "libspf/sim/CylinderCaster.h"
 #include "libspf/sim/Trajectory.h"
 #include "libspf/sim/World.h"
@@ -44,7 +45,11 @@ class LidarSim
 	/** Noise-free first hit of beam `i` from the robot pose (range 0 and false if none). */
 	CircleHit trueHit(const TruthSample& pose, int i) const;
 	LidarScan scan(const TruthSample& pose, std::mt19937_64& rng) const;
-	mrpt::obs::CObservation2DRangeScan::Ptr toObservation(const LidarScan& scan) const;
+	/** The scan as the dataset layout stores it (no return = max range + 1, like the real
+	 * recordings): what the flat folder's CSV holds and what the observation is built from. */
+	LidarScanCsv toCsvScan(const LidarScan& scan) const;
+	/** The rawlog observation, built by the importer's builder (identical layouts). */
+	mrpt::obs::CObservation2DRangeScan::Ptr toObservation(const LidarScan& scan, mrpt::Clock::time_point t) const;
 	const LidarParams& params() const { return m_p; }
 
    private:

@@ -3,7 +3,6 @@
 #include <mrpt/core/Clock.h>
 #include <mrpt/io/CFileGZOutputStream.h>
 #include <mrpt/io/CMemoryStream.h>
-#include <mrpt/obs/CObservationOdometry.h>
 #include <mrpt/serialization/CArchive.h>
 
 #include <chrono>
@@ -15,12 +14,14 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/io/TumTrajectory.h"
+#include "libspf/obs/DatasetObservations.h"
 #include "libspf/sim/CameraSim.h"
 #include "libspf/sim/DatasetExport.h"
 #include "libspf/sim/GpsSim.h"
 #include "libspf/sim/LidarSim.h"
 #include "libspf/sim/OdometrySim.h"
 #include "libspf/sim/SurveyExport.h"
+#include "libspf/sim/SurveySite.h"
 #include "libspf/sim/Trajectory.h"
 #include "libspf/sim/World.h"
 
@@ -53,23 +54,55 @@ const char* kindName(CylinderKind k)
 	return "?";
 }
 
-void writeWorldCsv(const std::string& path, const World& w)
+// Local ENU frame at one origin -> another (both exact through WGS84).
+class FrameChange
+{
+   public:
+	FrameChange(const GeoOrigin& from, const GeoOrigin& to) : m_from(from), m_to(to), m_same(from == to) {}
+	TumPose pose(double t, double x, double y, double yaw) const
+	{
+		if (m_same) return TumPose::planar(t, x, y, yaw);
+		const auto p = m_to.toLocal(m_from.toGeodetic({x, y, 0}));
+		const auto q = m_to.toLocal(m_from.toGeodetic({x + std::cos(yaw), y + std::sin(yaw), 0}));
+		return TumPose::planar(t, p.x, p.y, std::atan2(q.y - p.y, q.x - p.x));
+	}
+
+   private:
+	GeoOrigin m_from, m_to;
+	bool m_same;
+};
+
+void writeWorldCsv(const std::string& path, const World& w, const FrameChange& frame)
 {
 	FILE* f = std::fopen(path.c_str(), "w");
 	if (!f) throw Error(path + ": cannot write");
 	std::fprintf(f, "kind,x,y,radius,z0,z1,landmark\n");
 	for (const auto& c : w.cylinders)
+	{
+		const TumPose p = frame.pose(0, c.x, c.y, 0);
 		std::fprintf(
-			f, "%s,%.4f,%.4f,%.4f,%.3f,%.3f,%s\n", kindName(c.kind), c.x, c.y, c.r, c.z0, c.z1,
+			f, "%s,%.4f,%.4f,%.4f,%.3f,%.3f,%s\n", kindName(c.kind), p.x, p.y, c.r, c.z0, c.z1,
 			c.landmark >= 0 ? w.site.landmarks[c.landmark].name.c_str() : "");
+	}
 	for (std::size_t i = 0; i < w.site.landmarks.size(); ++i)
 		if (!w.landmarkPresent[i])
 		{
 			const auto& lm = w.site.landmarks[i];
-			std::fprintf(f, "missing,%.4f,%.4f,0,0,0,%s\n", lm.x, lm.y, lm.name.c_str());
+			const TumPose p = frame.pose(0, lm.x, lm.y, 0);
+			std::fprintf(f, "missing,%.4f,%.4f,0,0,0,%s\n", p.x, p.y, lm.name.c_str());
 		}
 	if (std::fclose(f) != 0) throw Error(path + ": write failed");
 }
+std::string frameComment(const SimulationSummary& s)
+{
+	char buf[256];
+	std::snprintf(
+		buf, sizeof(buf), "local ENU frame at lat %.10f lon %.10f h %.3f (%s)", s.groundTruthOrigin.latDeg(),
+		s.groundTruthOrigin.lonDeg(), s.groundTruthOrigin.heightM(),
+		s.groundTruthInMapFrame ? "the default map of survey.geojson" : "the simulator's own frame");
+	return buf;
+}
+
 void writeSummaryJson(const std::string& path, const Scenario& sc, std::uint64_t seed, const SimulationSummary& s)
 {
 	// No wall-clock time here: the outputs of a seed are byte-identical.
@@ -79,6 +112,7 @@ void writeSummaryJson(const std::string& path, const Scenario& sc, std::uint64_t
 	std::snprintf(
 		buf, sizeof(buf),
 		"{\n  \"scenario\": \"%s\",\n  \"seed\": %llu,\n  \"origin\": {\"lat\": %.10f, \"lon\": %.10f, \"height\": %.4f},\n"
+		"  \"ground_truth_frame\": \"%s\",\n"
 		"  \"frames\": %d,\n  \"frame_rate\": %.6f,\n  \"duration_s\": %.3f,\n  \"path_length_m\": %.3f,\n"
 		"  \"travelled_m\": %.3f,\n  \"corridors\": %d,\n  \"lidar_scans\": %d,\n  \"odometry\": %d,\n"
 		"  \"gps_fixes\": %d,\n  \"gps_outage_frames\": %d,\n  \"camera_frames\": %d,\n"
@@ -86,7 +120,7 @@ void writeSummaryJson(const std::string& path, const Scenario& sc, std::uint64_t
 		"  \"confused_detections\": %ld,\n  \"landmarks\": %d,\n  \"landmarks_present\": %d,\n"
 		"  \"landmarks_surveyed\": %d,\n  \"clutter_objects\": %d\n}\n",
 		sc.name.c_str(), static_cast<unsigned long long>(seed), s.groundTruthOrigin.latDeg(), s.groundTruthOrigin.lonDeg(),
-		s.groundTruthOrigin.heightM(), s.frames, sc.frameRate, s.duration, s.pathLength, s.travelled, s.corridors,
+		s.groundTruthOrigin.heightM(), s.groundTruthInMapFrame ? "survey_map" : "simulator", s.frames, sc.frameRate, s.duration, s.pathLength, s.travelled, s.corridors,
 		s.lidarScans, s.odometry, s.gpsFixes, s.gpsOutageFrames, s.cameraFrames, s.visibleInstances, s.detections,
 		s.falsePositives, s.confusedDetections, s.landmarks, s.landmarksPresent, s.surveyed, s.clutter);
 	f << buf;
@@ -131,9 +165,24 @@ SimulationSummary runSimulation(
 
 	// Survey first: it fixes the frame the ground truth is written in.
 	const auto surveyed = surveyLandmarks(site, sc.survey, surveyRng);
-	writeSurveyGeoJson((fs::path(outDir) / "survey.geojson").string(), site, surveyed);
-	writeWorldCsv((fs::path(outDir) / "world.csv").string(), world);
+	const std::string surveyPath = (fs::path(outDir) / "survey.geojson").string();
+	writeSurveyGeoJson(surveyPath, site, surveyed);
+	// Ground truth goes in the frame of the map `spf map build survey.geojson` makes (its
+	// origin is the survey's centroid, which survey noise and removed landmarks move).
 	sum.groundTruthOrigin = site.origin;
+	try
+	{
+		sum.groundTruthOrigin = defaultMapOrigin(surveyPath);
+		sum.groundTruthInMapFrame = true;
+	}
+	catch (const std::exception& e)
+	{
+		sum.warnings.push_back(
+			std::string("the written survey does not build with the default configuration (") + e.what() +
+			"); ground truth is in the simulator's frame");
+	}
+	const FrameChange toOutput(site.origin, sum.groundTruthOrigin);
+	writeWorldCsv((fs::path(outDir) / "world.csv").string(), world, toOutput);
 
 	const std::string rawlogPath = (fs::path(outDir) / "run.rawlog").string();
 	mrpt::io::CFileGZOutputStream rawlogFile;
@@ -149,7 +198,11 @@ SimulationSummary runSimulation(
 		if (rawlogFile.Write(buffer.getRawBufferData(), n) != n) throw Error(rawlogPath + ": write failed");
 	};
 	std::unique_ptr<DatasetWriter> dataset;
-	if (sc.output.dataset) dataset = std::make_unique<DatasetWriter>((fs::path(outDir) / "dataset").string(), lidar);
+	if (sc.output.dataset)
+		dataset = std::make_unique<DatasetWriter>(
+			(fs::path(outDir) / "dataset").string(), camera.cameraConfig(),
+			mrpt::poses::CPose3D(sc.lidar.x, sc.lidar.y, sc.lidar.z, sc.lidar.yawDeg * M_PI / 180, 0, 0),
+			sum.groundTruthOrigin);
 
 	std::vector<TumPose> gt, noisyGps;
 	for (std::size_t i = 0; i < truth.size(); ++i)
@@ -157,28 +210,22 @@ SimulationSummary runSimulation(
 		const TruthSample& s = truth[i];
 		const auto stamp = mrpt::Clock::fromDouble(sc.timeOrigin + s.t);
 		const double tumTime = mrpt::Clock::toDouble(stamp);
-		gt.push_back(TumPose::planar(tumTime, s.x, s.y, s.yaw));
+		gt.push_back(toOutput.pose(tumTime, s.x, s.y, s.yaw));
 		if (i > 0 && !s.teleported) sum.travelled += std::hypot(s.x - truth[i - 1].x, s.y - truth[i - 1].y);
 
 		std::mt19937_64 lidarRng(streamSeed(seed, kLidar, i));
 		const LidarScan scan = lidar.scan(s, lidarRng);
-		auto scanObs = lidar.toObservation(scan);
-		scanObs->timestamp = stamp;
-		writeObs(*scanObs);
+		writeObs(*lidar.toObservation(scan, stamp));
 		++sum.lidarScans;
 
 		const mrpt::poses::CPose2D odo = odometry.step(s, odoRng);
-		auto odoObs = mrpt::obs::CObservationOdometry::Create();
-		odoObs->sensorLabel = "ODOMETRY";
-		odoObs->timestamp = stamp;
-		odoObs->odometry = odo;
-		writeObs(*odoObs);
+		writeObs(*makeOdometryObservation(odo.x(), odo.y(), odo.phi(), stamp));
 		++sum.odometry;
 
 		if (auto fix = gps.step(static_cast<int>(i), s, stamp))
 		{
 			writeObs(*makeGpsObservation(fix->fix));
-			noisyGps.push_back(TumPose::planar(tumTime, fix->east, fix->north, 0.0));
+			noisyGps.push_back(toOutput.pose(tumTime, fix->east, fix->north, 0.0));
 			++sum.gpsFixes;
 		}
 		else if (sc.gps.enabled && static_cast<int>(i) % sc.gps.every == 0)
@@ -191,9 +238,7 @@ SimulationSummary runSimulation(
 			std::mt19937_64 camRng(streamSeed(seed, kCamera, i));
 			frame = camera.render(s, camRng);
 			sum.visibleInstances += frame.visibleInstances;
-			auto camObs = camera.toObservation(frame);
-			camObs->timestamp = stamp;
-			writeObs(*camObs);
+			writeObs(*camera.toObservation(frame, stamp));
 			++sum.cameraFrames;
 			for (const auto& d : frame.detections)
 			{
@@ -207,7 +252,8 @@ SimulationSummary runSimulation(
 		{
 			double ax, ay;
 			gps.antenna(s, ax, ay);
-			const cv::Mat mask = cameraFrame ? camera.instanceImage(frame) : cv::Mat();
+			const InstanceMask mask = cameraFrame ? camera.instanceMask(frame) : InstanceMask{};
+			const LidarScanCsv csvScan = lidar.toCsvScan(scan);
 			DatasetWriter::Frame df;
 			df.index = static_cast<int>(i);
 			df.timestamp = tumTime;
@@ -215,7 +261,7 @@ SimulationSummary runSimulation(
 			df.odomX = odo.x();
 			df.odomY = odo.y();
 			df.odomYaw = odo.phi();
-			df.scan = &scan;
+			df.scan = &csvScan;
 			df.depth = cameraFrame ? &frame.depth : nullptr;
 			df.mask = cameraFrame ? &mask : nullptr;
 			dataset->write(df);
@@ -226,9 +272,9 @@ SimulationSummary runSimulation(
 
 	const std::vector<std::string> comments{
 		"ground truth of simulated scenario '" + sc.name + "', seed " + std::to_string(seed),
-		"local ENU frame at lat " + std::to_string(site.origin.latDeg()) + " lon " + std::to_string(site.origin.lonDeg())};
+		frameComment(sum)};
 	writeTum((fs::path(outDir) / "ground_truth.tum").string(), gt, comments);
-	writeTum((fs::path(outDir) / "noisy_gps.tum").string(), noisyGps, {"noisy GPS fixes given to the filter, same frame"});
+	writeTum((fs::path(outDir) / "noisy_gps.tum").string(), noisyGps, {"noisy GPS fixes given to the filter", frameComment(sum)});
 
 	sum.frames = static_cast<int>(truth.size());
 	sum.landmarks = static_cast<int>(site.landmarks.size());

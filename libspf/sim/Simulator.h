@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "libspf/sim/Scenario.h"
 #include "libspf/sim/Site.h"
@@ -20,7 +21,9 @@ struct SimulationSummary
 	int landmarks = 0, landmarksPresent = 0, surveyed = 0, clutter = 0, corridors = 0;
 	double pathLength = 0, duration = 0, travelled = 0;
 	double seconds = 0;	 //!< wall-clock generation time
-	GeoOrigin groundTruthOrigin;  //!< frame of ground_truth.tum
+	GeoOrigin groundTruthOrigin;  //!< frame of ground_truth.tum and noisy_gps.tum
+	bool groundTruthInMapFrame = false;	 //!< that frame is the default map's of survey.geojson
+	std::vector<std::string> warnings;
 };
 
 /** Streams derived from the master seed, one per purpose, so that a change in one sensor's

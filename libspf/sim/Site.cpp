@@ -194,6 +194,9 @@ Site siteFromGeometry(const MapGeometry& map)
 		rowIndex[stats[i].mapRow] = static_cast<int>(i);
 		site.rows.push_back(stats[i].line);
 	}
+	// Names follow the Riseholme schema whatever the source survey used, so the survey the
+	// simulator writes is read back by the default survey configuration.
+	for (std::size_t i = 0; i < site.rows.size(); ++i) site.rows[i].name = rowName(static_cast<int>(i));
 	std::map<std::pair<int, int>, int> counts;
 	for (const auto& lm : map.landmarks)
 	{
@@ -204,10 +207,8 @@ Site siteFromGeometry(const MapGeometry& map)
 		p.row = rowIndex.at(lm.row);
 		int& n = counts[{p.row, static_cast<int>(lm.cls)}];
 		p.numberInRow = (lm.cls == LandmarkClass::Pole) ? n++ : ++n;
-		p.name = lm.id.empty() ? (lm.cls == LandmarkClass::Pole
-									  ? site.rows[p.row].name + "_post_" + std::to_string(p.numberInRow)
-									  : vineName(p.row, p.numberInRow))
-							   : lm.id;
+		p.name = (lm.cls == LandmarkClass::Pole) ? site.rows[p.row].name + "_post_" + std::to_string(p.numberInRow)
+												 : vineName(p.row, p.numberInRow);
 		site.landmarks.push_back(p);
 	}
 	return site;

@@ -98,9 +98,9 @@ TEST_CASE("CameraSim: a trunk's mask and minimum depth project back to its posit
 
 		// MRPT's own unprojection of the min-depth pixel, with the observation's sensorPose,
 		// lands on the trunk's surface: the observation's conventions are MRPT's.
-		const auto obs = cam.toObservation(f);
+		const auto obs = cam.toObservation(f, mrpt::Clock::fromDouble(1e9));
 		REQUIRE(obs->hasPixelLabels());
-		CHECK(obs->pixelLabels->getLabelName(0) == "trunk");
+		CHECK(obs->pixelLabels->getLabelName(0) == "trunk/1");  // the importer's "<class>/<id>"
 		mrpt::maps::CSimplePointsMap pts;
 		mrpt::obs::T3DPointsProjectionParams pp;
 		pp.takeIntoAccountSensorPoseOnRobot = true;

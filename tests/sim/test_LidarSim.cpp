@@ -58,14 +58,20 @@ TEST_CASE("LidarSim: a beam towards a known trunk returns the range to its surfa
 	CHECK(valid <= 4);	// an 8 cm trunk at 4.1 m subtends 3.4 beam spacings (0.0058 rad)
 	for (int i = 0; i < lp.beams; ++i)
 		if (!scan.valid[i]) CHECK(scan.ranges[i] == Approx(lp.maxRange));
+	// In the dataset layout no return is max range + 1, like the real recordings' 51.0.
+	const auto csv = lidar.toCsvScan(scan);
+	CHECK(csv.ranges[(best + 500) % lp.beams] == Approx(51.0));
+	CHECK(csv.angle(best) == Approx(lidar.beamAngles()[best]).margin(1e-12));
 
 	// The MRPT observation carries the same ranges, beam angles and mounting.
-	const auto obs = lidar.toObservation(scan);
+	const auto obs = lidar.toObservation(scan, mrpt::Clock::fromDouble(1e9));
 	CHECK(obs->getScanSize() == 1083u);
 	CHECK(obs->sensorLabel == "LIDAR");
 	CHECK(obs->getScanAngle(best) == Approx(lidar.beamAngles()[best]).margin(1e-5));
 	CHECK(obs->getScanRange(best) == Approx(expected).margin(1e-5));
 	CHECK(obs->sensorPose.x() == Approx(0.2));
+	CHECK(std::abs(obs->sensorPose.yaw()) < 1e-9);  // beams centred on the sensor's x axis
+	CHECK_FALSE(obs->getScanRangeValidity((best + 500) % lp.beams));
 }
 
 TEST_CASE("LidarSim: range noise and dropouts follow their configuration", "[sim]")

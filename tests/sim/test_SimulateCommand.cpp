@@ -4,10 +4,8 @@
 #include <mrpt/obs/CObservation3DRangeScan.h>
 #include <mrpt/obs/CObservationGPS.h>
 #include <mrpt/obs/CObservationOdometry.h>
-#include <mrpt/obs/CRawlog.h>
-#include <mrpt/io/CFileGZInputStream.h>
-#include <mrpt/serialization/CArchive.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,51 +16,16 @@
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/obs/GpsFix.h"
 
+#include "SimTestRun.h"
+
 namespace fs = std::filesystem;
+using namespace spf::sim::test;
 
 namespace
 {
-std::string readFile(const fs::path& p)
-{
-	std::ifstream in(p, std::ios::binary);
-	return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-int runCli(const std::string& args, const std::string& log)
-{
-	const std::string cmd = std::string(SPF_CLI) + " " + args + " > " + log + " 2>&1";
-	return std::system(cmd.c_str());
-}
-
 fs::path simulateSmall(const std::string& name, int seed, const std::string& extra = "")
 {
-	const fs::path out = fs::path(SPF_BINARY_DIR) / "test-sim" / name;
-	fs::remove_all(out);
-	fs::create_directories(out.parent_path());
-	const std::string scenario = std::string(SPF_SOURCE_DIR) + "/cfg/sim/small.yaml";
-	const int rc = runCli(
-		"simulate --scenario " + scenario + " -o " + out.string() + " --seed " + std::to_string(seed) + " " + extra,
-		(out.string() + ".log"));
-	INFO(readFile(out.string() + ".log"));
-	REQUIRE(rc == 0);
-	return out;
-}
-
-std::vector<mrpt::obs::CObservation::Ptr> readRawlog(const std::string& path)
-{
-	mrpt::io::CFileGZInputStream in(path);
-	auto arch = mrpt::serialization::archiveFrom(in);
-	std::vector<mrpt::obs::CObservation::Ptr> out;
-	mrpt::obs::CActionCollection::Ptr actions;
-	mrpt::obs::CSensoryFrame::Ptr sf;
-	mrpt::obs::CObservation::Ptr obs;
-	std::size_t entry = 0;
-	while (mrpt::obs::CRawlog::getActionObservationPairOrObservation(arch, actions, sf, obs, entry))
-	{
-		if (obs) out.push_back(obs);
-		obs.reset();
-	}
-	return out;
+	return simulate(name, "small.yaml", seed, extra);
 }
 }  // namespace
 
@@ -83,10 +46,15 @@ TEST_CASE("spf simulate: byte-identical outputs for a seed, different for anothe
 	}
 	CHECK(compared > 100);	// rawlog, TUMs, survey, summary and the dataset files
 	CHECK(readFile(a / "run.rawlog") != readFile(c / "run.rawlog"));
-	// Same motion for any seed (the seed is only named in a comment line).
+	// Same motion for any seed; only the frame moves with the survey noise (the ground truth is
+	// in the frame of the default map of the noisy survey: its centroid, a few mm off).
 	const auto ga = spf::readTum((a / "ground_truth.tum").string()), gc = spf::readTum((c / "ground_truth.tum").string());
 	REQUIRE(ga.size() == gc.size());
-	for (std::size_t i = 0; i < ga.size(); ++i) CHECK((ga[i].x == gc[i].x && ga[i].y == gc[i].y && ga[i].t == gc[i].t));
+	for (std::size_t i = 0; i < ga.size(); ++i)
+	{
+		CHECK(ga[i].t == gc[i].t);
+		CHECK(std::hypot(ga[i].x - gc[i].x, ga[i].y - gc[i].y) < 0.01);
+	}
 	CHECK(readFile(a / "survey.geojson") != readFile(c / "survey.geojson"));	 // survey noise
 }
 
@@ -119,7 +87,7 @@ TEST_CASE("spf simulate: the rawlog reads back with MRPT's reader, frame by fram
 			REQUIRE(cam->hasPixelLabels());
 			for (const auto& [bit, name] : cam->pixelLabels->pixelLabelNames)
 			{
-				CHECK((name == "trunk" || name == "pole"));
+				CHECK((name.rfind("trunk/", 0) == 0 || name.rfind("pole/", 0) == 0));
 				++labelled;
 			}
 		}

@@ -1,0 +1,65 @@
+#pragma once
+// Helpers of the end-to-end simulator tests: run the `spf` CLI, read files and rawlogs.
+
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/obs/CRawlog.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace spf::sim::test
+{
+inline std::string readFile(const std::filesystem::path& p)
+{
+	std::ifstream in(p, std::ios::binary);
+	return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/** Runs `spf ARGS`, output to `log`; returns the exit status. */
+inline int runCli(const std::string& args, const std::string& log)
+{
+	const std::string cmd = std::string(SPF_CLI) + " " + args + " > " + log + " 2>&1";
+	return std::system(cmd.c_str());
+}
+
+/** `spf simulate` of a cfg/sim scenario into SPF_BINARY_DIR/test-sim/NAME (REQUIREs success). */
+inline std::filesystem::path simulate(
+	const std::string& name, const std::string& scenario, int seed, const std::string& extra = "")
+{
+	namespace fs = std::filesystem;
+	const fs::path out = fs::path(SPF_BINARY_DIR) / "test-sim" / name;
+	fs::remove_all(out);
+	fs::create_directories(out.parent_path());
+	const std::string sc = scenario.find('/') == std::string::npos ? std::string(SPF_SOURCE_DIR) + "/cfg/sim/" + scenario : scenario;
+	const std::string log = out.string() + ".log";
+	const int rc = runCli("simulate --scenario " + sc + " -o " + out.string() + " --seed " + std::to_string(seed) + " " + extra, log);
+	INFO(readFile(log));
+	REQUIRE(rc == 0);
+	return out;
+}
+
+/** Every observation of a rawlog, read with MRPT's CRawlog reader (either layout). */
+inline std::vector<mrpt::obs::CObservation::Ptr> readRawlog(const std::string& path)
+{
+	mrpt::io::CFileGZInputStream in(path);
+	auto arch = mrpt::serialization::archiveFrom(in);
+	std::vector<mrpt::obs::CObservation::Ptr> out;
+	mrpt::obs::CActionCollection::Ptr actions;
+	mrpt::obs::CSensoryFrame::Ptr sf;
+	mrpt::obs::CObservation::Ptr obs;
+	std::size_t entry = 0;
+	while (mrpt::obs::CRawlog::getActionObservationPairOrObservation(arch, actions, sf, obs, entry))
+	{
+		if (obs) out.push_back(obs);
+		obs.reset();
+	}
+	return out;
+}
+}  // namespace spf::sim::test

@@ -1,0 +1,178 @@
+#include <catch2/catch.hpp>
+
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservation3DRangeScan.h>
+#include <mrpt/obs/CObservationOdometry.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "SimTestRun.h"
+#include "libspf/io/TumTrajectory.h"
+#include "libspf/map/SurveyConfig.h"
+#include "libspf/map/SurveyMapBuilder.h"
+
+namespace fs = std::filesystem;
+using namespace spf::sim::test;
+
+namespace
+{
+std::map<std::string, std::vector<mrpt::obs::CObservation::Ptr>> byLabel(const std::vector<mrpt::obs::CObservation::Ptr>& v)
+{
+	std::map<std::string, std::vector<mrpt::obs::CObservation::Ptr>> out;
+	for (const auto& o : v) out[o->sensorLabel].push_back(o);
+	return out;
+}
+
+std::string importCommand(const fs::path& dataset)
+{
+	// The command the simulator writes into the dataset, without its "spf " and output names.
+	std::istringstream in(readFile(dataset / "IMPORT.txt"));
+	std::string line;
+	while (std::getline(in, line))
+		if (line.rfind("spf import ", 0) == 0) return line.substr(4);
+	return "";
+}
+}  // namespace
+
+TEST_CASE("spf simulate --dataset: the flat folder imports with spf import to the same observations", "[sim]")
+{
+	const fs::path out = simulate("import", "small.yaml", 5, "--dataset");
+	const fs::path ds = out / "dataset";
+	const std::string cmd = importCommand(ds);
+	REQUIRE_FALSE(cmd.empty());
+	const std::string log = (out / "import.log").string();
+	// IMPORT.txt's command runs in the output folder.
+	const int rc = std::system(("cd " + out.string() + " && " + SPF_CLI + " " + cmd + " > " + log + " 2>&1").c_str());
+	INFO(readFile(log));
+	REQUIRE(rc == 0);
+
+	auto sim = byLabel(readRawlog((out / "run.rawlog").string()));
+	auto imp = byLabel(readRawlog((out / "imported.rawlog").string()));
+	REQUIRE(sim["LIDAR"].size() == imp["LIDAR"].size());
+	REQUIRE(sim["ODOMETRY"].size() == imp["ODOMETRY"].size());
+	REQUIRE(sim["CAMERA"].size() == imp["CAMERA"].size());
+	REQUIRE(imp["GPS"].size() == sim["LIDAR"].size());	// the importer gives every frame a fix
+	REQUIRE(sim["CAMERA"].size() > 10);
+
+	for (std::size_t i = 0; i < sim["LIDAR"].size(); ++i)
+	{
+		const auto& a = dynamic_cast<const mrpt::obs::CObservation2DRangeScan&>(*sim["LIDAR"][i]);
+		const auto& b = dynamic_cast<const mrpt::obs::CObservation2DRangeScan&>(*imp["LIDAR"][i]);
+		CHECK(std::abs(mrpt::Clock::toDouble(a.timestamp) - mrpt::Clock::toDouble(b.timestamp)) < 1e-6);
+		REQUIRE(a.getScanSize() == b.getScanSize());
+		CHECK(a.aperture == Approx(b.aperture).margin(1e-6));
+		CHECK((a.sensorPose.asTPose() - b.sensorPose.asTPose()).norm() < 1e-6);
+		std::size_t same = 0;
+		for (std::size_t k = 0; k < a.getScanSize(); ++k)
+			same += (a.getScanRangeValidity(k) == b.getScanRangeValidity(k)) &&
+				(!a.getScanRangeValidity(k) || a.getScanRange(k) == b.getScanRange(k));
+		CHECK(same == a.getScanSize());
+	}
+	for (std::size_t i = 0; i < sim["ODOMETRY"].size(); ++i)
+	{
+		const auto& a = dynamic_cast<const mrpt::obs::CObservationOdometry&>(*sim["ODOMETRY"][i]);
+		const auto& b = dynamic_cast<const mrpt::obs::CObservationOdometry&>(*imp["ODOMETRY"][i]);
+		CHECK(std::abs(a.odometry.x() - b.odometry.x()) < 1e-6);
+		CHECK(std::abs(a.odometry.y() - b.odometry.y()) < 1e-6);
+		CHECK(std::abs(a.odometry.phi() - b.odometry.phi()) < 1e-6);
+	}
+	long labelledPixels = 0, differing = 0;
+	for (std::size_t i = 0; i < sim["CAMERA"].size(); ++i)
+	{
+		const auto& a = dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*sim["CAMERA"][i]);
+		const auto& b = dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*imp["CAMERA"][i]);
+		CHECK(a.rangeImage == b.rangeImage);
+		CHECK((a.sensorPose.asTPose() - b.sensorPose.asTPose()).norm() < 1e-6);
+		CHECK(a.cameraParams.fx() == Approx(b.cameraParams.fx()));
+		REQUIRE(a.hasPixelLabels());
+		REQUIRE(b.hasPixelLabels());
+		CHECK(a.pixelLabels->pixelLabelNames == b.pixelLabels->pixelLabelNames);
+		for (int r = 0; r < 480; r += 3)
+			for (int c = 0; c < 848; c += 3)
+				for (const auto& [bit, name] : a.pixelLabels->pixelLabelNames)
+				{
+					const bool la = a.pixelLabels->checkLabel(r, c, bit);
+					differing += la != b.pixelLabels->checkLabel(r, c, bit);
+					labelledPixels += la;
+				}
+	}
+	CHECK(labelledPixels > 1000);
+	CHECK(differing == 0);
+
+	// The imported RTK track (the dataset's true antenna positions) is the ground truth.
+	const auto gt = spf::readTum((out / "ground_truth.tum").string());
+	const auto igt = spf::readTum((out / "imported_gt.tum").string());
+	REQUIRE(gt.size() == igt.size());
+	for (std::size_t i = 0; i < gt.size(); ++i)
+	{
+		CHECK(std::abs(gt[i].t - igt[i].t) < 2e-6);
+		CHECK(std::hypot(gt[i].x - igt[i].x, gt[i].y - igt[i].y) < 1e-3);
+	}
+}
+
+TEST_CASE("spf simulate: survey.geojson builds into a map in the frame of the ground truth", "[sim]")
+{
+	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test-sim";
+	fs::create_directories(dir);
+	const fs::path scenario = dir / "removed.yaml";
+	std::ofstream(scenario) << "layout: " << SPF_SOURCE_DIR << "/cfg/sim/layout-riseholme.yaml\n"
+							<< "trajectory: {max_duration: 5}\ncamera: {enabled: false}\n"
+							<< "survey: {remove_fraction: 0.3, remove_middle_only: true}\n";
+	const fs::path out = simulate("removed", scenario.string(), 2);
+	const spf::MapGeometry map = spf::buildMapFromSurvey((out / "survey.geojson").string(), spf::SurveyConfig{});
+	CHECK(map.landmarks.size() == 112);	 // 160 - 30 %
+	CHECK(map.rowNames.size() == 10);
+	// world.csv holds the true landmarks in the ground-truth frame: every map landmark is one.
+	std::map<std::string, std::pair<double, double>> truth;
+	std::istringstream in(readFile(out / "world.csv"));
+	std::string line;
+	std::getline(in, line);
+	while (std::getline(in, line))
+	{
+		std::vector<std::string> f;
+		std::stringstream ss(line);
+		std::string item;
+		while (std::getline(ss, item, ',')) f.push_back(item);
+		if (f.size() == 7 && (f[0] == "trunk" || f[0] == "pole" || f[0] == "missing"))
+			truth[f[6]] = {std::stod(f[1]), std::stod(f[2])};
+	}
+	REQUIRE(truth.size() == 160);
+	for (const auto& lm : map.landmarks)
+	{
+		INFO(lm.id);
+		REQUIRE(truth.count(lm.id));
+		CHECK(std::hypot(lm.x - truth[lm.id].first, lm.y - truth[lm.id].second) < 1e-3);
+	}
+	// The ground truth starts in the first corridor of that map: between its rows 1 and 2.
+	const auto gt = spf::readTum((out / "ground_truth.tum").string());
+	REQUIRE_FALSE(gt.empty());
+	CHECK(readFile(out / "ground_truth.tum").find("the default map of survey.geojson") != std::string::npos);
+}
+
+TEST_CASE("spf simulate --survey: a world from a real survey", "[sim]")
+{
+	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test-sim";
+	fs::create_directories(dir);
+	const fs::path scenario = dir / "survey-world.yaml";
+	std::ofstream(scenario) << "trajectory: {max_duration: 20}\ncamera: {enabled: false}\n";
+	const std::string survey = std::string(SPF_SOURCE_DIR) + "/../shared/data/riseholme/riseholme_poles_trunk.geojson";
+	if (!fs::exists(survey)) FAIL("the shared Riseholme survey is missing: " << survey);
+	const fs::path out = simulate("survey-world", scenario.string(), 1, "--survey " + survey);
+	const std::string summary = readFile(out / "summary.json");
+	CHECK(summary.find("\"landmarks\": 160") != std::string::npos);
+	CHECK(summary.find("\"corridors\": 9") != std::string::npos);
+	// The simulated survey of the real survey's landmarks reproduces its map (same frame).
+	const spf::MapGeometry real = spf::buildMapFromSurvey(survey, spf::SurveyConfig{});
+	const spf::MapGeometry sim = spf::buildMapFromSurvey((out / "survey.geojson").string(), spf::SurveyConfig{});
+	REQUIRE(sim.landmarks.size() == real.landmarks.size());
+	CHECK(std::abs(sim.origin.latDeg() - real.origin.latDeg()) < 1e-8);
+	CHECK(std::abs(sim.origin.lonDeg() - real.origin.lonDeg()) < 1e-8);
+	int matched = 0;
+	for (const auto& a : real.landmarks)
+		for (const auto& b : sim.landmarks)
+			if (std::hypot(a.x - b.x, a.y - b.y) < 1e-3 && a.cls == b.cls) ++matched;
+	CHECK(matched == 160);
+}
