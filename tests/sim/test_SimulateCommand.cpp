@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 
+#include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/obs/GpsFix.h"
 
@@ -111,6 +112,28 @@ TEST_CASE("spf simulate: the rawlog reads back with MRPT's reader, frame by fram
 	REQUIRE(perStamp.size() == gt.size());
 	auto it = perStamp.begin();
 	for (const auto& p : gt) CHECK(std::abs((it++)->first - p.t) < 2e-6);
+}
+
+TEST_CASE("spf simulate: the rawlog reads with the localiser's frame reader like an imported one", "[sim]")
+{
+	const fs::path out = simulateSmall("frames", 4);
+	const auto gt = spf::readTum((out / "ground_truth.tum").string());
+	spf::RawlogFrameReader reader((out / "run.rawlog").string());
+	spf::RawlogFrame f;
+	std::size_t i = 0, cameras = 0;
+	while (reader.next(f))
+	{
+		REQUIRE(i < gt.size());
+		CHECK(std::abs(f.stamp() - gt[i].t) < 2e-6);
+		CHECK(f.scan);
+		CHECK(f.odometry);
+		CHECK(f.gps);
+		for (const auto& o : f.others)
+			if (std::dynamic_pointer_cast<mrpt::obs::CObservation3DRangeScan>(o)) ++cameras;
+		++i;
+	}
+	CHECK(i == gt.size());
+	CHECK(cameras == (gt.size() + 1) / 2);
 }
 
 TEST_CASE("spf simulate: bad scenarios are clear errors", "[sim]")
