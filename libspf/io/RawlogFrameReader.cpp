@@ -86,6 +86,8 @@ bool RawlogFrameReader::next(RawlogFrame& frame)
 			frame.odometry = o;
 		else if (auto g = std::dynamic_pointer_cast<mrpt::obs::CObservationGPS>(obs); g && !frame.gps)
 			frame.gps = g;
+		else if (auto c = std::dynamic_pointer_cast<mrpt::obs::CObservation3DRangeScan>(obs); c && !frame.camera)
+			frame.camera = c;
 		else
 			frame.others.push_back(obs);
 	}

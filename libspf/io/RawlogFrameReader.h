@@ -3,13 +3,14 @@
 // frame (the importer and the simulator write every observation of a frame with the frame's
 // timestamp). Both rawlog layouts are accepted: a plain stream of observations, and
 // action / sensory-frame pairs (actions are skipped; the odometry comes from
-// CObservationOdometry). Observations are picked up by type: the first 2D scan, odometry and
-// GPS observation of a frame; anything else is kept in `others`.
+// CObservationOdometry). Observations are picked up by type: the first 2D scan, odometry, GPS
+// and RGB-D observation of a frame; anything else is kept in `others`.
 
 #include <mrpt/core/Clock.h>
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/obs/CObservation.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservation3DRangeScan.h>
 #include <mrpt/obs/CObservationGPS.h>
 #include <mrpt/obs/CObservationOdometry.h>
 
@@ -26,6 +27,7 @@ struct RawlogFrame
 	mrpt::obs::CObservation2DRangeScan::Ptr scan;
 	mrpt::obs::CObservationOdometry::Ptr odometry;
 	mrpt::obs::CObservationGPS::Ptr gps;
+	mrpt::obs::CObservation3DRangeScan::Ptr camera;  //!< RGB-D frame, with instance masks if any
 	std::vector<mrpt::obs::CObservation::Ptr> others;
 
 	/** TUM timestamp of the frame [s]. */

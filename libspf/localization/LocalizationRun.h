@@ -1,0 +1,54 @@
+#pragma once
+// One localisation run from files to files: what `spf localize` does, as a library call so
+// that tests and benchmarks run exactly the same code.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "libspf/io/TumTrajectory.h"
+
+namespace spf
+{
+struct LocalizationRunSetup
+{
+	std::string mapPath, rawlogPath, configPath;
+	std::string outDir;	 //!< trajectory.tum, steps.csv, summary.json; empty: write nothing
+	std::string gtPath;	 //!< optional ground truth TUM for the APE
+	std::uint64_t seed = 1;
+	std::size_t maxFrames = 0;	//!< 0: all
+	bool progress = false;	//!< progress line on stderr
+	/** Optional: also write the semantic scans (with their GPS fixes) and the odometry
+	 * increments as an action/sensory-frame rawlog, the input of the stock pf-localization. */
+	std::string semanticRawlogPath;
+	/** Optional, with semanticRawlogPath: the ini for the stock pf-localization app. */
+	std::string stockAppIniPath;
+};
+
+struct TimingStats
+{
+	double meanMs = 0, p95Ms = 0, maxMs = 0, totalMs = 0;
+};
+
+struct LocalizationRunResult
+{
+	std::size_t frames = 0, steps = 0;
+	std::vector<TumPose> trajectory;
+	std::string frontEnd;
+	double wallTimeS = 0;
+	TimingStats frontEndTime, filterTime, likelihoodTime, predictionResamplingTime;
+	double meanParticles = 0;
+	std::size_t maxParticles = 0;
+	std::size_t reseedings = 0;
+	std::size_t semanticBeams = 0, backgroundBeams = 0;
+	std::optional<double> apeRmse;	//!< translation RMSE vs --gt, evo's definition (no alignment)
+	std::optional<double> corridorCorrect;	//!< share of poses in the right corridor (needs --gt)
+};
+
+/** Runs the localiser. Throws spf::Error for unreadable/malformed inputs or configs. */
+LocalizationRunResult runLocalization(const LocalizationRunSetup& setup);
+
+/** A few lines for the terminal. */
+std::string formatRunSummary(const LocalizationRunResult& r);
+}  // namespace spf

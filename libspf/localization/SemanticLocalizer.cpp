@@ -1,0 +1,216 @@
+#include "libspf/localization/SemanticLocalizer.h"
+
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/random/random_shuffle.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "libspf/core/Error.h"
+
+namespace spf
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+double wrapPi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+}  // namespace
+
+// MRPT's MCL with the time spent in the map's likelihood measured: the particle loop is
+// sequential, so a plain accumulator is safe.
+class SemanticLocalizer::CTimedMCL : public mrpt::slam::CMonteCarloLocalization2D
+{
+   public:
+	using CMonteCarloLocalization2D::CMonteCarloLocalization2D;
+	mutable double likelihoodMs = 0;
+
+	double PF_SLAM_computeObservationLikelihoodForParticle(
+		const mrpt::bayes::CParticleFilter::TParticleFilterOptions& PF_options, const size_t particleIndexForMap,
+		const mrpt::obs::CSensoryFrame& observation, const mrpt::poses::CPose3D& x) const override
+	{
+		const auto t0 = Clock::now();
+		const double v = CMonteCarloLocalization2D::PF_SLAM_computeObservationLikelihoodForParticle(
+			PF_options, particleIndexForMap, observation, x);
+		likelihoodMs += msSince(t0);
+		return v;
+	}
+};
+
+SemanticLocalizer::SemanticLocalizer(
+	std::shared_ptr<const CSemanticWallMap> map, const TLocalizerOptions& options, std::uint64_t seed)
+	: m_map(std::move(map)), m_options(options), m_pdf(std::make_unique<CTimedMCL>(1))
+{
+	if (!m_map) throw Error("localiser: no map");
+	// MRPT's filter draws motion noise and resamples with its global generator: seed it
+	// so that a run is reproducible for a seed. Our own draws use a separate generator.
+	mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(seed));
+	m_rng.randomize(static_cast<uint32_t>(seed ^ 0x9e3779b9u));
+
+	m_options.pf.adaptiveSampleSize = m_options.adaptiveSampleSize;
+	m_pf.m_options = m_options.pf;
+	m_pdf->options.metricMap = m_map;
+	m_pdf->options.KLD_params = m_options.kld;
+	m_pf.setVerbosityLevel(mrpt::system::LVL_ERROR);
+}
+
+SemanticLocalizer::~SemanticLocalizer() = default;
+
+const mrpt::slam::CMonteCarloLocalization2D& SemanticLocalizer::particles() const { return *m_pdf; }
+
+void SemanticLocalizer::initialiseAround(const mrpt::math::TPoint2D& fix, double sigma, std::size_t count)
+{
+	// Position from the fix and its stated accuracy; heading unknown: uniform. Rows are
+	// parallel, so heading is resolved by motion against the GPS and the walls.
+	auto& parts = m_pdf->m_particles;
+	parts.resize(count);
+	for (auto& p : parts)
+	{
+		p.d.x = fix.x + m_rng.drawGaussian1D(0, sigma);
+		p.d.y = fix.y + m_rng.drawGaussian1D(0, sigma);
+		p.d.phi = m_rng.drawUniform(-M_PI, M_PI);
+		p.log_w = 0;
+	}
+	m_initialised = true;
+}
+
+std::size_t SemanticLocalizer::maybeReseed(
+	double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPoint2D& fix)
+{
+	if (!m_options.recoveryEnabled || m_options.recoveryFraction <= 0) return 0;
+	// Running mean of the normalised squared residual: ~2 when estimate and fixes agree
+	// (chi-square, 2 dof), much larger when the filter sits in the wrong place.
+	while (!m_residuals.empty() && m_residuals.front().first < timeS - m_options.recoveryWindowS)
+		m_residuals.pop_front();
+	if (m_residuals.size() < 3) return 0;
+	const double mean = std::accumulate(m_residuals.begin(), m_residuals.end(), 0.0,
+						   [](double a, const auto& r) { return a + r.second; }) /
+		static_cast<double>(m_residuals.size());
+	if (mean < m_options.recoveryThreshold || timeS - m_lastReseedS < m_options.recoveryCooldownS) return 0;
+
+	auto& parts = m_pdf->m_particles;
+	const std::size_t n = static_cast<std::size_t>(std::round(m_options.recoveryFraction * parts.size()));
+	if (n == 0) return 0;
+	// Replace the least likely particles; keep the heading of the estimate (a wrong row
+	// or a kidnap rarely flips the direction of travel along the rows).
+	std::vector<std::size_t> order(parts.size());
+	std::iota(order.begin(), order.end(), 0);
+	std::partial_sort(order.begin(), order.begin() + n, order.end(),
+		[&](std::size_t a, std::size_t b) { return parts[a].log_w < parts[b].log_w; });
+	double meanLogW = 0;
+	for (const auto& p : parts) meanLogW += p.log_w;
+	meanLogW /= static_cast<double>(parts.size());
+
+	LocalizerStep est;
+	computeEstimate(est);
+	const double sigma = scan.gpsSigma > 0 ? scan.gpsSigma : m_options.gpsUereIfNoSigma;
+	const double headingSigma = mrpt::DEG2RAD(m_options.recoveryHeadingSigmaDeg);
+	for (std::size_t k = 0; k < n; ++k)
+	{
+		auto& p = parts[order[k]];
+		p.d.x = fix.x + m_rng.drawGaussian1D(0, sigma);
+		p.d.y = fix.y + m_rng.drawGaussian1D(0, sigma);
+		p.d.phi = wrapPi(est.pose.phi + m_rng.drawGaussian1D(0, headingSigma));
+		p.log_w = meanLogW;
+	}
+	m_lastReseedS = timeS;
+	m_residuals.clear();
+	return n;
+}
+
+void SemanticLocalizer::computeEstimate(LocalizerStep& out) const
+{
+	// Weighted mean of the positions and circular mean of the headings: particles at
+	// +179 and -179 degrees average to 180, not 0.
+	const auto& parts = m_pdf->m_particles;
+	double maxLogW = -std::numeric_limits<double>::infinity();
+	for (const auto& p : parts) maxLogW = std::max(maxLogW, p.log_w);
+	double sw = 0, sx = 0, sy = 0, ss = 0, sc = 0;
+	std::vector<double> w(parts.size());
+	for (std::size_t i = 0; i < parts.size(); ++i)
+	{
+		w[i] = std::exp(parts[i].log_w - maxLogW);
+		sw += w[i];
+		sx += w[i] * parts[i].d.x;
+		sy += w[i] * parts[i].d.y;
+		ss += w[i] * std::sin(parts[i].d.phi);
+		sc += w[i] * std::cos(parts[i].d.phi);
+	}
+	out.pose = {sx / sw, sy / sw, std::atan2(ss, sc)};
+	out.cov.setZero();
+	for (std::size_t i = 0; i < parts.size(); ++i)
+	{
+		const double d[3] = {
+			parts[i].d.x - out.pose.x, parts[i].d.y - out.pose.y, wrapPi(parts[i].d.phi - out.pose.phi)};
+		for (int r = 0; r < 3; ++r)
+			for (int c = 0; c < 3; ++c) out.cov(r, c) += w[i] / sw * d[r] * d[c];
+	}
+	out.particles = parts.size();
+}
+
+LocalizerStep SemanticLocalizer::step(
+	double timeS, const std::optional<mrpt::poses::CPose2D>& odometryIncrement, const CObservationSemanticScan::Ptr& scan)
+{
+	if (!scan) throw Error("localiser: step without an observation");
+	LocalizerStep out;
+	std::optional<mrpt::math::TPoint2D> fix;
+	if (scan->hasGps)
+	{
+		const auto enu = m_map->geometry().origin.toLocal(scan->gps);
+		fix = mrpt::math::TPoint2D(enu.x, enu.y);
+	}
+
+	if (!m_initialised)
+	{
+		if (!fix) return out;  // wait for the first fix: never start from anything else
+		const double sigma = scan->gpsSigma > 0 ? scan->gpsSigma : m_options.gpsUereIfNoSigma;
+		initialiseAround(*fix, m_options.initSigmaScale * sigma, m_options.initParticles);
+	}
+
+	mrpt::obs::CActionCollection actions;
+	if (odometryIncrement)
+	{
+		mrpt::obs::CActionRobotMovement2D move;
+		move.computeFromOdometry(*odometryIncrement, m_options.motion);
+		move.timestamp = scan->timestamp;
+		actions.insert(move);
+	}
+	else
+	{
+		// No odometry: a zero increment with the motion model's noise keeps the set alive.
+		mrpt::obs::CActionRobotMovement2D move;
+		move.computeFromOdometry(mrpt::poses::CPose2D(0, 0, 0), m_options.motion);
+		actions.insert(move);
+	}
+	mrpt::obs::CSensoryFrame sf;
+	sf.insert(scan);
+
+	const auto t0 = Clock::now();
+	m_pdf->likelihoodMs = 0;
+	mrpt::bayes::CParticleFilter::TParticleFilterStats stats;
+	m_pf.executeOn(*m_pdf, &actions, &sf, &stats);
+	out.timeFilterMs = msSince(t0);
+	out.timeLikelihoodMs = m_pdf->likelihoodMs;
+	out.essBeforeResample = stats.ESS_beforeResample;
+
+	computeEstimate(out);
+	if (fix)
+	{
+		const double dx = out.pose.x - fix->x, dy = out.pose.y - fix->y;
+		out.gpsResidual = std::hypot(dx, dy);
+		const double sigma = scan->gpsSigma > 0 ? scan->gpsSigma : m_options.gpsUereIfNoSigma;
+		m_residuals.emplace_back(timeS, (dx * dx + dy * dy) / (sigma * sigma));
+		out.reseeded = maybeReseed(timeS, *scan, *fix);
+		if (out.reseeded) computeEstimate(out);
+	}
+	out.atEstimate = {};
+	m_map->evaluate(*scan, mrpt::poses::CPose2D(out.pose), &out.atEstimate);
+	out.initialised = true;
+	return out;
+}
+}  // namespace spf

@@ -1,0 +1,67 @@
+#pragma once
+// The localiser: MRPT's CMonteCarloLocalization2D on a CSemanticWallMap, initialised from the
+// first GPS fix, driven by odometry increments and semantic scans (which carry the GPS fix of
+// their instant, so that the map weights GPS and semantics jointly per particle), with
+// re-seeding around the GPS when the estimate and the fixes stop agreeing.
+
+#include <mrpt/math/CMatrixFixed.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/random/RandomGenerators.h>
+#include <mrpt/slam/CMonteCarloLocalization2D.h>
+
+#include <deque>
+#include <memory>
+#include <optional>
+
+#include "libspf/likelihood/SemanticLikelihood.h"
+#include "libspf/localization/TLocalizerOptions.h"
+#include "libspf/map/CSemanticWallMap.h"
+#include "libspf/obs/CObservationSemanticScan.h"
+
+namespace spf
+{
+struct LocalizerStep
+{
+	bool initialised = false;  //!< false until the first GPS fix arrived
+	mrpt::math::TPose2D pose;  //!< weighted mean, circular mean heading
+	mrpt::math::CMatrixDouble33 cov;  //!< weighted covariance (x, y, phi), heading wrapped about the mean
+	std::size_t particles = 0;
+	double essBeforeResample = 0;  //!< normalised ESS of the updated weights
+	LikelihoodBreakdown atEstimate;	 //!< the likelihood terms evaluated at the estimate
+	std::optional<double> gpsResidual;	//!< |estimate - fix| [m] when this step had a fix
+	std::size_t reseeded = 0;  //!< particles re-seeded around the GPS in this step
+	double timeFilterMs = 0;  //!< prediction + update + resampling
+	double timeLikelihoodMs = 0;  //!< the part of it spent in the map's likelihood
+};
+
+class SemanticLocalizer
+{
+   public:
+	SemanticLocalizer(std::shared_ptr<const CSemanticWallMap> map, const TLocalizerOptions& options, std::uint64_t seed);
+	~SemanticLocalizer();
+
+	/** One filter step. `odometryIncrement`: the robot's motion since the previous step
+	 * (nullopt: no motion information). `scan`: the semantic observation of this instant,
+	 * possibly with a GPS fix attached (never null; may have no beams). */
+	LocalizerStep step(
+		double timeS, const std::optional<mrpt::poses::CPose2D>& odometryIncrement,
+		const CObservationSemanticScan::Ptr& scan);
+
+	const mrpt::slam::CMonteCarloLocalization2D& particles() const;
+
+   private:
+	void initialiseAround(const mrpt::math::TPoint2D& fix, double sigma, std::size_t count);
+	std::size_t maybeReseed(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPoint2D& fix);
+	void computeEstimate(LocalizerStep& out) const;
+
+	class CTimedMCL;
+	std::shared_ptr<const CSemanticWallMap> m_map;
+	TLocalizerOptions m_options;
+	std::unique_ptr<CTimedMCL> m_pdf;
+	mrpt::bayes::CParticleFilter m_pf;
+	mrpt::random::CRandomGenerator m_rng;  //!< our own draws (init, re-seeding)
+	bool m_initialised = false;
+	std::deque<std::pair<double, double>> m_residuals;	//!< (time, normalised squared GPS residual)
+	double m_lastReseedS = -1e300;
+};
+}  // namespace spf

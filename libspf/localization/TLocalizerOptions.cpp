@@ -1,0 +1,135 @@
+#include "libspf/localization/TLocalizerOptions.h"
+
+#include <mrpt/core/bits_math.h>
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <map>
+#include <set>
+
+#include "libspf/core/Error.h"
+
+namespace spf
+{
+namespace
+{
+// Applies `setters[key](node)` for every key of `section`, rejecting unknown keys, so
+// that a typo in a config is an error instead of a silently ignored parameter.
+void applySection(
+	const YAML::Node& root, const std::string& name, const std::string& where,
+	const std::map<std::string, std::function<void(const YAML::Node&)>>& setters)
+{
+	const YAML::Node section = root[name];
+	if (!section) return;
+	if (!section.IsMap()) throw Error(where + ": section '" + name + "' must be a mapping");
+	for (const auto& kv : section)
+	{
+		const auto key = kv.first.as<std::string>();
+		const auto it = setters.find(key);
+		if (it == setters.end()) throw Error(where + ": unknown key '" + name + "." + key + "'");
+		try
+		{
+			it->second(kv.second);
+		}
+		catch (const YAML::Exception& e)
+		{
+			throw Error(where + ": bad value for '" + name + "." + key + "': " + e.what());
+		}
+	}
+}
+
+template <typename T>
+std::function<void(const YAML::Node&)> set(T& target)
+{
+	return [&target](const YAML::Node& n) { target = n.as<T>(); };
+}
+
+std::function<void(const YAML::Node&)> setDeg(double& targetRad)
+{
+	return [&targetRad](const YAML::Node& n) { targetRad = mrpt::DEG2RAD(n.as<double>()); };
+}
+}  // namespace
+
+TLocalizerOptions::TLocalizerOptions()
+{
+	pf.PF_algorithm = mrpt::bayes::CParticleFilter::pfStandardProposal;
+	// KLD sampling redraws the set at every prediction; multinomial is what MRPT's KLD needs.
+	pf.resamplingMethod = mrpt::bayes::CParticleFilter::prMultinomial;
+	pf.adaptiveSampleSize = true;
+	pf.BETA = 0.5;
+	kld.KLD_minSampleSize = 80;	 // the paper: 80-500 particles
+	kld.KLD_maxSampleSize = 500;
+	kld.KLD_binSize_XY = 0.2;
+	kld.KLD_binSize_PHI = mrpt::DEG2RAD(5.0);
+	kld.KLD_delta = 0.02;
+	kld.KLD_epsilon = 0.02;
+	motion.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
+	motion.gaussianModel = {0.05, mrpt::RAD2DEG(0.001), mrpt::DEG2RAD(2.0), 0.05, 0.02, mrpt::DEG2RAD(0.5)};
+}
+
+void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& where)
+{
+	using mrpt::bayes::CParticleFilter;
+	applySection(
+		root, "filter", where,
+		{{"adaptive_sample_size", set(adaptiveSampleSize)},
+		 {"particles_min", [&](const YAML::Node& n) { kld.KLD_minSampleSize = n.as<unsigned>(); }},
+		 {"particles_max", [&](const YAML::Node& n) { kld.KLD_maxSampleSize = n.as<unsigned>(); }},
+		 {"particles_fixed", set(fixedSampleSize)},
+		 {"kld_bin_xy", set(kld.KLD_binSize_XY)},
+		 {"kld_bin_phi_deg", setDeg(kld.KLD_binSize_PHI)},
+		 {"kld_delta", set(kld.KLD_delta)},
+		 {"kld_epsilon", set(kld.KLD_epsilon)},
+		 {"kld_min_samples_per_bin", set(kld.KLD_minSamplesPerBin)},
+		 {"algorithm",
+		  [&](const YAML::Node& n) {
+			  const auto s = n.as<std::string>();
+			  if (s == "pfStandardProposal") pf.PF_algorithm = CParticleFilter::pfStandardProposal;
+			  else if (s == "pfAuxiliaryPFStandard") pf.PF_algorithm = CParticleFilter::pfAuxiliaryPFStandard;
+			  else if (s == "pfAuxiliaryPFOptimal") pf.PF_algorithm = CParticleFilter::pfAuxiliaryPFOptimal;
+			  else throw Error(where + ": unknown filter.algorithm '" + s + "'");
+		  }},
+		 {"resampling",
+		  [&](const YAML::Node& n) {
+			  const auto s = n.as<std::string>();
+			  if (s == "prMultinomial") pf.resamplingMethod = CParticleFilter::prMultinomial;
+			  else if (s == "prResidual") pf.resamplingMethod = CParticleFilter::prResidual;
+			  else if (s == "prStratified") pf.resamplingMethod = CParticleFilter::prStratified;
+			  else if (s == "prSystematic") pf.resamplingMethod = CParticleFilter::prSystematic;
+			  else throw Error(where + ": unknown filter.resampling '" + s + "'");
+		  }},
+		 {"beta", set(pf.BETA)},
+		 {"pow_factor", set(pf.powFactor)},
+		 {"max_loglikelihood_dyn_range", set(pf.max_loglikelihood_dyn_range)}});
+
+	auto& g = motion.gaussianModel;
+	applySection(
+		root, "motion", where,
+		{{"a1", set(g.a1)},
+		 {"a2", set(g.a2)},
+		 {"a3", set(g.a3)},
+		 {"a4", set(g.a4)},
+		 {"min_std_xy", set(g.minStdXY)},
+		 {"min_std_phi_deg", setDeg(g.minStdPHI)}});
+
+	applySection(
+		root, "init", where,
+		{{"particles", set(initParticles)},
+		 {"sigma_scale", set(initSigmaScale)},
+		 {"gps_uere_m", set(gpsUereIfNoSigma)}});
+
+	applySection(
+		root, "recovery", where,
+		{{"enabled", set(recoveryEnabled)},
+		 {"window_s", set(recoveryWindowS)},
+		 {"threshold", set(recoveryThreshold)},
+		 {"fraction", set(recoveryFraction)},
+		 {"cooldown_s", set(recoveryCooldownS)},
+		 {"heading_sigma_deg", set(recoveryHeadingSigmaDeg)}});
+
+	if (kld.KLD_minSampleSize < 1 || kld.KLD_maxSampleSize < kld.KLD_minSampleSize)
+		throw Error(where + ": filter.particles_min must be >= 1 and <= filter.particles_max");
+	if (initParticles < 1) throw Error(where + ": init.particles must be >= 1");
+	if (recoveryFraction < 0 || recoveryFraction > 1) throw Error(where + ": recovery.fraction must be in [0, 1]");
+}
+}  // namespace spf
