@@ -17,7 +17,7 @@
 #include <sstream>
 
 #include "libspf/core/Error.h"
-#include "libspf/io/CsvText.h"
+#include "libspf/io/InstanceMaskFile.h"
 #include "libspf/io/RawlogWriter.h"
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/obs/DatasetObservations.h"
@@ -54,62 +54,6 @@ cv::Mat readImage(const std::string& path, int flags, const char* what)
 	}
 	if (img.empty()) throw FrameError{SkipReason::BadImage, path + ": cannot decode " + what + " image"};
 	return img;
-}
-
-// Mask layout (docs/import.md): PNG of instance ids (8 or 16 bit, 0 = none) aligned with the
-// depth image, plus an optional sidecar "<same name>.csv" with lines "instance,class".
-InstanceMask readInstanceMask(const std::string& png)
-{
-	InstanceMask m;
-	cv::Mat raw;
-	try
-	{
-		raw = cv::imread(png, cv::IMREAD_UNCHANGED);
-	}
-	catch (const cv::Exception& e)
-	{
-		throw FrameError{SkipReason::BadMask, png + ": cannot decode instance mask: " + e.what()};
-	}
-	if (raw.empty()) throw FrameError{SkipReason::BadMask, png + ": cannot decode instance mask"};
-	if (raw.channels() != 1 || (raw.depth() != CV_8U && raw.depth() != CV_16U))
-		throw FrameError{SkipReason::BadMask, png + ": instance mask must be a single-channel 8- or 16-bit PNG"};
-	raw.convertTo(m.ids, CV_16U);
-	std::set<int> present;
-	for (int r = 0; r < m.ids.rows; ++r)
-	{
-		const auto* row = m.ids.ptr<uint16_t>(r);
-		for (int c = 0; c < m.ids.cols; ++c)
-			if (row[c]) present.insert(row[c]);
-	}
-	for (int id : present) m.classOf[id] = "instance";
-	const std::string sidecar = fs::path(png).replace_extension(".csv").string();
-	std::ifstream in(sidecar);
-	if (!in) return m;
-	std::string line;
-	std::vector<std::string> fields;
-	for (std::size_t lineNo = 1; std::getline(in, line); ++lineNo)
-	{
-		csv::stripCr(line);
-		if (csv::trim(line).empty() || line[0] == '#') continue;
-		csv::split(line, fields);
-		const std::string where = sidecar + ":" + std::to_string(lineNo);
-		if (fields.size() != 2) throw FrameError{SkipReason::BadMask, where + ": expected 'instance,class'"};
-		if (lineNo == 1 && csv::trim(fields[0]) == "instance") continue;
-		double id = 0;
-		try
-		{
-			id = csv::parseDouble(fields[0], where + ": instance");
-		}
-		catch (const Error& e)
-		{
-			throw FrameError{SkipReason::BadMask, e.what()};
-		}
-		const std::string cls = csv::trim(fields[1]);
-		if (id < 1 || id > 65535 || id != std::floor(id) || cls.empty() || cls.find('/') != std::string::npos)
-			throw FrameError{SkipReason::BadMask, where + ": need an instance id in 1..65535 and a class name"};
-		if (m.classOf.count(int(id))) m.classOf[int(id)] = cls;
-	}
-	return m;
 }
 
 // Everything of one frame, built before anything is written (a bad frame writes nothing).
@@ -150,7 +94,17 @@ BuiltFrame buildFrame(const DatasetFrame& f, mrpt::Clock::time_point t, const Im
 		cv::Mat color;
 		if (!f.rgbPath.empty() && fs::exists(f.rgbPath)) color = readImage(f.rgbPath, cv::IMREAD_COLOR, "colour");
 		std::optional<InstanceMask> mask;
-		if (fs::exists(f.maskPath)) mask = readInstanceMask(f.maskPath);
+		if (fs::exists(f.maskPath))
+		{
+			try
+			{
+				mask = readInstanceMaskFile(f.maskPath);
+			}
+			catch (const Error& e)
+			{
+				throw FrameError{SkipReason::BadMask, e.what()};
+			}
+		}
 		if (mask && mask->ids.size() != depth.size())
 			throw FrameError{SkipReason::BadMask, f.maskPath + ": mask size differs from the depth image"};
 		try
@@ -277,7 +231,8 @@ ImportSummary importDataset(const ImportOptions& opts)
 		}
 		if (missingImages && reader.hasImageColumns())
 		{
-			if (framesWithoutImages++ == 0) firstMissingImage = f.depthPath;
+			if (framesWithoutImages++ == 0)
+				firstMissingImage = f.depthPath.empty() ? "frame " + std::to_string(f.index) + ", no depth_image" : f.depthPath;
 		}
 
 		// The degraded fix: true ENU position + noise, back to WGS84.

@@ -9,6 +9,32 @@
 
 namespace spf
 {
+namespace
+{
+// The narrowest label storage that holds one bit per instance (bit k = k-th smallest id):
+// 848x480 labels take 0.4 MB a frame at 1 byte, 3.3 MB at 8.
+template <unsigned BYTES>
+mrpt::obs::TPixelLabelInfoBase::Ptr makePixelLabels(const InstanceMask& mask)
+{
+	auto labels = std::make_shared<mrpt::obs::TPixelLabelInfo<BYTES>>();
+	labels->setSize(mask.ids.rows, mask.ids.cols);
+	std::map<int, uint8_t> bitOf;
+	for (const auto& [id, cls] : mask.classOf)
+	{
+		const auto bit = static_cast<uint8_t>(bitOf.size());
+		bitOf[id] = bit;
+		labels->setLabelName(bit, cls + "/" + std::to_string(id));
+	}
+	for (int r = 0; r < mask.ids.rows; ++r)
+	{
+		const auto* row = mask.ids.ptr<uint16_t>(r);
+		for (int c = 0; c < mask.ids.cols; ++c)
+			if (row[c] != 0) labels->setLabel(r, c, bitOf.at(row[c]));
+	}
+	return labels;
+}
+}  // namespace
+
 mrpt::obs::CObservation2DRangeScan::Ptr makeScanObservation(
 	const LidarScanCsv& scan, const mrpt::poses::CPose3D& extrinsic, mrpt::Clock::time_point t, float stdError)
 {
@@ -95,22 +121,11 @@ mrpt::obs::CObservation3DRangeScan::Ptr makeRgbdObservation(
 			throw Error(
 				"instance mask has " + std::to_string(mask->classOf.size()) + " instances, at most " +
 				std::to_string(kMaxMaskInstances) + " are supported");
-		auto labels = std::make_shared<mrpt::obs::TPixelLabelInfo<4>>();
-		labels->setSize(depth.rows, depth.cols);
-		std::map<int, uint8_t> bitOf;
-		for (const auto& [id, cls] : mask->classOf)
-		{
-			const auto bit = static_cast<uint8_t>(bitOf.size());
-			bitOf[id] = bit;
-			labels->setLabelName(bit, cls + "/" + std::to_string(id));
-		}
-		for (int r = 0; r < depth.rows; ++r)
-		{
-			const auto* row = mask->ids.ptr<uint16_t>(r);
-			for (int c = 0; c < depth.cols; ++c)
-				if (row[c] != 0) labels->setLabel(r, c, bitOf.at(row[c]));
-		}
-		obs->pixelLabels = labels;
+		const std::size_t n = mask->classOf.size();
+		if (n <= 8) obs->pixelLabels = makePixelLabels<1>(*mask);
+		else if (n <= 16) obs->pixelLabels = makePixelLabels<2>(*mask);
+		else if (n <= 32) obs->pixelLabels = makePixelLabels<4>(*mask);
+		else obs->pixelLabels = makePixelLabels<8>(*mask);
 	}
 	return obs;
 }

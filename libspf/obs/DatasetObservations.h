@@ -41,11 +41,12 @@ struct InstanceMask
 };
 
 /** Largest number of instances one frame's mask may hold (one bit each in pixelLabels). */
-constexpr int kMaxMaskInstances = 32;
+constexpr int kMaxMaskInstances = 64;
 
 /** An RGB-D frame, label "CAMERA": depth (CV_16U, in camera.depthUnits) as range_is_depth
  * range image, optional colour (CV_8UC3 BGR; empty = none), both intrinsics, and the mask
- * as pixelLabels (label i = instance of the i-th smallest id, named "<class>/<id>").
+ * as pixelLabels (TPixelLabelInfo<1|2|4|8>, the narrowest that fits; label i = instance of the
+ * i-th smallest id, named "<class>/<id>").
  * Throws spf::Error if sizes disagree with the camera config or the mask. */
 mrpt::obs::CObservation3DRangeScan::Ptr makeRgbdObservation(
 	const cv::Mat& depth, const cv::Mat& color, const InstanceMask* mask, const CameraConfig& camera,

@@ -334,7 +334,7 @@ TEST_CASE("Import: RGB-D frames with intrinsics and instance masks", "[io]")
 	CHECK(cam->intensityImage.getWidth() == 1280u);
 	CHECK(cam->intensityImage.getHeight() == 720u);
 	REQUIRE(cam->hasPixelLabels());
-	auto labels = std::dynamic_pointer_cast<mrpt::obs::TPixelLabelInfo<4>>(cam->pixelLabels);
+	auto labels = std::dynamic_pointer_cast<mrpt::obs::TPixelLabelInfo<1>>(cam->pixelLabels);  // 2 instances: 1 byte
 	REQUIRE(labels);
 	CHECK(labels->getLabelName(0) == "trunk/3");
 	CHECK(labels->getLabelName(1) == "pole/7");

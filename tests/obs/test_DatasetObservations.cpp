@@ -61,6 +61,6 @@ TEST_CASE("RGB-D observation: size checks", "[obs]")
 		spf::makeRgbdObservation(depth, cv::Mat(10, 10, CV_8UC3), nullptr, cam, t), spf::Error);
 	spf::InstanceMask many;
 	many.ids = cv::Mat(480, 848, CV_16UC1, cv::Scalar(0));
-	for (int id = 1; id <= 33; ++id) many.classOf[id] = "trunk";
-	CHECK_THROWS_WITH(spf::makeRgbdObservation(depth, cv::Mat(), &many, cam, t), Catch::Contains("at most 32"));
+	for (int id = 1; id <= 65; ++id) many.classOf[id] = "trunk";
+	CHECK_THROWS_WITH(spf::makeRgbdObservation(depth, cv::Mat(), &many, cam, t), Catch::Contains("at most 64"));
 }
