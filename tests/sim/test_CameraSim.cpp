@@ -7,6 +7,8 @@
 #include <random>
 
 #include "SimTestWorlds.h"
+#include "libspf/frontend/CameraLandmarkProjector.h"
+#include "libspf/frontend/RawlogMaskSource.h"
 #include "libspf/sim/CameraSim.h"
 #include "libspf/sim/World.h"
 
@@ -181,4 +183,48 @@ TEST_CASE("CameraSim: detector error rates follow their configuration", "[sim]")
 	REQUIRE(visible > 2000);
 	CHECK(1.0 - static_cast<double>(detected) / visible == Approx(0.4).margin(0.03));
 	CHECK(static_cast<double>(confused) / detected == Approx(0.1).margin(0.02));
+}
+
+
+TEST_CASE("CameraSim: the front-end's camera path puts simulated trunks where they are", "[sim]")
+{
+	// Two rows of 6 cm trunks either side of a corridor; the robot drives along it.
+	std::vector<std::pair<double, double>> trunks;
+	for (int k = 0; k < 12; ++k)
+	{
+		trunks.emplace_back(-1.25, 1.0 + 1.1 * k);
+		trunks.emplace_back(1.25, 1.5 + 1.1 * k);
+	}
+	WorldParams wp;
+	wp.trunkDiameterMin = wp.trunkDiameterMax = 0.06;
+	std::mt19937_64 wrng(3);
+	const World w = buildWorld(test::siteWithLandmarks(trunks), wp, wrng);
+	const CameraSim cam(w, exactCamera());
+	spf::frontend::TCameraProjectorOptions opts;
+	opts.surfaceToCentre = 0.03;
+	const spf::frontend::CameraLandmarkProjector projector(opts);
+	int projected = 0;
+	for (double y : {-1.0, 0.0, 2.5})
+	{
+		TruthSample pose;
+		pose.x = 0.1;
+		pose.y = y;
+		pose.yaw = M_PI / 2 + 0.1;
+		std::mt19937_64 rng(9);
+		const auto obs = cam.toObservation(cam.render(pose, rng), mrpt::Clock::fromDouble(1e9));
+		const auto frame = spf::frontend::cameraFrameFrom(*obs);
+		const auto masks = spf::frontend::masksFromPixelLabels(*obs, std::nullopt);
+		for (const auto& lm : projector.project(frame, masks))
+		{
+			REQUIRE(lm.cls);
+			CHECK(*lm.cls == spf::LandmarkClass::Trunk);
+			const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+			const double wx = pose.x + c * lm.x - s * lm.y, wy = pose.y + s * lm.x + c * lm.y;
+			double best = 1e9;
+			for (const auto& [tx, ty] : trunks) best = std::min(best, std::hypot(wx - tx, wy - ty));
+			CHECK(best < 0.02);
+			++projected;
+		}
+	}
+	CHECK(projected > 20);
 }
