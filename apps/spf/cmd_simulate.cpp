@@ -1,5 +1,7 @@
 // `spf simulate`: synthetic vineyard recordings with exact ground truth (docs/simulator.md).
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <string>
 
@@ -21,6 +23,11 @@ struct SimulateOptions
 
 void runSimulate(const SimulateOptions& o)
 {
+	// Every camera frame allocates a few megabytes of images and label fields: keep such blocks
+	// in the heap instead of mapping and unmapping them each frame (page faults dominated the
+	// system time).
+	mallopt(M_MMAP_THRESHOLD, 64 << 20);
+	mallopt(M_TRIM_THRESHOLD, 256 << 20);
 	using namespace spf::sim;
 	Scenario sc = loadScenario(o.scenario);
 	if (o.dataset) sc.output.dataset = true;

@@ -2,7 +2,7 @@
 
 #include <mrpt/core/Clock.h>
 #include <mrpt/io/CFileGZOutputStream.h>
-#include <mrpt/io/CMemoryStream.h>
+#include <mrpt/io/CStream.h>
 #include <mrpt/serialization/CArchive.h>
 
 #include <chrono>
@@ -70,6 +70,28 @@ class FrameChange
    private:
 	GeoOrigin m_from, m_to;
 	bool m_same;
+};
+
+// Append-only in-memory stream whose allocation survives between observations (MRPT's
+// CMemoryStream frees it on clear(): megabytes of page faults per camera frame).
+class ReusableBuffer : public mrpt::io::CStream
+{
+   public:
+	size_t Read(void*, size_t) override { return 0; }
+	size_t Write(const void* p, size_t n) override
+	{
+		const auto* b = static_cast<const std::uint8_t*>(p);
+		m_data.insert(m_data.end(), b, b + n);
+		return n;
+	}
+	uint64_t Seek(int64_t, CStream::TSeekOrigin) override { return m_data.size(); }
+	uint64_t getTotalBytesCount() const override { return m_data.size(); }
+	uint64_t getPosition() const override { return m_data.size(); }
+	void reset() { m_data.clear(); }  // keeps the capacity
+	const std::uint8_t* data() const { return m_data.data(); }
+
+   private:
+	std::vector<std::uint8_t> m_data;
 };
 
 void writeWorldCsv(const std::string& path, const World& w, const FrameChange& frame)
@@ -189,13 +211,13 @@ SimulationSummary runSimulation(
 	if (!rawlogFile.open(rawlogPath, sc.output.rawlogCompression)) throw Error(rawlogPath + ": cannot write");
 	// Observations are serialised into memory and written to the gzip stream in one piece:
 	// MRPT writes images element by element, and per-element gzip writes dominate otherwise.
-	mrpt::io::CMemoryStream buffer;
+	ReusableBuffer buffer;
 	auto memArch = mrpt::serialization::archiveFrom(buffer);
 	const auto writeObs = [&](const mrpt::serialization::CSerializable& obs) {
-		buffer.clear();
+		buffer.reset();
 		memArch << obs;
 		const auto n = buffer.getTotalBytesCount();
-		if (rawlogFile.Write(buffer.getRawBufferData(), n) != n) throw Error(rawlogPath + ": write failed");
+		if (rawlogFile.Write(buffer.data(), n) != n) throw Error(rawlogPath + ": write failed");
 	};
 	std::unique_ptr<DatasetWriter> dataset;
 	if (sc.output.dataset)
