@@ -128,8 +128,11 @@ TEST_CASE("spf simulate: the rawlog reads with the localiser's frame reader like
 		CHECK(f.scan);
 		CHECK(f.odometry);
 		CHECK(f.gps);
-		for (const auto& o : f.others)
-			if (std::dynamic_pointer_cast<mrpt::obs::CObservation3DRangeScan>(o)) ++cameras;
+		if (f.camera)
+		{
+			++cameras;
+			CHECK(f.camera->hasPixelLabels());
+		}
 		++i;
 	}
 	CHECK(i == gt.size());
