@@ -10,11 +10,11 @@
 #include <string>
 
 #include "CommandRegistry.h"
+#include "MapInput.h"
 #include "libspf/core/Error.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
 #include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/TumTrajectory.h"
-#include "libspf/map/SurveyMapBuilder.h"
 
 namespace
 {
@@ -41,14 +41,6 @@ void printRow(const char* name, const ErrorStatistics& s)
 	std::printf(
 		"%-30s %6zu %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %12.4f\n", name, s.count, s.rmse, s.mean, s.median, s.std,
 		s.min, s.max, s.sse);
-}
-
-/** The map's geometry: a survey (any format the map builder reads), built with the given
- * survey configuration (default: the built-in Riseholme schema). */
-spf::MapGeometry loadEvaluationMap(const EvalArgs& a)
-{
-	const spf::SurveyConfig cfg = a.surveyConfig.empty() ? spf::SurveyConfig{} : spf::loadSurveyConfig(a.surveyConfig);
-	return spf::buildMapFromSurvey(a.map, cfg);
 }
 
 nlohmann::json vineyardJson(const VineyardMetrics& v)
@@ -170,7 +162,7 @@ void runEval(const EvalArgs& a)
 	std::optional<VineyardMetrics> vineyard;
 	if (!a.map.empty())
 	{
-		const VineyardLayout layout(loadEvaluationMap(a));
+		const VineyardLayout layout(spf::cli::loadMapInput(a.map, a.surveyConfig));
 		std::vector<Eigen::Vector2d> gtXy, estXy;
 		for (std::size_t i = 0; i < r.ref.size(); ++i)
 		{

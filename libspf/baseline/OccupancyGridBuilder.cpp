@@ -1,0 +1,148 @@
+#include "libspf/baseline/OccupancyGridBuilder.h"
+
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/poses/CPose3D.h>
+#include <mrpt/serialization/CArchive.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "libspf/core/Error.h"
+#include "libspf/eval/TrajectoryAssociation.h"
+
+namespace spf
+{
+mrpt::maps::COccupancyGridMap2D buildOccupancyGrid(
+	const std::vector<RawlogFrame>& frames, const std::vector<TumPose>& gt, const GridBuildOptions& opts,
+	GridBuildReport* report)
+{
+	if (gt.empty()) throw Error("grid map: no ground-truth poses");
+	if (!(opts.resolution > 0)) throw Error("grid map: resolution must be positive");
+	std::vector<double> scanStamps, gtStamps;
+	std::vector<std::size_t> scanFrames;
+	for (std::size_t i = 0; i < frames.size(); ++i)
+		if (frames[i].scan)
+		{
+			scanStamps.push_back(frames[i].stamp());
+			scanFrames.push_back(i);
+		}
+	for (const auto& p : gt) gtStamps.push_back(p.t);
+	std::vector<std::size_t> scanIdx, gtIdx;
+	eval::matchTimeIndices(scanStamps, gtStamps, opts.tMaxDiff, 0.0, scanIdx, gtIdx);
+
+	GridBuildReport rep;
+	rep.scans = scanStamps.size();
+	rep.inserted = scanIdx.size();
+	rep.withoutPose = rep.scans - rep.inserted;
+	if (report) *report = rep;
+	if (scanIdx.empty())
+		throw Error(
+			"grid map: none of the " + std::to_string(rep.scans) + " scans has a ground-truth pose within " +
+			std::to_string(opts.tMaxDiff) + " s");
+
+	double xmin = gt[gtIdx[0]].x, xmax = xmin, ymin = gt[gtIdx[0]].y, ymax = ymin;
+	for (auto g : gtIdx)
+	{
+		xmin = std::min(xmin, gt[g].x);
+		xmax = std::max(xmax, gt[g].x);
+		ymin = std::min(ymin, gt[g].y);
+		ymax = std::max(ymax, gt[g].y);
+	}
+	mrpt::maps::COccupancyGridMap2D grid(
+		static_cast<float>(xmin - opts.margin), static_cast<float>(xmax + opts.margin),
+		static_cast<float>(ymin - opts.margin), static_cast<float>(ymax + opts.margin),
+		static_cast<float>(opts.resolution));
+	grid.insertionOptions.maxDistanceInsertion = opts.maxInsertRange;
+	for (std::size_t k = 0; k < scanIdx.size(); ++k)
+	{
+		const auto& p = gt[gtIdx[k]];
+		const mrpt::poses::CPose3D robot(p.x, p.y, 0.0, p.yaw(), 0.0, 0.0);
+		grid.insertObservation(*frames[scanFrames[scanIdx[k]]].scan, robot);
+	}
+	return grid;
+}
+
+void saveGridDirectory(const std::string& dir, const mrpt::maps::COccupancyGridMap2D& grid, const GridInfo& info)
+{
+	std::error_code ec;
+	std::filesystem::create_directories(dir, ec);
+	if (ec) throw Error(dir + ": cannot create grid directory: " + ec.message());
+	const std::string bin = dir + "/grid.bin.gz", png = dir + "/grid.png", meta = dir + "/grid.json";
+	{
+		mrpt::io::CFileGZOutputStream out;
+		if (!out.open(bin)) throw Error(bin + ": cannot write");
+		auto arch = mrpt::serialization::archiveFrom(out);
+		arch << grid;
+	}
+	if (!grid.saveAsBitmapFile(png)) throw Error(png + ": cannot write");
+	nlohmann::json j = {
+		{"format", "MRPT COccupancyGridMap2D, serialized, gzip"},
+		{"resolution_m", grid.getResolution()},
+		{"x_min", grid.getXMin()},
+		{"x_max", grid.getXMax()},
+		{"y_min", grid.getYMin()},
+		{"y_max", grid.getYMax()},
+		{"cells_x", grid.getSizeX()},
+		{"cells_y", grid.getSizeY()},
+		{"png", "grid.png: one pixel per cell, row 0 = y_max (north up)"},
+		{"source_rawlog", info.sourceRawlog},
+		{"source_poses", info.sourcePoses},
+		{"scans_inserted", info.scansInserted}};
+	if (info.origin)
+		j["origin"] = {{"lat_deg", info.origin->latDeg()}, {"lon_deg", info.origin->lonDeg()}, {"height_m", info.origin->heightM()}};
+	std::ofstream m(meta);
+	m << j.dump(2) << "\n";
+	if (!m) throw Error(meta + ": cannot write");
+}
+
+mrpt::maps::COccupancyGridMap2D::Ptr loadGridDirectory(const std::string& dir, GridInfo* info)
+{
+	const std::string bin = dir + "/grid.bin.gz", meta = dir + "/grid.json";
+	if (!std::ifstream(bin).good()) throw Error(bin + ": cannot open occupancy grid (build one with `spf gridmap build`)");
+	auto grid = mrpt::maps::COccupancyGridMap2D::Create();
+	try
+	{
+		mrpt::io::CFileGZInputStream in;
+		if (!in.open(bin)) throw Error(bin + ": cannot open");
+		auto arch = mrpt::serialization::archiveFrom(in);
+		arch >> *grid;
+	}
+	catch (const Error&)
+	{
+		throw;
+	}
+	catch (const std::exception& e)
+	{
+		const std::string msg = e.what();
+		throw Error(bin + ": not a readable occupancy grid: " + msg.substr(0, msg.find('\n')));
+	}
+	if (info)
+	{
+		*info = GridInfo{};
+		std::ifstream m(meta);
+		if (m)
+		{
+			nlohmann::json j;
+			try
+			{
+				m >> j;
+				if (j.contains("origin"))
+					info->origin = GeoOrigin(
+						j["origin"]["lat_deg"].get<double>(), j["origin"]["lon_deg"].get<double>(),
+						j["origin"]["height_m"].get<double>());
+				info->sourceRawlog = j.value("source_rawlog", "");
+				info->sourcePoses = j.value("source_poses", "");
+				info->scansInserted = j.value("scans_inserted", std::size_t{0});
+			}
+			catch (const std::exception& e)
+			{
+				throw Error(meta + ": malformed grid metadata: " + e.what());
+			}
+		}
+	}
+	return grid;
+}
+}  // namespace spf

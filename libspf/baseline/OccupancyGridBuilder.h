@@ -1,0 +1,51 @@
+#pragma once
+// Occupancy grid of a traverse for the AMCL baseline: the traverse's 2D scans inserted at its
+// ground-truth poses (mapping with known poses), saved as a directory that `spf baseline amcl`
+// loads: grid.bin.gz (MRPT serialization of COccupancyGridMap2D), grid.png (for viewing) and
+// grid.json (resolution, extent, georeference, provenance).
+
+#include <mrpt/maps/COccupancyGridMap2D.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "libspf/geo/GeoOrigin.h"
+#include "libspf/io/RawlogFrameReader.h"
+#include "libspf/io/TumTrajectory.h"
+
+namespace spf
+{
+struct GridBuildOptions
+{
+	double resolution = 0.05;  //!< cell size [m]
+	double tMaxDiff = 0.01;	 //!< a scan is used if a GT pose is this close in time [s]
+	float maxInsertRange = 15.0f;  //!< returns farther than this are not inserted [m]
+	double margin = 5.0;  //!< grid extends this far beyond the GT track [m]
+};
+
+struct GridBuildReport
+{
+	std::size_t scans = 0, inserted = 0, withoutPose = 0;
+};
+
+/** Inserts every scan of `frames` whose timestamp has a GT pose within tMaxDiff (planar pose:
+ * x, y, yaw of the TUM line; the scan's own sensorPose applies on top). Throws spf::Error if no
+ * scan could be placed. */
+mrpt::maps::COccupancyGridMap2D buildOccupancyGrid(
+	const std::vector<RawlogFrame>& frames, const std::vector<TumPose>& gt, const GridBuildOptions& opts,
+	GridBuildReport* report = nullptr);
+
+/** What a grid directory holds besides the grid. */
+struct GridInfo
+{
+	std::optional<GeoOrigin> origin;  //!< the local frame of the grid (if known when built)
+	std::string sourceRawlog, sourcePoses;
+	std::size_t scansInserted = 0;
+};
+
+/** Writes DIR/grid.bin.gz, DIR/grid.png and DIR/grid.json (creating DIR). Throws spf::Error. */
+void saveGridDirectory(const std::string& dir, const mrpt::maps::COccupancyGridMap2D& grid, const GridInfo& info);
+/** Loads DIR/grid.bin.gz (and DIR/grid.json if present). Throws spf::Error naming the file. */
+mrpt::maps::COccupancyGridMap2D::Ptr loadGridDirectory(const std::string& dir, GridInfo* info = nullptr);
+}  // namespace spf
