@@ -1,0 +1,123 @@
+// `spf map build | info | export`: survey -> semantic wall map file, its summary, and its
+// walls as GeoJSON for checking in a GIS. See docs/survey.md.
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "CommandRegistry.h"
+#include "libspf/core/Error.h"
+#include "libspf/map/CSemanticWallMap.h"
+#include "libspf/map/MapExport.h"
+#include "libspf/map/MapStats.h"
+#include "libspf/map/SurveyMapBuilder.h"
+
+namespace
+{
+/** "lat,lon" or "lat,lon,h" (degrees, metres). */
+spf::GeodeticPoint parseOrigin(const std::string& text)
+{
+	std::vector<double> v;
+	std::stringstream ss(text);
+	std::string item;
+	while (std::getline(ss, item, ','))
+	{
+		std::size_t used = 0;
+		double x = 0;
+		try
+		{
+			x = std::stod(item, &used);
+		}
+		catch (const std::exception&)
+		{
+			used = 0;
+		}
+		if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos)
+			throw spf::Error("--origin '" + text + "': '" + item + "' is not a number (expected lat,lon[,height])");
+		v.push_back(x);
+	}
+	if (v.size() != 2 && v.size() != 3) throw spf::Error("--origin '" + text + "': expected lat,lon[,height]");
+	spf::GeoOrigin check(v[0], v[1], v.size() == 3 ? v[2] : 0.0);  // validates ranges
+	return {check.latDeg(), check.lonDeg(), check.heightM()};
+}
+
+spf::MapGeometry loadGeometry(const std::string& path) { return spf::CSemanticWallMap::loadFromFile(path)->geometry(); }
+
+struct BuildArgs
+{
+	std::string survey, output, config, origin;
+	bool strict = false;
+};
+
+void runBuild(const BuildArgs& a)
+{
+	spf::SurveyConfig cfg = a.config.empty() ? spf::SurveyConfig{} : spf::loadSurveyConfig(a.config);
+	if (!a.origin.empty()) cfg.origin = parseOrigin(a.origin);
+	if (a.strict) cfg.makeStrict();
+
+	std::fprintf(stderr, "reading survey %s\n", a.survey.c_str());
+	spf::BuildReport report;
+	const spf::MapGeometry g = spf::buildMapFromSurvey(a.survey, cfg, &report);
+	for (const auto& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+
+	spf::CSemanticWallMap map;
+	map.setGeometry(g);
+	map.saveToFile(a.output);
+
+	std::printf("survey: %s (layer '%s', CRS %s%s)\n", a.survey.c_str(), report.layerName.c_str(), report.sourceCrs.c_str(),
+				report.crsDeclared ? "" : ", assumed");
+	std::printf(
+		"features: %zu points, %zu row lines (%zu posts, %zu interpolated trunks), %zu skipped, %zu duplicates dropped\n",
+		report.pointFeatures, report.lineFeatures, report.linePosts, report.interpolatedTrunks, report.skippedFeatures,
+		report.droppedDuplicates);
+	std::printf("warnings: %zu\n", report.warnings.size());
+	std::fputs(spf::formatMapStats(spf::computeMapStats(g)).c_str(), stdout);
+	std::printf("wrote %s\n", a.output.c_str());
+}
+
+void setupMapCommands(CLI::App& app)
+{
+	auto* map = app.add_subcommand("map", "Semantic wall maps: build from a survey, inspect, export");
+	map->require_subcommand(1);
+
+	auto build = std::make_shared<BuildArgs>();
+	auto* b = map->add_subcommand("build", "Build a semantic wall map from an RTK survey (docs/survey.md)");
+	b->add_option("survey", build->survey, "Survey file (GeoJSON, GeoPackage, Shapefile, CSV, ...)")->required();
+	b->add_option("-o,--output", build->output, "Map file to write")->required();
+	b->add_option("--config", build->config, "Survey configuration YAML (default: the Riseholme schema, cfg/survey/riseholme.yaml)");
+	b->add_option("--origin", build->origin, "Origin of the local frame: lat,lon[,height] (default: survey centroid)");
+	b->add_flag("--strict", build->strict, "Treat every validation warning as an error");
+	b->callback([build] { runBuild(*build); });
+
+	auto infoPath = std::make_shared<std::string>();
+	auto infoJson = std::make_shared<bool>(false);
+	auto* i = map->add_subcommand("info", "Rows, landmarks, walls, lengths, extent and origin of a map");
+	i->add_option("map", *infoPath, "Map file")->required();
+	i->add_flag("--json", *infoJson, "Print JSON instead of text");
+	i->callback([infoPath, infoJson] {
+		const auto stats = spf::computeMapStats(loadGeometry(*infoPath));
+		std::fputs((*infoJson ? spf::formatMapStatsJson(stats) : spf::formatMapStats(stats)).c_str(), stdout);
+	});
+
+	struct ExportArgs
+	{
+		std::string map, output;
+		bool landmarks = false;
+	};
+	auto ex = std::make_shared<ExportArgs>();
+	auto* e = map->add_subcommand("export", "Export the walls (and landmarks) as WGS84 GeoJSON");
+	e->add_option("map", ex->map, "Map file")->required();
+	e->add_option("-o,--output", ex->output, "GeoJSON file to write")->required();
+	e->add_flag("--landmarks", ex->landmarks, "Also write the landmarks as Points");
+	e->callback([ex] {
+		const auto g = loadGeometry(ex->map);
+		spf::exportMapGeoJson(g, ex->output, {ex->landmarks});
+		std::printf(
+			"wrote %s: %zu walls%s\n", ex->output.c_str(), g.walls.size(),
+			ex->landmarks ? (", " + std::to_string(g.landmarks.size()) + " landmarks").c_str() : "");
+	});
+}
+}  // namespace
+
+SPF_REGISTER_COMMANDS(setupMapCommands)
