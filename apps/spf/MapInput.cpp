@@ -1,16 +1,31 @@
 #include "MapInput.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <vector>
 
 #include "libspf/core/Error.h"
+#include "libspf/map/CSemanticWallMap.h"
 #include "libspf/map/SurveyMapBuilder.h"
 
 namespace spf::cli
 {
+namespace
+{
+bool looksLikeSurvey(const std::string& path)
+{
+	std::string ext = std::filesystem::path(path).extension().string();
+	std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+	return ext == ".geojson" || ext == ".json" || ext == ".gpkg" || ext == ".shp" || ext == ".csv" || ext == ".kml";
+}
+}  // namespace
+
 MapGeometry loadMapInput(const std::string& path, const std::string& surveyConfig)
 {
+	if (!looksLikeSurvey(path)) return CSemanticWallMap::loadFromFile(path)->geometry();
 	const SurveyConfig cfg = surveyConfig.empty() ? SurveyConfig{} : loadSurveyConfig(surveyConfig);
 	return buildMapFromSurvey(path, cfg);
 }

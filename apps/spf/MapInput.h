@@ -10,8 +10,9 @@
 
 namespace spf::cli
 {
-/** The map geometry of a survey, built with the given survey configuration YAML (empty: the
- * built-in defaults, which read the Riseholme schema). */
+/** The map geometry of a saved CSemanticWallMap, or, for survey files (.geojson, .json, .gpkg,
+ * .shp, .csv, .kml), built with the given survey configuration YAML (empty: the built-in
+ * defaults, which read the Riseholme schema). */
 MapGeometry loadMapInput(const std::string& path, const std::string& surveyConfig = "");
 
 /** Parses "lat,lon" or "lat,lon,height" (degrees, metres). Throws spf::Error. */

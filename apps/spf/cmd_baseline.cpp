@@ -177,7 +177,7 @@ void setupBaselineCommands(CLI::App& app)
 	auto g = std::make_shared<GpsArgs>();
 	auto* gps = base->add_subcommand("gps", "the degraded GPS fixes of a rawlog as a trajectory in the map frame");
 	gps->add_option("--rawlog", g->rawlog, "rawlog (from spf import or spf simulate)")->required();
-	gps->add_option("--map", g->map, "vineyard survey giving the map frame");
+	gps->add_option("--map", g->map, "semantic wall map (or survey) giving the map frame");
 	gps->add_option("--survey-config", g->surveyConfig, "survey configuration YAML for --map");
 	gps->add_option("--origin", g->origin, "map frame origin lat,lon[,height] (instead of --map)");
 	gps->add_option("--uere", g->uere, "sigma = HDOP x UERE for fixes without a stated sigma [m]")->capture_default_str();
@@ -195,7 +195,7 @@ void setupBaselineCommands(CLI::App& app)
 	amcl->add_option("--init-box", a->box, "initialise uniformly in XMIN XMAX YMIN YMAX (map frame)")->expected(4);
 	amcl->add_option("--init-yaw", a->initYaw, "known initial heading [deg] (default: unknown, uniform)");
 	amcl->add_option("--init-yaw-sigma", a->opts.initYawSigmaDeg, "sigma of --init-yaw [deg]")->capture_default_str();
-	amcl->add_option("--map", a->map, "vineyard survey giving the map frame (for GPS initialisation)");
+	amcl->add_option("--map", a->map, "semantic wall map (or survey) giving the map frame (for GPS initialisation)");
 	amcl->add_option("--survey-config", a->surveyConfig, "survey configuration YAML for --map");
 	amcl->add_option("--origin", a->origin, "map frame origin lat,lon[,height]");
 	amcl->add_option("--uere", a->opts.gpsUere, "sigma = HDOP x UERE for fixes without a stated sigma [m]")

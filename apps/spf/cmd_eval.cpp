@@ -240,7 +240,7 @@ void setupEvalCommand(CLI::App& app)
 		->check(CLI::IsMember({"f", "m"}));
 	cmd->add_option(
 		"--map", args->map,
-		"vineyard survey (any format `spf map build` reads): adds the row and corridor metrics");
+		"semantic wall map (spf map build) or vineyard survey: adds the row and corridor metrics");
 	cmd->add_option("--survey-config", args->surveyConfig, "survey configuration YAML for --map (default: built-in)");
 	cmd->add_option(
 		   "--headland-margin", args->headlandMargin,

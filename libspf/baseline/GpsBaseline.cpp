@@ -3,12 +3,13 @@
 #include <cmath>
 
 #include "libspf/core/Error.h"
+#include "libspf/geo/TrackHeading.h"
 #include "libspf/obs/GpsFix.h"
 
 namespace spf
 {
 GpsBaselineResult gpsBaseline(
-	const std::vector<RawlogFrame>& frames, const GeoOrigin& origin, double uere, double minChord)
+	const std::vector<RawlogFrame>& frames, const GeoOrigin& origin, double uere, const TrackHeadingOptions& headingOpts)
 {
 	GpsBaselineResult r;
 	r.frames = frames.size();
@@ -30,15 +31,9 @@ GpsBaselineResult gpsBaseline(
 		r.sigma.push_back(fix->sigma_m);
 	}
 	if (t.empty()) throw Error("GPS baseline: the rawlog has no GPS fix");
-	double yaw = 0;
-	const std::size_t n = t.size();
-	for (std::size_t i = 0; i < n; ++i)
-	{
-		const std::size_t a = i > 0 ? i - 1 : i, b = i + 1 < n ? i + 1 : i;
-		const double dx = x[b] - x[a], dy = y[b] - y[a];
-		if (std::hypot(dx, dy) >= minChord) yaw = std::atan2(dy, dx);
-		r.trajectory.push_back(TumPose::planar(t[i], x[i], y[i], yaw));
-	}
+	// Heading from the direction of motion, smoothed, as for the ground truth.
+	const TrackHeading heading = computeTrackHeading(t, x, y, headingOpts);
+	for (std::size_t i = 0; i < t.size(); ++i) r.trajectory.push_back(TumPose::planar(t[i], x[i], y[i], heading.yaw[i]));
 	return r;
 }
 }  // namespace spf

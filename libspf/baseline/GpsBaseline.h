@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "libspf/geo/GeoOrigin.h"
+#include "libspf/geo/TrackHeading.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/TumTrajectory.h"
 
@@ -18,9 +19,9 @@ struct GpsBaselineResult
 };
 
 /** Converts every GPS fix (readGpsFix, HDOP x uere when no sigma is stated) with the map's
- * origin. Heading: direction of the chord between the neighbouring fixes (one-sided at the
- * ends; held when both neighbours are closer than `minChord`). Throws spf::Error if the rawlog
- * has no fix. */
+ * origin. Heading: the direction of motion (computeTrackHeading, as for the ground truth).
+ * Throws spf::Error if the rawlog has no fix. */
 GpsBaselineResult gpsBaseline(
-	const std::vector<RawlogFrame>& frames, const GeoOrigin& origin, double uere = 1.0, double minChord = 0.05);
+	const std::vector<RawlogFrame>& frames, const GeoOrigin& origin, double uere = 1.0,
+	const TrackHeadingOptions& headingOpts = {});
 }  // namespace spf

@@ -12,6 +12,8 @@
 
 #include "libspf/geo/GeoOrigin.h"
 #include "libspf/io/TumTrajectory.h"
+#include "libspf/map/CSemanticWallMap.h"
+#include "libspf/map/SurveyMapBuilder.h"
 
 namespace
 {
@@ -147,6 +149,16 @@ TEST_CASE("spf eval --map: corridor metrics from a survey", "[eval][cli]")
 	std::string header;
 	std::getline(csv, header);
 	CHECK(header == "t,ref_x,ref_y,ref_z,est_x,est_y,est_z,ape_m,gt_corridor,est_corridor,headland");
+
+	// The same from a saved semantic wall map instead of the survey.
+	spf::CSemanticWallMap(spf::buildMapFromSurvey(writeSurvey(), spf::SurveyConfig{})).saveToFile(tempPath("v.map.gz"));
+	const auto fromMap = runCli(
+		"eval --ref " + tempPath("vref.tum") + " --est " + tempPath("vest.tum") + " --map " + tempPath("v.map.gz") +
+		" --json " + tempPath("v2.json"));
+	REQUIRE(fromMap.status == 0);
+	nlohmann::json j2;
+	std::ifstream(tempPath("v2.json")) >> j2;
+	CHECK(j2["vineyard"]["corridor"] == v["corridor"]);
 
 	const auto bad = runCli(
 		"eval --ref " + tempPath("vref.tum") + " --est " + tempPath("vest.tum") + " --map " + tempPath("nomap.geojson"));
