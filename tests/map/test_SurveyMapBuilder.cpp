@@ -533,3 +533,40 @@ TEST_CASE("SurveyMapBuilder: validation, as errors and as warnings", "[map][surv
 		CHECK(contains(e, "feature FID 77 (loose) is 1.500 m off its row line (row 'R1'"));
 	}
 }
+
+TEST_CASE("SurveyMapBuilder: a row given as a MultiLineString with a gap", "[map][survey][rowlines]")
+{
+	// Row R1 of the fixture split into two parts, posts 0,1,7,13 and 19,25,26: the span
+	// 13-19 m is not part of any line, so it gets no trunks; the row is one row, ordered
+	// along its principal axis, with a pole wall across the gap.
+	Survey s = readSurvey(kRowLines);
+	SurveyFeature r1;
+	for (const auto& f : s.features)
+		if (f.attribute("row_id") == std::optional<std::string>("R1")) r1 = f;
+	REQUIRE(r1.parts.size() == 1);
+	const auto v = r1.parts[0];
+	REQUIRE(v.size() == 7);
+	r1.parts = {{v.begin(), v.begin() + 4}, {v.begin() + 4, v.end()}};
+	s.features = {r1};
+	SurveyConfig cfg;
+	cfg.origin = GeodeticPoint{kFixtureOrigin.latDeg(), kFixtureOrigin.lonDeg(), 0.0};
+	const MapGeometry g = buildMapFromSurvey(s, cfg);
+	REQUIRE(g.rowNames == std::vector<std::string>{"R1"});
+	REQUIRE(g.landmarks.size() == 7 + 3 * 4);
+	std::vector<double> along;
+	std::string pattern;
+	for (const auto& l : g.landmarks)
+	{
+		along.push_back(l.x * kDir.x + l.y * kDir.y);
+		pattern += l.cls == LandmarkClass::Pole ? 'P' : 't';
+	}
+	const bool fwd = along.back() > along.front();
+	for (std::size_t i = 0; i + 1 < along.size(); ++i) CHECK((fwd ? along[i + 1] - along[i] : along[i] - along[i + 1]) > 0.5);
+	CHECK((pattern == "PPttttPttttPPttttPP"));
+	CHECK(g.walls.size() == 18);
+	// the gap wall joins the posts at 13 m and 19 m
+	bool gap = false;
+	for (const auto& w : g.walls)
+		gap |= w.cls == LandmarkClass::Pole && std::abs(std::hypot(w.x1 - w.x0, w.y1 - w.y0) - 6.0) < 1e-3;
+	CHECK(gap);
+}
