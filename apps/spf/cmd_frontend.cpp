@@ -12,150 +12,20 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <fstream>
-#include <limits>
-#include <map>
-#include <sstream>
 
 #include "CommandRegistry.h"
 #include "libspf/core/Error.h"
 #include "libspf/frontend/DetectionEvaluation.h"
 #include "libspf/frontend/LidarLandmarkDetector.h"
 #include "libspf/geo/GeoOrigin.h"
+#include "libspf/io/DatasetReader.h"
+#include "libspf/io/LidarCsv.h"
 #include "libspf/map/SurveyMapBuilder.h"
 
 namespace
 {
 using namespace spf;
 using namespace spf::frontend;
-
-struct Frame
-{
-	long index = 0;
-	std::string lidar;
-	GeodeticPoint gps;
-	double odomX = 0, odomY = 0, odomYaw = 0;
-};
-
-// Reads one line without its terminator (LF or CRLF).
-bool readLine(std::istream& in, std::string& line)
-{
-	if (!std::getline(in, line)) return false;
-	if (!line.empty() && line.back() == '\r') line.pop_back();
-	return true;
-}
-
-std::vector<std::string> splitCsv(const std::string& line)
-{
-	std::vector<std::string> out;
-	std::stringstream ss(line);
-	std::string cell;
-	while (std::getline(ss, cell, ',')) out.push_back(cell);
-	if (!line.empty() && line.back() == ',') out.emplace_back();
-	return out;
-}
-
-double toNumber(const std::string& s, const std::string& where)
-{
-	try
-	{
-		std::size_t used = 0;
-		const double v = std::stod(s, &used);
-		if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
-		return v;
-	}
-	catch (const std::exception&)
-	{
-		throw Error(where + ": not a number: '" + s + "'");
-	}
-}
-
-std::vector<Frame> readFrames(const std::string& dir)
-{
-	const std::string path = dir + "/data.csv";
-	std::ifstream in(path);
-	if (!in) throw Error(path + ": cannot open");
-	std::string line;
-	if (!readLine(in, line)) throw Error(path + ": empty");
-	const auto header = splitCsv(line);
-	auto col = [&](const char* name) {
-		for (std::size_t i = 0; i < header.size(); ++i)
-			if (header[i] == name) return i;
-		throw Error(path + ": missing column " + name);
-	};
-	const auto cIdx = col("index"), cLidar = col("lidar_csv"), cLat = col("latitude"), cLon = col("longitude"),
-			   cOx = col("odom_pos_x"), cOy = col("odom_pos_y"), cQx = col("odom_orient_x"),
-			   cQy = col("odom_orient_y"), cQz = col("odom_orient_z"), cQw = col("odom_orient_w");
-	std::vector<Frame> frames;
-	for (int lineNo = 2; readLine(in, line); ++lineNo)
-	{
-		if (line.empty()) continue;
-		const auto c = splitCsv(line);
-		const std::string where = path + ":" + std::to_string(lineNo);
-		if (c.size() < header.size()) throw Error(where + ": expected " + std::to_string(header.size()) + " columns");
-		Frame f;
-		f.index = long(toNumber(c[cIdx], where));
-		f.lidar = dir + "/" + c[cLidar];
-		f.gps = {toNumber(c[cLat], where), toNumber(c[cLon], where), 0};
-		f.odomX = toNumber(c[cOx], where);
-		f.odomY = toNumber(c[cOy], where);
-		const double qx = toNumber(c[cQx], where), qy = toNumber(c[cQy], where), qz = toNumber(c[cQz], where),
-					 qw = toNumber(c[cQw], where);
-		f.odomYaw = std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
-		frames.push_back(f);
-	}
-	if (frames.empty()) throw Error(path + ": no frames");
-	return frames;
-}
-
-// One scan file: "# key,value" header lines, a column header, then beam_index,angle_rad,range_m,...
-PlanarScan readLidarCsv(const std::string& path)
-{
-	std::ifstream in(path);
-	if (!in) throw Error(path + ": cannot open");
-	std::map<std::string, double> meta;
-	PlanarScan s;
-	std::string line;
-	bool haveHeader = false;
-	for (int lineNo = 1; readLine(in, line); ++lineNo)
-	{
-		const std::string where = path + ":" + std::to_string(lineNo);
-		if (line.empty()) continue;
-		if (line[0] == '#')
-		{
-			const auto kv = splitCsv(line.substr(1));
-			if (kv.size() == 2)
-			{
-				std::string k = kv[0];
-				k.erase(0, k.find_first_not_of(' '));
-				meta[k] = toNumber(kv[1], where);
-			}
-			continue;
-		}
-		if (!haveHeader)
-		{
-			haveHeader = true;
-			continue;
-		}
-		const auto c = splitCsv(line);
-		if (c.size() < 3) throw Error(where + ": expected beam_index,angle_rad,range_m");
-		s.angles.push_back(float(toNumber(c[1], where)));
-		// ROS drivers write NaN for beams without a return: keep them as invalid beams.
-		const bool noReturn = c[2] == "nan" || c[2] == "NaN" || c[2] == "-nan";
-		s.ranges.push_back(noReturn ? std::numeric_limits<float>::quiet_NaN() : float(toNumber(c[2], where)));
-	}
-	if (!meta.count("range_max_m") || !meta.count("range_min_m"))
-		throw Error(path + ": missing range_min_m / range_max_m header");
-	if (s.ranges.size() < 2) throw Error(path + ": fewer than 2 beams");
-	s.maxRange = float(meta["range_max_m"]);
-	s.valid.resize(s.ranges.size());
-	for (std::size_t i = 0; i < s.ranges.size(); ++i)
-		s.valid[i] = std::isfinite(s.ranges[i]) && s.ranges[i] >= meta["range_min_m"] && s.ranges[i] <= s.maxRange;
-	const double step = s.angularStep();
-	s.wrapsAround = (double(s.angles.back()) - s.angles.front()) + 1.5 * step >= 2 * M_PI;
-	s.validate(path.c_str());
-	return s;
-}
 
 struct EvalArgs
 {
@@ -288,12 +158,13 @@ void runEvalLidar(const EvalArgs& a)
 	}
 	const LidarLandmarkDetector detector(opts);
 	const MapGeometry map = buildMapFromSurvey(a.survey, loadSurveyConfig(a.surveyConfig));
-	const auto frames = readFrames(a.dataset);
+	const DatasetReader dataset(a.dataset, true);
+	const auto& frames = dataset.frames();
 	const GeoOrigin& origin = map.origin;
 	std::vector<ReferenceLandmark> mapLm;
 	for (const auto& l : map.landmarks) mapLm.push_back({l.x, l.y, l.cls, true});
 	std::vector<mrpt::math::TPoint3D> enu;
-	for (const auto& f : frames) enu.push_back(origin.toLocal(f.gps));
+	for (const auto& f : frames) enu.push_back(origin.toLocal(f.rtk));
 
 	std::FILE* csv = nullptr;
 	if (!a.csv.empty())
@@ -320,7 +191,7 @@ void runEvalLidar(const EvalArgs& a)
 	// to the LiDAR: the direction the robot moves most of the time is taken as forward.
 	auto odomSign = [&](std::size_t j, std::size_t l) {
 		const double odx = frames[l].odomX - frames[j].odomX, ody = frames[l].odomY - frames[j].odomY;
-		return odx * std::cos(frames[j].odomYaw) + ody * std::sin(frames[j].odomYaw) >= 0 ? 1 : -1;
+		return odx * std::cos(frames[j].odomYaw()) + ody * std::sin(frames[j].odomYaw()) >= 0 ? 1 : -1;
 	};
 	int votes = 0;
 	for (std::size_t i = 0; i < frames.size(); ++i)
@@ -333,7 +204,7 @@ void runEvalLidar(const EvalArgs& a)
 	{
 		const auto [j, l] = window(i);
 		const double dx = enu[l].x - enu[j].x, dy = enu[l].y - enu[j].y;
-		const double turn = std::remainder(frames[l].odomYaw - frames[j].odomYaw, 2 * M_PI);
+		const double turn = std::remainder(frames[l].odomYaw() - frames[j].odomYaw(), 2 * M_PI);
 		if (std::hypot(dx, dy) < 1.5 * a.minTrackStep || std::abs(turn) > a.maxTurnDeg * M_PI / 180)
 		{
 			++skipped;
@@ -342,7 +213,7 @@ void runEvalLidar(const EvalArgs& a)
 		double heading = std::atan2(dy, dx);
 		if (odomSign(j, l) != forwardSign) heading += M_PI;	 // reversing
 
-		PlanarScan scan = readLidarCsv(frames[i].lidar);
+		const PlanarScan scan = toPlanarScan(readLidarCsv(frames[i].lidarPath));
 		LidarDetectionStats st;
 		const auto det = detector.detectInSensorFrame(scan, &st);
 		clusterStats.clusters += st.clusters, clusterStats.tooFew += st.tooFew, clusterStats.tooLarge += st.tooLarge,
@@ -418,7 +289,7 @@ void runEvalLidar(const EvalArgs& a)
 		{
 			int nref = 0, nvis = 0;
 			for (std::size_t k = 0; k < ref.size(); ++k) nref += ref[k].counted, nvis += refVis[k].counted;
-			std::fprintf(csv, "%ld,%.3f,%.3f,%.4f,%d,%d,%zu,%d,%d,%d\n", frames[i].index, enu[i].x, enu[i].y, heading,
+			std::fprintf(csv, "%lld,%.3f,%.3f,%.4f,%d,%d,%zu,%d,%d,%d\n", frames[i].index, enu[i].x, enu[i].y, heading,
 				nref, nvis, det.size(), sv.truePositives, sv.falsePositives, sv.falseNegatives);
 		}
 		if (used % 200 == 0) std::fprintf(stderr, "  %d frames evaluated\n", used);

@@ -45,6 +45,22 @@ void PlanarScan::validate(const char* what) const
 	}
 }
 
+PlanarScan toPlanarScan(const LidarScanCsv& csv)
+{
+	PlanarScan s;
+	const std::size_t n = csv.ranges.size();
+	s.maxRange = float(csv.rangeMax);
+	for (std::size_t i = 0; i < n; ++i)
+	{
+		const float r = csv.ranges[i];
+		s.angles.push_back(float(csv.angle(i)));
+		s.ranges.push_back(r);
+		s.valid.push_back(std::isfinite(r) && r >= csv.rangeMin && r <= csv.rangeMax);
+	}
+	s.wrapsAround = n > 1 && csv.angleIncrement * double(n) >= 2 * M_PI - 0.5 * csv.angleIncrement;
+	return s;
+}
+
 PlanarScan toPlanarScan(const mrpt::obs::CObservation2DRangeScan& obs)
 {
 	PlanarScan s;

@@ -7,6 +7,8 @@
 
 #include <vector>
 
+#include "libspf/io/LidarCsv.h"
+
 namespace spf::frontend
 {
 struct PlanarScan
@@ -25,6 +27,10 @@ struct PlanarScan
 	/** Throws spf::Error (naming `what`) on size mismatch, non-increasing angles, NaN ranges. */
 	void validate(const char* what) const;
 };
+
+/** A scan file of the dataset layout (angles as written; beams outside [range_min,
+ * range_max] or non-finite are invalid), sensor pose identity. */
+PlanarScan toPlanarScan(const LidarScanCsv& csv);
 
 /** Converts an MRPT scan (its angle convention, validity flags, sensor pose). */
 PlanarScan toPlanarScan(const mrpt::obs::CObservation2DRangeScan& obs);
