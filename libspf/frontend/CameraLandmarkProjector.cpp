@@ -108,13 +108,18 @@ cv::Mat1f registerDepthToColour(const CameraFrame& f)
 	// A depth pixel covers about (colour f / depth f) colour pixels: splat that footprint so
 	// that a higher-resolution colour image has no holes.
 	const int half = std::max(0, int(std::ceil(0.5 * C.fx() / D.fx() - 0.5)));
+	// Depth frame -> colour optical frame, as a plain rotation + translation (per-pixel hot loop).
+	mrpt::math::CMatrixDouble44 H;
+	f.colourWrtDepth.getInverseHomogeneousMatrix(H);
 	for (int r = 0; r < f.depth.rows; ++r)
 		for (int c = 0; c < f.depth.cols; ++c)
 		{
 			const double d = f.depth(r, c);
 			if (!(d > 0)) continue;
-			double x, y, z;
-			f.colourWrtDepth.inverseComposePoint(d, (D.cx() - c) * d / D.fx(), (D.cy() - r) * d / D.fy(), x, y, z);
+			const double px = d, py = (D.cx() - c) * d / D.fx(), pz = (D.cy() - r) * d / D.fy();
+			const double x = H(0, 0) * px + H(0, 1) * py + H(0, 2) * pz + H(0, 3);
+			const double y = H(1, 0) * px + H(1, 1) * py + H(1, 2) * pz + H(1, 3);
+			const double z = H(2, 0) * px + H(2, 1) * py + H(2, 2) * pz + H(2, 3);
 			if (!(z > 0)) continue;
 			const int u = int(std::lround(C.fx() * x / z + C.cx())), v = int(std::lround(C.fy() * y / z + C.cy()));
 			for (int dv = -half; dv <= half; ++dv)
@@ -167,7 +172,11 @@ std::vector<BevLandmark> CameraLandmarkProjector::project(
 			continue;
 		}
 		pix.clear();
-		if (cv::countNonZero(m.mask) > 0) cv::findNonZero(m.mask, pix);
+		cv::Rect area(0, 0, m.mask.cols, m.mask.rows);
+		if (!m.bounds.empty()) area &= m.bounds;
+		const cv::Mat1b part = m.mask(area);
+		if (cv::countNonZero(part) > 0) cv::findNonZero(part, pix);
+		for (auto& p : pix) p += area.tl();
 		samples.clear();
 		double su = 0, sv = 0;
 		for (const auto& p : pix)

@@ -26,6 +26,9 @@ struct InstanceMask
 	LandmarkClass cls = LandmarkClass::Trunk;
 	float score = 1;  //!< detector confidence (1 when unknown)
 	int id = 0;	 //!< instance id in its source (label index, PNG value, detection index)
+	/** Optional bounds: all non-zero pixels lie inside (empty = anywhere). Lets consumers
+	 * scan a box instead of the whole image. */
+	cv::Rect bounds;
 };
 
 struct InstanceMaskSet

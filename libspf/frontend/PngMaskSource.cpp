@@ -106,22 +106,24 @@ InstanceMaskSet PngMaskSource::masksFor(const MaskRequest& req)
 	const std::string csv = m_dir + "/" + key + ".csv";
 	const ClassTable table = fs::exists(csv) ? readClassTable(csv) : m_shared ? *m_shared : ClassTable{};
 	if (!fs::exists(csv) && !m_shared) throw Error(png + ": no class table (" + csv + " or classes.csv)");
-	std::map<int, cv::Mat1b> masks;
+	std::map<int, std::pair<cv::Mat1b, cv::Rect>> masks;  // id -> mask, bounds
 	for (int r = 0; r < ids.rows; ++r)
 		for (int c = 0; c < ids.cols; ++c)
 		{
 			const int id = ids(r, c);
 			if (id == 0) continue;
 			auto it = masks.find(id);
-			if (it == masks.end()) it = masks.emplace(id, cv::Mat1b(ids.rows, ids.cols, uchar(0))).first;
-			it->second(r, c) = 255;
+			if (it == masks.end())
+				it = masks.emplace(id, std::make_pair(cv::Mat1b(ids.rows, ids.cols, uchar(0)), cv::Rect(c, r, 1, 1))).first;
+			it->second.first(r, c) = 255;
+			it->second.second |= cv::Rect(c, r, 1, 1);
 		}
-	for (auto& [id, mask] : masks)
+	for (auto& [id, mb] : masks)
 	{
 		const auto e = table.find(id);
 		if (e == table.end())
 			throw Error(png + ": instance id " + std::to_string(id) + " has no entry in the class table");
-		set.masks.push_back({std::move(mask), e->second.cls, e->second.score, id});
+		set.masks.push_back({std::move(mb.first), e->second.cls, e->second.score, id, mb.second});
 	}
 	return set;
 }

@@ -62,7 +62,11 @@ InstanceMaskSet masksFromPixelLabels(const mrpt::obs::CObservation3DRangeScan& o
 		int n = 0;
 		for (int r = 0; r < bits.rows; ++r)
 			for (int c = 0; c < bits.cols; ++c)
-				if (bits(r, c) & bit) m.mask(r, c) = 255, ++n;
+				if (bits(r, c) & bit)
+				{
+					m.mask(r, c) = 255;
+					m.bounds = n++ ? (m.bounds | cv::Rect(c, r, 1, 1)) : cv::Rect(c, r, 1, 1);
+				}
 		if (n > 0) set.masks.push_back(std::move(m));
 	}
 	return set;

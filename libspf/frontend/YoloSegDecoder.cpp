@@ -102,24 +102,13 @@ InstanceMaskSet decodeYoloSeg(const cv::Mat& out0, const cv::Mat& protos, const 
 
 	InstanceMaskSet set;
 	set.space = MaskImageSpace::Colour;
-	const cv::Mat P(nm, mh * mw, CV_32F, const_cast<float*>(protos.ptr<float>()));
 	// Original pixel (x, y) -> prototype pixel: through the letterbox, then the input->proto scale.
 	const double sx = double(mw) / lb.inputWidth, sy = double(mh) / lb.inputHeight;
-	cv::Mat M = (cv::Mat_<double>(2, 3) << lb.scale * sx, 0, (lb.padX + 0.5 * lb.scale) * sx - 0.5, 0, lb.scale * sy,
-		(lb.padY + 0.5 * lb.scale) * sy - 0.5);
+	const double ax = lb.scale * sx, bx = (lb.padX + 0.5 * lb.scale) * sx - 0.5;
+	const double ay = lb.scale * sy, by = (lb.padY + 0.5 * lb.scale) * sy - 0.5;
 	for (int k : keep)
 	{
 		const int i = cand[std::size_t(k)];
-		cv::Mat coeff(1, nm, CV_32F);
-		for (int j = 0; j < nm; ++j) coeff.at<float>(0, j) = at(4 + nc + j, i);
-		const cv::Mat flat = coeff * P;
-		const cv::Mat logits = flat.reshape(1, mh);
-		cv::Mat prob;
-		cv::exp(-logits, prob);
-		prob = 1.0 / (1.0 + prob);
-		cv::Mat full;
-		cv::warpAffine(prob, full, M, cv::Size(lb.originalWidth, lb.originalHeight), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-			cv::BORDER_CONSTANT, cv::Scalar(0));
 		// Crop to the box, in original pixels.
 		const cv::Rect2d& b = boxes[std::size_t(k)];
 		const int x0 = std::max(0, int(std::floor((b.x - lb.padX) / lb.scale)));
@@ -130,11 +119,34 @@ InstanceMaskSet decodeYoloSeg(const cv::Mat& out0, const cv::Mat& protos, const 
 		m.mask = cv::Mat1b(lb.originalHeight, lb.originalWidth, uchar(0));
 		if (x1 > x0 && y1 > y0)
 		{
+			// Prototype pixels the box's pixels interpolate from (1 px margin): only those are
+			// combined (coefficients . prototypes) and passed through the sigmoid.
+			const int px0 = std::clamp(int(std::floor(ax * x0 + bx)) - 1, 0, mw - 1);
+			const int py0 = std::clamp(int(std::floor(ay * y0 + by)) - 1, 0, mh - 1);
+			const int px1 = std::clamp(int(std::ceil(ax * x1 + bx)) + 1, px0 + 1, mw);
+			const int py1 = std::clamp(int(std::ceil(ay * y1 + by)) + 1, py0 + 1, mh);
+			const cv::Rect proi(px0, py0, px1 - px0, py1 - py0);
+			cv::Mat1f logits(proi.size(), 0.f);
+			for (int j = 0; j < nm; ++j)
+			{
+				const cv::Mat plane(mh, mw, CV_32F, const_cast<float*>(protos.ptr<float>()) + std::size_t(j) * mh * mw);
+				cv::scaleAdd(plane(proi), at(4 + nc + j, i), logits, logits);
+			}
+			cv::Mat prob;
+			cv::exp(-logits, prob);
+			prob = 1.0 / (1.0 + prob);
+			// ROI pixel (x', y') = original (x0 + x', y0 + y') -> prototype ROI coordinates.
 			const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
-			cv::Mat1b bin = full(roi) > o.maskThreshold;
+			const cv::Mat M = (cv::Mat_<double>(2, 3) << ax, 0, bx + ax * x0 - px0, 0, ay, by + ay * y0 - py0);
+			cv::Mat part;
+			cv::warpAffine(prob, part, M, roi.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+			cv::Mat1b bin = part > o.maskThreshold;
+			if (cv::countNonZero(bin) == 0) continue;
 			bin.copyTo(m.mask(roi));
+			m.bounds = roi;
 		}
-		if (cv::countNonZero(m.mask) == 0) continue;
+		else
+			continue;
 		m.cls = *o.classMap[std::size_t(classes[std::size_t(k)])];
 		m.score = scores[std::size_t(k)];
 		m.id = i;
