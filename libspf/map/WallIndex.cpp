@@ -47,49 +47,57 @@ bool segmentTouchesBox(
 
 inline bool betterHit(double t, int wall, double bestT, int bestWall)
 {
-	return t < bestT || (t == bestT && wall < bestWall);
+	return (t < bestT) | ((t == bestT) & (wall < bestWall));
 }
 
 inline bool finite(double v) { return std::isfinite(v); }
 
-// Narrows [tEnter, tLeave] to the part of the ray o + t*d within [lo, hi] on one axis;
-// false when the ray never is (parallel to the slab and outside it).
-bool clipToSlab(double d, double o, double lo, double hi, double& tEnter, double& tLeave)
-{
-	if (d == 0.0) return o >= lo && o <= hi;
-	const double inv = 1.0 / d;
-	double a = (lo - o) * inv, b = (hi - o) * inv;
-	if (a > b) std::swap(a, b);
-	tEnter = std::max(tEnter, a);
-	tLeave = std::min(tLeave, b);
-	return true;
-}
-
-// Amanatides-Woo state along one axis: the step direction, the ray parameter at which the
-// ray leaves the current cell on this axis, and the parameter length of one cell.
+// Per-axis setup of a cast: the part of the ray o + t*d inside the slab [lo, hi] of the
+// grid box, and the Amanatides-Woo state (step direction, the ray parameter at which the
+// ray leaves the current cell on this axis, the parameter length of one cell). Divisions
+// are replaced by one reciprocal; the traversal only has to be right to within the
+// registration margin, the ranges themselves come from the kernel.
 struct AxisWalk
 {
 	int step = 0;
-	double tMax = std::numeric_limits<double>::infinity();
-	double tDelta = std::numeric_limits<double>::infinity();
+	double inv = 0;	 //!< 1 / d
+	// "Never" on an axis the ray does not move along: finite, so that the arithmetic
+	// stepping of the traversal never computes 0 * infinity.
+	double tMax = 1e300;
+	double tDelta = 1e300;
 };
 
-AxisWalk startAxis(double d, double o, double gridMin, int cellIdx, double cell)
+// Narrows [tEnter, tLeave] to the slab; false when the ray never is in it (parallel to the
+// slab and outside). Written without branches on the sign of d (unpredictable).
+// Below this a direction component counts as 0 for the traversal: the ray moves less
+// than the registration margin along that axis (and 1 / d stays finite).
+constexpr double kTinyComponent = 1e-100;
+
+bool clipToSlab(double d, double o, double lo, double hi, AxisWalk& a, double& tEnter, double& tLeave)
 {
-	AxisWalk a;
-	if (d > 0.0)
-	{
-		a.step = 1;
-		a.tDelta = cell / d;
-		a.tMax = (gridMin + (cellIdx + 1) * cell - o) / d;
-	}
-	else if (d < 0.0)
-	{
-		a.step = -1;
-		a.tDelta = -cell / d;
-		a.tMax = (gridMin + cellIdx * cell - o) / d;
-	}
-	return a;
+	if (std::abs(d) < kTinyComponent) return o >= lo && o <= hi;
+	a.inv = 1.0 / d;
+	const double t0 = (lo - o) * a.inv, t1 = (hi - o) * a.inv;
+	tEnter = std::max(std::min(t0, t1), tEnter);
+	tLeave = std::min(std::max(t0, t1), tLeave);
+	return true;
+}
+
+void startAxis(double d, double o, double gridMin, int cellIdx, double cell, AxisWalk& a)
+{
+	if (std::abs(d) < kTinyComponent) return;	// never steps on this axis
+	const bool up = d > 0.0;
+	a.step = up ? 1 : -1;
+	a.tDelta = cell * std::abs(a.inv);
+	a.tMax = (gridMin + (cellIdx + int(up)) * cell - o) * a.inv;
+}
+
+// Cell of a coordinate already inside the grid box (up to rounding): truncation is floor
+// for the non-negative values and the clamp takes care of the rest (std::floor is a
+// library call on baseline x86-64).
+inline int cellOf(double v, double gridMin, double invCell, int n)
+{
+	return std::clamp(int((v - gridMin) * invCell), 0, n - 1);
 }
 }  // namespace
 
@@ -171,11 +179,12 @@ WallIndex::WallIndex(const std::vector<Wall>& walls, double cellSize)
 	m_cellStart = counts;
 	m_entries.resize(counts[nCells]);
 	std::vector<std::uint32_t> next(counts.begin(), counts.end() - 1);
+	m_segments.reserve(walls.size());
 	for (std::size_t i = 0; i < walls.size(); ++i)
 	{
 		const Wall& w = walls[i];
-		const Entry e{raykernel::makeSegment(w.x0, w.y0, w.x1, w.y1), std::int32_t(i)};
-		forEachCell(w, [&](std::size_t c) { m_entries[next[c]++] = e; });
+		m_segments.push_back(raykernel::makeSegment(w.x0, w.y0, w.x1, w.y1));
+		forEachCell(w, [&](std::size_t c) { m_entries[next[c]++] = std::uint32_t(i); });
 	}
 }
 
@@ -194,36 +203,37 @@ RayHit WallIndex::castDirection(double ox, double oy, double dx, double dy, doub
 
 	// Clip [0, maxRange] to the grid box: outside it there is nothing to hit.
 	double tEnter = 0.0, tLeave = maxRange;
-	if (!clipToSlab(dx, ox, m_minX, m_maxX, tEnter, tLeave) ||
-		!clipToSlab(dy, oy, m_minY, m_maxY, tEnter, tLeave))
+	AxisWalk ax, ay;
+	if (!clipToSlab(dx, ox, m_minX, m_maxX, ax, tEnter, tLeave) ||
+		!clipToSlab(dy, oy, m_minY, m_maxY, ay, tEnter, tLeave) || tEnter > tLeave)
 		return out;
-	if (tEnter > tLeave) return out;
 
 	// Amanatides-Woo traversal from the cell where the ray enters the box.
-	const double sx = ox + tEnter * dx, sy = oy + tEnter * dy;
-	int ix = std::clamp(int(std::floor((sx - m_minX) * m_invCell)), 0, m_nx - 1);
-	int iy = std::clamp(int(std::floor((sy - m_minY) * m_invCell)), 0, m_ny - 1);
-	const AxisWalk ax = startAxis(dx, ox, m_minX, ix, m_cell);
-	const AxisWalk ay = startAxis(dy, oy, m_minY, iy, m_cell);
+	int ix = cellOf(ox + tEnter * dx, m_minX, m_invCell, m_nx);
+	int iy = cellOf(oy + tEnter * dy, m_minY, m_invCell, m_ny);
+	startAxis(dx, ox, m_minX, ix, m_cell, ax);
+	startAxis(dy, oy, m_minY, iy, m_cell, ay);
 	const int stepX = ax.step, stepY = ay.step;
 	const double tDeltaX = ax.tDelta, tDeltaY = ay.tDelta;
 	double tMaxX = ax.tMax, tMaxY = ay.tMax;
 
-	double bestT = std::numeric_limits<double>::infinity();
+	double bestT = raykernel::kNoHit;
 	int bestWall = -1;
-	const Entry* const entries = m_entries.data();
+	const std::uint32_t* const entries = m_entries.data();
+	const raykernel::Segment* const segments = m_segments.data();
 	const std::uint32_t* const starts = m_cellStart.data();
+	std::ptrdiff_t c = std::ptrdiff_t(iy) * m_nx + ix;
+	const std::ptrdiff_t cellStepX = stepX, cellStepY = std::ptrdiff_t(stepY) * m_nx;
 	for (;;)
 	{
-		const std::size_t c = std::size_t(iy) * m_nx + ix;
 		for (std::uint32_t k = starts[c], end = starts[c + 1]; k < end; ++k)
 		{
-			const Entry& e = entries[k];
-			const double t = raykernel::intersect(ox, oy, dx, dy, maxRange, e.seg);
-			if (t >= 0.0 && betterHit(t, e.wall, bestT, bestWall))
+			const int wall = int(entries[k]);
+			const double t = raykernel::intersect(ox, oy, dx, dy, maxRange, segments[wall]);
+			if (t < bestT || (t == bestT && t != raykernel::kNoHit && wall < bestWall))
 			{
 				bestT = t;
-				bestWall = e.wall;
+				bestWall = wall;
 			}
 		}
 		const double tExit = std::min(tMaxX, tMaxY);
@@ -231,13 +241,15 @@ RayHit WallIndex::castDirection(double ox, double oy, double dx, double dy, doub
 		if (tMaxX < tMaxY)
 		{
 			ix += stepX;
-			if (ix < 0 || ix >= m_nx) break;
+			if (unsigned(ix) >= unsigned(m_nx)) break;
+			c += cellStepX;
 			tMaxX += tDeltaX;
 		}
 		else
 		{
 			iy += stepY;
-			if (iy < 0 || iy >= m_ny) break;
+			if (unsigned(iy) >= unsigned(m_ny)) break;
+			c += cellStepY;
 			tMaxY += tDeltaY;
 		}
 	}
@@ -265,7 +277,7 @@ RayHit castRayBruteForce(
 		const Wall& w = walls[i];
 		const double t = raykernel::intersect(
 			ox, oy, dx, dy, maxRange, raykernel::makeSegment(w.x0, w.y0, w.x1, w.y1));
-		if (t >= 0.0 && betterHit(t, int(i), bestT, bestWall))
+		if (t != raykernel::kNoHit && betterHit(t, int(i), bestT, bestWall))
 		{
 			bestT = t;
 			bestWall = int(i);

@@ -47,17 +47,16 @@ class WallIndex
 	std::size_t entryCount() const { return m_entries.size(); }
 
    private:
-	struct Entry
-	{
-		raykernel::Segment seg;
-		std::int32_t wall;
-	};
 
 	double m_minX = 0, m_minY = 0, m_maxX = 0, m_maxY = 0;	//!< grid box [m]
 	double m_cell = kDefaultCellSize, m_invCell = 1.0 / kDefaultCellSize;
 	int m_nx = 0, m_ny = 0;
 	std::vector<std::uint32_t> m_cellStart;	 //!< entries of cell c: [m_cellStart[c], m_cellStart[c+1])
-	std::vector<Entry> m_entries;  //!< grouped by cell, row-major (iy * m_nx + ix)
+	/** Wall indices grouped by cell, row-major (iy * m_nx + ix), ascending in each cell.
+	 * Compact (4 bytes an entry) so that the index of a large vineyard stays in cache; the
+	 * walls' geometry is stored once, in m_segments. */
+	std::vector<std::uint32_t> m_entries;
+	std::vector<raykernel::Segment> m_segments;	 //!< per wall, precomputed for the kernel
 	std::vector<LandmarkClass> m_wallClass;	 //!< per wall
 };
 
