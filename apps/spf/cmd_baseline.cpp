@@ -123,6 +123,7 @@ void runAmclCommand(AmclArgs a)
 
 	const auto frames = readFrames(a.rawlog);
 	const auto r = spf::runAmcl(grid, frames, a.opts, &amclProgress);
+	std::fprintf(stderr, "\n");
 	makeOutputDir(a.out);
 	const std::string tum = a.out + "/trajectory.tum";
 	spf::writeTum(tum, r.trajectory, {"spf baseline amcl on " + a.rawlog + " with grid " + a.grid + ", seed " + std::to_string(a.opts.seed)});
@@ -159,7 +160,13 @@ void runAmclCommand(AmclArgs a)
 		  {"odom_alpha", {o.alpha1, o.alpha2, o.alpha3, o.alpha4}},
 		  {"update_min_d", o.updateMinD},
 		  {"update_min_a", o.updateMinA}}}};
-	if (o.initYawDeg) j["init"]["yaw_deg"] = *o.initYawDeg;
+	if (r.initYawDeg)
+	{
+		j["init"]["yaw_deg"] = *r.initYawDeg;
+		j["init"]["yaw_sigma_deg"] = *r.initYawSigmaDeg;
+		j["init"]["yaw_source"] = o.initYawDeg ? "--init-yaw" : "GPS track chord";
+	}
+	j["parameters"]["gps_heading_distance_m"] = o.gpsHeadingDistance;
 	if (o.init == spf::AmclOptions::Init::Box) j["init"]["box"] = {o.boxX0, o.boxX1, o.boxY0, o.boxY1};
 	writeJson(a.out + "/summary.json", j);
 	std::printf(
@@ -195,6 +202,11 @@ void setupBaselineCommands(CLI::App& app)
 	amcl->add_option("--init-box", a->box, "initialise uniformly in XMIN XMAX YMIN YMAX (map frame)")->expected(4);
 	amcl->add_option("--init-yaw", a->initYaw, "known initial heading [deg] (default: unknown, uniform)");
 	amcl->add_option("--init-yaw-sigma", a->opts.initYawSigmaDeg, "sigma of --init-yaw [deg]")->capture_default_str();
+	amcl->add_option(
+			"--gps-heading-distance", a->opts.gpsHeadingDistance,
+			"GPS init without --init-yaw: start once the GPS track is this far from its first fix, with the "
+			"chord's heading (0: first fix, uniform heading) [m]")
+		->capture_default_str();
 	amcl->add_option("--map", a->map, "semantic wall map (or survey) giving the map frame (for GPS initialisation)");
 	amcl->add_option("--survey-config", a->surveyConfig, "survey configuration YAML for --map");
 	amcl->add_option("--origin", a->origin, "map frame origin lat,lon[,height]");

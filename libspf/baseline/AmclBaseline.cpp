@@ -64,21 +64,44 @@ AmclResult runAmcl(
 	// --- where and when to start
 	std::size_t start = frames.size();
 	double cx = 0, cy = 0, sigma = 0;
+	std::optional<double> yawDeg = opts.initYawDeg;
+	double yawSigmaDeg = opts.initYawSigmaDeg;
 	if (opts.init == AmclOptions::Init::Gps)
 	{
 		if (!opts.origin) throw Error("amcl: GPS initialisation needs the map's georeference (--origin or --map)");
+		bool haveFirst = false;
+		double x0 = 0, y0 = 0;
 		for (std::size_t i = 0; i < frames.size() && start == frames.size(); ++i)
 		{
 			if (!frames[i].gps) continue;
 			const auto fix = readGpsFix(*frames[i].gps, opts.gpsUere);
 			if (!fix) continue;
 			const auto p = opts.origin->toLocal(fix->position);
+			if (!haveFirst)
+			{
+				haveFirst = true;
+				x0 = p.x;
+				y0 = p.y;
+			}
+			const double chord = std::hypot(p.x - x0, p.y - y0);
+			const bool headingFromTrack = !opts.initYawDeg && opts.gpsHeadingDistance > 0;
+			if (headingFromTrack && chord < opts.gpsHeadingDistance) continue;
 			cx = p.x;
 			cy = p.y;
 			sigma = fix->sigma_m;
 			start = i;
+			if (headingFromTrack)
+			{
+				yawDeg = std::atan2(p.y - y0, p.x - x0) * 180.0 / M_PI;
+				yawSigmaDeg = std::atan2(2.0 * sigma, chord) * 180.0 / M_PI;
+			}
 		}
-		if (start == frames.size()) throw Error("amcl: the rawlog has no GPS fix to initialise from");
+		if (start == frames.size())
+			throw Error(
+				opts.gpsHeadingDistance > 0 && !opts.initYawDeg
+					? "amcl: the GPS track never moves " + std::to_string(opts.gpsHeadingDistance) +
+						  " m from its first fix (needed for the initial heading; see --init-yaw)"
+					: std::string("amcl: the rawlog has no GPS fix to initialise from"));
 	}
 	else
 	{
@@ -92,6 +115,11 @@ AmclResult runAmcl(
 	res.initX = cx;
 	res.initY = cy;
 	res.initSigma = sigma;
+	if (yawDeg)
+	{
+		res.initYawDeg = *yawDeg;
+		res.initYawSigmaDeg = yawSigmaDeg;
+	}
 	if (start < frames.size()) res.initStamp = frames[start].stamp();
 
 	// --- the filter
@@ -107,8 +135,10 @@ AmclResult runAmcl(
 		throw Error("amcl: the rawlog has no odometry (label ODOMETRY)");
 	configureLikelihood(*grid, opts, beams);
 
-	// MRPT's particle filter draws from its global generator: seed it for reproducible runs.
-	mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(opts.seed));
+	// MRPT's particle filter draws from its global generator: replace it by a freshly seeded one
+	// for reproducible runs (randomize() alone keeps the normal distribution's cached spare
+	// value from whatever ran before).
+	mrpt::random::getRandomGenerator() = mrpt::random::CRandomGenerator(static_cast<uint32_t>(opts.seed));
 	std::mt19937_64 rng(opts.seed);
 
 	mrpt::slam::CMonteCarloLocalization2D pdf(opts.maxParticles);
@@ -137,9 +167,8 @@ AmclResult runAmcl(
 				x = opts.boxX0 + (opts.boxX1 - opts.boxX0) * unit(rng);
 				y = opts.boxY0 + (opts.boxY1 - opts.boxY0) * unit(rng);
 			}
-			const double yaw = opts.initYawDeg
-								   ? (*opts.initYawDeg + opts.initYawSigmaDeg * gauss(rng)) * M_PI / 180.0
-								   : -M_PI + 2 * M_PI * unit(rng);
+			const double yaw = yawDeg ? (*yawDeg + yawSigmaDeg * gauss(rng)) * M_PI / 180.0
+									  : -M_PI + 2 * M_PI * unit(rng);
 			part.d = mrpt::math::TPose2D(x, y, wrapAngle(yaw));
 			part.log_w = 0;
 		}

@@ -43,6 +43,10 @@ struct AmclOptions
 	std::optional<GeoOrigin> origin;  //!< the grid's local frame (needed for Init::Gps)
 	double boxX0 = 0, boxX1 = 0, boxY0 = 0, boxY1 = 0;
 	std::optional<double> initYawDeg;  //!< known initial heading (then +- initYawSigmaDeg)
+	/** Init::Gps without initYawDeg: wait until the GPS track is this far from its first fix,
+	 * then start at that fix with the chord's heading, sigma atan(2 sigma_gps / distance)
+	 * (causal: only past fixes). 0: start at the first fix with a uniform heading [m]. */
+	double gpsHeadingDistance = 8.0;
 	double initYawSigmaDeg = 15.0;	//!< ROS amcl's default initial_cov_aa: (pi/12)^2
 
 	std::uint64_t seed = 1;
@@ -53,6 +57,7 @@ struct AmclResult
 	std::vector<TumPose> trajectory;  //!< one pose per frame with a scan, from initialisation on
 	std::size_t frames = 0, updates = 0;
 	double initStamp = 0, initX = 0, initY = 0, initSigma = 0;
+	std::optional<double> initYawDeg, initYawSigmaDeg;	//!< the heading used at initialisation
 	std::size_t minParticles = 0, maxParticles = 0;
 	double meanParticles = 0;
 	double seconds = 0;

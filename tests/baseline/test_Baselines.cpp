@@ -118,9 +118,16 @@ TEST_CASE("AMCL baseline: converges from the GPS fix, deterministic per seed", "
 	o.origin = run().origin;
 	o.seed = 5;
 	const auto a = spf::runAmcl(grid, frames, o);
-	REQUIRE(a.trajectory.size() == frames.size());
+	// Default: start once the GPS track is 8 m from its first fix (0.1 m per frame, fixes every
+	// 2nd frame: frame 80 is 8 m within rounding, so frame 82), heading of that chord (east),
+	// position of that fix: GT (10.2, 2.5) + (0.5, -0.3).
+	REQUIRE(a.trajectory.size() == frames.size() - 82);
 	CHECK(a.initSigma == Approx(run().gpsSigma).margin(1e-6));
-	CHECK(a.initX == Approx(2.5).margin(1e-3));	 // first fix: GT (2, 2.5) + (0.5, -0.3)
+	CHECK(a.initX == Approx(10.7).margin(1e-3));
+	CHECK(a.initY == Approx(2.2).margin(1e-3));
+	REQUIRE(a.initYawDeg);
+	CHECK(*a.initYawDeg == Approx(0.0).margin(1e-6));
+	CHECK(*a.initYawSigmaDeg == Approx(std::atan2(2 * 0.8, 8.2) * 180 / M_PI));
 	CHECK(a.maxParticles <= 5000);
 	CHECK(a.minParticles >= 100);
 	CHECK(a.minParticles < 5000);  // KLD shrank the set once converged
@@ -143,6 +150,15 @@ TEST_CASE("AMCL baseline: converges from the GPS fix, deterministic per seed", "
 	for (std::size_t i = 0; i < c.trajectory.size(); ++i) differs = differs || c.trajectory[i].x != a.trajectory[i].x;
 	CHECK(differs);
 
+	// From the first fix with an unknown heading.
+	o.gpsHeadingDistance = 0;
+	const auto d = spf::runAmcl(grid, frames, o);
+	REQUIRE(d.trajectory.size() == frames.size());
+	CHECK(d.initX == Approx(2.5).margin(1e-3));	 // first fix: GT (2, 2.5) + (0.5, -0.3)
+	CHECK_FALSE(d.initYawDeg);
+	INFO("AMCL RMSE after 10 m, uniform initial heading: " << rmseFrom(run().gt, d.trajectory, settled));
+	CHECK(rmseFrom(run().gt, d.trajectory, settled) < 0.25);
+
 	spf::AmclOptions noOrigin;
 	CHECK_THROWS_AS(spf::runAmcl(grid, frames, noOrigin), spf::Error);
 }
@@ -162,7 +178,7 @@ TEST_CASE("spf gridmap build, spf baseline amcl and gps from the command line", 
 					tempPath("cli_amcl"),
 				&out) == 0);
 	const auto amcl = spf::readTum(tempPath("cli_amcl") + "/trajectory.tum");
-	CHECK(amcl.size() == r.gt.size());
+	CHECK(amcl.size() == r.gt.size() - 82);
 	nlohmann::json j;
 	std::ifstream(tempPath("cli_amcl") + "/summary.json") >> j;
 	CHECK(j["seed"] == 3);
