@@ -20,6 +20,7 @@ void TSemanticLikelihoodOptions::validate() const
 	require(std::isfinite(lambda_h) && lambda_h >= 0, "lambda_h must be >= 0");
 	require(std::isfinite(lambda_m) && lambda_m >= 0, "lambda_m must be >= 0");
 	require(std::isfinite(max_range) && max_range > 0, "max_range must be > 0");
+	require(std::isfinite(range_error_cap) && range_error_cap >= 0, "range_error_cap must be >= 0");
 	require(std::isfinite(weight_pole) && weight_pole >= 0, "weight_pole must be >= 0");
 	require(std::isfinite(weight_trunk) && weight_trunk >= 0, "weight_trunk must be >= 0");
 	require(std::isfinite(weight_background) && weight_background >= 0,
@@ -59,6 +60,8 @@ void TSemanticLikelihoodOptions::loadFromConfigFile(
 	MRPT_LOAD_CONFIG_VAR(alpha_min, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(alpha_max, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(adaptive_alpha, bool, source, section);
+	MRPT_LOAD_CONFIG_VAR(alpha_per_particle, bool, source, section);
+	MRPT_LOAD_CONFIG_VAR(range_error_cap, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(static_alpha, double, source, section);
 	try
 	{
@@ -87,6 +90,9 @@ void TSemanticLikelihoodOptions::saveToConfigFile(
 	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_min, "lower clamp of alpha");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_max, "upper clamp of alpha");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(adaptive_alpha, "alpha per particle from N_sem (else static_alpha)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(range_error_cap, "[m] largest range error a hit counts (0: unbounded)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(
+		alpha_per_particle, "N_sem = the particle's correct semantic hits (else the scan's semantic beams)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(static_alpha, "alpha when adaptive_alpha = false");
 }
 
@@ -97,7 +103,7 @@ bool operator==(const TSemanticLikelihoodOptions& a, const TSemanticLikelihoodOp
 		   a.weight_trunk == b.weight_trunk && a.weight_background == b.weight_background &&
 		   a.use_background == b.use_background && a.use_gps == b.use_gps &&
 		   a.gps_sigma == b.gps_sigma && a.alpha_K == b.alpha_K && a.alpha_min == b.alpha_min &&
-		   a.alpha_max == b.alpha_max && a.adaptive_alpha == b.adaptive_alpha &&
+		   a.alpha_max == b.alpha_max && a.adaptive_alpha == b.adaptive_alpha && a.alpha_per_particle == b.alpha_per_particle && a.range_error_cap == b.range_error_cap &&
 		   a.static_alpha == b.static_alpha;
 }
 
@@ -197,8 +203,9 @@ double semanticLogLikelihood(
 		double lp;
 		if (hit.hit && (background || hit.cls == beam.cls))
 		{
-			const double dr = r - hit.range;
-			lp = -dr * dr * inv2s2;
+			const double dr = std::abs(r - hit.range);
+			const double e = (opt.range_error_cap > 0 && dr > opt.range_error_cap) ? opt.range_error_cap : dr;
+			lp = -e * e * inv2s2;
 			if (background)
 				++b.backgroundHits;
 			else
@@ -221,7 +228,7 @@ double semanticLogLikelihood(
 		++b.beamsUsed;
 	}
 	b.logPObs = b.beamsUsed > 0 ? sum / b.beamsUsed : 0.0;
-	b.nSem = b.correctHits;
+	b.nSem = opt.alpha_per_particle ? b.correctHits : b.correctHits + b.wrongHits + b.misses;
 	b.total = b.logPObs;
 
 	const double gpsSigma = opt.gps_sigma > 0 ? opt.gps_sigma : obs.gpsSigma;

@@ -23,12 +23,21 @@ struct TSemanticLikelihoodOptions : public mrpt::config::CLoadableOptions
 	 * unlabelled background. */
 	double weight_pole = 1.0, weight_trunk = 0.7, weight_background = 0.2;
 	bool use_background = true;	 //!< use background beams (hit / miss only)
+	/** [m] if > 0, the range error of a hit counts at most this much, so a hit far off in
+	 * range (a return from behind a see-through wall, clutter) never costs more than a miss
+	 * would at the same value. 0: unbounded Gaussian, as eq. (3). */
+	double range_error_cap = 0;
 
 	bool use_gps = true;  //!< add the GPS term when the scan carries a fix
 	double gps_sigma = 0;  //!< [m] per axis; <= 0: the fix's own stated sigma
 	double alpha_K = 4;	 //!< K of eq. (7)
 	double alpha_min = 0.05, alpha_max = 0.95;	//!< clamp of alpha
 	bool adaptive_alpha = true;	 //!< alpha from N_sem per particle (eq. 7), else static_alpha
+	/** What N_sem counts. true (the paper's "per particle"): the semantic beams that hit a wall
+	 * of their class from this particle. false: the semantic beams of the observation, the
+	 * same for every particle — per-particle counting lowers the semantic weight exactly for
+	 * the particles that explain the semantics worst (docs/likelihood.md). */
+	bool alpha_per_particle = true;
 	double static_alpha = 0.5;
 
 	/** Throws spf::Error naming the bad option. */
@@ -55,7 +64,7 @@ struct LikelihoodBreakdown
 	int misses = 0;	 //!< semantic beams hitting nothing within range
 	int backgroundHits = 0, backgroundMisses = 0;
 	int beamsUsed = 0;	//!< N of eq. (4)
-	int nSem = 0;  //!< N_sem of eq. (7): = correctHits
+	int nSem = 0;  //!< N_sem of eq. (7): correctHits, or the scan's semantic beams (alpha_per_particle = false)
 	double alpha = 0;  //!< the GPS weight used (0 when no GPS term)
 	bool gpsUsed = false;
 	double logPObs = 0, logPGps = 0, total = 0;

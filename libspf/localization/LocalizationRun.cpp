@@ -18,6 +18,7 @@
 #include <set>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlOptions.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/localization/OdometryTracker.h"
@@ -67,25 +68,18 @@ YAML::Node loadYaml(const std::string& path)
 
 // The `likelihood` section overrides the map's likelihood options, through the options'
 // own ini loader, so the keys are exactly those of the [MetricMap] _likelihoodOpts section
-// of the stock app. Unknown keys are rejected.
+// of the stock app.
 void applyLikelihoodSection(const YAML::Node& root, TSemanticLikelihoodOptions& opts, const std::string& where)
 {
-	const YAML::Node section = root["likelihood"];
-	if (!section) return;
-	if (!section.IsMap()) throw Error(where + ": section 'likelihood' must be a mapping");
-	mrpt::config::CConfigFileMemory known;
-	opts.saveToConfigFile(known, "likelihood");
-	std::vector<std::string> keys;
-	known.getAllKeys("likelihood", keys);
-	const std::set<std::string> knownKeys(keys.begin(), keys.end());
-	mrpt::config::CConfigFileMemory cfg;
-	for (const auto& kv : section)
+	loadOptionsFromYaml(opts, root["likelihood"], where + ": likelihood");
+	try
 	{
-		const auto key = kv.first.as<std::string>();
-		if (!knownKeys.count(key)) throw Error(where + ": unknown key 'likelihood." + key + "'");
-		cfg.write("likelihood", key, kv.second.as<std::string>());
+		opts.validate();
 	}
-	opts.loadFromConfigFile(cfg, "likelihood");
+	catch (const std::exception& e)
+	{
+		throw Error(where + ": likelihood: " + e.what());
+	}
 }
 
 std::string fmt(const char* f, double v)

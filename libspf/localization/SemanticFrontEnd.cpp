@@ -1,12 +1,15 @@
 #include "libspf/localization/SemanticFrontEnd.h"
 
+#include <mrpt/poses/CPoint2D.h>
 #include <yaml-cpp/yaml.h>
 
 #include <set>
 
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlOptions.h"
+#include "libspf/frontend/CameraLandmarkProjector.h"
 #include "libspf/frontend/LidarLandmarkDetector.h"
+#include "libspf/frontend/MaskSourceFactory.h"
 #include "libspf/frontend/MapLandmarkClassifier.h"
 #include "libspf/frontend/PlanarScan.h"
 #include "libspf/frontend/SemanticScanBuilder.h"
@@ -16,17 +19,6 @@ namespace spf
 {
 namespace
 {
-CObservationSemanticScan::Ptr toObservation(const frontend::SemanticScanData& data)
-{
-	auto obs = CObservationSemanticScan::Create();
-	obs->sensorLabel = "SEMANTIC";
-	obs->sensorPose = data.sensorPose;
-	obs->maxRange = data.maxRange;
-	obs->beams.reserve(data.beams.size());
-	for (const auto& b : data.beams) obs->beams.push_back({b.range, b.bearing, b.cls});
-	return obs;
-}
-
 void rejectUnknownKeys(const YAML::Node& section, const std::set<std::string>& known, const std::string& where)
 {
 	for (const auto& kv : section)
@@ -74,7 +66,10 @@ class LidarFrontEnd : public ISemanticFrontEnd
 		// Before the filter has an estimate the classes cannot come from the map; the
 		// builder's unknown-class policy decides then.
 		if (m_classifier && posePrior) m_classifier->classify(landmarks, mrpt::poses::CPose2D(*posePrior));
-		return toObservation(m_builder.build(scan, landmarks));
+		auto obs = CObservationSemanticScan::Create();
+		m_builder.build(scan, landmarks).fillObservation(*obs);
+		obs->sensorLabel = "SEMANTIC";
+		return obs;
 	}
 
 	std::string name() const override { return "lidar"; }
@@ -84,6 +79,80 @@ class LidarFrontEnd : public ISemanticFrontEnd
 	frontend::SemanticScanBuilder m_builder;
 	std::optional<frontend::MapLandmarkClassifier> m_classifier;
 };
+// Camera semantics (paper III-A/B): instance masks + depth -> BEV landmarks -> labelled
+// LiDAR beams. The camera runs slower than the LiDAR and sees only ahead, so the landmarks
+// of the last camera frame are carried forward by odometry for a short while.
+class CameraFrontEnd : public ISemanticFrontEnd
+{
+   public:
+	CameraFrontEnd(const YAML::Node& cfg, const std::string& where)
+	{
+		rejectUnknownKeys(cfg, {"type", "masks", "projection", "labelling", "hold_s"}, where + ": frontend");
+		frontend::TMaskSourceOptions masks;
+		loadOptionsFromYaml(masks, cfg["masks"], where + ": frontend.masks");
+		masks.validate();
+		m_masks = frontend::makeMaskSource(masks);
+		frontend::TCameraProjectorOptions proj;
+		loadOptionsFromYaml(proj, cfg["projection"], where + ": frontend.projection");
+		proj.validate();
+		m_projector = frontend::CameraLandmarkProjector(proj);
+		frontend::TSemanticScanBuilderOptions lab;
+		loadOptionsFromYaml(lab, cfg["labelling"], where + ": frontend.labelling");
+		lab.validate();
+		m_builder = frontend::SemanticScanBuilder(lab);
+		m_holdS = cfg["hold_s"].as<double>(m_holdS);
+		if (!(m_holdS >= 0)) throw Error(where + ": frontend.hold_s must be >= 0");
+	}
+
+	CObservationSemanticScan::Ptr process(const RawlogFrame& frame, const std::optional<mrpt::math::TPose2D>&) override
+	{
+		const double t = frame.stamp();
+		if (frame.camera)
+		{
+			frontend::MaskRequest request;
+			request.frameIndex = static_cast<long>(m_frameIndex);
+			m_landmarks = frontend::cameraLandmarks(*frame.camera, *m_masks, m_projector, request);
+			m_landmarksTime = t;
+			m_landmarksOdometry = frame.odometry ? std::optional(frame.odometry->odometry) : std::nullopt;
+		}
+		++m_frameIndex;
+		if (!frame.scan) return CObservationSemanticScan::Create();
+
+		std::vector<frontend::BevLandmark> current;
+		if (m_landmarksTime && t - *m_landmarksTime <= m_holdS) current = carriedForward(frame);
+		auto obs = CObservationSemanticScan::Create();
+		m_builder.build(frontend::toPlanarScan(*frame.scan), current).fillObservation(*obs);
+		obs->sensorLabel = "SEMANTIC";
+		return obs;
+	}
+
+	std::string name() const override { return "camera"; }
+
+   private:
+	// The held landmarks in the current robot frame: p_now = (odom_now - odom_then) (+) p_then.
+	std::vector<frontend::BevLandmark> carriedForward(const RawlogFrame& frame) const
+	{
+		if (!m_landmarksOdometry || !frame.odometry) return m_landmarks;
+		const mrpt::poses::CPose2D thenInNow = *m_landmarksOdometry - frame.odometry->odometry;
+		std::vector<frontend::BevLandmark> out = m_landmarks;
+		for (auto& l : out)
+		{
+			const auto p = thenInNow + mrpt::poses::CPoint2D(l.x, l.y);
+			l.x = p.x();
+			l.y = p.y();
+		}
+		return out;
+	}
+
+	std::unique_ptr<frontend::IMaskSource> m_masks;
+	frontend::CameraLandmarkProjector m_projector;
+	frontend::SemanticScanBuilder m_builder;
+	double m_holdS = 0.5;
+	std::size_t m_frameIndex = 0;
+	std::vector<frontend::BevLandmark> m_landmarks;
+	std::optional<double> m_landmarksTime;
+	std::optional<mrpt::poses::CPose2D> m_landmarksOdometry;
+};
 }  // namespace
 
 std::unique_ptr<ISemanticFrontEnd> makeSemanticFrontEnd(
@@ -92,6 +161,7 @@ std::unique_ptr<ISemanticFrontEnd> makeSemanticFrontEnd(
 	if (!cfg || !cfg.IsMap()) throw Error(where + ": missing section 'frontend' (with 'type: lidar' or 'type: camera')");
 	const auto type = cfg["type"].as<std::string>("");
 	if (type == "lidar") return std::make_unique<LidarFrontEnd>(cfg, *map, where);
+	if (type == "camera") return std::make_unique<CameraFrontEnd>(cfg, where);
 	throw Error(where + ": frontend.type must be 'lidar' or 'camera', not '" + type + "'");
 }
 }  // namespace spf

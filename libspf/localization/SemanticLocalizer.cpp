@@ -11,6 +11,8 @@
 #include <numeric>
 
 #include "libspf/core/Error.h"
+#include "libspf/eval/Umeyama.h"
+#include "libspf/eval/VineyardLayout.h"
 
 namespace spf
 {
@@ -57,6 +59,65 @@ SemanticLocalizer::SemanticLocalizer(
 	m_pdf->options.metricMap = m_map;
 	m_pdf->options.KLD_params = m_options.kld;
 	m_pf.setVerbosityLevel(mrpt::system::LVL_ERROR);
+
+	if (m_options.aliasingFraction > 0)
+	{
+		try
+		{
+			// Median spacing between adjacent rows, along the mean row normal.
+			const eval::VineyardLayout layout(m_map->geometry());
+			const auto& rows = layout.rows();
+			std::vector<double> spacing;
+			Eigen::Vector2d normal = Eigen::Vector2d::Zero();
+			for (std::size_t k = 0; k + 1 < rows.size(); ++k)
+			{
+				spacing.push_back((rows[k + 1].centre - rows[k].centre).dot(rows[k].normal));
+				normal += rows[k].normal;
+			}
+			std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+			normal.normalize();
+			const double s = spacing[spacing.size() / 2];
+			m_corridorShift = mrpt::math::TPoint2D(s * normal.x(), s * normal.y());
+		}
+		catch (const Error&)
+		{
+			// fewer than two rows: no aliasing to guard against
+		}
+	}
+}
+
+void SemanticLocalizer::injectCorridorShadows()
+{
+	if (!m_corridorShift || m_options.aliasingFraction <= 0) return;
+	auto& parts = m_pdf->m_particles;
+	const std::size_t n = static_cast<std::size_t>(std::floor(m_options.aliasingFraction * parts.size()));
+	if (n == 0) return;
+	std::vector<std::size_t> order(parts.size());
+	std::iota(order.begin(), order.end(), 0);
+	std::partial_sort(order.begin(), order.begin() + n, order.end(),
+		[&](std::size_t a, std::size_t b) { return parts[a].log_w < parts[b].log_w; });
+	// Sources drawn by weight among the particles that stay.
+	double maxLogW = -std::numeric_limits<double>::infinity();
+	for (const auto& p : parts) maxLogW = std::max(maxLogW, p.log_w);
+	std::vector<double> cdf(parts.size());
+	double acc = 0;
+	for (std::size_t i = 0; i < parts.size(); ++i) cdf[i] = (acc += std::exp(parts[i].log_w - maxLogW));
+	std::vector<std::size_t> replaced(order.begin(), order.begin() + n);
+	std::sort(replaced.begin(), replaced.end());
+	for (const std::size_t dst : replaced)
+	{
+		std::size_t src;
+		do
+			src = static_cast<std::size_t>(
+				std::upper_bound(cdf.begin(), cdf.end(), m_rng.drawUniform(0.0, acc)) - cdf.begin());
+		while (src >= parts.size() || std::binary_search(replaced.begin(), replaced.end(), src));
+		const int k = 1 + static_cast<int>(m_rng.drawUniform32bit() % static_cast<uint32_t>(m_options.aliasingMaxCorridors));
+		const double sign = (m_rng.drawUniform32bit() & 1u) ? 1.0 : -1.0;
+		parts[dst].d.x = parts[src].d.x + sign * k * m_corridorShift->x;
+		parts[dst].d.y = parts[src].d.y + sign * k * m_corridorShift->y;
+		parts[dst].d.phi = parts[src].d.phi;
+		parts[dst].log_w = parts[src].log_w + m_options.aliasingLogWeight;
+	}
 }
 
 SemanticLocalizer::~SemanticLocalizer() = default;
@@ -123,6 +184,56 @@ std::size_t SemanticLocalizer::maybeReseed(
 	return n;
 }
 
+void SemanticLocalizer::alignHeadingFromMotion(
+	const std::optional<mrpt::poses::CPose2D>& increment, const std::optional<mrpt::math::TPoint2D>& fix)
+{
+	if (m_headingAligned || m_options.headingAlignTravelM <= 0) return;
+	if (increment)
+	{
+		m_odomSinceInit = m_odomSinceInit + *increment;
+		m_travelSinceInit += std::hypot(increment->x(), increment->y());
+	}
+	if (!fix) return;
+	m_alignPairs.emplace_back(mrpt::math::TPoint2D(m_odomSinceInit.x(), m_odomSinceInit.y()), *fix);
+	if (m_travelSinceInit < m_options.headingAlignTravelM || m_alignPairs.size() < 3) return;
+
+	// The odometry track is a rigid copy of the true one over a few metres; its best rigid
+	// fit onto the fixes gives the heading that the fixes alone (noisy, unordered) cannot.
+	Eigen::Matrix2Xd odo(2, m_alignPairs.size()), gps(2, m_alignPairs.size());
+	for (std::size_t i = 0; i < m_alignPairs.size(); ++i)
+	{
+		odo.col(i) << m_alignPairs[i].first.x, m_alignPairs[i].first.y;
+		gps.col(i) << m_alignPairs[i].second.x, m_alignPairs[i].second.y;
+	}
+	eval::Sim2 T;
+	try
+	{
+		T = eval::umeyamaAlignment2D(odo, gps, false);
+	}
+	catch (const Error&)
+	{
+		return;	 // degenerate (e.g. all odometry at one spot): wait for more motion
+	}
+	const double heading = wrapPi(std::atan2(T.R(1, 0), T.R(0, 0)) + m_odomSinceInit.phi());
+	const double headingSigma = mrpt::DEG2RAD(m_options.headingAlignSigmaDeg);
+	// The heading is one more measurement: weight the particles by it, and give the ones
+	// far off a heading drawn from it, keeping their positions (which GPS and semantics
+	// have already shaped).
+	for (auto& p : m_pdf->m_particles)
+	{
+		const double d = wrapPi(p.d.phi - heading);
+		if (std::abs(d) > 3.0 * headingSigma)
+		{
+			p.d.phi = wrapPi(heading + m_rng.drawGaussian1D(0, headingSigma));
+			p.log_w = -4.5;	 // as if at 3 sigma
+		}
+		else
+			p.log_w = -0.5 * d * d / (headingSigma * headingSigma);
+	}
+	m_headingAligned = true;
+	m_alignPairs.clear();
+}
+
 void SemanticLocalizer::computeEstimate(LocalizerStep& out) const
 {
 	// Weighted mean of the positions and circular mean of the headings: particles at
@@ -172,6 +283,13 @@ LocalizerStep SemanticLocalizer::step(
 		initialiseAround(*fix, m_options.initSigmaScale * sigma, m_options.initParticles);
 	}
 
+	bool alignedNow = false;
+	if (!m_headingAligned)
+	{
+		alignHeadingFromMotion(odometryIncrement, fix);
+		alignedNow = m_headingAligned;
+	}
+
 	mrpt::obs::CActionCollection actions;
 	if (odometryIncrement)
 	{
@@ -208,9 +326,11 @@ LocalizerStep SemanticLocalizer::step(
 		out.reseeded = maybeReseed(timeS, *scan, *fix);
 		if (out.reseeded) computeEstimate(out);
 	}
+	injectCorridorShadows();
 	out.atEstimate = {};
 	m_map->evaluate(*scan, mrpt::poses::CPose2D(out.pose), &out.atEstimate);
 	out.initialised = true;
+	out.headingAligned = alignedNow;
 	return out;
 }
 }  // namespace spf

@@ -30,6 +30,7 @@ struct LocalizerStep
 	LikelihoodBreakdown atEstimate;	 //!< the likelihood terms evaluated at the estimate
 	std::optional<double> gpsResidual;	//!< |estimate - fix| [m] when this step had a fix
 	std::size_t reseeded = 0;  //!< particles re-seeded around the GPS in this step
+	bool headingAligned = false;  //!< this step re-drew the particles from the motion/GPS alignment
 	double timeFilterMs = 0;  //!< prediction + update + resampling
 	double timeLikelihoodMs = 0;  //!< the part of it spent in the map's likelihood
 };
@@ -53,6 +54,11 @@ class SemanticLocalizer
 	void initialiseAround(const mrpt::math::TPoint2D& fix, double sigma, std::size_t count);
 	std::size_t maybeReseed(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPoint2D& fix);
 	void computeEstimate(LocalizerStep& out) const;
+	void injectCorridorShadows();
+	/** Collects odometry/GPS pairs until the robot has moved enough, then weights the
+	 * particles by the heading of the odometry track rigidly aligned onto the fixes. */
+	void alignHeadingFromMotion(const std::optional<mrpt::poses::CPose2D>& increment,
+		const std::optional<mrpt::math::TPoint2D>& fix);
 
 	class CTimedMCL;
 	std::shared_ptr<const CSemanticWallMap> m_map;
@@ -63,5 +69,11 @@ class SemanticLocalizer
 	bool m_initialised = false;
 	std::deque<std::pair<double, double>> m_residuals;	//!< (time, normalised squared GPS residual)
 	double m_lastReseedS = -1e300;
+	std::optional<mrpt::math::TPoint2D> m_corridorShift;  //!< one row spacing across the rows (nullopt: < 2 rows)
+	// heading from motion
+	bool m_headingAligned = false;
+	mrpt::poses::CPose2D m_odomSinceInit;  //!< odometry integrated since the first fix
+	double m_travelSinceInit = 0;
+	std::vector<std::pair<mrpt::math::TPoint2D, mrpt::math::TPoint2D>> m_alignPairs;	//!< (odometry, fix)
 };
 }  // namespace spf

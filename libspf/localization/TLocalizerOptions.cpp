@@ -116,7 +116,15 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 		root, "init", where,
 		{{"particles", set(initParticles)},
 		 {"sigma_scale", set(initSigmaScale)},
-		 {"gps_uere_m", set(gpsUereIfNoSigma)}});
+		 {"gps_uere_m", set(gpsUereIfNoSigma)},
+		 {"heading_align_travel_m", set(headingAlignTravelM)},
+		 {"heading_align_sigma_deg", set(headingAlignSigmaDeg)}});
+
+	applySection(
+		root, "aliasing", where,
+		{{"fraction", set(aliasingFraction)},
+		 {"max_corridors", set(aliasingMaxCorridors)},
+		 {"log_weight", set(aliasingLogWeight)}});
 
 	applySection(
 		root, "recovery", where,
@@ -130,6 +138,8 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 	if (kld.KLD_minSampleSize < 1 || kld.KLD_maxSampleSize < kld.KLD_minSampleSize)
 		throw Error(where + ": filter.particles_min must be >= 1 and <= filter.particles_max");
 	if (initParticles < 1) throw Error(where + ": init.particles must be >= 1");
+	if (aliasingFraction < 0 || aliasingFraction > 0.5) throw Error(where + ": aliasing.fraction must be in [0, 0.5]");
+	if (aliasingMaxCorridors < 1) throw Error(where + ": aliasing.max_corridors must be >= 1");
 	if (recoveryFraction < 0 || recoveryFraction > 1) throw Error(where + ": recovery.fraction must be in [0, 1]");
 }
 }  // namespace spf

@@ -33,7 +33,21 @@ struct TLocalizerOptions
 	std::size_t initParticles = 2000;  //!< particles drawn around the first fix
 	double initSigmaScale = 2.0;  //!< spread = this x the fix's stated sigma
 	double gpsUereIfNoSigma = 2.0;	//!< [m] sigma = HDOP x this, for fixes without a stated sigma
+	/** Heading from motion: once odometry has travelled this far [m] since the first fix, the
+	 * odometry track is aligned (rigidly) onto the GPS fixes; the particles are weighted by
+	 * that heading, and those more than 3 sigma off take a heading drawn from it. <= 0: never
+	 * (heading from the filter alone). */
+	double headingAlignTravelM = 4.0;
+	double headingAlignSigmaDeg = 10.0;	 //!< sigma of that heading measurement [deg]
 
+	// --- row aliasing: corridor "shadow" hypotheses ---
+	/** Every step, this share of the particles (the least likely) is replaced by copies of
+	 * drawn particles shifted by a whole number of row spacings across the rows: identical
+	 * rows give them the same semantic fit, so the GPS alone decides between corridors, and
+	 * the right corridor is never lost for lack of particles. 0: off. */
+	double aliasingFraction = 0.05;
+	int aliasingMaxCorridors = 1;  //!< shifts of 1..this many corridors, either side
+	double aliasingLogWeight = -3.0;  //!< log-weight of a copy relative to its source
 	// --- recovery: re-seed around the GPS when the estimate and the fixes disagree ---
 	bool recoveryEnabled = true;
 	double recoveryWindowS = 8.0;  //!< mean of the normalised squared GPS residual over this window

@@ -48,14 +48,16 @@ void writeOptions(mrpt::serialization::CArchive& out, const TSemanticLikelihoodO
 {
 	out << o.sigma_obs << o.lambda_h << o.lambda_m << o.max_range << o.weight_pole
 		<< o.weight_trunk << o.weight_background << o.use_background << o.use_gps << o.gps_sigma
-		<< o.alpha_K << o.alpha_min << o.alpha_max << o.adaptive_alpha << o.static_alpha;
+		<< o.alpha_K << o.alpha_min << o.alpha_max << o.adaptive_alpha << o.static_alpha
+		<< o.alpha_per_particle << o.range_error_cap;
 }
 
-void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& o)
+void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& o, uint8_t version)
 {
 	in >> o.sigma_obs >> o.lambda_h >> o.lambda_m >> o.max_range >> o.weight_pole >>
 		o.weight_trunk >> o.weight_background >> o.use_background >> o.use_gps >> o.gps_sigma >>
 		o.alpha_K >> o.alpha_min >> o.alpha_max >> o.adaptive_alpha >> o.static_alpha;
+	if (version >= 1) in >> o.alpha_per_particle >> o.range_error_cap;	 // v0: the paper's behaviour
 	o.validate();
 }
 
@@ -175,7 +177,7 @@ std::string CSemanticWallMap::asString() const
 
 // ---------------------------------------------------------------- serialization
 
-uint8_t CSemanticWallMap::serializeGetVersion() const { return 0; }
+uint8_t CSemanticWallMap::serializeGetVersion() const { return 1; }
 
 void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
 {
@@ -207,6 +209,7 @@ void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t 
 	switch (version)
 	{
 		case 0:
+		case 1:
 		{
 			MapGeometry g;
 			in >> genericMapParams;
@@ -241,7 +244,7 @@ void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t 
 				checkRow(w.row, "wall", i);
 			}
 			TSemanticLikelihoodOptions opts;
-			readOptions(in, opts);
+			readOptions(in, opts, version);
 			setGeometry(std::move(g));
 			likelihoodOptions = opts;
 			break;
