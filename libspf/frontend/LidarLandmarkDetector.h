@@ -51,7 +51,9 @@ struct TLidarLandmarkDetectorOptions : public mrpt::config::CLoadableOptions
 	double maxReliableRadius = 0.08;
 	double maxFitRms = 0.008;  //!< [m] free fits with a larger RMS residual are not trusted
 	double minArcDeg = 70;	//!< free fits over a shorter arc (seen from the centre) are not trusted
-	bool classifyByDiameter = true;	 //!< label reliable fits pole/trunk; else all unknown
+	/** Label reliable fits pole/trunk by diameter (off: on the Riseholme scans only ~3 % of
+	 * detections get a reliable fit and those are ~50 % right; the map classifier does better). */
+	bool classifyByDiameter = false;
 	double poleMinDiameter = 0.09;	//!< [m] reliable diameters >= this are poles
 
 	void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
