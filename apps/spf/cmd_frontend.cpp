@@ -29,7 +29,7 @@ using namespace spf::frontend;
 
 struct EvalArgs
 {
-	std::string dataset, survey, surveyConfig = "cfg/survey/riseholme.yaml", config, section = "LidarLandmarkDetector", csv;
+	std::string dataset, survey, surveyConfig, config, section = "LidarLandmarkDetector", csv;
 	int stride = 1;
 	double gate = 0.3, minTrackStep = 1.0, lidarForward = 0, lidarYawDeg = 0, maxTurnDeg = 10;
 	double occluderRadius = 0.06, wallGate = 0.3;
@@ -157,7 +157,8 @@ void runEvalLidar(const EvalArgs& a)
 		opts.loadFromConfigFile(cfg, a.section);
 	}
 	const LidarLandmarkDetector detector(opts);
-	const MapGeometry map = buildMapFromSurvey(a.survey, loadSurveyConfig(a.surveyConfig));
+	const MapGeometry map =
+		buildMapFromSurvey(a.survey, a.surveyConfig.empty() ? SurveyConfig{} : loadSurveyConfig(a.surveyConfig));
 	const DatasetReader dataset(a.dataset, true);
 	const auto& frames = dataset.frames();
 	const GeoOrigin& origin = map.origin;
@@ -330,7 +331,8 @@ void setupFrontendCommands(CLI::App& app)
 		"against a surveyed map, with the RTK track as the reference pose");
 	ev->add_option("--dataset", args->dataset, "Folder with data.csv")->required();
 	ev->add_option("--survey", args->survey, "Landmark survey (GeoJSON, ...; see docs/survey.md)")->required();
-	ev->add_option("--survey-config", args->surveyConfig, "Survey interpretation (YAML)")->capture_default_str();
+	ev->add_option("--survey-config", args->surveyConfig,
+		"Survey interpretation (YAML, docs/survey.md); default: the built-in (Riseholme) schema");
 	ev->add_option("--config", args->config, "ini file with detector options");
 	ev->add_option("--section", args->section, "ini section of the detector options");
 	ev->add_option("--stride", args->stride, "Use every N-th frame")->check(CLI::PositiveNumber);
