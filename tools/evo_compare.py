@@ -26,8 +26,9 @@ import zipfile
 STATS = ["rmse", "mean", "median", "std", "min", "max", "sse"]
 
 # (name, evo tool, evo args, spf eval args, path of the statistics in spf's JSON).
-# "-a xy" differs by definition on non-planar data (evo aligns in 3D, then projects; spf projects,
-# then aligns in SE(2)), so it is compared only when both trajectories are planar.
+# "-a xy" differs by definition (evo aligns in 3D, then projects; spf projects, then aligns in
+# SE(2)): it is compared only when both trajectories are planar and the 3D fit does not turn the
+# plane over (R[2][2] < 0: a mirror image in the plane, which SE(2) excludes).
 PLANAR_ONLY = {"APE -a xy"}
 CONFIGS = [
     ("APE raw", "evo_ape", [], [], ("ape", "translation_m")),
@@ -183,9 +184,17 @@ def main():
             print(f"\n{ref}  vs  {est}")
             print(f"{'configuration':<20} {'n':>5} {'evo rmse':>14} {'spf rmse':>14} {'max |diff|':>11}")
             planar = is_planar(ref) and is_planar(est)
+            flipped = False
+            if planar:
+                aligned3d, _ = run_spf(a.spf, ref, est, ["--align"], tmp)
+                flipped = aligned3d["alignment"]["rotation"][2][2] < 0
             for name, tool, evo_args, spf_args, path in CONFIGS:
                 if name in PLANAR_ONLY and not planar:
                     print(f"{name:<20} skipped: not planar data (the two definitions differ there)")
+                    continue
+                if name in PLANAR_ONLY and flipped:
+                    print(f"{name:<20} skipped: the best 3D fit turns the plane over (mirror image), "
+                          "which SE(2) excludes")
                     continue
                 evo_stats, _ = run_evo(a.evo_bin, tool, ref, est, evo_args, tmp)
                 spf_json, _ = run_spf(a.spf, ref, est, spf_args, tmp)

@@ -55,6 +55,9 @@ void setupGridmapCommands(CLI::App& app)
 	build->add_option("--t-max-diff", a->opts.tMaxDiff, "max scan-to-pose time difference [s]")->capture_default_str();
 	build->add_option("--max-range", a->opts.maxInsertRange, "returns beyond this are not inserted [m]")
 		->capture_default_str();
+	build->add_flag("--invalid-clears", a->opts.invalidBeamsClear, "beams without a return clear the cells along them");
+	build->add_option("--free-certainty", a->opts.freeUpdateCertainty, "certainty of one free-space update (0.5-1)")
+		->capture_default_str();
 	build->add_option("--map", a->map, "semantic wall map (or survey): records the map frame's georeference with the grid");
 	build->add_option("--survey-config", a->surveyConfig, "survey configuration YAML for --map");
 	build->add_option("--origin", a->origin, "map frame origin lat,lon[,height] to record with the grid");

@@ -56,6 +56,8 @@ mrpt::maps::COccupancyGridMap2D buildOccupancyGrid(
 		static_cast<float>(ymin - opts.margin), static_cast<float>(ymax + opts.margin),
 		static_cast<float>(opts.resolution));
 	grid.insertionOptions.maxDistanceInsertion = opts.maxInsertRange;
+	grid.insertionOptions.considerInvalidRangesAsFreeSpace = opts.invalidBeamsClear;
+	grid.insertionOptions.maxFreenessUpdateCertainty = opts.freeUpdateCertainty;
 	for (std::size_t k = 0; k < scanIdx.size(); ++k)
 	{
 		const auto& p = gt[gtIdx[k]];

@@ -22,6 +22,14 @@ struct GridBuildOptions
 	double tMaxDiff = 0.01;	 //!< a scan is used if a GT pose is this close in time [s]
 	float maxInsertRange = 15.0f;  //!< returns farther than this are not inserted [m]
 	double margin = 5.0;  //!< grid extends this far beyond the GT track [m]
+	/** Beams without a return clear the cells along them. Off by default: in a vineyard most
+	 * beams have no return, and their rays, passing within a cell of the thin trunks and posts,
+	 * would wipe them out of the grid. */
+	bool invalidBeamsClear = false;
+	/** Certainty of one free-space update (MRPT maxFreenessUpdateCertainty; occupied updates keep
+	 * MRPT's 0.65). Below 0.65 so that a trunk hit from a few directions survives the many rays
+	 * passing next to it. */
+	float freeUpdateCertainty = 0.55f;
 };
 
 struct GridBuildReport
