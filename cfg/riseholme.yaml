@@ -15,7 +15,13 @@ frontend:
     enabled: true
     gate: 0.5
 
-likelihood: {}          # the map's likelihood options (docs/likelihood.md)
+likelihood:
+  sigma_obs: 0.1
+  lambda_h: 0.5
+  lambda_m: 0.5
+  range_error_cap: 0.5
+  max_range: 5.0
+  alpha_per_particle: false
 
 filter:
   particles_min: 80
@@ -23,4 +29,5 @@ filter:
 
 motion: {}
 init: {}
+aliasing: {}
 recovery: {}
