@@ -16,12 +16,14 @@ frontend:
     gate: 0.5
 
 likelihood:
-  sigma_obs: 0.1
-  lambda_h: 0.5
+  sigma_obs: 0.05
+  lambda_h: 0.5         # penalties 10 sigma, not 80: a miss must not outweigh everything else
   lambda_m: 0.5
-  range_error_cap: 0.5
+  range_error_cap: 0.5  # a hit far off in range costs no more than a miss
   max_range: 5.0
+  alpha_K: 60           # more GPS weight than the paper's K = 4: LiDAR-only classes are weak
   alpha_per_particle: false
+  landmark_weight: 3.0  # detected trunk/post centres against the surveyed points
 
 filter:
   particles_min: 80

@@ -1,5 +1,7 @@
 #include "libspf/likelihood/SemanticLikelihood.h"
 
+#include "libspf/map/LandmarkIndex.h"
+
 #include <mrpt/config/CConfigFileBase.h>
 
 #include <algorithm>
@@ -20,6 +22,9 @@ void TSemanticLikelihoodOptions::validate() const
 	require(std::isfinite(lambda_h) && lambda_h >= 0, "lambda_h must be >= 0");
 	require(std::isfinite(lambda_m) && lambda_m >= 0, "lambda_m must be >= 0");
 	require(std::isfinite(max_range) && max_range > 0, "max_range must be > 0");
+	require(std::isfinite(landmark_weight) && landmark_weight >= 0, "landmark_weight must be >= 0");
+	require(std::isfinite(landmark_sigma) && landmark_sigma > 0, "landmark_sigma must be > 0");
+	require(std::isfinite(landmark_gate) && landmark_gate > 0, "landmark_gate must be > 0");
 	require(std::isfinite(range_error_cap) && range_error_cap >= 0, "range_error_cap must be >= 0");
 	require(std::isfinite(weight_pole) && weight_pole >= 0, "weight_pole must be >= 0");
 	require(std::isfinite(weight_trunk) && weight_trunk >= 0, "weight_trunk must be >= 0");
@@ -62,6 +67,9 @@ void TSemanticLikelihoodOptions::loadFromConfigFile(
 	MRPT_LOAD_CONFIG_VAR(adaptive_alpha, bool, source, section);
 	MRPT_LOAD_CONFIG_VAR(alpha_per_particle, bool, source, section);
 	MRPT_LOAD_CONFIG_VAR(range_error_cap, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(landmark_weight, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(landmark_sigma, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(landmark_gate, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(static_alpha, double, source, section);
 	try
 	{
@@ -91,6 +99,9 @@ void TSemanticLikelihoodOptions::saveToConfigFile(
 	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_max, "upper clamp of alpha");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(adaptive_alpha, "alpha per particle from N_sem (else static_alpha)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(range_error_cap, "[m] largest range error a hit counts (0: unbounded)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(landmark_weight, "weight of the point-landmark term (0: off)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(landmark_sigma, "[m] std. dev. of a detected landmark's position");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(landmark_gate, "[m] distance at which a detection counts as unexplained");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(
 		alpha_per_particle, "N_sem = the particle's correct semantic hits (else the scan's semantic beams)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(static_alpha, "alpha when adaptive_alpha = false");
@@ -103,7 +114,8 @@ bool operator==(const TSemanticLikelihoodOptions& a, const TSemanticLikelihoodOp
 		   a.weight_trunk == b.weight_trunk && a.weight_background == b.weight_background &&
 		   a.use_background == b.use_background && a.use_gps == b.use_gps &&
 		   a.gps_sigma == b.gps_sigma && a.alpha_K == b.alpha_K && a.alpha_min == b.alpha_min &&
-		   a.alpha_max == b.alpha_max && a.adaptive_alpha == b.adaptive_alpha && a.alpha_per_particle == b.alpha_per_particle && a.range_error_cap == b.range_error_cap &&
+		   a.alpha_max == b.alpha_max && a.adaptive_alpha == b.adaptive_alpha && a.alpha_per_particle == b.alpha_per_particle && a.range_error_cap == b.range_error_cap && a.landmark_weight == b.landmark_weight &&
+		   a.landmark_sigma == b.landmark_sigma && a.landmark_gate == b.landmark_gate &&
 		   a.static_alpha == b.static_alpha;
 }
 
@@ -160,7 +172,7 @@ thread_local ScanCache t_cache;
 double semanticLogLikelihood(
 	const WallIndex& index, const TSemanticLikelihoodOptions& opt, const GeoOrigin& origin,
 	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
-	LikelihoodBreakdown* breakdown)
+	LikelihoodBreakdown* breakdown, const LandmarkIndex* landmarks)
 {
 	opt.validate();
 	LikelihoodBreakdown b;
@@ -228,6 +240,20 @@ double semanticLogLikelihood(
 		++b.beamsUsed;
 	}
 	b.logPObs = b.beamsUsed > 0 ? sum / b.beamsUsed : 0.0;
+
+	if (opt.landmark_weight > 0 && landmarks && !landmarks->empty() && !obs.landmarks.empty())
+	{
+		// Detected centres (robot frame) to the map: distance to the nearest survey point.
+		double lsum = 0;
+		for (const SemanticLandmark& l : obs.landmarks)
+		{
+			const double mx = x + c * l.x - s * l.y, my = y + s * l.x + c * l.y;
+			lsum += landmarks->nearestSquaredDistance(mx, my, opt.landmark_gate);
+		}
+		b.landmarksUsed = static_cast<int>(obs.landmarks.size());
+		b.logPLandmarks = -lsum / (2.0 * opt.landmark_sigma * opt.landmark_sigma * b.landmarksUsed);
+		b.logPObs += opt.landmark_weight * b.logPLandmarks;
+	}
 	b.nSem = opt.alpha_per_particle ? b.correctHits : b.correctHits + b.wrongHits + b.misses;
 	b.total = b.logPObs;
 

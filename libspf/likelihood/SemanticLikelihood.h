@@ -11,6 +11,7 @@
 
 namespace spf
 {
+class LandmarkIndex;
 /** Options of the likelihood; ini keys are the member names (section e.g.
  * `[MetricMap_semanticWalls_00_likelihoodOpts]`). Defaults are the paper's. */
 struct TSemanticLikelihoodOptions : public mrpt::config::CLoadableOptions
@@ -27,6 +28,13 @@ struct TSemanticLikelihoodOptions : public mrpt::config::CLoadableOptions
 	 * range (a return from behind a see-through wall, clutter) never costs more than a miss
 	 * would at the same value. 0: unbounded Gaussian, as eq. (3). */
 	double range_error_cap = 0;
+	/** Point-landmark term (an extension; 0 = off, the paper): each landmark centre the
+	 * front-end detected is scored by its distance d to the nearest surveyed landmark,
+	 * -min(d, landmark_gate)^2 / (2 landmark_sigma^2), averaged over the detections and added
+	 * to log p_obs with this weight. Walls constrain across the rows; points also along them. */
+	double landmark_weight = 0;
+	double landmark_sigma = 0.15;  //!< [m]
+	double landmark_gate = 0.5;	 //!< [m] distance at which a detection counts as unexplained
 
 	bool use_gps = true;  //!< add the GPS term when the scan carries a fix
 	double gps_sigma = 0;  //!< [m] per axis; <= 0: the fix's own stated sigma
@@ -64,6 +72,8 @@ struct LikelihoodBreakdown
 	int misses = 0;	 //!< semantic beams hitting nothing within range
 	int backgroundHits = 0, backgroundMisses = 0;
 	int beamsUsed = 0;	//!< N of eq. (4)
+	int landmarksUsed = 0;  //!< detections scored by the point-landmark term
+	double logPLandmarks = 0;  //!< that term before its weight
 	int nSem = 0;  //!< N_sem of eq. (7): correctHits, or the scan's semantic beams (alpha_per_particle = false)
 	double alpha = 0;  //!< the GPS weight used (0 when no GPS term)
 	bool gpsUsed = false;
@@ -75,7 +85,7 @@ struct LikelihoodBreakdown
 double semanticLogLikelihood(
 	const WallIndex& index, const TSemanticLikelihoodOptions& options, const GeoOrigin& origin,
 	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
-	LikelihoodBreakdown* breakdown = nullptr);
+	LikelihoodBreakdown* breakdown = nullptr, const LandmarkIndex* landmarks = nullptr);
 
 /** Returned for poses the likelihood cannot evaluate (non-finite coordinates): far below
  * any real value, yet finite so that sums over maps and observations stay finite. */

@@ -19,6 +19,14 @@ namespace spf
 {
 namespace
 {
+void addLandmarks(CObservationSemanticScan& obs, const std::vector<frontend::BevLandmark>& landmarks)
+{
+	obs.landmarks.clear();
+	for (const auto& l : landmarks)
+		obs.landmarks.push_back(
+			{static_cast<float>(l.x), static_cast<float>(l.y), l.cls.value_or(LandmarkClass::Background)});
+}
+
 void rejectUnknownKeys(const YAML::Node& section, const std::set<std::string>& known, const std::string& where)
 {
 	for (const auto& kv : section)
@@ -68,6 +76,7 @@ class LidarFrontEnd : public ISemanticFrontEnd
 		if (m_classifier && posePrior) m_classifier->classify(landmarks, mrpt::poses::CPose2D(*posePrior));
 		auto obs = CObservationSemanticScan::Create();
 		m_builder.build(scan, landmarks).fillObservation(*obs);
+		addLandmarks(*obs, landmarks);
 		obs->sensorLabel = "SEMANTIC";
 		return obs;
 	}
@@ -122,6 +131,7 @@ class CameraFrontEnd : public ISemanticFrontEnd
 		if (m_landmarksTime && t - *m_landmarksTime <= m_holdS) current = carriedForward(frame);
 		auto obs = CObservationSemanticScan::Create();
 		m_builder.build(frontend::toPlanarScan(*frame.scan), current).fillObservation(*obs);
+		addLandmarks(*obs, current);
 		obs->sensorLabel = "SEMANTIC";
 		return obs;
 	}

@@ -49,7 +49,7 @@ void writeOptions(mrpt::serialization::CArchive& out, const TSemanticLikelihoodO
 	out << o.sigma_obs << o.lambda_h << o.lambda_m << o.max_range << o.weight_pole
 		<< o.weight_trunk << o.weight_background << o.use_background << o.use_gps << o.gps_sigma
 		<< o.alpha_K << o.alpha_min << o.alpha_max << o.adaptive_alpha << o.static_alpha
-		<< o.alpha_per_particle << o.range_error_cap;
+		<< o.alpha_per_particle << o.range_error_cap << o.landmark_weight << o.landmark_sigma << o.landmark_gate;
 }
 
 void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& o, uint8_t version)
@@ -57,7 +57,8 @@ void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& 
 	in >> o.sigma_obs >> o.lambda_h >> o.lambda_m >> o.max_range >> o.weight_pole >>
 		o.weight_trunk >> o.weight_background >> o.use_background >> o.use_gps >> o.gps_sigma >>
 		o.alpha_K >> o.alpha_min >> o.alpha_max >> o.adaptive_alpha >> o.static_alpha;
-	if (version >= 1) in >> o.alpha_per_particle >> o.range_error_cap;	 // v0: the paper's behaviour
+	if (version >= 1)  // v0: the paper's behaviour
+		in >> o.alpha_per_particle >> o.range_error_cap >> o.landmark_weight >> o.landmark_sigma >> o.landmark_gate;
 	o.validate();
 }
 
@@ -73,8 +74,10 @@ CSemanticWallMap::CSemanticWallMap(MapGeometry geometry) { setGeometry(std::move
 void CSemanticWallMap::setGeometry(MapGeometry geometry)
 {
 	WallIndex index(geometry.walls);  // may throw: leave the map unchanged then
+	LandmarkIndex landmarkIndex(geometry.landmarks);
 	m_geometry = std::move(geometry);
 	m_index = std::move(index);
+	m_landmarkIndex = std::move(landmarkIndex);
 }
 
 double CSemanticWallMap::evaluate(
@@ -82,7 +85,7 @@ double CSemanticWallMap::evaluate(
 	LikelihoodBreakdown* breakdown) const
 {
 	return semanticLogLikelihood(
-		m_index, likelihoodOptions, m_geometry.origin, obs, robotPose, breakdown);
+		m_index, likelihoodOptions, m_geometry.origin, obs, robotPose, breakdown, &m_landmarkIndex);
 }
 
 // ---------------------------------------------------------------- CMetricMap

@@ -10,6 +10,7 @@
 
 #include "libspf/likelihood/SemanticLikelihood.h"
 #include "libspf/map/MapGeometry.h"
+#include "libspf/map/LandmarkIndex.h"
 #include "libspf/map/WallIndex.h"
 
 namespace spf
@@ -64,6 +65,7 @@ class CSemanticWallMap : public mrpt::maps::CMetricMap
    private:
 	MapGeometry m_geometry;
 	WallIndex m_index;
+	LandmarkIndex m_landmarkIndex;  //!< for the point-landmark term
 
 	void internal_clear() override;
 	/** The map is static: observations are never inserted. */

@@ -23,7 +23,7 @@ std::array<std::size_t, kNumClasses> CObservationSemanticScan::beamCountByClass(
 	return n;
 }
 
-uint8_t CObservationSemanticScan::serializeGetVersion() const { return 0; }
+uint8_t CObservationSemanticScan::serializeGetVersion() const { return 1; }
 
 void CObservationSemanticScan::serializeTo(mrpt::serialization::CArchive& out) const
 {
@@ -32,6 +32,8 @@ void CObservationSemanticScan::serializeTo(mrpt::serialization::CArchive& out) c
 	for (const SemanticBeam& b : beams)
 		out << b.range << b.bearing << static_cast<uint8_t>(b.cls);
 	out << hasGps << gps.lat_deg << gps.lon_deg << gps.height_m << gpsSigma;
+	out.WriteAs<uint32_t>(landmarks.size());
+	for (const SemanticLandmark& l : landmarks) out << l.x << l.y << static_cast<uint8_t>(l.cls);
 }
 
 void CObservationSemanticScan::serializeFrom(mrpt::serialization::CArchive& in, uint8_t version)
@@ -39,6 +41,7 @@ void CObservationSemanticScan::serializeFrom(mrpt::serialization::CArchive& in, 
 	switch (version)
 	{
 		case 0:
+		case 1:
 		{
 			in >> timestamp >> sensorLabel >> sensorPose >> maxRange;
 			const auto n = in.ReadAs<uint32_t>();
@@ -56,6 +59,23 @@ void CObservationSemanticScan::serializeFrom(mrpt::serialization::CArchive& in, 
 				b.cls = static_cast<LandmarkClass>(cls);
 			}
 			in >> hasGps >> gps.lat_deg >> gps.lon_deg >> gps.height_m >> gpsSigma;
+			landmarks.clear();
+			if (version >= 1)
+			{
+				const auto m = in.ReadAs<uint32_t>();
+				if (m > kMaxBeams)
+					throw Error("CObservationSemanticScan: corrupt landmark count " + std::to_string(m));
+				landmarks.resize(m);
+				for (uint32_t i = 0; i < m; ++i)
+				{
+					uint8_t cls = 0;
+					in >> landmarks[i].x >> landmarks[i].y >> cls;
+					if (cls >= kNumClasses)
+						throw Error("CObservationSemanticScan: landmark " + std::to_string(i) +
+									" has unknown class " + std::to_string(int(cls)));
+					landmarks[i].cls = static_cast<LandmarkClass>(cls);
+				}
+			}
 			break;
 		}
 		default: MRPT_THROW_UNKNOWN_SERIALIZATION_VERSION(version);

@@ -23,6 +23,13 @@ struct SemanticBeam
 	LandmarkClass cls = LandmarkClass::Background;
 };
 
+/** A landmark the front-end detected (a trunk or post centre), for the point-landmark term. */
+struct SemanticLandmark
+{
+	float x = 0, y = 0;	 //!< [m] in the ROBOT frame (x forward, y left)
+	LandmarkClass cls = LandmarkClass::Background;	//!< Background = class unknown
+};
+
 class CObservationSemanticScan : public mrpt::obs::CObservation
 {
 	DEFINE_SERIALIZABLE(CObservationSemanticScan, spf)
@@ -32,6 +39,8 @@ class CObservationSemanticScan : public mrpt::obs::CObservation
 	std::vector<SemanticBeam> beams;
 	mrpt::poses::CPose3D sensorPose;  //!< the sensor on the robot
 	float maxRange = 5.0f;	//!< [m]
+	/** Detected landmark centres (may be empty: the beams are the paper's observation). */
+	std::vector<SemanticLandmark> landmarks;
 
 	/** The GPS fix of the same instant, if any. */
 	bool hasGps = false;

@@ -27,6 +27,7 @@ CObservationSemanticScan sampleScan()
 	s.hasGps = true;
 	s.gps = {53.2681234567, -0.5245678901, 21.5};
 	s.gpsSigma = 1.7;
+	s.landmarks = {{1.5f, -1.25f, LandmarkClass::Trunk}, {0.75f, 1.3f, LandmarkClass::Background}};
 	return s;
 }
 
@@ -63,6 +64,11 @@ TEST_CASE("CObservationSemanticScan: serialization round trip", "[obs]")
 	CHECK(r->gps.lon_deg == s.gps.lon_deg);
 	CHECK(r->gps.height_m == s.gps.height_m);
 	CHECK(r->gpsSigma == 1.7);
+	REQUIRE(r->landmarks.size() == 2);
+	CHECK(r->landmarks[0].x == 1.5f);
+	CHECK(r->landmarks[0].y == -1.25f);
+	CHECK(r->landmarks[0].cls == LandmarkClass::Trunk);
+	CHECK(r->landmarks[1].cls == LandmarkClass::Background);
 }
 
 TEST_CASE("CObservationSemanticScan: an empty scan without GPS round-trips", "[obs]")
@@ -90,7 +96,7 @@ TEST_CASE("CObservationSemanticScan: unknown versions and classes are refused", 
 	REQUIRE(bytes[0] == (name.size() | 0x80));
 	REQUIRE(std::memcmp(&bytes[1], name.data(), name.size()) == 0);
 	const std::size_t versionAt = 1 + name.size();
-	REQUIRE(bytes[versionAt] == 0);
+	REQUIRE(bytes[versionAt] == 1);  // the current version
 
 	auto readBack = [](std::vector<unsigned char> b) {
 		mrpt::io::CMemoryStream in;

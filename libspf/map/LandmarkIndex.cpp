@@ -1,0 +1,74 @@
+#include "libspf/map/LandmarkIndex.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "libspf/core/Error.h"
+
+namespace spf
+{
+LandmarkIndex::LandmarkIndex(const std::vector<Landmark>& landmarks, double cellSize) : m_cell(cellSize)
+{
+	if (!(cellSize > 0)) throw Error("LandmarkIndex: cell size must be > 0");
+	if (landmarks.empty()) return;
+	double x1 = landmarks[0].x, y1 = landmarks[0].y;
+	m_x0 = x1;
+	m_y0 = y1;
+	for (const auto& l : landmarks)
+	{
+		if (!std::isfinite(l.x) || !std::isfinite(l.y)) throw Error("LandmarkIndex: landmark '" + l.id + "' is not finite");
+		m_x0 = std::min(m_x0, l.x);
+		m_y0 = std::min(m_y0, l.y);
+		x1 = std::max(x1, l.x);
+		y1 = std::max(y1, l.y);
+	}
+	m_nx = static_cast<long>(std::floor((x1 - m_x0) / m_cell)) + 1;
+	m_ny = static_cast<long>(std::floor((y1 - m_y0) / m_cell)) + 1;
+	std::vector<std::uint32_t> count(static_cast<std::size_t>(m_nx * m_ny) + 1, 0);
+	auto cellOf = [&](double x, double y) {
+		const long ix = std::clamp(static_cast<long>(std::floor((x - m_x0) / m_cell)), 0L, m_nx - 1);
+		const long iy = std::clamp(static_cast<long>(std::floor((y - m_y0) / m_cell)), 0L, m_ny - 1);
+		return static_cast<std::size_t>(iy * m_nx + ix);
+	};
+	for (const auto& l : landmarks) ++count[cellOf(l.x, l.y) + 1];
+	for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+	m_cellStart = count;
+	m_ids.resize(landmarks.size());
+	std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
+	for (std::uint32_t i = 0; i < landmarks.size(); ++i) m_ids[fill[cellOf(landmarks[i].x, landmarks[i].y)]++] = i;
+	for (const auto& l : landmarks)
+	{
+		m_x.push_back(l.x);
+		m_y.push_back(l.y);
+	}
+}
+
+double LandmarkIndex::nearestSquaredDistance(double x, double y, double radius) const
+{
+	double best = radius * radius;
+	if (m_x.empty() || !std::isfinite(x) || !std::isfinite(y)) return best;
+	const long ix0 = static_cast<long>(std::floor((x - radius - m_x0) / m_cell));
+	const long ix1 = static_cast<long>(std::floor((x + radius - m_x0) / m_cell));
+	const long iy0 = static_cast<long>(std::floor((y - radius - m_y0) / m_cell));
+	const long iy1 = static_cast<long>(std::floor((y + radius - m_y0) / m_cell));
+	for (long iy = std::max(iy0, 0L); iy <= std::min(iy1, m_ny - 1); ++iy)
+		for (long ix = std::max(ix0, 0L); ix <= std::min(ix1, m_nx - 1); ++ix)
+		{
+			const std::size_t c = static_cast<std::size_t>(iy * m_nx + ix);
+			for (std::uint32_t k = m_cellStart[c]; k < m_cellStart[c + 1]; ++k)
+			{
+				const double dx = m_x[m_ids[k]] - x, dy = m_y[m_ids[k]] - y;
+				best = std::min(best, dx * dx + dy * dy);
+			}
+		}
+	return best;
+}
+
+double LandmarkIndex::nearestSquaredDistanceBruteForce(
+	const std::vector<Landmark>& landmarks, double x, double y, double radius)
+{
+	double best = radius * radius;
+	for (const auto& l : landmarks) best = std::min(best, (l.x - x) * (l.x - x) + (l.y - y) * (l.y - y));
+	return best;
+}
+}  // namespace spf
