@@ -1,7 +1,19 @@
 #!/usr/bin/env bash
-# The main job: installs dependencies, builds, and runs spf on the bundled dataset.
+# The main job: installs dependencies, builds, localises the bundled real traverse
+# (data/riseholme-run1: LiDAR-only semantics, degraded GPS) and prints its accuracy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-mkdir -p out/demo
-./build/apps/spf --version
+out=out/demo
+mkdir -p "$out"
+./build/apps/spf localize \
+  --map maps/riseholme/riseholme.spfmap \
+  --rawlog data/riseholme-run1/run1_gps-gm_seed11.rawlog \
+  --config cfg/riseholme.yaml \
+  --gt data/riseholme-run1/ground_truth.tum \
+  -o "$out" --seed 1
+echo
+./build/apps/spf eval --ref data/riseholme-run1/ground_truth.tum --est "$out/trajectory.tum" \
+  --map maps/riseholme/riseholme.spfmap --json "$out/eval.json"
+echo
+echo "results in $out/: trajectory.tum, steps.csv, summary.json, eval.json"

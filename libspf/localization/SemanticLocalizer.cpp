@@ -49,10 +49,11 @@ SemanticLocalizer::SemanticLocalizer(
 	: m_map(std::move(map)), m_options(options), m_pdf(std::make_unique<CTimedMCL>(1))
 {
 	if (!m_map) throw Error("localiser: no map");
-	// MRPT's filter draws motion noise and resamples with its global generator: seed it
-	// so that a run is reproducible for a seed. Our own draws use a separate generator.
-	mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(seed));
-	m_rng.randomize(static_cast<uint32_t>(seed ^ 0x9e3779b9u));
+	// MRPT's filter draws motion noise and resamples with its global generator: replace it
+	// by a freshly seeded one (randomize() alone keeps a cached Gaussian draw), so that a run
+	// is reproducible for a seed. Our own draws use a separate generator.
+	mrpt::random::getRandomGenerator() = mrpt::random::CRandomGenerator(static_cast<uint32_t>(seed));
+	m_rng = mrpt::random::CRandomGenerator(static_cast<uint32_t>(seed ^ 0x9e3779b9u));
 
 	m_options.pf.adaptiveSampleSize = m_options.adaptiveSampleSize;
 	m_pf.m_options = m_options.pf;
