@@ -158,8 +158,8 @@ TEST_CASE("spf simulate --survey: a world from a real survey", "[sim]")
 	fs::create_directories(dir);
 	const fs::path scenario = dir / "survey-world.yaml";
 	std::ofstream(scenario) << "trajectory: {max_duration: 20}\ncamera: {enabled: false}\n";
-	const std::string survey = std::string(SPF_SOURCE_DIR) + "/../shared/data/riseholme/riseholme_poles_trunk.geojson";
-	if (!fs::exists(survey)) FAIL("the shared Riseholme survey is missing: " << survey);
+	const std::string survey = std::string(SPF_SOURCE_DIR) + "/maps/riseholme/riseholme_poles_trunk.geojson";
+	if (!fs::exists(survey)) FAIL("the Riseholme survey is missing: " << survey);
 	const fs::path out = simulate("survey-world", scenario.string(), 1, "--survey " + survey);
 	const std::string summary = readFile(out / "summary.json");
 	CHECK(summary.find("\"landmarks\": 160") != std::string::npos);
