@@ -79,6 +79,17 @@ SemanticLocalizer::SemanticLocalizer(
 			normal.normalize();
 			const double s = spacing[spacing.size() / 2];
 			m_corridorShift = mrpt::math::TPoint2D(s * normal.x(), s * normal.y());
+			// Along the rows, the landmarks repeat every vine spacing: the second aliasing.
+			std::vector<double> gaps;
+			const auto& lms = m_map->geometry().landmarks;
+			for (std::size_t i = 0; i + 1 < lms.size(); ++i)
+				if (lms[i].row == lms[i + 1].row) gaps.push_back(std::hypot(lms[i + 1].x - lms[i].x, lms[i + 1].y - lms[i].y));
+			if (!gaps.empty() && m_options.aliasingAlong)
+			{
+				std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+				const double g = gaps[gaps.size() / 2];
+				m_alongShift = mrpt::math::TPoint2D(-g * normal.y(), g * normal.x());
+			}
 		}
 		catch (const Error&)
 		{
@@ -112,10 +123,18 @@ void SemanticLocalizer::injectCorridorShadows()
 			src = static_cast<std::size_t>(
 				std::upper_bound(cdf.begin(), cdf.end(), m_rng.drawUniform(0.0, acc)) - cdf.begin());
 		while (src >= parts.size() || std::binary_search(replaced.begin(), replaced.end(), src));
-		const int k = 1 + static_cast<int>(m_rng.drawUniform32bit() % static_cast<uint32_t>(m_options.aliasingMaxCorridors));
-		const double sign = (m_rng.drawUniform32bit() & 1u) ? 1.0 : -1.0;
-		parts[dst].d.x = parts[src].d.x + sign * k * m_corridorShift->x;
-		parts[dst].d.y = parts[src].d.y + sign * k * m_corridorShift->y;
+		const uint32_t r = m_rng.drawUniform32bit();
+		const double sign = (r & 1u) ? 1.0 : -1.0;
+		mrpt::math::TPoint2D shift;
+		if (m_alongShift && (r & 2u))
+			shift = {sign * m_alongShift->x, sign * m_alongShift->y};
+		else
+		{
+			const int k = 1 + static_cast<int>((r >> 2) % static_cast<uint32_t>(m_options.aliasingMaxCorridors));
+			shift = {sign * k * m_corridorShift->x, sign * k * m_corridorShift->y};
+		}
+		parts[dst].d.x = parts[src].d.x + shift.x;
+		parts[dst].d.y = parts[src].d.y + shift.y;
 		parts[dst].d.phi = parts[src].d.phi;
 		parts[dst].log_w = parts[src].log_w + m_options.aliasingLogWeight;
 	}

@@ -70,6 +70,7 @@ class SemanticLocalizer
 	std::deque<std::pair<double, double>> m_residuals;	//!< (time, normalised squared GPS residual)
 	double m_lastReseedS = -1e300;
 	std::optional<mrpt::math::TPoint2D> m_corridorShift;  //!< one row spacing across the rows (nullopt: < 2 rows)
+	std::optional<mrpt::math::TPoint2D> m_alongShift;  //!< one landmark spacing along the rows
 	// heading from motion
 	bool m_headingAligned = false;
 	mrpt::poses::CPose2D m_odomSinceInit;  //!< odometry integrated since the first fix

@@ -124,6 +124,7 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 		root, "aliasing", where,
 		{{"fraction", set(aliasingFraction)},
 		 {"max_corridors", set(aliasingMaxCorridors)},
+		 {"along_rows", set(aliasingAlong)},
 		 {"log_weight", set(aliasingLogWeight)}});
 
 	applySection(

@@ -47,6 +47,9 @@ struct TLocalizerOptions
 	 * the right corridor is never lost for lack of particles. 0: off. */
 	double aliasingFraction = 0.05;
 	int aliasingMaxCorridors = 1;  //!< shifts of 1..this many corridors, either side
+	/** Half of the copies are shifted along the rows by one landmark spacing instead (the
+	 * trunks repeat along a row as the rows repeat across). */
+	bool aliasingAlong = true;
 	double aliasingLogWeight = -3.0;  //!< log-weight of a copy relative to its source
 	// --- recovery: re-seed around the GPS when the estimate and the fixes disagree ---
 	bool recoveryEnabled = true;
