@@ -201,16 +201,33 @@ RayHit WallIndex::castDirection(double ox, double oy, double dx, double dy, doub
 		!finite(dy))
 		return out;
 
-	// Clip [0, maxRange] to the grid box: outside it there is nothing to hit.
-	double tEnter = 0.0, tLeave = maxRange;
 	AxisWalk ax, ay;
-	if (!clipToSlab(dx, ox, m_minX, m_maxX, ax, tEnter, tLeave) ||
-		!clipToSlab(dy, oy, m_minY, m_maxY, ay, tEnter, tLeave) || tEnter > tLeave)
-		return out;
+	double tLeave = maxRange;
+	int ix, iy;
+	const bool originInside =
+		(ox >= m_minX) & (ox <= m_maxX) & (oy >= m_minY) & (oy <= m_maxY);
+	if (__builtin_expect(originInside, 1))
+	{
+		// The usual case, a sensor inside its map: the first cell is the origin's, found
+		// without waiting for the reciprocals (the first cell's walls are tested while they
+		// are computed). The walk ends at maxRange or at the grid's edge.
+		ix = cellOf(ox, m_minX, m_invCell, m_nx);
+		iy = cellOf(oy, m_minY, m_invCell, m_ny);
+		if (std::abs(dx) >= kTinyComponent) ax.inv = 1.0 / dx;
+		if (std::abs(dy) >= kTinyComponent) ay.inv = 1.0 / dy;
+	}
+	else
+	{
+		// Clip [0, maxRange] to the grid box: outside it there is nothing to hit.
+		double tEnter = 0.0;
+		if (!clipToSlab(dx, ox, m_minX, m_maxX, ax, tEnter, tLeave) ||
+			!clipToSlab(dy, oy, m_minY, m_maxY, ay, tEnter, tLeave) || tEnter > tLeave)
+			return out;
+		ix = cellOf(ox + tEnter * dx, m_minX, m_invCell, m_nx);
+		iy = cellOf(oy + tEnter * dy, m_minY, m_invCell, m_ny);
+	}
 
-	// Amanatides-Woo traversal from the cell where the ray enters the box.
-	int ix = cellOf(ox + tEnter * dx, m_minX, m_invCell, m_nx);
-	int iy = cellOf(oy + tEnter * dy, m_minY, m_invCell, m_ny);
+	// Amanatides-Woo traversal from the first cell.
 	startAxis(dx, ox, m_minX, ix, m_cell, ax);
 	startAxis(dy, oy, m_minY, iy, m_cell, ay);
 	const int stepX = ax.step, stepY = ay.step;
