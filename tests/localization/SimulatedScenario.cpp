@@ -1,0 +1,63 @@
+#include "SimulatedScenario.h"
+
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "../support/RunCli.h"
+
+namespace fs = std::filesystem;
+
+namespace spf::test
+{
+std::string scratchDir(const std::string& name)
+{
+	const fs::path dir =
+		fs::path(SPF_BINARY_DIR) / "test-localization" / (name + "-" + std::to_string(::getpid()));
+	fs::remove_all(dir);
+	fs::create_directories(dir);
+	return dir.string();
+}
+
+std::string sourcePath(const std::string& relative) { return (fs::path(SPF_SOURCE_DIR) / relative).string(); }
+
+std::string readFile(const std::string& path)
+{
+	std::ifstream in(path, std::ios::binary);
+	std::ostringstream ss;
+	ss << in.rdbuf();
+	return ss.str();
+}
+
+void writeFile(const std::string& path, const std::string& text)
+{
+	std::ofstream(path, std::ios::binary) << text;
+}
+
+const SimulatedScenario& smallScenario(int seed)
+{
+	static std::map<int, SimulatedScenario> cache;
+	if (const auto it = cache.find(seed); it != cache.end()) return it->second;
+
+	SimulatedScenario s;
+	s.dir = scratchDir("sim-small-seed" + std::to_string(seed));
+	const auto sim = runCli("simulate --layout " + sourcePath("cfg/sim/layout-small.yaml") + " --scenario " +
+		sourcePath("cfg/sim/small.yaml") + " -o " + s.dir + " --seed " + std::to_string(seed));
+	INFO(sim.output);
+	REQUIRE(sim.exitCode == 0);
+	s.rawlog = s.dir + "/run.rawlog";
+	s.groundTruth = s.dir + "/ground_truth.tum";
+	s.map = s.dir + "/map.spfmap";
+	const auto build = runCli("map build " + s.dir + "/survey.geojson -o " + s.map);
+	INFO(build.output);
+	REQUIRE(build.exitCode == 0);
+	REQUIRE(fs::is_regular_file(s.rawlog));
+	REQUIRE(fs::is_regular_file(s.groundTruth));
+	REQUIRE(fs::is_regular_file(s.map));
+	return cache.emplace(seed, s).first->second;
+}
+}  // namespace spf::test

@@ -1,0 +1,197 @@
+// The same map and likelihood in MRPT's stock `pf-localization` app (package mrpt-apps),
+// loaded with LD_PRELOAD, on the semantic rawlog that `spf localize` exports. The app writes
+// no trajectory: convergence is checked from its last particle dump against the ground truth.
+
+#include <catch2/catch.hpp>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <optional>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "../support/Errors.h"
+#include "../support/RunCli.h"
+#include "SimulatedScenario.h"
+#include "libspf/io/TumTrajectory.h"
+
+namespace fs = std::filesystem;
+using namespace spf::test;
+
+namespace
+{
+struct StockRun
+{
+	int exitCode = -1;
+	std::string log;
+	fs::path outDir;
+};
+
+struct ParticleDump
+{
+	int step = -1;
+	std::size_t particles = 0;
+	double x = 0, y = 0;  //!< weighted mean
+};
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+// spf localize with both exports, on the first frames of the small scenario.
+std::string exportStockRun(const std::string& dir, std::size_t frames)
+{
+	const auto& s = smallScenario(1);
+	const auto r = runCli("localize -q --map " + s.map + " --rawlog " + s.rawlog + " --config " +
+		sourcePath("cfg/camera.yaml") + " -o " + dir + " --seed 1 --max-frames " + std::to_string(frames) +
+		" --export-semantic-rawlog " + dir + "/semantic.rawlog --export-pf-ini " + dir + "/pf.ini");
+	INFO(r.output);
+	REQUIRE(r.exitCode == 0);
+	REQUIRE(fs::is_regular_file(dir + "/pf.ini"));
+	REQUIRE(fs::is_regular_file(dir + "/semantic.rawlog"));
+	return dir + "/pf.ini";
+}
+
+StockRun runStockApp(const std::string& ini, bool preload)
+{
+	StockRun r;
+	r.outDir = fs::path(ini).parent_path() / "pf-localization-out";
+	const std::string lib = fs::absolute(fs::path(SPF_BINARY_DIR) / "libspf" / "libspf.so").string();
+	REQUIRE(fs::is_regular_file(lib));
+	const std::string logPath = ini + (preload ? ".preload.log" : ".plain.log");
+	const std::string cmd = (preload ? "LD_PRELOAD=" + quote(lib) + " " : std::string()) + "pf-localization " +
+		quote(ini) + " </dev/null >" + quote(logPath) + " 2>&1";
+	const int status = std::system(cmd.c_str());
+	r.log = readFile(logPath);
+	r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+	REQUIRE(r.exitCode != 127);	 // the app must be installed (scripts/setup.sh: mrpt-apps)
+	return r;
+}
+
+// The particle dump with the highest step number under the app's output directory
+// ("x y phi weight" per line), as its weighted mean.
+std::optional<ParticleDump> lastParticleDump(const fs::path& outDir)
+{
+	if (!fs::is_directory(outDir)) return std::nullopt;
+	const std::regex name(R"(particles_(\d+)\.txt)");
+	fs::path best;
+	int bestStep = -1;
+	for (const auto& e : fs::recursive_directory_iterator(outDir))
+	{
+		std::smatch m;
+		const std::string fn = e.path().filename().string();
+		if (std::regex_match(fn, m, name) && std::stoi(m[1]) > bestStep)
+		{
+			bestStep = std::stoi(m[1]);
+			best = e.path();
+		}
+	}
+	if (bestStep < 0) return std::nullopt;
+	std::ifstream in(best);
+	std::vector<std::array<double, 4>> rows;
+	for (std::string line; std::getline(in, line);)
+	{
+		if (line.empty() || line[0] == '%' || line[0] == '#') continue;
+		std::istringstream ls(line);
+		std::array<double, 4> v{};
+		if (ls >> v[0] >> v[1] >> v[2] >> v[3]) rows.push_back(v);
+	}
+	if (rows.empty()) return std::nullopt;
+	// The fourth column is the log-weight in MRPT 2.x dumps; normalise in log space.
+	double maxW = -1e300;
+	for (const auto& v : rows) maxW = std::max(maxW, v[3]);
+	ParticleDump d;
+	d.step = bestStep;
+	d.particles = rows.size();
+	double sw = 0;
+	for (const auto& v : rows)
+	{
+		const double w = std::exp(v[3] - maxW);
+		sw += w;
+		d.x += w * v[0];
+		d.y += w * v[1];
+	}
+	d.x /= sw;
+	d.y /= sw;
+	return d;
+}
+}  // namespace
+
+namespace
+{
+// The app appends "_<repetition>_<particles>" to logOutput_dir.
+fs::path experimentDir(const fs::path& outDir)
+{
+	return fs::path(outDir.string() + "_000_0002000");
+}
+
+std::size_t statRows(const fs::path& dir)
+{
+	std::ifstream in(dir / "PF_stats.txt");
+	std::size_t n = 0;
+	for (std::string line; std::getline(in, line);)
+		if (!line.empty() && line[0] != '%') ++n;
+	return n;
+}
+
+spf::TumPose groundTruthAtStep(int step)
+{
+	// One ground-truth pose per frame, one app step per frame (the semantic rawlog holds
+	// every frame, also those before the first fix).
+	const auto gt = spf::readTum(smallScenario(1).groundTruth);
+	REQUIRE(step < static_cast<int>(gt.size()));
+	return gt[static_cast<std::size_t>(step)];
+}
+
+constexpr std::size_t kFrames = 40;	 // the first corridor: about 12 s
+}  // namespace
+
+// Measured (12 runs of the app on the same export; the app seeds its generator from the
+// clock, so runs differ): error of the last dump (step 39) 0.02, 0.15, 0.23, 0.48, 0.81, 1.48,
+// 2.02, 2.51, 2.51, 2.59, 3.21, 3.32 m. The errors near 2.5 m are the neighbouring corridor:
+// the stock app has neither the corridor shadow hypotheses nor the GPS re-seeding of
+// `spf localize`. So "converged" here means: the cloud has collapsed, and the estimate is
+// within 4 m of the truth (the uniform initial box spans +-5.7 m), in 2 of 3 runs.
+TEST_CASE("the stock pf-localization app runs our map and likelihood (LD_PRELOAD) and converges", "[localization]")
+{
+	const std::string dir = scratchDir("stock-app");
+	const std::string ini = exportStockRun(dir, kFrames);
+	const std::string iniText = readFile(ini);
+	CHECK(contains(iniText, "[MetricMap_semanticWalls_00_creationOpts]"));
+	CHECK(contains(iniText, "map_file=" + fs::absolute(smallScenario(1).map).string()));
+
+	int converged = 0;
+	for (int run = 0; run < 3; ++run)
+	{
+		fs::remove_all(experimentDir(fs::path(dir) / "pf-localization-out"));
+		const StockRun r = runStockApp(ini, true);
+		INFO("run " << run << "\n" << r.log.substr(r.log.size() > 3000 ? r.log.size() - 3000 : 0));
+		REQUIRE(r.exitCode == 0);
+		const fs::path exp = experimentDir(r.outDir);
+		// One filter step per frame of the semantic rawlog: the app read every semantic scan.
+		CHECK(statRows(exp) == kFrames);
+		const auto dump = lastParticleDump(exp);
+		REQUIRE(dump.has_value());
+		CHECK(dump->step == static_cast<int>(kFrames) - 1);
+		const auto gt = groundTruthAtStep(dump->step);
+		const double error = std::hypot(dump->x - gt.x, dump->y - gt.y);
+		UNSCOPED_INFO("run " << run << ": final error " << error << " m, " << dump->particles << " particles");
+		if (error < 4.0 && dump->particles <= 500) ++converged;
+	}
+	CHECK(converged >= 2);
+}
+
+TEST_CASE("without LD_PRELOAD the stock app exits 0 but localises nothing", "[localization]")
+{
+	const std::string dir = scratchDir("stock-app-plain");
+	const std::string ini = exportStockRun(dir, kFrames);
+	const StockRun r = runStockApp(ini, false);
+	INFO(r.log.substr(r.log.size() > 3000 ? r.log.size() - 3000 : 0));
+	// The documented trap: exit code 0 although it could not read a single semantic scan.
+	CHECK(r.exitCode == 0);
+	const fs::path exp = experimentDir(r.outDir);
+	CHECK(statRows(exp) == 0);	// no filter step at all
+	CHECK_FALSE(lastParticleDump(exp).has_value());	 // only the initial uniform dump
+}
