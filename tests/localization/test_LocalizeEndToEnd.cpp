@@ -75,14 +75,14 @@ std::string stepsWithoutTiming(const std::string& csv)
 }  // namespace
 
 // Convergence bounds, from measurements (docs/localization.md, "Tests and measured accuracy").
-// cfg/camera.yaml, localiser seed 1, small scenario seeds 1..6: APE RMSE 0.32, 0.58, 1.28, 0.79,
-// 2.26, 1.25 m; GPS alone on the same runs: 1.73, 1.72, 1.81, 1.98, 2.20, 1.51 m. Scenario
-// seed 1 with localiser seeds 1..5: 0.32, 1.17, 0.40, 0.93, 1.72 m. The filter sometimes holds
+// cfg/camera.yaml, localiser seed 1, small scenario seeds 1..6: APE RMSE 0.31, 0.55, 1.24, 0.77,
+// 1.24, 1.22 m; GPS alone on the same runs: 1.73, 1.72, 1.81, 1.98, 2.20, 1.51 m. Scenario
+// seed 1 with localiser seeds 1..5: 0.31, 0.89, 0.51, 0.62, 0.73 m. The filter sometimes holds
 // a neighbouring corridor (2.5 m rows) for part of this short (25 s) run, so a single run is
 // only bounded below one row spacing; on average it must clearly beat GPS alone.
 constexpr double kRowSpacing = 2.5;	 // cfg/sim/layout-small.yaml
-constexpr double kCameraApeBound = 0.8 * kRowSpacing;  // per run: worst of seeds 1..3 is 1.28 m
-constexpr double kCameraVsGpsRatio = 0.7;  // mean APE / mean GPS-only APE; measured 0.42 (seeds 1..3)
+constexpr double kCameraApeBound = 0.8 * kRowSpacing;  // per run: worst of seeds 1..3 is 1.24 m
+constexpr double kCameraVsGpsRatio = 0.7;  // mean APE / mean GPS-only APE; measured 0.40 (seeds 1..3)
 
 double gpsOnlyApe(const SimulatedScenario& s)
 {
@@ -123,9 +123,10 @@ TEST_CASE("localize reaches the 0.3 m APE target on the small scenario", "[.][ta
 }
 
 // cfg/riseholme.yaml (LiDAR-only semantics, tuned for the real traverse) on the same
-// scenario, seeds 1..6: APE 4.58, 3.77, 4.75, 4.02, 3.07, 4.06 m, worse than GPS alone: it
-// does not converge here. Asserted only what holds: the detector finds the simulated trunks
-// and posts, and more semantic beams hit a wall of their own class than of another.
+// scenario, seeds 1..6: APE 1.43, 0.43, 1.23, 1.44, 1.43, 1.37 m (GPS alone 1.51-2.20 m; before
+// the point-landmark term 3.1-4.8 m). Asserted: the detector finds the simulated trunks and
+// posts, more semantic beams hit a wall of their own class than of another, and the run stays
+// below the same per-run bound as the camera runs.
 TEST_CASE("localize with the LiDAR-only front-end (cfg/riseholme.yaml) on the small scenario", "[localization]")
 {
 	const std::string out = scratchDir("lidar");
@@ -145,6 +146,8 @@ TEST_CASE("localize with the LiDAR-only front-end (cfg/riseholme.yaml) on the sm
 	INFO("correct hits " << correct << ", wrong hits " << wrong);
 	CHECK(correct > wrong);
 	for (const auto& p : r.trajectory) CHECK((std::isfinite(p.x) && std::isfinite(p.y)));
+	REQUIRE(r.apeRmse.has_value());
+	CHECK(*r.apeRmse < kCameraApeBound);
 }
 
 TEST_CASE("localize is deterministic for a seed", "[localization]")
