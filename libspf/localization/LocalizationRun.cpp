@@ -20,6 +20,8 @@
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlOptions.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
+#include "libspf/eval/VineyardLayout.h"
+#include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/localization/OdometryTracker.h"
 #include "libspf/localization/SemanticFrontEnd.h"
@@ -124,6 +126,23 @@ void evaluateAgainstGroundTruth(LocalizationRunResult& result, const std::string
 	// evo's defaults: association within 0.01 s, no alignment, translation part.
 	const auto evaluation = eval::evaluateTrajectories(readTum(gtPath), result.trajectory, eval::EvaluationOptions{});
 	result.apeRmse = evaluation.apeTranslation.rmse;
+	// Corridor correctness over the in-row poses, as `spf eval --map` reports it.
+	try
+	{
+		const eval::VineyardLayout layout(map);
+		std::vector<Eigen::Vector2d> gt, est;
+		for (std::size_t i = 0; i < evaluation.ref.size(); ++i)
+		{
+			gt.push_back(evaluation.ref[i].translation().head<2>());
+			est.push_back(evaluation.est[i].translation().head<2>());
+		}
+		const auto v = eval::computeVineyardMetrics(layout, gt, est);
+		if (v.inRowPoses > 0) result.corridorCorrect = v.corridorCorrectFraction;
+	}
+	catch (const Error&)
+	{
+		// a map without two rows has no corridors
+	}
 }
 // The semantic rawlog in the classic action/sensory-frame layout, which every MRPT tool
 // (pf-localization included) reads; the odometry increment becomes the frame's action.

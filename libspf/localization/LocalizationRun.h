@@ -43,7 +43,7 @@ struct LocalizationRunResult
 	std::size_t reseedings = 0;
 	std::size_t semanticBeams = 0, backgroundBeams = 0;
 	std::optional<double> apeRmse;	//!< translation RMSE vs --gt, evo's definition (no alignment)
-	std::optional<double> corridorCorrect;	//!< share of poses in the right corridor (needs --gt)
+	std::optional<double> corridorCorrect;	//!< share of in-row poses in the right corridor (needs --gt)
 };
 
 /** Runs the localiser. Throws spf::Error for unreadable/malformed inputs or configs. */

@@ -27,6 +27,23 @@ void addLandmarks(CObservationSemanticScan& obs, const std::vector<frontend::Bev
 			{static_cast<float>(l.x), static_cast<float>(l.y), l.cls.value_or(LandmarkClass::Background)});
 }
 
+// A scalar of the config, or the default when absent; a value of the wrong type is an
+// error (yaml-cpp's as<T>(fallback) would silently return the fallback).
+template <typename T>
+T valueOr(const YAML::Node& node, const char* key, T fallback, const std::string& where)
+{
+	const YAML::Node v = node[key];
+	if (!v) return fallback;
+	try
+	{
+		return v.as<T>();
+	}
+	catch (const YAML::Exception&)
+	{
+		throw Error(where + ": bad value for '" + key + "'");
+	}
+}
+
 void rejectUnknownKeys(const YAML::Node& section, const std::set<std::string>& known, const std::string& where)
 {
 	for (const auto& kv : section)
@@ -57,10 +74,11 @@ class LidarFrontEnd : public ISemanticFrontEnd
 		{
 			rejectUnknownKeys(m, {"enabled", "gate", "override_detector_class", "drop_unmatched"},
 				where + ": frontend.map_classifier");
-			useMap = m["enabled"].as<bool>(useMap);
-			mc.gate = m["gate"].as<double>(mc.gate);
-			mc.overrideDetectorClass = m["override_detector_class"].as<bool>(mc.overrideDetectorClass);
-			mc.dropUnmatched = m["drop_unmatched"].as<bool>(mc.dropUnmatched);
+			const std::string w = where + ": frontend.map_classifier";
+			useMap = valueOr(m, "enabled", useMap, w);
+			mc.gate = valueOr(m, "gate", mc.gate, w);
+			mc.overrideDetectorClass = valueOr(m, "override_detector_class", mc.overrideDetectorClass, w);
+			mc.dropUnmatched = valueOr(m, "drop_unmatched", mc.dropUnmatched, w);
 		}
 		if (useMap) m_classifier.emplace(map.geometry().landmarks, mc);
 	}
@@ -109,7 +127,7 @@ class CameraFrontEnd : public ISemanticFrontEnd
 		loadOptionsFromYaml(lab, cfg["labelling"], where + ": frontend.labelling");
 		lab.validate();
 		m_builder = frontend::SemanticScanBuilder(lab);
-		m_holdS = cfg["hold_s"].as<double>(m_holdS);
+		m_holdS = valueOr(cfg, "hold_s", m_holdS, where + ": frontend");
 		if (!(m_holdS >= 0)) throw Error(where + ": frontend.hold_s must be >= 0");
 	}
 

@@ -300,7 +300,8 @@ LocalizerStep SemanticLocalizer::step(
 	{
 		if (!fix) return out;  // wait for the first fix: never start from anything else
 		const double sigma = scan->gpsSigma > 0 ? scan->gpsSigma : m_options.gpsUereIfNoSigma;
-		initialiseAround(*fix, m_options.initSigmaScale * sigma, m_options.initParticles);
+		initialiseAround(*fix, m_options.initSigmaScale * sigma,
+			m_options.adaptiveSampleSize ? m_options.initParticles : m_options.fixedSampleSize);
 	}
 
 	bool alignedNow = false;
