@@ -19,12 +19,27 @@ namespace spf
 {
 namespace
 {
-void addLandmarks(CObservationSemanticScan& obs, const std::vector<frontend::BevLandmark>& landmarks)
+// The observation of a frame: the labelled beams plus the landmark centres behind them.
+CObservationSemanticScan::Ptr makeObservation(
+	const frontend::SemanticScanData& data, const std::vector<frontend::BevLandmark>& landmarks)
 {
-	obs.landmarks.clear();
+	auto obs = CObservationSemanticScan::Create();
+	data.fillObservation(*obs);
 	for (const auto& l : landmarks)
-		obs.landmarks.push_back(
+		obs->landmarks.push_back(
 			{static_cast<float>(l.x), static_cast<float>(l.y), l.cls.value_or(LandmarkClass::Background)});
+	obs->sensorLabel = "SEMANTIC";
+	return obs;
+}
+
+// A front-end options struct from its sub-section of the config, validated.
+template <typename TOptions>
+TOptions loadValidated(const YAML::Node& cfg, const char* key, const std::string& where)
+{
+	TOptions opts;
+	loadOptionsFromYaml(opts, cfg[key], where + ": frontend." + key);
+	opts.validate();
+	return opts;
 }
 
 // A scalar of the config, or the default when absent; a value of the wrong type is an
@@ -59,14 +74,10 @@ class LidarFrontEnd : public ISemanticFrontEnd
 	LidarFrontEnd(const YAML::Node& cfg, const CSemanticWallMap& map, const std::string& where)
 	{
 		rejectUnknownKeys(cfg, {"type", "detector", "labelling", "map_classifier"}, where + ": frontend");
-		frontend::TLidarLandmarkDetectorOptions det;
-		loadOptionsFromYaml(det, cfg["detector"], where + ": frontend.detector");
-		det.validate();
-		m_detector = frontend::LidarLandmarkDetector(det);
-		frontend::TSemanticScanBuilderOptions lab;
-		loadOptionsFromYaml(lab, cfg["labelling"], where + ": frontend.labelling");
-		lab.validate();
-		m_builder = frontend::SemanticScanBuilder(lab);
+		m_detector = frontend::LidarLandmarkDetector(
+			loadValidated<frontend::TLidarLandmarkDetectorOptions>(cfg, "detector", where));
+		m_builder =
+			frontend::SemanticScanBuilder(loadValidated<frontend::TSemanticScanBuilderOptions>(cfg, "labelling", where));
 
 		frontend::MapClassifierOptions mc;
 		bool useMap = true;
@@ -92,11 +103,7 @@ class LidarFrontEnd : public ISemanticFrontEnd
 		// Before the filter has an estimate the classes cannot come from the map; the
 		// builder's unknown-class policy decides then.
 		if (m_classifier && posePrior) m_classifier->classify(landmarks, mrpt::poses::CPose2D(*posePrior));
-		auto obs = CObservationSemanticScan::Create();
-		m_builder.build(scan, landmarks).fillObservation(*obs);
-		addLandmarks(*obs, landmarks);
-		obs->sensorLabel = "SEMANTIC";
-		return obs;
+		return makeObservation(m_builder.build(scan, landmarks), landmarks);
 	}
 
 	std::string name() const override { return "lidar"; }
@@ -115,18 +122,11 @@ class CameraFrontEnd : public ISemanticFrontEnd
 	CameraFrontEnd(const YAML::Node& cfg, const std::string& where)
 	{
 		rejectUnknownKeys(cfg, {"type", "masks", "projection", "labelling", "hold_s"}, where + ": frontend");
-		frontend::TMaskSourceOptions masks;
-		loadOptionsFromYaml(masks, cfg["masks"], where + ": frontend.masks");
-		masks.validate();
-		m_masks = frontend::makeMaskSource(masks);
-		frontend::TCameraProjectorOptions proj;
-		loadOptionsFromYaml(proj, cfg["projection"], where + ": frontend.projection");
-		proj.validate();
-		m_projector = frontend::CameraLandmarkProjector(proj);
-		frontend::TSemanticScanBuilderOptions lab;
-		loadOptionsFromYaml(lab, cfg["labelling"], where + ": frontend.labelling");
-		lab.validate();
-		m_builder = frontend::SemanticScanBuilder(lab);
+		m_masks = frontend::makeMaskSource(loadValidated<frontend::TMaskSourceOptions>(cfg, "masks", where));
+		m_projector = frontend::CameraLandmarkProjector(
+			loadValidated<frontend::TCameraProjectorOptions>(cfg, "projection", where));
+		m_builder =
+			frontend::SemanticScanBuilder(loadValidated<frontend::TSemanticScanBuilderOptions>(cfg, "labelling", where));
 		m_holdS = valueOr(cfg, "hold_s", m_holdS, where + ": frontend");
 		if (!(m_holdS >= 0)) throw Error(where + ": frontend.hold_s must be >= 0");
 	}
@@ -147,11 +147,7 @@ class CameraFrontEnd : public ISemanticFrontEnd
 
 		std::vector<frontend::BevLandmark> current;
 		if (m_landmarksTime && t - *m_landmarksTime <= m_holdS) current = carriedForward(frame);
-		auto obs = CObservationSemanticScan::Create();
-		m_builder.build(frontend::toPlanarScan(*frame.scan), current).fillObservation(*obs);
-		addLandmarks(*obs, current);
-		obs->sensorLabel = "SEMANTIC";
-		return obs;
+		return makeObservation(m_builder.build(frontend::toPlanarScan(*frame.scan), current), current);
 	}
 
 	std::string name() const override { return "camera"; }
