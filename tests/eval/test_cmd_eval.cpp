@@ -2,39 +2,22 @@
 
 #include <nlohmann/json.hpp>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <cmath>
-#include <memory>
 #include <string>
-#include <sys/wait.h>
 
 #include "libspf/geo/GeoOrigin.h"
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/map/CSemanticWallMap.h"
 #include "libspf/map/SurveyMapBuilder.h"
+#include "tests/support/RunCli.h"
 
 namespace
 {
+using spf::test::runCli;
+
 std::string tempPath(const std::string& name) { return std::string(SPF_BINARY_DIR) + "/eval_cli_" + name; }
 
-struct RunResult
-{
-	int status;
-	std::string output;
-};
-
-RunResult runCli(const std::string& args)
-{
-	const std::string cmd = std::string(SPF_CLI) + " " + args + " 2>&1";
-	std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), &pclose);
-	std::string out;
-	std::array<char, 4096> buf{};
-	while (std::fgets(buf.data(), buf.size(), p.get())) out += buf.data();
-	const int status = pclose(p.release());
-	return {WEXITSTATUS(status), out};
-}
 }  // namespace
 
 TEST_CASE("spf eval: JSON results match hand-computed APE and RPE", "[eval][cli]")
@@ -49,7 +32,7 @@ TEST_CASE("spf eval: JSON results match hand-computed APE and RPE", "[eval][cli]
 	spf::writeTum(tempPath("est.tum"), est);
 	const auto r = runCli(
 		"eval --ref " + tempPath("ref.tum") + " --est " + tempPath("est.tum") + " --json " + tempPath("out.json"));
-	REQUIRE(r.status == 0);
+	REQUIRE(r.exitCode == 0);
 	CHECK(r.output.find("APE translation") != std::string::npos);
 	nlohmann::json j;
 	std::ifstream(tempPath("out.json")) >> j;
@@ -64,7 +47,7 @@ TEST_CASE("spf eval: JSON results match hand-computed APE and RPE", "[eval][cli]
 	const auto tight = runCli(
 		"eval --ref " + tempPath("ref.tum") + " --est " + tempPath("est.tum") + " --t-max-diff 0.001 --json " +
 		tempPath("out2.json"));
-	REQUIRE(tight.status == 0);
+	REQUIRE(tight.exitCode == 0);
 	nlohmann::json j2;
 	std::ifstream(tempPath("out2.json")) >> j2;
 	CHECK(j2["association"]["pairs"] == 2);
@@ -75,18 +58,18 @@ TEST_CASE("spf eval: bad input files fail with file and line", "[eval][cli]")
 	std::ofstream(tempPath("bad.tum")) << "# ok\n1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n";
 	spf::writeTum(tempPath("good.tum"), {spf::TumPose::planar(1, 0, 0, 0), spf::TumPose::planar(2, 1, 0, 0)});
 	auto r = runCli("eval --ref " + tempPath("good.tum") + " --est " + tempPath("bad.tum"));
-	CHECK(r.status == 1);
+	CHECK(r.exitCode == 1);
 	CHECK(r.output.find("eval_cli_bad.tum:3") != std::string::npos);
 	r = runCli("eval --ref " + tempPath("missing.tum") + " --est " + tempPath("good.tum"));
-	CHECK(r.status == 1);
+	CHECK(r.exitCode == 1);
 	CHECK(r.output.find("missing.tum") != std::string::npos);
 	std::ofstream(tempPath("empty.tum")) << "# nothing\n";
 	r = runCli("eval --ref " + tempPath("empty.tum") + " --est " + tempPath("good.tum"));
-	CHECK(r.status == 1);
+	CHECK(r.exitCode == 1);
 	CHECK(r.output.find("empty.tum: no poses") != std::string::npos);
 	spf::writeTum(tempPath("later.tum"), {spf::TumPose::planar(100, 0, 0, 0)});
 	r = runCli("eval --ref " + tempPath("good.tum") + " --est " + tempPath("later.tum"));
-	CHECK(r.status == 1);
+	CHECK(r.exitCode == 1);
 	CHECK(r.output.find("no matching timestamps") != std::string::npos);
 }
 
@@ -133,7 +116,7 @@ TEST_CASE("spf eval --map: corridor metrics from a survey", "[eval][cli]")
 		"eval --ref " + tempPath("vref.tum") + " --est " + tempPath("vest.tum") + " --map " + writeSurvey() +
 		" --json " + tempPath("v.json") + " --csv " + tempPath("v.csv"));
 	INFO(r.output);
-	REQUIRE(r.status == 0);
+	REQUIRE(r.exitCode == 0);
 	nlohmann::json j;
 	std::ifstream(tempPath("v.json")) >> j;
 	const auto& v = j["vineyard"];
@@ -155,13 +138,13 @@ TEST_CASE("spf eval --map: corridor metrics from a survey", "[eval][cli]")
 	const auto fromMap = runCli(
 		"eval --ref " + tempPath("vref.tum") + " --est " + tempPath("vest.tum") + " --map " + tempPath("v.map.gz") +
 		" --json " + tempPath("v2.json"));
-	REQUIRE(fromMap.status == 0);
+	REQUIRE(fromMap.exitCode == 0);
 	nlohmann::json j2;
 	std::ifstream(tempPath("v2.json")) >> j2;
 	CHECK(j2["vineyard"]["corridor"] == v["corridor"]);
 
 	const auto bad = runCli(
 		"eval --ref " + tempPath("vref.tum") + " --est " + tempPath("vest.tum") + " --map " + tempPath("nomap.geojson"));
-	CHECK(bad.status == 1);
+	CHECK(bad.exitCode == 1);
 	CHECK(bad.output.find("nomap.geojson") != std::string::npos);
 }

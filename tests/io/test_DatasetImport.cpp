@@ -8,7 +8,7 @@
 
 #include <map>
 
-#include "RawlogContents.h"
+#include "tests/support/RawlogContents.h"
 #include "SyntheticDataset.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/DatasetImporter.h"

@@ -1,9 +1,6 @@
 #pragma once
 // Helpers of the end-to-end simulator tests: run the `spf` CLI, read files and rawlogs.
 
-#include <mrpt/io/CFileGZInputStream.h>
-#include <mrpt/obs/CRawlog.h>
-#include <mrpt/serialization/CArchive.h>
 
 #include <catch2/catch.hpp>
 
@@ -13,6 +10,8 @@
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include "tests/support/RawlogContents.h"
 
 namespace spf::sim::test
 {
@@ -48,18 +47,6 @@ inline std::filesystem::path simulate(
 /** Every observation of a rawlog, read with MRPT's CRawlog reader (either layout). */
 inline std::vector<mrpt::obs::CObservation::Ptr> readRawlog(const std::string& path)
 {
-	mrpt::io::CFileGZInputStream in(path);
-	auto arch = mrpt::serialization::archiveFrom(in);
-	std::vector<mrpt::obs::CObservation::Ptr> out;
-	mrpt::obs::CActionCollection::Ptr actions;
-	mrpt::obs::CSensoryFrame::Ptr sf;
-	mrpt::obs::CObservation::Ptr obs;
-	std::size_t entry = 0;
-	while (mrpt::obs::CRawlog::getActionObservationPairOrObservation(arch, actions, sf, obs, entry))
-	{
-		if (obs) out.push_back(obs);
-		obs.reset();
-	}
-	return out;
+	return spf::test::readRawlogObservations(path);
 }
 }  // namespace spf::sim::test
