@@ -20,48 +20,28 @@
 
 namespace
 {
-struct LocalizeArgs
-{
-	std::string map, rawlog, config, outDir, gt, semanticRawlog, stockIni;
-	std::uint64_t seed = 1;
-	std::size_t maxFrames = 0;
-	bool quiet = false;
-};
-
-void runLocalize(const LocalizeArgs& a)
-{
-	spf::LocalizationRunSetup setup;
-	setup.mapPath = a.map;
-	setup.rawlogPath = a.rawlog;
-	setup.configPath = a.config;
-	setup.outDir = a.outDir;
-	setup.gtPath = a.gt;
-	setup.seed = a.seed;
-	setup.maxFrames = a.maxFrames;
-	setup.progress = !a.quiet;
-	setup.semanticRawlogPath = a.semanticRawlog;
-	setup.stockAppIniPath = a.stockIni;
-	const spf::LocalizationRunResult r = spf::runLocalization(setup);
-	std::printf("%s", spf::formatRunSummary(r).c_str());
-}
-
+// The options bind straight into the run's setup: nothing to copy.
 void setupLocalize(CLI::App& app)
 {
-	auto args = std::make_shared<LocalizeArgs>();
+	auto setup = std::make_shared<spf::LocalizationRunSetup>();
+	auto quiet = std::make_shared<bool>(false);
 	auto* cmd = app.add_subcommand("localize", "Localise a rawlog on a semantic wall map");
-	cmd->add_option("--map", args->map, "Semantic wall map (spf map build)")->required();
-	cmd->add_option("--rawlog", args->rawlog, "Recording (spf import / spf simulate)")->required();
-	cmd->add_option("--config", args->config, "Localiser configuration (YAML, e.g. cfg/riseholme.yaml)")->required();
-	cmd->add_option("-o,--out", args->outDir, "Output directory")->required();
-	cmd->add_option("--seed", args->seed, "Random seed (identical output for identical seed)");
-	cmd->add_option("--gt", args->gt, "Ground truth TUM: prints the APE at the end");
-	cmd->add_option("--max-frames", args->maxFrames, "Stop after this many frames (0: all)");
-	cmd->add_option("--export-semantic-rawlog", args->semanticRawlog,
+	cmd->add_option("--map", setup->mapPath, "Semantic wall map (spf map build)")->required();
+	cmd->add_option("--rawlog", setup->rawlogPath, "Recording (spf import / spf simulate)")->required();
+	cmd->add_option("--config", setup->configPath, "Localiser configuration (YAML, e.g. cfg/riseholme.yaml)")->required();
+	cmd->add_option("-o,--out", setup->outDir, "Output directory")->required();
+	cmd->add_option("--seed", setup->seed, "Random seed (identical output for identical seed)");
+	cmd->add_option("--gt", setup->gtPath, "Ground truth TUM: prints the APE at the end");
+	cmd->add_option("--max-frames", setup->maxFrames, "Stop after this many frames (0: all)");
+	cmd->add_option("--export-semantic-rawlog", setup->semanticRawlogPath,
 		"Also write the semantic scans + odometry as a rawlog for the stock pf-localization app");
-	cmd->add_option("--export-pf-ini", args->stockIni,
+	cmd->add_option("--export-pf-ini", setup->stockAppIniPath,
 		"With --export-semantic-rawlog: the ini that runs the same filter in the stock pf-localization app");
-	cmd->add_flag("-q,--quiet", args->quiet, "No progress display");
-	cmd->callback([args] { runLocalize(*args); });
+	cmd->add_flag("-q,--quiet", *quiet, "No progress display");
+	cmd->callback([setup, quiet] {
+		setup->progress = !*quiet;
+		std::printf("%s", spf::formatRunSummary(spf::runLocalization(*setup)).c_str());
+	});
 }
 }  // namespace
 
