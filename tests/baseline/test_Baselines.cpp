@@ -15,10 +15,11 @@
 #include "libspf/baseline/OccupancyGridBuilder.h"
 #include "libspf/core/Error.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
+#include "tests/support/TempPath.h"
 
 namespace
 {
-std::string tempPath(const std::string& name) { return std::string(SPF_BINARY_DIR) + "/baseline_" + name; }
+std::string tempPath(const std::string& name) { return spf::test::scratchPath("baseline_") + name; }
 
 const spf::test::SyntheticRun& run()
 {

@@ -11,12 +11,13 @@
 #include "libspf/map/CSemanticWallMap.h"
 #include "libspf/map/SurveyMapBuilder.h"
 #include "tests/support/RunCli.h"
+#include "tests/support/TempPath.h"
 
 namespace
 {
 using spf::test::runCli;
 
-std::string tempPath(const std::string& name) { return std::string(SPF_BINARY_DIR) + "/eval_cli_" + name; }
+std::string tempPath(const std::string& name) { return spf::test::scratchPath("eval_cli_") + name; }
 
 }  // namespace
 

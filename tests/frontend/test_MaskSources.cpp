@@ -9,6 +9,7 @@
 #include "libspf/frontend/PngMaskSource.h"
 #include "libspf/frontend/YoloSegDecoder.h"
 #include "libspf/frontend/YoloSegMaskSource.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf;
 using namespace spf::frontend;
@@ -132,16 +133,16 @@ TEST_CASE("YOLO-seg decoding: box crop, class map, agnostic NMS and bad tensors"
 TEST_CASE("YOLO model source reports a missing or invalid model", "[frontend]")
 {
 	YoloSegSourceOptions o;
-	o.modelPath = std::string(SPF_BINARY_DIR) + "/no-such-model.onnx";
+	o.modelPath = spf::test::scratchPath("no-such-model.onnx");
 	CHECK_THROWS_AS(YoloSegMaskSource(o), spf::Error);
-	o.modelPath = std::string(SPF_BINARY_DIR) + "/not-a-model.onnx";
+	o.modelPath = spf::test::scratchPath("not-a-model.onnx");
 	std::ofstream(o.modelPath) << "this is not onnx";
 	CHECK_THROWS_AS(YoloSegMaskSource(o), spf::Error);
 }
 
 TEST_CASE("Mask PNG source: 16-bit instance ids + class table", "[frontend]")
 {
-	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test_mask_png";
+	const fs::path dir = spf::test::scratchDir() / "test_mask_png";
 	fs::remove_all(dir);
 	fs::create_directories(dir);
 	cv::Mat1w ids(72, 128, ushort(0));
@@ -178,7 +179,7 @@ TEST_CASE("Mask PNG source: 16-bit instance ids + class table", "[frontend]")
 
 TEST_CASE("Mask PNG source rejects malformed inputs", "[frontend]")
 {
-	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test_mask_png_bad";
+	const fs::path dir = spf::test::scratchDir() / "test_mask_png_bad";
 	fs::remove_all(dir);
 	fs::create_directories(dir);
 	CHECK_THROWS_AS(PngMaskSource((dir / "missing").string()), spf::Error);

@@ -13,6 +13,7 @@
 #include "tests/support/Errors.h"
 #include "libspf/geo/SurveyReader.h"
 #include "libspf/geo/VectorWriter.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf;
 using spf::test::contains;
@@ -22,7 +23,7 @@ namespace
 {
 const std::string kRiseholme = std::string(SPF_SOURCE_DIR) + "/maps/riseholme/riseholme_poles_trunk.geojson";
 
-std::string tmp(const std::string& name) { return std::string(SPF_BINARY_DIR) + "/test_geo_" + name; }
+std::string tmp(const std::string& name) { return spf::test::scratchPath("test_geo_") + name; }
 
 std::string writeText(const std::string& name, const std::string& text)
 {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "libspf/geo/GeoOrigin.h"
+#include "tests/support/TempPath.h"
 
 namespace spf::test
 {
@@ -149,7 +150,7 @@ inline SyntheticDataset lShapedDataset(const std::string& name, std::size_t nEas
 									   std::size_t nNorth = 12)
 {
 	SyntheticDataset d;
-	d.dir = std::string(SPF_BINARY_DIR) + "/synthetic/" + name;
+	d.dir = spf::test::scratchPath("synthetic/") + name;
 	long long index = 100;
 	const double step = 0.5 / 3.4;	// 0.5 m/s at 3.4 Hz
 	const double rot = 30.0 * M_PI / 180.0;
@@ -188,9 +189,9 @@ inline CliResult runCli(const std::string& args)
 {
 	static int counter = 0;
 	// Unique per process too: CTest runs test cases in parallel processes.
-	const std::string base = std::string(SPF_BINARY_DIR) + "/synthetic/cli_" + std::to_string(::getpid()) + "_" +
+	const std::string base = spf::test::scratchPath("synthetic/cli_") + std::to_string(::getpid()) + "_" +
 							 std::to_string(++counter);
-	fs::create_directories(std::string(SPF_BINARY_DIR) + "/synthetic");
+	fs::create_directories(spf::test::scratchPath("synthetic"));
 	const std::string cmd = std::string("\"") + SPF_CLI + "\" " + args + " >" + base + ".out 2>" + base + ".err";
 	const int rc = std::system(cmd.c_str());
 	return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(base + ".out"), slurp(base + ".err")};

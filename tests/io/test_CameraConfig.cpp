@@ -4,6 +4,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/io/CameraConfig.h"
+#include "tests/support/TempPath.h"
 
 TEST_CASE("Camera config: cfg/camera/d435i.yaml matches the built-in defaults", "[io]")
 {
@@ -28,7 +29,7 @@ TEST_CASE("Camera config: cfg/camera/d435i.yaml matches the built-in defaults", 
 
 TEST_CASE("Camera config: overrides and errors", "[io]")
 {
-	const std::string path = std::string(SPF_BINARY_DIR) + "/camera_test.yaml";
+	const std::string path = spf::test::scratchPath("camera_test.yaml");
 	std::ofstream(path) << "color:\n  width: 640\n  height: 480\n  fx: 600\n  fy: 601\n  cx: 320\n  cy: 240\n"
 						   "sensor_pose: [0.2, 0, 0.5, 0, 10, 0]\n";
 	const auto c = spf::loadCameraConfig(path);
@@ -45,5 +46,5 @@ TEST_CASE("Camera config: overrides and errors", "[io]")
 	std::ofstream(path) << "depth: [unclosed\n";
 	CHECK_THROWS_AS(spf::loadCameraConfig(path), spf::Error);
 	CHECK_THROWS_WITH(
-		spf::loadCameraConfig(std::string(SPF_BINARY_DIR) + "/no_such_camera.yaml"), Catch::Contains("cannot open"));
+		spf::loadCameraConfig(spf::test::scratchPath("no_such_camera.yaml")), Catch::Contains("cannot open"));
 }

@@ -14,6 +14,7 @@
 #include "libspf/io/DatasetImporter.h"
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/obs/GpsFix.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf::test;
 using mrpt::obs::CObservation2DRangeScan;
@@ -192,7 +193,7 @@ TEST_CASE("Import: degraded GPS has the model's statistics and stated sigma", "[
 {
 	// 2000 frames sharing one LiDAR file, driving east at 0.5 m/s.
 	SyntheticDataset d;
-	d.dir = std::string(SPF_BINARY_DIR) + "/synthetic/noise";
+	d.dir = spf::test::scratchPath("synthetic/noise");
 	d.sharedLidar = true;
 	for (int i = 0; i < 2000; ++i) d.frames.push_back({i, 0.15 * i, 1.0, 0.15 * i, 0, 0});
 	d.write();

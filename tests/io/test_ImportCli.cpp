@@ -5,6 +5,7 @@
 #include "SyntheticDataset.h"
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/map/CSemanticWallMap.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf::test;
 
@@ -94,7 +95,7 @@ TEST_CASE("spf import: bad input fails with file and line", "[io]")
 	}
 	SECTION("empty folder")
 	{
-		const std::string dir = std::string(SPF_BINARY_DIR) + "/synthetic/empty_folder";
+		const std::string dir = spf::test::scratchPath("synthetic/empty_folder");
 		fs::remove_all(dir);
 		fs::create_directories(dir);
 		requireError(runCli("import " + quote(dir) + " -o " + quote(dir + "/x.rawlog")), "no data.csv");

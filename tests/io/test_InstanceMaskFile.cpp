@@ -7,6 +7,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/io/InstanceMaskFile.h"
+#include "tests/support/TempPath.h"
 
 namespace fs = std::filesystem;
 
@@ -14,7 +15,7 @@ namespace
 {
 std::string maskDir(const std::string& name)
 {
-	const std::string dir = std::string(SPF_BINARY_DIR) + "/synthetic/masks_" + name;
+	const std::string dir = spf::test::scratchPath("synthetic/masks_") + name;
 	fs::remove_all(dir);
 	fs::create_directories(dir);
 	return dir;

@@ -5,6 +5,7 @@
 #include "SyntheticDataset.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/LidarCsv.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf::test;
 
@@ -12,8 +13,8 @@ namespace
 {
 std::string lidarPath(const std::string& name)
 {
-	fs::create_directories(std::string(SPF_BINARY_DIR) + "/synthetic/lidar_unit");
-	return std::string(SPF_BINARY_DIR) + "/synthetic/lidar_unit/" + name;
+	fs::create_directories(spf::test::scratchPath("synthetic/lidar_unit"));
+	return spf::test::scratchPath("synthetic/lidar_unit/") + name;
 }
 
 std::string errorOf(const std::string& path)

@@ -10,10 +10,11 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/io/RawlogFrameReader.h"
+#include "tests/support/TempPath.h"
 
 namespace
 {
-std::string tempPath(const std::string& name) { return std::string(SPF_BINARY_DIR) + "/rawlogreader_" + name; }
+std::string tempPath(const std::string& name) { return spf::test::scratchPath("rawlogreader_") + name; }
 
 mrpt::Clock::time_point at(double t) { return mrpt::Clock::fromDouble(t); }
 

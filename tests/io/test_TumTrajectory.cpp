@@ -6,10 +6,11 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/io/TumTrajectory.h"
+#include "tests/support/TempPath.h"
 
 namespace
 {
-std::string tempPath(const std::string& name) { return std::string(SPF_BINARY_DIR) + "/" + name; }
+std::string tempPath(const std::string& name) { return spf::test::scratchPath(name); }
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 }  // namespace

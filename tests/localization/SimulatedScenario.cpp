@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "../support/RunCli.h"
+#include "tests/support/TempPath.h"
 
 namespace fs = std::filesystem;
 
@@ -17,7 +18,7 @@ namespace spf::test
 std::string scratchDir(const std::string& name)
 {
 	const fs::path dir =
-		fs::path(SPF_BINARY_DIR) / "test-localization" / (name + "-" + std::to_string(::getpid()));
+		spf::test::scratchDir() / "test-localization" / (name + "-" + std::to_string(::getpid()));
 	fs::remove_all(dir);
 	fs::create_directories(dir);
 	return dir.string();

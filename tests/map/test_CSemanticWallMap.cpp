@@ -19,6 +19,7 @@
 #include "libspf/map/CSemanticWallMap.h"
 #include "libspf/map/SyntheticVineyard.h"
 #include "../support/Errors.h"
+#include "tests/support/TempPath.h"
 
 using spf::CObservationSemanticScan;
 using spf::CSemanticWallMap;
@@ -32,7 +33,7 @@ namespace
 {
 std::string tempPath(const std::string& name)
 {
-	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test_tmp" / "map";
+	const fs::path dir = spf::test::scratchDir() / "test_tmp" / "map";
 	fs::create_directories(dir);
 	return (dir / name).string();
 }

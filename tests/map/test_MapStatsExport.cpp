@@ -8,6 +8,7 @@
 #include "libspf/map/MapExport.h"
 #include "libspf/map/MapStats.h"
 #include "libspf/map/SurveyMapBuilder.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf;
 
@@ -64,7 +65,7 @@ TEST_CASE("MapStats: row-line fixture lengths by hand", "[map][stats]")
 TEST_CASE("MapExport: the GeoJSON reads back with GDAL as the map's walls and landmarks", "[map][export]")
 {
 	const MapGeometry g = buildMapFromSurvey(kRiseholme, SurveyConfig{});
-	const std::string path = std::string(SPF_BINARY_DIR) + "/test_map_export.geojson";
+	const std::string path = spf::test::scratchPath("test_map_export.geojson");
 	exportMapGeoJson(g, path, {true});
 	SurveyReadOptions opt;
 	opt.nameAttribute = "id";

@@ -5,6 +5,7 @@
 #include "libspf/core/Error.h"
 #include "libspf/map/SurveyConfig.h"
 #include "tests/support/Errors.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf;
 using spf::test::contains;
@@ -14,7 +15,7 @@ namespace
 {
 std::string writeYaml(const std::string& name, const std::string& text)
 {
-	const std::string p = std::string(SPF_BINARY_DIR) + "/test_map_" + name;
+	const std::string p = spf::test::scratchPath("test_map_") + name;
 	std::ofstream(p) << text;
 	return p;
 }

@@ -13,6 +13,7 @@
 #include "libspf/geo/VectorWriter.h"
 #include "libspf/map/RowGeometry.h"
 #include "libspf/map/SurveyMapBuilder.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf;
 using spf::test::contains;
@@ -23,7 +24,7 @@ namespace
 const std::string kRiseholme = std::string(SPF_SOURCE_DIR) + "/maps/riseholme/riseholme_poles_trunk.geojson";
 const std::string kRowLines = std::string(SPF_SOURCE_DIR) + "/tests/map/data/rowlines.geojson";
 
-std::string tmp(const std::string& name) { return std::string(SPF_BINARY_DIR) + "/test_map_" + name; }
+std::string tmp(const std::string& name) { return spf::test::scratchPath("test_map_") + name; }
 
 std::map<LandmarkClass, int> countByClass(const std::vector<Landmark>& v)
 {

@@ -10,6 +10,7 @@
 #include "libspf/map/SurveyMapBuilder.h"
 #include "tests/support/Errors.h"
 #include "tests/support/RunCli.h"
+#include "tests/support/TempPath.h"
 
 using namespace spf;
 using spf::test::contains;
@@ -19,7 +20,7 @@ namespace
 {
 const std::string kRiseholme = std::string(SPF_SOURCE_DIR) + "/maps/riseholme/riseholme_poles_trunk.geojson";
 const std::string kRowLines = std::string(SPF_SOURCE_DIR) + "/tests/map/data/rowlines.geojson";
-std::string tmp(const std::string& name) { return std::string(SPF_BINARY_DIR) + "/test_cli_map_" + name; }
+std::string tmp(const std::string& name) { return spf::test::scratchPath("test_cli_map_") + name; }
 }  // namespace
 
 TEST_CASE("spf map build / info / export on the Riseholme survey", "[map][cli]")

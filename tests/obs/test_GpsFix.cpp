@@ -7,6 +7,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/obs/GpsFix.h"
+#include "tests/support/TempPath.h"
 
 using mrpt::obs::CObservationGPS;
 using namespace mrpt::obs::gnss;
@@ -53,7 +54,7 @@ TEST_CASE("GpsFix: GGA + BESTPOS carry position and stated sigma", "[obs]")
 
 TEST_CASE("GpsFix: survives serialization to a gz stream", "[obs]")
 {
-	const std::string path = std::string(SPF_BINARY_DIR) + "/gpsfix_roundtrip.gz";
+	const std::string path = spf::test::scratchPath("gpsfix_roundtrip.gz");
 	{
 		mrpt::io::CFileGZOutputStream out(path);
 		auto arch = mrpt::serialization::archiveFrom(out);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tests/support/RawlogContents.h"
+#include "tests/support/TempPath.h"
 
 namespace spf::sim::test
 {
@@ -28,12 +29,12 @@ inline int runCli(const std::string& args, const std::string& log)
 	return std::system(cmd.c_str());
 }
 
-/** `spf simulate` of a cfg/sim scenario into SPF_BINARY_DIR/test-sim/NAME (REQUIREs success). */
+/** `spf simulate` of a cfg/sim scenario into the process scratch directory test-sim/NAME (REQUIREs success). */
 inline std::filesystem::path simulate(
 	const std::string& name, const std::string& scenario, int seed, const std::string& extra = "")
 {
 	namespace fs = std::filesystem;
-	const fs::path out = fs::path(SPF_BINARY_DIR) / "test-sim" / name;
+	const fs::path out = spf::test::scratchDir() / "test-sim" / name;
 	fs::remove_all(out);
 	fs::create_directories(out.parent_path());
 	const std::string sc = scenario.find('/') == std::string::npos ? std::string(SPF_SOURCE_DIR) + "/cfg/sim/" + scenario : scenario;

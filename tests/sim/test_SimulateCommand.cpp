@@ -18,6 +18,7 @@
 #include "libspf/obs/GpsFix.h"
 
 #include "SimTestRun.h"
+#include "tests/support/TempPath.h"
 
 namespace fs = std::filesystem;
 using namespace spf::sim::test;
@@ -141,7 +142,7 @@ TEST_CASE("spf simulate: the rawlog reads with the localiser's frame reader like
 
 TEST_CASE("spf simulate: bad scenarios are clear errors", "[sim]")
 {
-	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test-sim" / "bad";
+	const fs::path dir = spf::test::scratchDir() / "test-sim" / "bad";
 	fs::create_directories(dir);
 	const std::string layout = std::string(SPF_SOURCE_DIR) + "/cfg/sim/layout-small.yaml";
 	auto expectError = [&](const std::string& yaml, const std::string& needle) {

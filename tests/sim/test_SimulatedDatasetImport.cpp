@@ -13,6 +13,7 @@
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/map/SurveyConfig.h"
 #include "libspf/map/SurveyMapBuilder.h"
+#include "tests/support/TempPath.h"
 
 namespace fs = std::filesystem;
 using namespace spf::sim::test;
@@ -115,7 +116,7 @@ TEST_CASE("spf simulate --dataset: the flat folder imports with spf import to th
 
 TEST_CASE("spf simulate: survey.geojson builds into a map in the frame of the ground truth", "[sim]")
 {
-	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test-sim";
+	const fs::path dir = spf::test::scratchDir() / "test-sim";
 	fs::create_directories(dir);
 	const fs::path scenario = dir / "removed.yaml";
 	std::ofstream(scenario) << "layout: " << SPF_SOURCE_DIR << "/cfg/sim/layout-riseholme.yaml\n"
@@ -154,7 +155,7 @@ TEST_CASE("spf simulate: survey.geojson builds into a map in the frame of the gr
 
 TEST_CASE("spf simulate --survey: a world from a real survey", "[sim]")
 {
-	const fs::path dir = fs::path(SPF_BINARY_DIR) / "test-sim";
+	const fs::path dir = spf::test::scratchDir() / "test-sim";
 	fs::create_directories(dir);
 	const fs::path scenario = dir / "survey-world.yaml";
 	std::ofstream(scenario) << "trajectory: {max_duration: 20}\ncamera: {enabled: false}\n";
