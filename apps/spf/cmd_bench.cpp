@@ -1,5 +1,6 @@
-// spf bench raycast: speed of the ray casting and of one likelihood update, on a small
-// (Riseholme) and a large synthetic vineyard. Single thread; see docs/likelihood.md.
+// spf bench raycast: speed of the ray casting (single rays, and scans cast as one batch as
+// the likelihood does) and of one likelihood update, on a small (Riseholme) and a large
+// synthetic vineyard. Single thread; see docs/likelihood.md.
 
 #include <mrpt/poses/CPose3D.h>
 
@@ -81,9 +82,81 @@ struct RayResult
 {
 	double castsPerSecond = 0;	//!< cast(angle), best of the repeats
 	double directionCastsPerSecond = 0;	 //!< castDirection(cos, sin), best of the repeats
+	double fanCastsPerSecond = 0;  //!< castFan, scans of o.beams rays, best of the repeats
 	double hitFraction = 0;
 	std::size_t checked = 0, mismatches = 0;
+	std::size_t fanChecked = 0, fanMismatches = 0;
 };
+
+bool sameHit(const spf::RayHit& a, const spf::RayHit& b)
+{
+	return a.hit == b.hit && a.wall == b.wall && a.cls == b.cls && std::abs(a.range - b.range) <= 1e-9;
+}
+
+// Scans as the likelihood casts them (castFan): o.beams rays over 360 degrees from each of
+// the corridor origins of `rays`, rotated by the ray's angle; as many rays in all as the
+// single-ray timing. Checks the first scans against brute force.
+void benchFans(const spf::WallIndex& index, const MapGeometry& g, const Rays& rays, const BenchOptions& o,
+			   RayResult& res)
+{
+	const std::size_t beams = std::size_t(o.beams);
+	const std::size_t scans = std::max<std::size_t>(1, o.rays / beams);
+	std::vector<double> cb(beams), sb(beams), dx(beams), dy(beams);
+	for (std::size_t i = 0; i < beams; ++i)
+	{
+		const double b = -M_PI + 2 * M_PI * double(i) / double(beams);
+		cb[i] = std::cos(b);
+		sb[i] = std::sin(b);
+	}
+	std::vector<spf::RayHit> hits(beams);
+	spf::WallIndex::FanScratch scratch;
+	auto castScan = [&](std::size_t s) {
+		const std::size_t r = s % rays.ox.size();
+		const double c = rays.cosA[r], sn = rays.sinA[r];
+		for (std::size_t i = 0; i < beams; ++i)
+		{
+			dx[i] = c * cb[i] - sn * sb[i];
+			dy[i] = sn * cb[i] + c * sb[i];
+		}
+		index.castFan(rays.ox[r], rays.oy[r], dx.data(), dy.data(), beams, o.maxRange, hits.data(), scratch);
+	};
+	// Exactness on a sample: brute force takes an angle, so these scans use the directions
+	// (cos, sin) of the beams' angles, exactly as brute force computes them.
+	// (About 3e7 wall tests in all, as brute force is slow on large maps.)
+	const std::size_t checkedScans = std::min<std::size_t>(
+		{scans, 200, std::max<std::size_t>(2, 30'000'000 / (beams * g.walls.size()))});
+	std::vector<double> angle(beams);
+	for (std::size_t s = 0; s < checkedScans; ++s)
+	{
+		const std::size_t r = s % rays.ox.size();
+		for (std::size_t i = 0; i < beams; ++i)
+		{
+			angle[i] = rays.angle[r] + -M_PI + 2 * M_PI * double(i) / double(beams);
+			dx[i] = std::cos(angle[i]);
+			dy[i] = std::sin(angle[i]);
+		}
+		index.castFan(rays.ox[r], rays.oy[r], dx.data(), dy.data(), beams, o.maxRange, hits.data(), scratch);
+		for (std::size_t i = 0; i < beams; ++i)
+		{
+			++res.fanChecked;
+			const auto b = spf::castRayBruteForce(g.walls, rays.ox[r], rays.oy[r], angle[i], o.maxRange);
+			if (!sameHit(hits[i], b)) ++res.fanMismatches;
+		}
+	}
+	double best = 1e300, sink = 0;
+	for (int rep = 0; rep < o.repeats; ++rep)
+	{
+		const double t0 = threadSeconds();
+		for (std::size_t s = 0; s < scans; ++s)
+		{
+			castScan(s);
+			sink += hits[beams / 2].range;
+		}
+		best = std::min(best, threadSeconds() - t0);
+	}
+	if (sink < 0) std::fprintf(stderr, "impossible\n");
+	res.fanCastsPerSecond = double(scans * beams) / best;
+}
 
 RayResult benchRays(const spf::WallIndex& index, const MapGeometry& g, const BenchOptions& o)
 {
@@ -96,7 +169,7 @@ RayResult benchRays(const spf::WallIndex& index, const MapGeometry& g, const Ben
 	{
 		const auto a = index.cast(rays.ox[i], rays.oy[i], rays.angle[i], o.maxRange);
 		const auto b = spf::castRayBruteForce(g.walls, rays.ox[i], rays.oy[i], rays.angle[i], o.maxRange);
-		if (a.hit != b.hit || a.wall != b.wall || std::abs(a.range - b.range) > 1e-9) ++res.mismatches;
+		if (!sameHit(a, b)) ++res.mismatches;
 	}
 	double best = 1e300, bestDir = 1e300;
 	std::size_t hits = 0;
@@ -119,6 +192,7 @@ RayResult benchRays(const spf::WallIndex& index, const MapGeometry& g, const Ben
 		best = std::min(best, t1 - t0);
 		bestDir = std::min(bestDir, t2 - t1);
 	}
+	benchFans(index, g, rays, o, res);
 	res.directionCastsPerSecond = double(rays.ox.size()) / bestDir;
 	res.castsPerSecond = double(rays.ox.size()) / best;
 	res.hitFraction = double(hits) / double(rays.ox.size());
@@ -196,7 +270,11 @@ void printCase(const MapCase& c, const RayResult& r, const UpdateResult& u, cons
 				r.castsPerSecond / 1e6, 1e9 / r.castsPerSecond);
 	std::printf("    castDirection(cos, sin): %6.2f M rays/s (%.1f ns per ray)\n",
 				r.directionCastsPerSecond / 1e6, 1e9 / r.directionCastsPerSecond);
-	std::printf("  exactness check: %zu rays vs brute force, %zu mismatches\n", r.checked, r.mismatches);
+	std::printf("  scans of %d rays from one origin (corridor origins as above, rotated), one core:\n", o.beams);
+	std::printf("    castFan (what the likelihood calls): %6.2f M rays/s (%.1f ns per ray)\n",
+				r.fanCastsPerSecond / 1e6, 1e9 / r.fanCastsPerSecond);
+	std::printf("  exactness check vs brute force: %zu single rays, %zu mismatches; %zu scan rays, %zu mismatches\n",
+				r.checked, r.mismatches, r.fanChecked, r.fanMismatches);
 	std::printf("  likelihood update, %d particles x %d beams: %.2f ms (%.2f M rays/s, likelihood included)\n",
 				o.particles, o.beams, 1e3 * u.seconds, u.raysPerSecond / 1e6);
 }
@@ -220,19 +298,20 @@ void runRaycastBench(const BenchOptions& o)
 	cases.push_back({"synthetic large vineyard (200 rows x 150 m, 2.5 m apart)",
 					 CSemanticWallMap::Create(spf::makeSyntheticVineyard(large))});
 
-	std::vector<double> nsPerRay, nsPerRayDir;
+	std::vector<double> nsPerRay, nsPerRayDir, nsPerRayFan;
 	for (const MapCase& c : cases)
 	{
 		std::fprintf(stderr, "bench: %s ...\n", c.name.c_str());
 		const RayResult r = benchRays(c.map->index(), c.map->geometry(), o);
 		const UpdateResult u = benchUpdate(*c.map, o);
 		printCase(c, r, u, o);
-		if (r.mismatches) throw spf::Error("bench: ray casting disagrees with brute force");
+		if (r.mismatches || r.fanMismatches) throw spf::Error("bench: ray casting disagrees with brute force");
 		nsPerRay.push_back(1e9 / r.castsPerSecond);
 		nsPerRayDir.push_back(1e9 / r.directionCastsPerSecond);
+		nsPerRayFan.push_back(1e9 / r.fanCastsPerSecond);
 	}
-	std::printf("per-ray time of random rays, large / small: %.2f with cast(angle), %.2f with castDirection\n",
-				nsPerRay[1] / nsPerRay[0], nsPerRayDir[1] / nsPerRayDir[0]);
+	std::printf("per-ray time, large / small: %.2f with cast(angle), %.2f with castDirection, %.2f with castFan\n",
+				nsPerRay[1] / nsPerRay[0], nsPerRayDir[1] / nsPerRayDir[0], nsPerRayFan[1] / nsPerRayFan[0]);
 	std::printf("(CPU time of this thread; the best of %d runs)\n", o.repeats);
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -129,6 +130,11 @@ struct ScanCache
 {
 	std::vector<float> bearings;
 	std::vector<double> cosB, sinB;
+	// Per call: the rays of the usable beams (world directions) and their hits.
+	std::vector<std::uint32_t> rayBeam;
+	std::vector<double> rayDx, rayDy;
+	std::vector<RayHit> rayHit;
+	WallIndex::FanScratch fan;
 	bool gpsValid = false;
 	GeodeticPoint gps;
 	GeoOrigin origin;
@@ -200,18 +206,31 @@ double semanticLogLikelihood(
 	ScanCache& cache = t_cache;
 	cache.updateBearings(obs.beams);
 	const std::size_t n = obs.beams.size();
-	double sum = 0;
+	// The rays of the usable beams, cast together (one origin: castFan).
+	cache.rayBeam.clear();
+	cache.rayDx.clear();
+	cache.rayDy.clear();
 	for (std::size_t i = 0; i < n; ++i)
 	{
 		const SemanticBeam& beam = obs.beams[i];
 		const double r = beam.range;
 		// Beams beyond the ray length, or unusable, are not part of N.
 		if (!(r >= 0.0 && r <= range) || !std::isfinite(cache.cosB[i])) continue;
+		if (beam.cls == LandmarkClass::Background && !opt.use_background) continue;
+		cache.rayBeam.push_back(std::uint32_t(i));
+		cache.rayDx.push_back(cs * cache.cosB[i] - ss * cache.sinB[i]);
+		cache.rayDy.push_back(ss * cache.cosB[i] + cs * cache.sinB[i]);
+	}
+	const std::size_t nRays = cache.rayBeam.size();
+	cache.rayHit.resize(nRays);
+	index.castFan(ox, oy, cache.rayDx.data(), cache.rayDy.data(), nRays, range, cache.rayHit.data(), cache.fan);
+	double sum = 0;
+	for (std::size_t j = 0; j < nRays; ++j)
+	{
+		const SemanticBeam& beam = obs.beams[cache.rayBeam[j]];
+		const double r = beam.range;
 		const bool background = beam.cls == LandmarkClass::Background;
-		if (background && !opt.use_background) continue;
-		const double dx = cs * cache.cosB[i] - ss * cache.sinB[i];
-		const double dy = ss * cache.cosB[i] + cs * cache.sinB[i];
-		const RayHit hit = index.castDirection(ox, oy, dx, dy, range);
+		const RayHit& hit = cache.rayHit[j];
 		double lp;
 		if (hit.hit && (background || hit.cls == beam.cls))
 		{

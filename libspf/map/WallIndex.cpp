@@ -92,6 +92,28 @@ void startAxis(double d, double o, double gridMin, int cellIdx, double cell, Axi
 	a.tMax = (gridMin + (cellIdx + int(up)) * cell - o) * a.inv;
 }
 
+// Pseudo-angle of the direction (x, y) != 0 in [0, 4]: increases with the angle CCW from +x,
+// one unit per quadrant, and changes by at most the change in angle (its derivative is
+// 1 / (|cos| + |sin|)^2, between 1/2 and 1), so an interval of angles padded by p radians
+// maps into the interval of pseudo-angles padded by p. A division instead of an atan2.
+inline double pseudoAngle(double x, double y)
+{
+	if (y >= 0.0) return x >= 0.0 ? y / (x + y) : 1.0 - x / (y - x);
+	return x < 0.0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
+}
+
+// Direction bins of castFan: a power of two, so that a bin is `pseudo-angle * scale` masked.
+constexpr int kFanBins = 256;
+constexpr double kFanBinScale = kFanBins / 4.0;
+// Walls nearer the origin than this many margins are candidates for every direction: the
+// rays that touch them are not confined to the walls' direction interval.
+constexpr double kFanNearMargins = 1e4;
+// castFan gathers the walls of the cells within maxRange; above this many cells (very long
+// rays, tiny cells) single casts are used instead.
+constexpr std::size_t kFanMaxCells = 16384;
+// Below this many rays in a fan, gathering the walls costs more than it saves.
+constexpr std::size_t kFanMinRays = 16;
+
 // Cell of a coordinate already inside the grid box (up to rounding): truncation is floor
 // for the non-negative values and the clamp takes care of the rest (std::floor is a
 // library call on baseline x86-64).
@@ -127,6 +149,8 @@ WallIndex::WallIndex(const std::vector<Wall>& walls, double cellSize)
 	// Registration margin: covers the kernel's endpoint tolerance on the longest wall, its
 	// collinearity tolerance and rounding, with a wide safety factor.
 	const double margin = kBaseMargin + 4.0 * raykernel::kEndpointTol * maxLen;
+	m_margin = margin;
+	m_maxLen = maxLen;
 	// The grid box leaves half a cell (at least 2 margins) around the walls, so that no hit
 	// can lie outside it.
 	double cell = cellSize;
@@ -255,20 +279,14 @@ RayHit WallIndex::castDirection(double ox, double oy, double dx, double dy, doub
 		}
 		const double tExit = std::min(tMaxX, tMaxY);
 		if (bestT <= tExit || tExit >= tLeave) break;
-		if (tMaxX < tMaxY)
-		{
-			ix += stepX;
-			if (unsigned(ix) >= unsigned(m_nx)) break;
-			c += cellStepX;
-			tMaxX += tDeltaX;
-		}
-		else
-		{
-			iy += stepY;
-			if (unsigned(iy) >= unsigned(m_ny)) break;
-			c += cellStepY;
-			tMaxY += tDeltaY;
-		}
+		// Next cell, without a branch on the axis (as unpredictable as the ray's slope).
+		const bool alongX = tMaxX < tMaxY;
+		ix += alongX ? stepX : 0;
+		iy += alongX ? 0 : stepY;
+		c += alongX ? cellStepX : cellStepY;
+		tMaxX += alongX ? tDeltaX : 0.0;
+		tMaxY += alongX ? 0.0 : tDeltaY;
+		if ((unsigned(ix) >= unsigned(m_nx)) | (unsigned(iy) >= unsigned(m_ny))) break;
 	}
 	if (bestWall >= 0)
 	{
@@ -278,6 +296,165 @@ RayHit WallIndex::castDirection(double ox, double oy, double dx, double dy, doub
 		out.cls = m_wallClass[std::size_t(bestWall)];
 	}
 	return out;
+}
+
+// castFan: why it returns exactly what castDirection (and brute force) returns.
+// It evaluates, per ray, the same kernel on a subset of the walls and keeps the smallest
+// range, ties to the lowest wall index; the subset holds every wall the kernel can report a
+// hit on for that ray, and the walls left out after the early stop cannot do better:
+//  - gathering: a hit at range t <= maxRange lies within a margin of the ray point at t, so
+//    the wall is registered in a cell within maxRange (plus the bound on rounding below) of
+//    the origin; all those cells are gathered;
+//  - directions: a wall at distance dist from the origin can only be hit by directions
+//    within its angular interval as seen from the origin, widened by 2 margin / dist
+//    (the kernel's endpoint tolerance and rounding move the contact point by far less than
+//    a margin); walls nearer than kFanNearMargins margins are kept for every direction;
+//  - early stop: dmin is a lower bound of any range the kernel can compute for the wall,
+//    rounding included (for a ray at angle a to a wall, the computed range is off by at most
+//    ~5e-16 (|p - o| + t) / sin a, and sin a > 1e-12 outside the kernel's parallel case); a
+//    bin's walls are in ascending dmin, so once dmin exceeds the best range, no later wall
+//    can hit nearer or tie.
+void WallIndex::castFan(double ox, double oy, const double* dx, const double* dy, std::size_t n,
+						double maxRange, RayHit* out, FanScratch& fs) const
+{
+	// Reach of the gathering: maxRange plus the rounding bound of the early stop.
+	const double reach = maxRange * 1.003 + 0.002 * m_maxLen + 4.0 * m_margin;
+	const bool usable = m_nx > 0 && maxRange >= 0.0 && finite(maxRange) && finite(ox) && finite(oy);
+	int ix0 = 0, ix1 = -1, iy0 = 0, iy1 = -1;
+	if (usable)
+	{
+		auto span = [&](double o, double gridMin, double gridMax, int nCells, int& a, int& b) {
+			if (o + reach < gridMin || o - reach > gridMax) return;	 // nothing within reach
+			a = cellOf(std::max(o - reach, gridMin), gridMin, m_invCell, nCells);
+			b = cellOf(std::min(o + reach, gridMax), gridMin, m_invCell, nCells);
+		};
+		span(ox, m_minX, m_maxX, m_nx, ix0, ix1);
+		span(oy, m_minY, m_maxY, m_ny, iy0, iy1);
+	}
+	const std::size_t boxCells =
+		(ix1 >= ix0 && iy1 >= iy0) ? std::size_t(ix1 - ix0 + 1) * std::size_t(iy1 - iy0 + 1) : 0;
+	if (!usable || n < kFanMinRays || boxCells > kFanMaxCells)
+	{
+		for (std::size_t i = 0; i < n; ++i) out[i] = castDirection(ox, oy, dx[i], dy[i], maxRange);
+		return;
+	}
+
+	// Gather the walls within reach, once each.
+	if (fs.stamp.size() != m_wallClass.size())
+	{
+		fs.stamp.assign(m_wallClass.size(), 0);
+		fs.generation = 0;
+	}
+	if (++fs.generation == 0)
+	{
+		std::fill(fs.stamp.begin(), fs.stamp.end(), 0);
+		fs.generation = 1;
+	}
+	fs.candidates.clear();
+	const double nearDist = kFanNearMargins * m_margin;
+	for (int iy = iy0; iy <= iy1; ++iy)
+		for (int ix = ix0; ix <= ix1; ++ix)
+		{
+			const std::size_t c = std::size_t(iy) * m_nx + ix;
+			for (std::uint32_t k = m_cellStart[c], end = m_cellStart[c + 1]; k < end; ++k)
+			{
+				const std::uint32_t w = m_entries[k];
+				if (fs.stamp[w] == fs.generation) continue;
+				fs.stamp[w] = fs.generation;
+				const raykernel::Segment& g = m_segments[w];
+				const double ax = g.px - ox, ay = g.py - oy, bx = ax + g.ex, by = ay + g.ey;
+				const double len2 = g.ex * g.ex + g.ey * g.ey;
+				const double u =
+					len2 > 0.0 ? std::clamp(-(ax * g.ex + ay * g.ey) / len2, 0.0, 1.0) : 0.0;
+				const double dist = std::hypot(ax + u * g.ex, ay + u * g.ey);
+				FanScratch::Candidate cand{};
+				cand.wall = w;
+				cand.dmin = dist * (1.0 - 1e-3) - 2.0 * m_margin - 1e-3 * std::hypot(ax, ay);
+				if (cand.dmin > maxRange) continue;	 // out of range whatever the direction
+				cand.everyDirection = dist <= nearDist;
+				if (!cand.everyDirection)
+				{
+					const double p0 = pseudoAngle(ax, ay), p1 = pseudoAngle(bx, by);
+					// The segment subtends less than half a turn: from p0 counter-clockwise
+					// to p1 if the cross product is positive, else from p1 to p0. (Should
+					// rounding contradict it, the interval is the complement, which is
+					// larger: still conservative.)
+					const bool ccw = ax * by - ay * bx >= 0.0;
+					double lo = ccw ? p0 : p1, width = ccw ? p1 - p0 : p0 - p1;
+					if (width < 0.0) width += 4.0;
+					const double pad = 2.0 * m_margin / (dist - m_margin) + 1e-9;
+					cand.lo = lo - pad;
+					cand.width = width + 2.0 * pad;
+					cand.everyDirection = cand.width >= 4.0;
+				}
+				fs.candidates.push_back(cand);
+			}
+		}
+	std::sort(fs.candidates.begin(), fs.candidates.end(),
+			  [](const FanScratch::Candidate& a, const FanScratch::Candidate& b) {
+				  return a.dmin < b.dmin;
+			  });
+
+	// Sort them into direction bins (counting pass, then fill), each bin in ascending dmin.
+	auto forEachBin = [](const FanScratch::Candidate& cand, auto&& fn) {
+		if (cand.everyDirection)
+		{
+			for (int b = 0; b < kFanBins; ++b) fn(b);
+			return;
+		}
+		const long first = long(std::floor(cand.lo * kFanBinScale));
+		const long last = long(std::floor((cand.lo + cand.width) * kFanBinScale));
+		const long count = std::min<long>(last - first + 1, kFanBins);
+		for (long b = first; b < first + count; ++b) fn(int(b & (kFanBins - 1)));
+	};
+	fs.binStart.assign(kFanBins + 1, 0);
+	for (const auto& cand : fs.candidates) forEachBin(cand, [&](int b) { ++fs.binStart[b + 1]; });
+	for (int b = 0; b < kFanBins; ++b) fs.binStart[b + 1] += fs.binStart[b];
+	fs.binFill.assign(fs.binStart.begin(), fs.binStart.end() - 1);
+	fs.binWall.resize(fs.binStart[kFanBins]);
+	fs.binDmin.resize(fs.binStart[kFanBins]);
+	for (const auto& cand : fs.candidates)
+		forEachBin(cand, [&](int b) {
+			const std::uint32_t at = fs.binFill[b]++;
+			fs.binWall[at] = cand.wall;
+			fs.binDmin[at] = cand.dmin;
+		});
+
+	const raykernel::Segment* const segments = m_segments.data();
+	for (std::size_t i = 0; i < n; ++i)
+	{
+		const double rdx = dx[i], rdy = dy[i];
+		// Only unit directions are binned (the bounds above assume them).
+		if (!(std::abs(rdx * rdx + rdy * rdy - 1.0) <= 1e-12))
+		{
+			out[i] = castDirection(ox, oy, rdx, rdy, maxRange);
+			continue;
+		}
+		const int bin = int(pseudoAngle(rdx, rdy) * kFanBinScale) & (kFanBins - 1);
+		double bestT = raykernel::kNoHit;
+		int bestWall = -1;
+		for (std::uint32_t k = fs.binStart[bin], end = fs.binStart[bin + 1]; k < end; ++k)
+		{
+			if (fs.binDmin[k] > bestT) break;
+			const int wall = int(fs.binWall[k]);
+			const double t = raykernel::intersect(ox, oy, rdx, rdy, maxRange, segments[wall]);
+			if (t < bestT || (t == bestT && t != raykernel::kNoHit && wall < bestWall))
+			{
+				bestT = t;
+				bestWall = wall;
+			}
+		}
+		RayHit& h = out[i];
+		h = RayHit{};
+		h.range = maxRange;
+		if (bestWall >= 0)
+		{
+			h.hit = true;
+			h.range = bestT;
+			h.wall = bestWall;
+			h.cls = m_wallClass[std::size_t(bestWall)];
+		}
+	}
 }
 
 RayHit castRayBruteForce(

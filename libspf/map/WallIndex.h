@@ -2,8 +2,9 @@
 // Exact first intersection of a 2D ray with the semantic walls, through a uniform grid so
 // that the cost of a cast depends on the ray's length, not on the size of the vineyard.
 //
-// The index is immutable after construction: cast() is const, allocates nothing and can be
-// called from any number of threads at once.
+// The index is immutable after construction: the casts are const and can be called from any
+// number of threads at once (cast/castDirection allocate nothing; castFan uses the caller's
+// per-thread scratch).
 
 #include <cstdint>
 #include <vector>
@@ -39,6 +40,33 @@ class WallIndex
 	 * the direction's cosine and sine save the trigonometry. */
 	RayHit castDirection(double ox, double oy, double dx, double dy, double maxRange) const;
 
+	/** Working memory of castFan, one per thread: kept between calls so that casting a
+	 * scan allocates nothing once it has grown. Any index may use any scratch. */
+	struct FanScratch
+	{
+		struct Candidate
+		{
+			double dmin;  //!< lower bound of any range the kernel can return for the wall
+			double lo, width;  //!< directions that can reach it (pseudo-angle, padded)
+			std::uint32_t wall;
+			bool everyDirection;  //!< (too close to the origin for a direction interval)
+		};
+		std::vector<std::uint32_t> stamp;  //!< per wall: generation it was last gathered in
+		std::uint32_t generation = 0;
+		std::vector<Candidate> candidates;
+		std::vector<std::uint32_t> binStart, binFill;
+		std::vector<std::uint32_t> binWall;	 //!< per direction bin, ascending dmin
+		std::vector<double> binDmin;
+	};
+
+	/** The n rays from one origin (ox, oy) in the unit directions (dx[i], dy[i]), within
+	 * maxRange, as one batch (the beams of a scan): out[i] is exactly
+	 * castDirection(ox, oy, dx[i], dy[i], maxRange). The walls within maxRange of the origin
+	 * are gathered once and sorted into direction bins, so a ray only tests the walls
+	 * that lie in its direction, nearest first. */
+	void castFan(double ox, double oy, const double* dx, const double* dy, std::size_t n,
+				 double maxRange, RayHit* out, FanScratch& scratch) const;
+
 	std::size_t wallCount() const { return m_wallClass.size(); }
 	double cellSize() const { return m_cell; }
 	int cellsX() const { return m_nx; }
@@ -50,6 +78,8 @@ class WallIndex
 
 	double m_minX = 0, m_minY = 0, m_maxX = 0, m_maxY = 0;	//!< grid box [m]
 	double m_cell = kDefaultCellSize, m_invCell = 1.0 / kDefaultCellSize;
+	double m_margin = 0;	//!< [m] every wall is registered in the cells within this of it
+	double m_maxLen = 0;	//!< [m] longest wall
 	int m_nx = 0, m_ny = 0;
 	std::vector<std::uint32_t> m_cellStart;	 //!< entries of cell c: [m_cellStart[c], m_cellStart[c+1])
 	/** Wall indices grouped by cell, row-major (iy * m_nx + ix), ascending in each cell.

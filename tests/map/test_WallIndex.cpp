@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 
 using spf::castRayBruteForce;
@@ -109,6 +110,22 @@ std::vector<Wall> randomWalls(std::mt19937_64& rng, int n, double extent)
 		}
 	}
 	return walls;
+}
+
+constexpr double kRandomExtent = 30.0;	//!< [m] side of the random maps
+
+// The random maps of the comparisons: 6 (times the stress factor) of 150-400 walls, indexed
+// with cells of 1, 0.37 and 2.5 m.
+template <typename Fn>
+void forEachRandomMap(std::mt19937_64& rng, Fn&& fn)
+{
+	for (int mapNo = 0; mapNo < 6 * stressFactor(); ++mapNo)
+	{
+		const auto walls = randomWalls(rng, 150 + 50 * (mapNo % 6), kRandomExtent);
+		const double cellSize = std::array<double, 3>{1.0, 0.37, 2.5}[mapNo % 3];
+		const WallIndex index(walls, cellSize);
+		fn(mapNo, walls, index);
+	}
 }
 }  // namespace
 
@@ -244,13 +261,8 @@ TEST_CASE("WallIndex: identical to brute force on random maps", "[map][raycast]"
 {
 	std::mt19937_64 rng(20240517);
 	std::uniform_real_distribution<double> ang(-M_PI, M_PI), u01(0.0, 1.0);
-	for (int mapNo = 0; mapNo < 6 * stressFactor(); ++mapNo)
-	{
-		const double extent = 30.0;
-		const auto walls = randomWalls(rng, 150 + 50 * (mapNo % 6), extent);
-		const double cellSize = std::array<double, 3>{1.0, 0.37, 2.5}[mapNo % 3];
-		const WallIndex index(walls, cellSize);
-		std::uniform_real_distribution<double> pos(-5.0, extent + 5.0);
+	forEachRandomMap(rng, [&](int mapNo, const std::vector<Wall>& walls, const WallIndex& index) {
+		std::uniform_real_distribution<double> pos(-5.0, kRandomExtent + 5.0);
 		Mismatches m;
 		for (int i = 0; i < 3000 * stressFactor(); ++i)
 		{
@@ -290,7 +302,7 @@ TEST_CASE("WallIndex: identical to brute force on random maps", "[map][raycast]"
 		CHECK(m.wall == 0);
 		CHECK(m.range == 0);
 		CHECK(m.hits > m.total / 4);  // the comparison must be about hits, not only misses
-	}
+	});
 }
 
 TEST_CASE("WallIndex: identical to brute force in a vineyard, any cell size", "[map][raycast]")
@@ -312,4 +324,186 @@ TEST_CASE("WallIndex: identical to brute force in a vineyard, any cell size", "[
 		CHECK(m.range == 0);
 		CHECK(m.hits > 1000);
 	}
+}
+
+namespace
+{
+// A fan of rays from (ox, oy) at the given angles, cast with castFan and with brute force
+// (on the same direction vectors: brute force computes cos/sin of the angle, as here).
+Mismatches compareFan(const WallIndex& index, const std::vector<Wall>& walls, double ox, double oy,
+					  const std::vector<double>& angles, double maxRange,
+					  WallIndex::FanScratch& scratch)
+{
+	std::vector<double> dx(angles.size()), dy(angles.size());
+	for (std::size_t i = 0; i < angles.size(); ++i)
+	{
+		dx[i] = std::cos(angles[i]);
+		dy[i] = std::sin(angles[i]);
+	}
+	std::vector<RayHit> out(angles.size());
+	index.castFan(ox, oy, dx.data(), dy.data(), angles.size(), maxRange, out.data(), scratch);
+	Mismatches m;
+	for (std::size_t i = 0; i < angles.size(); ++i)
+	{
+		const RayHit b = castRayBruteForce(walls, ox, oy, angles[i], maxRange);
+		++m.total;
+		if (b.hit) ++m.hits;
+		if (out[i].hit != b.hit) ++m.hit;
+		if (out[i].wall != b.wall || out[i].cls != b.cls) ++m.wall;
+		const double d = std::abs(out[i].range - b.range);
+		m.maxRangeDiff = std::max(m.maxRangeDiff, d);
+		if (d > 1e-9) ++m.range;
+	}
+	return m;
+}
+
+void add(Mismatches& total, const Mismatches& m)
+{
+	total.hit += m.hit;
+	total.wall += m.wall;
+	total.range += m.range;
+	total.total += m.total;
+	total.hits += m.hits;
+	total.maxRangeDiff = std::max(total.maxRangeDiff, m.maxRangeDiff);
+}
+}  // namespace
+
+TEST_CASE("WallIndex: fans of rays (castFan) identical to brute force on random maps",
+		  "[map][raycast]")
+{
+	std::mt19937_64 rng(99173);
+	std::uniform_real_distribution<double> ang(-M_PI, M_PI), u01(0.0, 1.0);
+	WallIndex::FanScratch scratch;	// shared by every map: the scratch must not carry over
+	forEachRandomMap(rng, [&](int mapNo, const std::vector<Wall>& walls, const WallIndex& index) {
+		std::uniform_real_distribution<double> pos(-5.0, kRandomExtent + 5.0);
+		Mismatches m;
+		for (int fan = 0; fan < 60 * stressFactor(); ++fan)
+		{
+			const Wall& w = walls[rng() % walls.size()];
+			const double s = u01(rng);
+			double ox, oy;
+			switch (fan % 5)
+			{
+				case 0:	 // on a wall endpoint
+					ox = w.x0, oy = w.y0;
+					break;
+				case 1:	 // on a wall
+					ox = w.x0 + s * (w.x1 - w.x0), oy = w.y0 + s * (w.y1 - w.y0);
+					break;
+				case 2:	 // on a cell corner
+					ox = std::floor(pos(rng)), oy = std::floor(pos(rng));
+					break;
+				default:
+					ox = pos(rng), oy = pos(rng);
+			}
+			// A scan (evenly spaced, rotated), plus rays aimed exactly at wall endpoints,
+			// along walls and along the axes.
+			std::vector<double> angles;
+			const double phase = ang(rng);
+			for (int i = 0; i < 361; ++i) angles.push_back(phase + 2 * M_PI * i / 361);
+			for (int i = 0; i < 40; ++i)
+			{
+				const Wall& t = walls[rng() % walls.size()];
+				angles.push_back(std::atan2(t.y1 - oy, t.x1 - ox));
+				angles.push_back(std::atan2(t.y0 - oy, t.x0 - ox));
+				angles.push_back(std::atan2(t.y1 - t.y0, t.x1 - t.x0));
+			}
+			for (int q = 0; q < 4; ++q) angles.push_back(q * M_PI / 2);
+			const double maxRange = std::array<double, 4>{5.0, 40.0, 0.0, 1.3}[fan % 4];
+			add(m, compareFan(index, walls, ox, oy, angles, maxRange, scratch));
+		}
+		INFO("map " << mapNo << ": " << m.total << " rays, " << m.hits << " hits, max range diff "
+					<< m.maxRangeDiff);
+		CHECK(m.hit == 0);
+		CHECK(m.wall == 0);
+		CHECK(m.range == 0);
+		CHECK(m.hits > m.total / 5);
+	});
+}
+
+TEST_CASE("WallIndex: castFan in a vineyard equals castDirection, whatever the origin",
+		  "[map][raycast]")
+{
+	spf::SyntheticVineyardSpec spec = spf::riseholmeLikeSpec();
+	spec.rows = 6;
+	const auto geom = spf::makeSyntheticVineyard(spec);
+	const WallIndex index(geom.walls);
+	std::mt19937_64 rng(11);
+	std::uniform_real_distribution<double> x(-8, 25), y(-8, 21), ang(-M_PI, M_PI);
+	WallIndex::FanScratch scratch;
+	const int beams = 1083;
+	std::vector<double> dx(beams), dy(beams);
+	std::vector<RayHit> out(beams);
+	int hits = 0, mismatches = 0;
+	for (int fan = 0; fan < 100; ++fan)
+	{
+		// Origins in and around the vineyard (some outside the grid), directions as the
+		// likelihood computes them: the scan's bearings rotated by the sensor's heading.
+		const double ox = x(rng), oy = y(rng), c = std::cos(ang(rng)), s = std::sin(ang(rng));
+		const double n = std::hypot(c, s);
+		for (int i = 0; i < beams; ++i)
+		{
+			const double b = -M_PI + 2 * M_PI * i / beams;
+			dx[i] = (c * std::cos(b) - s * std::sin(b)) / n;
+			dy[i] = (s * std::cos(b) + c * std::sin(b)) / n;
+		}
+		index.castFan(ox, oy, dx.data(), dy.data(), beams, 5.0, out.data(), scratch);
+		for (int i = 0; i < beams; ++i)
+		{
+			const RayHit a = index.castDirection(ox, oy, dx[i], dy[i], 5.0);
+			hits += a.hit;
+			if (a.hit != out[i].hit || a.wall != out[i].wall || a.cls != out[i].cls ||
+				a.range != out[i].range)
+				++mismatches;
+		}
+	}
+	CHECK(mismatches == 0);
+	CHECK(hits > 100 * beams / 4);
+}
+
+TEST_CASE("WallIndex: castFan edge cases take the single-ray path and agree with it",
+		  "[map][raycast]")
+{
+	const std::vector<Wall> walls = {wall(2, -1, 2, 1, LandmarkClass::Pole), wall(-3, -3, -3, 3)};
+	const WallIndex index(walls);
+	WallIndex::FanScratch scratch;
+	auto fanOf = [&](double ox, double oy, std::vector<double> dx, std::vector<double> dy,
+					 double maxRange) {
+		std::vector<RayHit> out(dx.size());
+		index.castFan(ox, oy, dx.data(), dy.data(), dx.size(), maxRange, out.data(), scratch);
+		for (std::size_t i = 0; i < dx.size(); ++i)
+		{
+			const RayHit a = index.castDirection(ox, oy, dx[i], dy[i], maxRange);
+			CHECK(a.hit == out[i].hit);
+			CHECK(a.wall == out[i].wall);
+			CHECK(a.range == out[i].range);
+		}
+		return out;
+	};
+	// 20 rays along +x, one of them not a unit vector, one NaN, one zero.
+	std::vector<double> dx(20, 1.0), dy(20, 0.0);
+	dx[3] = 2.0;
+	dx[4] = std::nan("");
+	dx[5] = 0.0;
+	auto out = fanOf(0, 0, dx, dy, 5.0);
+	CHECK(out[0].hit);
+	CHECK(out[0].range == Approx(2.0).margin(1e-12));
+	CHECK(out[0].cls == LandmarkClass::Pole);
+	CHECK(out[3].hit);	// (2, 0) reaches the wall at t = 1
+	CHECK(out[3].range == Approx(1.0).margin(1e-12));
+	CHECK_FALSE(out[4].hit);
+	CHECK_FALSE(out[5].hit);
+	// Few rays, a non-finite or negative range, an origin far away, an infinite range.
+	fanOf(0, 0, {1.0, -1.0}, {0.0, 0.0}, 5.0);
+	CHECK_FALSE(fanOf(0, 0, dx, dy, -1.0)[0].hit);
+	CHECK_FALSE(fanOf(std::nan(""), 0, dx, dy, 5.0)[0].hit);
+	CHECK(fanOf(-100, 0, dx, dy, 200.0)[0].hit);
+	CHECK_FALSE(fanOf(-100, 0, dx, dy, 50.0)[0].hit);
+	CHECK(fanOf(0, 0, dx, dy, std::numeric_limits<double>::infinity())[0].hit);
+	// The empty index.
+	const WallIndex empty;
+	std::vector<RayHit> none(dx.size());
+	empty.castFan(0, 0, dx.data(), dy.data(), dx.size(), 5.0, none.data(), scratch);
+	CHECK_FALSE(none[0].hit);
+	CHECK(none[0].range == 5.0);
 }
