@@ -328,7 +328,7 @@ void setupBenchCommands(CLI::App& app)
 	ray->add_option("--rays", opts->rays, "Rays per timing run")->capture_default_str();
 	ray->add_option("--repeats", opts->repeats, "Timing runs (the best is reported)")->capture_default_str();
 	ray->add_option("--particles", opts->particles, "Particles of the likelihood update")->capture_default_str();
-	ray->add_option("--beams", opts->beams, "Beams of the likelihood update")->capture_default_str();
+	ray->add_option("--beams", opts->beams, "Rays per scan (castFan) and beams of the likelihood update")->capture_default_str();
 	ray->add_option("--seed", opts->seed, "Seed of the rays and particles")->capture_default_str();
 	ray->callback([opts] {
 		if (!opts->mapFile.empty() && !opts->surveyFile.empty())
