@@ -71,6 +71,7 @@ void TSemanticLikelihoodOptions::loadFromConfigFile(
 	MRPT_LOAD_CONFIG_VAR(landmark_weight, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(landmark_sigma, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(landmark_gate, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(landmark_match_class, bool, source, section);
 	MRPT_LOAD_CONFIG_VAR(static_alpha, double, source, section);
 	try
 	{
@@ -104,6 +105,8 @@ void TSemanticLikelihoodOptions::saveToConfigFile(
 	MRPT_SAVE_CONFIG_VAR_COMMENT(landmark_sigma, "[m] std. dev. of a detected landmark's position");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(landmark_gate, "[m] distance at which a detection counts as unexplained");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(
+		landmark_match_class, "match a detection only against surveyed landmarks of its class");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(
 		alpha_per_particle, "N_sem = the particle's correct semantic hits (else the scan's semantic beams)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(static_alpha, "alpha when adaptive_alpha = false");
 }
@@ -117,6 +120,7 @@ bool operator==(const TSemanticLikelihoodOptions& a, const TSemanticLikelihoodOp
 		   a.gps_sigma == b.gps_sigma && a.alpha_K == b.alpha_K && a.alpha_min == b.alpha_min &&
 		   a.alpha_max == b.alpha_max && a.adaptive_alpha == b.adaptive_alpha && a.alpha_per_particle == b.alpha_per_particle && a.range_error_cap == b.range_error_cap && a.landmark_weight == b.landmark_weight &&
 		   a.landmark_sigma == b.landmark_sigma && a.landmark_gate == b.landmark_gate &&
+		   a.landmark_match_class == b.landmark_match_class &&
 		   a.static_alpha == b.static_alpha;
 }
 
@@ -267,7 +271,9 @@ double semanticLogLikelihood(
 		for (const SemanticLandmark& l : obs.landmarks)
 		{
 			const double mx = x + c * l.x - s * l.y, my = y + s * l.x + c * l.y;
-			lsum += landmarks->nearestSquaredDistance(mx, my, opt.landmark_gate);
+			const bool byClass = opt.landmark_match_class && l.cls != LandmarkClass::Background;
+			lsum += landmarks->nearestSquaredDistance(
+				mx, my, opt.landmark_gate, byClass ? std::optional<LandmarkClass>(l.cls) : std::nullopt);
 		}
 		b.landmarksUsed = static_cast<int>(obs.landmarks.size());
 		b.logPLandmarks = -lsum / (2.0 * opt.landmark_sigma * opt.landmark_sigma * b.landmarksUsed);

@@ -35,6 +35,10 @@ struct TSemanticLikelihoodOptions : public mrpt::config::CLoadableOptions
 	double landmark_weight = 0;
 	double landmark_sigma = 0.15;  //!< [m]
 	double landmark_gate = 0.5;	 //!< [m] distance at which a detection counts as unexplained
+	/** Match a detection only against surveyed landmarks of its own class (a detected post
+	 * against posts, a trunk against trunks). Class-blind matching is periodic with the vine
+	 * spacing, so a pose one vine along fits every trunk; posts break that symmetry. */
+	bool landmark_match_class = false;
 
 	bool use_gps = true;  //!< add the GPS term when the scan carries a fix
 	double gps_sigma = 0;  //!< [m] per axis; <= 0: the fix's own stated sigma

@@ -49,7 +49,8 @@ void writeOptions(mrpt::serialization::CArchive& out, const TSemanticLikelihoodO
 	out << o.sigma_obs << o.lambda_h << o.lambda_m << o.max_range << o.weight_pole
 		<< o.weight_trunk << o.weight_background << o.use_background << o.use_gps << o.gps_sigma
 		<< o.alpha_K << o.alpha_min << o.alpha_max << o.adaptive_alpha << o.static_alpha
-		<< o.alpha_per_particle << o.range_error_cap << o.landmark_weight << o.landmark_sigma << o.landmark_gate;
+		<< o.alpha_per_particle << o.range_error_cap << o.landmark_weight << o.landmark_sigma << o.landmark_gate
+		<< o.landmark_match_class;
 }
 
 void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& o, uint8_t version)
@@ -59,6 +60,7 @@ void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& 
 		o.alpha_K >> o.alpha_min >> o.alpha_max >> o.adaptive_alpha >> o.static_alpha;
 	if (version >= 1)  // v0: the paper's behaviour
 		in >> o.alpha_per_particle >> o.range_error_cap >> o.landmark_weight >> o.landmark_sigma >> o.landmark_gate;
+	if (version >= 2) in >> o.landmark_match_class;  // v1: class-blind landmark matching
 	o.validate();
 }
 
@@ -180,7 +182,7 @@ std::string CSemanticWallMap::asString() const
 
 // ---------------------------------------------------------------- serialization
 
-uint8_t CSemanticWallMap::serializeGetVersion() const { return 1; }
+uint8_t CSemanticWallMap::serializeGetVersion() const { return 2; }
 
 void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
 {
@@ -213,6 +215,7 @@ void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t 
 	{
 		case 0:
 		case 1:
+		case 2:
 		{
 			MapGeometry g;
 			in >> genericMapParams;

@@ -40,10 +40,12 @@ LandmarkIndex::LandmarkIndex(const std::vector<Landmark>& landmarks, double cell
 	{
 		m_x.push_back(l.x);
 		m_y.push_back(l.y);
+		m_cls.push_back(l.cls);
 	}
 }
 
-double LandmarkIndex::nearestSquaredDistance(double x, double y, double radius) const
+double LandmarkIndex::nearestSquaredDistance(
+	double x, double y, double radius, std::optional<LandmarkClass> cls) const
 {
 	double best = radius * radius;
 	if (m_x.empty() || !std::isfinite(x) || !std::isfinite(y)) return best;
@@ -57,6 +59,7 @@ double LandmarkIndex::nearestSquaredDistance(double x, double y, double radius) 
 			const std::size_t c = static_cast<std::size_t>(iy * m_nx + ix);
 			for (std::uint32_t k = m_cellStart[c]; k < m_cellStart[c + 1]; ++k)
 			{
+				if (cls && m_cls[m_ids[k]] != *cls) continue;
 				const double dx = m_x[m_ids[k]] - x, dy = m_y[m_ids[k]] - y;
 				best = std::min(best, dx * dx + dy * dy);
 			}
@@ -64,11 +67,12 @@ double LandmarkIndex::nearestSquaredDistance(double x, double y, double radius) 
 	return best;
 }
 
-double LandmarkIndex::nearestSquaredDistanceBruteForce(
-	const std::vector<Landmark>& landmarks, double x, double y, double radius)
+double LandmarkIndex::nearestSquaredDistanceBruteForce(const std::vector<Landmark>& landmarks, double x, double y,
+	double radius, std::optional<LandmarkClass> cls)
 {
 	double best = radius * radius;
-	for (const auto& l : landmarks) best = std::min(best, (l.x - x) * (l.x - x) + (l.y - y) * (l.y - y));
+	for (const auto& l : landmarks)
+		if (!cls || l.cls == *cls) best = std::min(best, (l.x - x) * (l.x - x) + (l.y - y) * (l.y - y));
 	return best;
 }
 }  // namespace spf

@@ -3,6 +3,7 @@
 // term of the likelihood. Exact within the query radius; const and thread-safe.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "libspf/core/Types.h"
@@ -16,12 +17,14 @@ class LandmarkIndex
 	/** `cellSize` [m] should be about the largest query radius. */
 	explicit LandmarkIndex(const std::vector<Landmark>& landmarks, double cellSize = 1.0);
 
-	/** Squared distance to the nearest landmark within `radius` of (x, y), or radius^2 if none. */
-	double nearestSquaredDistance(double x, double y, double radius) const;
+	/** Squared distance to the nearest landmark within `radius` of (x, y), or radius^2 if none;
+	 * with `cls`, only landmarks of that class count. */
+	double nearestSquaredDistance(
+		double x, double y, double radius, std::optional<LandmarkClass> cls = std::nullopt) const;
 
 	/** Reference for tests: the same by checking every landmark. */
-	static double nearestSquaredDistanceBruteForce(
-		const std::vector<Landmark>& landmarks, double x, double y, double radius);
+	static double nearestSquaredDistanceBruteForce(const std::vector<Landmark>& landmarks, double x, double y,
+		double radius, std::optional<LandmarkClass> cls = std::nullopt);
 
 	bool empty() const { return m_x.empty(); }
 
@@ -31,5 +34,6 @@ class LandmarkIndex
 	std::vector<std::uint32_t> m_cellStart;	 //!< CSR: landmarks of cell c are m_ids[m_cellStart[c] .. m_cellStart[c+1])
 	std::vector<std::uint32_t> m_ids;
 	std::vector<double> m_x, m_y;
+	std::vector<LandmarkClass> m_cls;
 };
 }  // namespace spf

@@ -6,6 +6,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/likelihood/SemanticLikelihood.h"
+#include "libspf/map/LandmarkIndex.h"
 
 using spf::CObservationSemanticScan;
 using spf::LandmarkClass;
@@ -321,4 +322,35 @@ TEST_CASE("Likelihood options: ini round trip and validation", "[likelihood]")
 	q2.alpha_min = 0.9;
 	q2.alpha_max = 0.1;
 	CHECK_THROWS_AS(eval(scan({}), q2), spf::Error);
+}
+
+// A row of landmarks along x, 1 m apart, a post every fourth: a robot one spacing along
+// sees every detected trunk on a surveyed trunk. Class-blind matching cannot tell that pose
+// from the true one; matching by class can (the detected posts land on trunks).
+TEST_CASE("Likelihood: point landmarks matched by class break the vine-spacing aliasing", "[likelihood]")
+{
+	std::vector<spf::Landmark> row;
+	for (int i = 0; i <= 12; ++i)
+		row.push_back({double(i), 1.0, i % 4 == 0 ? LandmarkClass::Pole : LandmarkClass::Trunk, 0, std::to_string(i)});
+	const spf::LandmarkIndex landmarks(row);
+	CObservationSemanticScan s;
+	for (int i = 2; i <= 9; ++i)  // the robot at x = 0 sees landmarks 2..9 (posts at 4 and 8)
+		s.landmarks.push_back({float(i), 1.0f, row[i].cls});
+	TSemanticLikelihoodOptions o;
+	o.landmark_weight = 1.0;
+	auto at = [&](double x, bool byClass) {
+		o.landmark_match_class = byClass;
+		LikelihoodBreakdown b;
+		semanticLogLikelihood(kIndex, o, kOrigin, s, CPose2D(x, 0, 0), &b, &landmarks);
+		CHECK(b.landmarksUsed == 8);
+		return b.logPLandmarks;
+	};
+	CHECK(at(0, false) == 0.0);
+	CHECK(at(1, false) == 0.0);	 // aliased: every detection on some landmark
+	CHECK(at(0, true) == 0.0);
+	const double gate2 = o.landmark_gate * o.landmark_gate;
+	// One spacing along: the two posts land on trunks and two trunks on posts, each beyond the
+	// gate from any landmark of its class.
+	CHECK(at(1, true) == Approx(-4 * gate2 / (2 * o.landmark_sigma * o.landmark_sigma * 8)));
+	CHECK(at(0.1, true) > at(1, true));
 }

@@ -215,7 +215,7 @@ TEST_CASE("CSemanticWallMap: unknown serialization version", "[map]")
 	const std::string name = "spf::CSemanticWallMap";
 	REQUIRE(bytes[0] == (name.size() | 0x80));
 	REQUIRE(std::string(reinterpret_cast<char*>(bytes + 1), name.size()) == name);
-	REQUIRE(bytes[1 + name.size()] == 1);  // the current version
+	REQUIRE(bytes[1 + name.size()] == 2);  // the current version
 	bytes[1 + name.size()] = 5;
 	buf.Seek(0);
 	auto in = mrpt::serialization::archiveFrom(buf);

@@ -23,3 +23,25 @@ TEST_CASE("LandmarkIndex: nearest landmark equals the brute-force search", "[map
 	const spf::LandmarkIndex empty({}, 1.0);
 	CHECK(empty.nearestSquaredDistance(0, 0, 0.5) == 0.25);
 }
+
+TEST_CASE("LandmarkIndex: nearest landmark of one class", "[map]")
+{
+	std::mt19937_64 rng(11);
+	std::uniform_real_distribution<double> u(-10, 10);
+	std::vector<spf::Landmark> lms;
+	for (int i = 0; i < 200; ++i)
+		lms.push_back({u(rng), u(rng), i % 4 == 0 ? spf::LandmarkClass::Pole : spf::LandmarkClass::Trunk, 0, ""});
+	const spf::LandmarkIndex index(lms, 1.0);
+	for (int q = 0; q < 3000; ++q)
+	{
+		const double x = u(rng), y = u(rng), r = 0.2 + std::abs(u(rng)) / 10;
+		for (const auto cls : {spf::LandmarkClass::Pole, spf::LandmarkClass::Trunk, spf::LandmarkClass::Background})
+			CHECK(index.nearestSquaredDistance(x, y, r, cls) ==
+				  spf::LandmarkIndex::nearestSquaredDistanceBruteForce(lms, x, y, r, cls));
+	}
+	// A trunk right next to the query does not count for a pole query.
+	const spf::LandmarkIndex two({{0, 0, spf::LandmarkClass::Trunk, 0, "t"}, {0.3, 0, spf::LandmarkClass::Pole, 0, "p"}});
+	CHECK(two.nearestSquaredDistance(0, 0, 0.5) == 0.0);
+	CHECK(two.nearestSquaredDistance(0, 0, 0.5, spf::LandmarkClass::Pole) == Approx(0.09));
+	CHECK(two.nearestSquaredDistance(0, 0, 0.5, spf::LandmarkClass::Background) == Approx(0.25));
+}
