@@ -15,6 +15,7 @@ elapsed=$(( $(date +%s) - start ))
 wall="$(( elapsed / 60 )) min $(( elapsed % 60 )) s (workflow, ${cores} cores)"
 snakemake -s workflow/Snakefile --cores 1 --config wall_time="$wall" "$@"
 rm -rf docs/results
-cp -r out/results/docs/results docs/results
+mkdir -p docs/results
+cp out/results/docs/results/*.png docs/results/
 cp out/results/docs/results.md docs/results.md
 echo "results: docs/results.md and docs/results/ written; workflow took $wall"

@@ -15,10 +15,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-METHODS = [  # (run directory, legend, colour)
-    ("gps", "GPS alone", "tab:orange"),
-    ("amcl", "AMCL", "tab:purple"),
-    ("spf", "our filter", "tab:blue"),
+METHODS = [  # (run directory, legend, colour, line width, opacity); drawn in this order
+    ("gps", "GPS alone", "tab:orange", 0.5, 0.35),
+    ("amcl", "AMCL", "tab:purple", 0.8, 0.8),
+    ("spf", "our filter", "tab:red", 1.1, 0.9),
 ]
 CLASS_COLOURS = {"pole": "tab:blue", "trunk": "tab:green", "background": "grey"}
 
@@ -75,21 +75,25 @@ def plot_map(ax, out, ds):
 
 
 def trajectories(out, ds, dest):
-    fig, ax = plt.subplots(figsize=(8, 6.5), dpi=90)
+    fig, ax = plt.subplots(figsize=(8, 6.5), dpi=72)
     plot_map(ax, out, ds)
     first = True
-    for method, name, colour in METHODS:
+    xs_gt, ys_gt = [], []
+    for method, name, colour, lw, alpha in METHODS:
         path = os.path.join(out, ds, "runs", method, "errors.csv")
         if not os.path.exists(path):
             continue
         rows = read_errors(path)
         if first:
-            ax.plot([float(r["ref_x"]) for r in rows], [float(r["ref_y"]) for r in rows], "k--",
-                    lw=1, label="ground truth")
+            xs_gt, ys_gt = [float(r["ref_x"]) for r in rows], [float(r["ref_y"]) for r in rows]
+            ax.plot(xs_gt, ys_gt, "k--", lw=1, label="ground truth", zorder=5)
             first = False
         ape = math.sqrt(sum(float(r["ape_m"]) ** 2 for r in rows) / len(rows))
         ax.plot([float(r["est_x"]) for r in rows], [float(r["est_y"]) for r in rows], color=colour,
-                lw=0.9, alpha=0.85, label=f"{name} (APE {ape:.2f} m)")
+                lw=lw, alpha=alpha, label=f"{name} (APE {ape:.2f} m)", zorder=4)
+    if xs_gt:  # the vineyard, not where a lost estimate wandered off to
+        ax.set_xlim(min(xs_gt) - 4, max(xs_gt) + 4)
+        ax.set_ylim(min(ys_gt) - 4, max(ys_gt) + 4)
     ax.set_aspect("equal")
     ax.set_xlabel("x east [m]")
     ax.set_ylabel("y north [m]")
@@ -103,8 +107,8 @@ def trajectories(out, ds, dest):
 
 
 def errors_along(out, ds, dest):
-    fig, ax = plt.subplots(figsize=(9, 3.4), dpi=90)
-    for method, name, colour in METHODS:
+    fig, ax = plt.subplots(figsize=(9, 3.4), dpi=72)
+    for method, name, colour, _, _ in METHODS:
         path = os.path.join(out, ds, "runs", method, "errors.csv")
         if not os.path.exists(path):
             continue
@@ -146,7 +150,7 @@ def heatmaps(grid_csv, dest):
         return False
     hs = sorted({float(c["lambda_h"]) for c in cells})
     ms = sorted({float(c["lambda_m"]) for c in cells})
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4.2), dpi=90)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.2), dpi=72)
     for ax, key, title in zip(axes, ("ape_raw_m_mean", "rpe_1f_m_mean"), ("APE raw RMSE [m]", "RPE (1 frame) RMSE [m]")):
         z = [[math.nan] * len(ms) for _ in hs]
         for c in cells:

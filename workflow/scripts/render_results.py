@@ -9,6 +9,8 @@ import csv
 import json
 import os
 
+import yaml
+
 # Published, paper 2 (README of the Riseholme data): translation RMSE, mean ± std over the
 # GPS seeds 11/22/33, evo_ape tum raw and -a; "row correct" fraction.
 PUBLISHED = {
@@ -115,12 +117,57 @@ def grid_table(grid_csv):
     return "\n".join(lines), best
 
 
+def summary_lines(aggs, sim_groups):
+    """A few sentences computed from the numbers, so they stay true when the numbers change."""
+    by = {(a["group"], a["method"]): a for a in aggs}
+
+    def v(group, method, key="ape_raw_m"):
+        a = by.get((group, method))
+        return a[key]["mean"] if a and a[key]["mean"] is not None else None
+
+    lines = []
+    ours, gps, amcl = v("real", "spf"), v("real", "gps"), v("real", "amcl")
+    if ours is not None and gps is not None:
+        lines.append(f"Real traverse: our filter {ours:.2f} m APE raw (published, with camera: 1.07 m), "
+                     f"{100 * (1 - ours / gps):.0f} % below the GPS alone ({gps:.2f} m; published 3.04 m "
+                     f"with altitude error); corridor correct {v('real', 'spf', 'corridor_correct'):.2f} "
+                     f"against {v('real', 'gps', 'corridor_correct'):.2f} for the GPS.")
+    if amcl is not None and ours is not None:
+        if amcl > 3 * ours:
+            lines.append(f"AMCL fails on the real traverse ({amcl:.2f} m; published ROS AMCL 1.37 m): "
+                         "GPS-initialised a few metres off, no global recovery, and a trunk lattice that a "
+                         "low 2D LiDAR sees as sparse clusters — see docs/evaluation.md.")
+        else:
+            lines.append(f"AMCL on the real traverse: {amcl:.2f} m (published ROS AMCL 1.37 m).")
+    abl = [(v("real", m), m) for (g, m) in by if g == "real" and m.startswith("abl-") and v("real", m) is not None]
+    if abl and ours is not None:
+        best, bm = min(abl)
+        worst, wm = max(abl)
+        short = lambda m: NAMES.get(m, m).replace("ablation: ", "")
+        lines.append(f"Ablations (real): the largest loss is {short(wm)} ({worst:.2f} m); "
+                     + (f"{short(bm)} is *better* than the full configuration ({best:.2f} m vs "
+                        f"{ours:.2f} m)." if best < ours else f"none beats the full configuration."))
+    for g in sim_groups:
+        o, am, gp = v(g, "spf"), v(g, "amcl"), v(g, "gps")
+        if o is None:
+            continue
+        text = f"{g} (camera semantics): our filter {o:.2f} m"
+        if gp is not None:
+            text += f", GPS alone {gp:.2f} m"
+        if am is not None:
+            text += f", AMCL {am:.2f} m" + (" — better than our filter here (its grid is mapped from the "
+                                             "other direction in the same, static simulated world)" if am < o else "")
+        lines.append(text + ".")
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", required=True)
     ap.add_argument("--summary", required=True)
     ap.add_argument("--grid-csv", required=True)
     ap.add_argument("--plots", required=True)
+    ap.add_argument("--real-config", default="cfg/riseholme.yaml", help="for its lambda values in the text")
     ap.add_argument("--wall-time", default="", help="duration of the run that produced this, for the text")
     ap.add_argument("-o", "--output", required=True)
     a = ap.parse_args()
@@ -136,6 +183,9 @@ def main():
     plots = sorted(os.listdir(a.plots))
     rel_plots = os.path.basename(a.plots.rstrip("/"))
     grid_md, best = grid_table(a.grid_csv)
+    with open(a.real_config) as f:
+        lik = (yaml.safe_load(f) or {}).get("likelihood") or {}
+    lam = (lik.get("lambda_h", "4 (default)"), lik.get("lambda_m", "4 (default)"))
     first = real[0] if real else None
     P = []
     w = P.append
@@ -154,7 +204,7 @@ def main():
       "default); the published *row correct* fraction (nearest row line; flawed, see "
       "`docs/evaluation.md`) and our *corridor correct* fraction, wrong-corridor episodes and the "
       "cross-track error to the corridor's centre line (RMSE, in-row poses). Mean ± std over the "
-      "seeds (population std, divisor n). *run* is the wall time of one localisation.\n")
+      "seeds (population std, divisor n). *run* is the wall time of one localisation on the shared 2-core machine while the other jobs run (indicative only).\n")
 
     w("## What differs from the published setting\n")
     w("- **No camera on the real data.** The published filter used RGB-D instance masks; the public "
@@ -182,6 +232,10 @@ def main():
       "the poses of one run with i.i.d. GPS, not RMSE over seeds: an order of magnitude, not a "
       "like-for-like comparison.\n")
 
+    w("## Summary\n")
+    for line in summary_lines(aggs, sim_groups):
+        w(f"- {line}")
+    w("")
     w(f"## Real traverse (Riseholme `rh_run1`, LiDAR-only semantics, GPS gm seeds {', '.join(map(str, real_seeds))})\n")
     w(table(aggs, "real", True) + "\n")
     w("Published: paper 2, the authors' filter *with camera detections*, ROS AMCL, noisy GNSS "
@@ -190,12 +244,12 @@ def main():
     w(ablation_table(aggs, "real") + "\n")
     w("### λ_h × λ_m (paper Fig. 4)\n")
     lam_ds = summary.get("lambda_datasets", [])
-    w(f"Our real-traverse configuration with λ_h, λ_m ∈ 1–5 m (σ_obs = 0.05 m; `range_error_cap` = λ_m "
+    w(f"Our real-traverse configuration with λ_h, λ_m ∈ 1–5 m (σ_obs = {lik.get('sigma_obs', 0.05)} m; `range_error_cap` = λ_m "
       f"so that a hit never costs more than a miss), on {', '.join(lam_ds)}; cells: APE raw / RPE "
       f"(1 frame) RMSE [m], mean over those runs. CSV: `out/results/lambda_grid.csv`."
       + (f" Best APE: λ_h = {float(best['lambda_h']):g}, λ_m = {float(best['lambda_m']):g} "
-         f"({float(best['ape_raw_m_mean']):.2f} m); the configuration's own λ = 0.5 m is outside the "
-         f"paper's range (see the first table)." if best else "") + "\n")
+         f"({float(best['ape_raw_m_mean']):.2f} m); the configuration itself uses λ_h = {lam[0]}, "
+         f"λ_m = {lam[1]} m (its result on all seeds: the first table)." if best else "") + "\n")
     w(grid_md + "\n")
     if "lambda_heatmap.png" in plots:
         w(f"![lambda heatmap]({rel_plots}/lambda_heatmap.png)\n")
@@ -206,10 +260,19 @@ def main():
         w(table(aggs, g, False) + "\n")
         w(ablation_table(aggs, g) + "\n")
 
+    w("On the simulated traverses the GPS noise of a seed is the same sequence in both directions "
+      "(hence identical GPS-alone numbers), and the world is the same; only one seed is run by "
+      "default (no std; `--config sim_seeds=[11,22,33]` for more).\n")
     w("## Plots\n")
-    for p in plots:
-        if p.startswith("trajectories_") or p.startswith("error_"):
-            w(f"![{p}]({rel_plots}/{p})\n")
+    w("Per plotted recording (first seed): the trajectories over the semantic map (walls and "
+      "landmarks, blue pole, green trunk), and the position error along the ground-truth path "
+      "without alignment (log scale; grey: headland).\n")
+    shown = sorted({p.split("_", 1)[1] for p in plots if p.startswith("trajectories_")},
+                   key=lambda n: (not n.startswith("real"), n))
+    for name in shown:
+        for kind in ("trajectories", "error"):
+            if f"{kind}_{name}" in plots:
+                w(f"![{kind} {name}]({rel_plots}/{kind}_{name})\n")
 
     w("## Commands\n")
     w("Regenerate everything (build, workflow on both cores, this document): `bash scripts/results.sh`. "
