@@ -23,13 +23,16 @@ likelihood:
   max_range: 5.0
   alpha_K: 60           # more GPS weight than the paper's K = 4: LiDAR-only classes are weak
   alpha_per_particle: false
-  landmark_weight: 3.0  # detected trunk/post centres against the surveyed points
+  landmark_weight: 6.0  # detected trunk/post centres against the surveyed points
 
 filter:
   particles_min: 80
   particles_max: 500
 
 motion: {}
-init: {}
-aliasing: {}
+init:
+  heading_align_travel_m: 2.0  # rows look the same both ways: fix the heading from motion early
+aliasing:
+  log_weight: -10       # corridor copies: only the (drifting) GPS tells corridors apart
+  along_log_weight: -3  # along-row copies: row ends and gaps tell them apart
 recovery: {}

@@ -15,8 +15,6 @@ PACKAGES=(
   nlohmann-json3-dev
   zlib1g-dev
   python3
-  python3-matplotlib
-  snakemake
 )
 
 missing=()

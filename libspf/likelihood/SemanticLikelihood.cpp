@@ -32,6 +32,7 @@ void TSemanticLikelihoodOptions::validate() const
 	require(std::isfinite(weight_background) && weight_background >= 0,
 			"weight_background must be >= 0");
 	require(!std::isnan(gps_sigma), "gps_sigma must be a number");
+	require(std::isfinite(gps_outlier_k) && gps_outlier_k >= 0, "gps_outlier_k must be >= 0");
 	require(std::isfinite(alpha_K) && alpha_K > 0, "alpha_K must be > 0");
 	require(alpha_min >= 0 && alpha_max <= 1 && alpha_min <= alpha_max,
 			"need 0 <= alpha_min <= alpha_max <= 1");
@@ -62,6 +63,7 @@ void TSemanticLikelihoodOptions::loadFromConfigFile(
 	MRPT_LOAD_CONFIG_VAR(use_background, bool, source, section);
 	MRPT_LOAD_CONFIG_VAR(use_gps, bool, source, section);
 	MRPT_LOAD_CONFIG_VAR(gps_sigma, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(gps_outlier_k, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(alpha_K, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(alpha_min, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(alpha_max, double, source, section);
@@ -96,6 +98,7 @@ void TSemanticLikelihoodOptions::saveToConfigFile(
 	MRPT_SAVE_CONFIG_VAR_COMMENT(use_background, "use background beams (hit/miss only)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(use_gps, "fuse the GPS fix carried by the scan");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(gps_sigma, "[m] GPS sigma per axis; <= 0: the fix's stated sigma");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(gps_outlier_k, "GPS residuals beyond this many sigmas cost no more (0: plain Gaussian)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_K, "K of alpha = 1 / (1 + N_sem / K)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_min, "lower clamp of alpha");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_max, "upper clamp of alpha");
@@ -117,7 +120,7 @@ bool operator==(const TSemanticLikelihoodOptions& a, const TSemanticLikelihoodOp
 		   a.max_range == b.max_range && a.weight_pole == b.weight_pole &&
 		   a.weight_trunk == b.weight_trunk && a.weight_background == b.weight_background &&
 		   a.use_background == b.use_background && a.use_gps == b.use_gps &&
-		   a.gps_sigma == b.gps_sigma && a.alpha_K == b.alpha_K && a.alpha_min == b.alpha_min &&
+		   a.gps_sigma == b.gps_sigma && a.gps_outlier_k == b.gps_outlier_k && a.alpha_K == b.alpha_K && a.alpha_min == b.alpha_min &&
 		   a.alpha_max == b.alpha_max && a.adaptive_alpha == b.adaptive_alpha && a.alpha_per_particle == b.alpha_per_particle && a.range_error_cap == b.range_error_cap && a.landmark_weight == b.landmark_weight &&
 		   a.landmark_sigma == b.landmark_sigma && a.landmark_gate == b.landmark_gate &&
 		   a.landmark_match_class == b.landmark_match_class &&
@@ -289,7 +292,9 @@ double semanticLogLikelihood(
 	{
 		cache.updateGps(obs.gps, origin);
 		const double ex = x - cache.gpsX, ey = y - cache.gpsY;
-		b.logPGps = -(ex * ex + ey * ey) / (2.0 * gpsSigma * gpsSigma);
+		const double z2 = (ex * ex + ey * ey) / (gpsSigma * gpsSigma);
+		const double k2 = opt.gps_outlier_k * opt.gps_outlier_k;
+		b.logPGps = -0.5 * (opt.gps_outlier_k > 0 && z2 > k2 ? k2 : z2);
 		b.alpha = opt.adaptive_alpha
 					  ? std::clamp(1.0 / (1.0 + b.nSem / opt.alpha_K), opt.alpha_min, opt.alpha_max)
 					  : opt.static_alpha;

@@ -42,6 +42,10 @@ struct TSemanticLikelihoodOptions : public mrpt::config::CLoadableOptions
 
 	bool use_gps = true;  //!< add the GPS term when the scan carries a fix
 	double gps_sigma = 0;  //!< [m] per axis; <= 0: the fix's own stated sigma
+	/** If > 0, a fix farther than this many sigmas from the particle costs no more than at
+	 * that distance: GPS outliers (multipath, heavy tails) then cannot drag the particle set
+	 * towards them. 0: plain Gaussian, the paper. */
+	double gps_outlier_k = 0;
 	double alpha_K = 4;	 //!< K of eq. (7)
 	double alpha_min = 0.05, alpha_max = 0.95;	//!< clamp of alpha
 	bool adaptive_alpha = true;	 //!< alpha from N_sem per particle (eq. 7), else static_alpha

@@ -18,7 +18,6 @@
 #include <set>
 
 #include "libspf/core/Error.h"
-#include "libspf/core/YamlBase.h"
 #include "libspf/core/YamlOptions.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
 #include "libspf/eval/VineyardLayout.h"
@@ -54,8 +53,20 @@ TimingStats statsOf(std::vector<double> v)
 	return s;
 }
 
-// A configuration may derive from another (`base:`, libspf/core/YamlBase.h).
-YAML::Node loadYaml(const std::string& path) { return loadYamlWithBase(path); }
+YAML::Node loadYaml(const std::string& path)
+{
+	if (!std::filesystem::is_regular_file(path)) throw Error(path + ": configuration file not found");
+	try
+	{
+		YAML::Node n = YAML::LoadFile(path);
+		if (!n.IsMap()) throw Error(path + ": configuration must be a YAML mapping");
+		return n;
+	}
+	catch (const YAML::Exception& e)
+	{
+		throw Error(path + ": invalid YAML: " + e.what());
+	}
+}
 
 // The `likelihood` section overrides the map's likelihood options, through the options'
 // own ini loader, so the keys are exactly those of the [MetricMap] _likelihoodOpts section
@@ -190,7 +201,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	LocalizationRunResult result;
 	result.frontEnd = frontEnd->name();
 	RawlogFrameReader reader(setup.rawlogPath);
-	OdometryTracker odometry;
+	OdometryTracker odometry(options.odometryScale);
 	std::optional<mrpt::math::TPose2D> prior;
 	std::vector<double> tFront, tFilter, tLik, tPred;
 	double sumParticles = 0;

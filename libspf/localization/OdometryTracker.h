@@ -11,16 +11,24 @@ namespace spf
 class OdometryTracker
 {
    public:
+	/** `scale` multiplies the translation of every increment (wheel odometry calibration). */
+	explicit OdometryTracker(double scale = 1.0) : m_scale(scale) {}
+
 	/** The motion since the previous pose given (nullopt for the first one). */
 	std::optional<mrpt::poses::CPose2D> update(const mrpt::poses::CPose2D& odometry)
 	{
 		std::optional<mrpt::poses::CPose2D> inc;
-		if (m_last) inc = odometry - *m_last;  // expressed in the previous robot frame
+		if (m_last)
+		{
+			const mrpt::poses::CPose2D d = odometry - *m_last;	// in the previous robot frame
+			inc = mrpt::poses::CPose2D(m_scale * d.x(), m_scale * d.y(), d.phi());
+		}
 		m_last = odometry;
 		return inc;
 	}
 
    private:
+	double m_scale;
 	std::optional<mrpt::poses::CPose2D> m_last;
 };
 }  // namespace spf

@@ -126,8 +126,12 @@ void SemanticLocalizer::injectCorridorShadows()
 		const uint32_t r = m_rng.drawUniform32bit();
 		const double sign = (r & 1u) ? 1.0 : -1.0;
 		mrpt::math::TPoint2D shift;
+		double logWeight = m_options.aliasingLogWeight;
 		if (m_alongShift && (r & 2u))
+		{
 			shift = {sign * m_alongShift->x, sign * m_alongShift->y};
+			logWeight = m_options.aliasingAlongLogWeight;
+		}
 		else
 		{
 			const int k = 1 + static_cast<int>((r >> 2) % static_cast<uint32_t>(m_options.aliasingMaxCorridors));
@@ -136,7 +140,7 @@ void SemanticLocalizer::injectCorridorShadows()
 		parts[dst].d.x = parts[src].d.x + shift.x;
 		parts[dst].d.y = parts[src].d.y + shift.y;
 		parts[dst].d.phi = parts[src].d.phi;
-		parts[dst].log_w = parts[src].log_w + m_options.aliasingLogWeight;
+		parts[dst].log_w = parts[src].log_w + logWeight;
 	}
 }
 

@@ -110,7 +110,8 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 		 {"a3", set(g.a3)},
 		 {"a4", set(g.a4)},
 		 {"min_std_xy", set(g.minStdXY)},
-		 {"min_std_phi_deg", setDeg(g.minStdPHI)}});
+		 {"min_std_phi_deg", setDeg(g.minStdPHI)},
+		 {"odometry_scale", set(odometryScale)}});
 
 	applySection(
 		root, "init", where,
@@ -125,7 +126,8 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 		{{"fraction", set(aliasingFraction)},
 		 {"max_corridors", set(aliasingMaxCorridors)},
 		 {"along_rows", set(aliasingAlong)},
-		 {"log_weight", set(aliasingLogWeight)}});
+		 {"log_weight", set(aliasingLogWeight)},
+		 {"along_log_weight", set(aliasingAlongLogWeight)}});
 
 	applySection(
 		root, "recovery", where,
@@ -138,6 +140,7 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 
 	if (kld.KLD_minSampleSize < 1 || kld.KLD_maxSampleSize < kld.KLD_minSampleSize)
 		throw Error(where + ": filter.particles_min must be >= 1 and <= filter.particles_max");
+	if (!(odometryScale > 0.5 && odometryScale < 2.0)) throw Error(where + ": motion.odometry_scale must be in (0.5, 2)");
 	if (initParticles < 1) throw Error(where + ": init.particles must be >= 1");
 	if (aliasingFraction < 0 || aliasingFraction > 0.5) throw Error(where + ": aliasing.fraction must be in [0, 0.5]");
 	if (aliasingMaxCorridors < 1) throw Error(where + ": aliasing.max_corridors must be >= 1");

@@ -28,6 +28,10 @@ struct TLocalizerOptions
 
 	// --- motion model ---
 	mrpt::obs::CActionRobotMovement2D::TMotionModelOptions motion;
+	/** Wheel odometry scale: the translation of every odometry increment is multiplied by
+	 * this before the motion model (slip and tyre radius make wheels over- or under-report
+	 * distance; the motion model's noise is zero-mean and cannot absorb a bias). */
+	double odometryScale = 1.0;
 
 	// --- initialisation from GPS ---
 	std::size_t initParticles = 2000;  //!< particles drawn around the first fix
@@ -50,7 +54,12 @@ struct TLocalizerOptions
 	/** Half of the copies are shifted along the rows by one landmark spacing instead (the
 	 * trunks repeat along a row as the rows repeat across). */
 	bool aliasingAlong = true;
-	double aliasingLogWeight = -3.0;  //!< log-weight of a copy relative to its source
+	double aliasingLogWeight = -3.0;  //!< log-weight of a corridor copy relative to its source
+	/** log-weight of an along-row copy relative to its source. Along the rows the landmarks
+	 * themselves (row ends, gaps, posts) can tell the copies apart; across the rows only the
+	 * GPS can, and its slowly drifting bias would pull the whole set into a neighbour
+	 * corridor if corridor copies were as cheap. */
+	double aliasingAlongLogWeight = -3.0;
 	// --- recovery: re-seed around the GPS when the estimate and the fixes disagree ---
 	bool recoveryEnabled = true;
 	double recoveryWindowS = 8.0;  //!< mean of the normalised squared GPS residual over this window

@@ -50,7 +50,7 @@ void writeOptions(mrpt::serialization::CArchive& out, const TSemanticLikelihoodO
 		<< o.weight_trunk << o.weight_background << o.use_background << o.use_gps << o.gps_sigma
 		<< o.alpha_K << o.alpha_min << o.alpha_max << o.adaptive_alpha << o.static_alpha
 		<< o.alpha_per_particle << o.range_error_cap << o.landmark_weight << o.landmark_sigma << o.landmark_gate
-		<< o.landmark_match_class;
+		<< o.landmark_match_class << o.gps_outlier_k;
 }
 
 void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& o, uint8_t version)
@@ -60,7 +60,11 @@ void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& 
 		o.alpha_K >> o.alpha_min >> o.alpha_max >> o.adaptive_alpha >> o.static_alpha;
 	if (version >= 1)  // v0: the paper's behaviour
 		in >> o.alpha_per_particle >> o.range_error_cap >> o.landmark_weight >> o.landmark_sigma >> o.landmark_gate;
+<<<<<<< HEAD
 	if (version >= 2) in >> o.landmark_match_class;  // v1: class-blind landmark matching
+=======
+	if (version >= 3) in >> o.gps_outlier_k;  // v2: plain Gaussian GPS term
+>>>>>>> 395a257 (Localiser: separate log-weights for corridor and along-row copies, GPS outlier cap, odometry scale)
 	o.validate();
 }
 
@@ -182,7 +186,7 @@ std::string CSemanticWallMap::asString() const
 
 // ---------------------------------------------------------------- serialization
 
-uint8_t CSemanticWallMap::serializeGetVersion() const { return 2; }
+uint8_t CSemanticWallMap::serializeGetVersion() const { return 3; }
 
 void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
 {
@@ -216,6 +220,7 @@ void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t 
 		case 0:
 		case 1:
 		case 2:
+		case 3:
 		{
 			MapGeometry g;
 			in >> genericMapParams;

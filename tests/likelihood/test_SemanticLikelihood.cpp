@@ -248,6 +248,18 @@ TEST_CASE("Likelihood: GPS options", "[likelihood]")
 	CHECK(eval(s, o, CPose2D(0, 0, 0), &b) == Approx(0.0).margin(1e-9));
 	CHECK_FALSE(b.gpsUsed);
 
+	// Outlier cap: the fix is 5 sigma away (z^2 = 25 with gps_sigma 1); capped at k = 3 it
+	// costs -9/2 instead of -25/2, and a fix inside the cap is untouched.
+	o = {};
+	o.gps_sigma = 1.0;
+	o.gps_outlier_k = 3.0;
+	eval(s, o, CPose2D(0, 0, 0), &b);
+	CHECK(b.logPGps == Approx(-4.5).epsilon(1e-12));
+	eval(s, o, CPose2D(2.0, 3.0, 0), &b);	 // 1.414 sigma from the fix
+	CHECK(b.logPGps == Approx(-1.0).epsilon(1e-9));
+	o.gps_outlier_k = -1;
+	CHECK_THROWS_AS(o.validate(), spf::Error);
+
 	s.gpsSigma = 0;	 // a fix without a usable sigma and no override: no GPS term
 	eval(s, {}, CPose2D(0, 0, 0), &b);
 	CHECK_FALSE(b.gpsUsed);
@@ -292,6 +304,7 @@ TEST_CASE("Likelihood options: ini round trip and validation", "[likelihood]")
 	o.alpha_max = 0.9;
 	o.adaptive_alpha = false;
 	o.static_alpha = 0.4;
+	o.gps_outlier_k = 3.5;
 	mrpt::config::CConfigFileMemory ini;
 	o.saveToConfigFile(ini, "lik");
 	// Read back through the text, as from a file (MRPT's in-memory ini does not find keys it

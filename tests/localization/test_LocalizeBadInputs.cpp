@@ -167,6 +167,7 @@ TEST_CASE("localize: bad values are errors naming the key", "[localization]")
 		{"unknown-algorithm", "filter", "algorithm", "pfMagic", "pfMagic"},
 		{"unknown-resampling", "filter", "resampling", "prMagic", "prMagic"},
 		{"motion-not-a-number", "motion", "a1", "x", "a1"},
+		{"odometry-scale-zero", "motion", "odometry_scale", "0", "motion.odometry_scale"},
 		{"init-particles-zero", "init", "particles", "0", "init.particles"},
 		{"aliasing-fraction", "aliasing", "fraction", "0.9", "aliasing.fraction"},
 		{"recovery-fraction", "recovery", "fraction", "2", "recovery.fraction"},

@@ -58,8 +58,30 @@ spf::TSemanticLikelihoodOptions sampleOptions()
 	o.gps_sigma = 1.25;
 	o.adaptive_alpha = false;
 	o.static_alpha = 0.35;
+	o.gps_outlier_k = 3.5;
 	return o;
 }
+
+/** The map as MRPT serializes it (object header, version, data, end flag). */
+std::vector<unsigned char> serializedBytes(const CSemanticWallMap& map)
+{
+	mrpt::io::CMemoryStream buf;
+	auto out = mrpt::serialization::archiveFrom(buf);
+	out << map;
+	const auto* p = static_cast<const unsigned char*>(buf.getRawBufferData());
+	return {p, p + buf.getTotalBytesCount()};
+}
+
+mrpt::serialization::CSerializable::Ptr deserialize(std::vector<unsigned char> bytes)
+{
+	mrpt::io::CMemoryStream buf;
+	buf.assignMemoryNotOwn(bytes.data(), bytes.size());
+	auto in = mrpt::serialization::archiveFrom(buf);
+	return in.ReadObject();
+}
+
+/** Where the version byte sits: after the length byte and the class name. */
+constexpr std::size_t kVersionByte = 1 + sizeof("spf::CSemanticWallMap") - 1;
 
 void requireSameGeometry(const MapGeometry& a, const MapGeometry& b)
 {
@@ -142,12 +164,7 @@ TEST_CASE("CSemanticWallMap: serialization round trip", "[map]")
 	CSemanticWallMap map(sampleGeometry());
 	map.likelihoodOptions = sampleOptions();
 
-	mrpt::io::CMemoryStream buf;
-	auto out = mrpt::serialization::archiveFrom(buf);
-	out << map;
-	buf.Seek(0);
-	auto in = mrpt::serialization::archiveFrom(buf);
-	const auto back = std::dynamic_pointer_cast<CSemanticWallMap>(in.ReadObject());
+	const auto back = std::dynamic_pointer_cast<CSemanticWallMap>(deserialize(serializedBytes(map)));
 	REQUIRE(back);
 	requireSameGeometry(back->geometry(), map.geometry());
 	CHECK(back->likelihoodOptions == map.likelihoodOptions);
@@ -208,18 +225,30 @@ TEST_CASE("CSemanticWallMap: bad map files are reported by path", "[map]")
 
 TEST_CASE("CSemanticWallMap: unknown serialization version", "[map]")
 {
-	mrpt::io::CMemoryStream buf;
-	auto out = mrpt::serialization::archiveFrom(buf);
-	out << CSemanticWallMap(sampleGeometry());
-	auto* bytes = static_cast<unsigned char*>(const_cast<void*>(buf.getRawBufferData()));
+	auto bytes = serializedBytes(CSemanticWallMap(sampleGeometry()));
 	const std::string name = "spf::CSemanticWallMap";
 	REQUIRE(bytes[0] == (name.size() | 0x80));
-	REQUIRE(std::string(reinterpret_cast<char*>(bytes + 1), name.size()) == name);
-	REQUIRE(bytes[1 + name.size()] == 2);  // the current version
-	bytes[1 + name.size()] = 5;
-	buf.Seek(0);
-	auto in = mrpt::serialization::archiveFrom(buf);
-	CHECK_THROWS_WITH(in.ReadObject(), Catch::Contains("unknown serialization version"));
+	REQUIRE(std::string(reinterpret_cast<const char*>(bytes.data() + 1), name.size()) == name);
+	REQUIRE(bytes[kVersionByte] == 2);	// the current version
+	bytes[kVersionByte] = 5;
+	CHECK_THROWS_WITH(deserialize(bytes), Catch::Contains("unknown serialization version"));
+}
+
+TEST_CASE("CSemanticWallMap: a version-1 stream (no gps_outlier_k) still loads", "[map]")
+{
+	// Version 2 appended gps_outlier_k (a double, 8 bytes) to the options, the last data
+	// before MRPT's end-of-object byte: a v1 stream is the v2 one without them, version 1.
+	CSemanticWallMap map(sampleGeometry());
+	map.likelihoodOptions = sampleOptions();
+	auto v1 = serializedBytes(map);
+	REQUIRE(v1[kVersionByte] == 2);
+	v1[kVersionByte] = 1;
+	v1.erase(v1.end() - 1 - 8, v1.end() - 1);  // keep the end-of-object byte
+	const auto back = std::dynamic_pointer_cast<CSemanticWallMap>(deserialize(v1));
+	REQUIRE(back);
+	requireSameGeometry(back->geometry(), map.geometry());
+	CHECK(back->likelihoodOptions.gps_outlier_k == 0.0);	 // v1: the plain Gaussian it had
+	CHECK(back->likelihoodOptions.static_alpha == map.likelihoodOptions.static_alpha);
 }
 
 TEST_CASE("CSemanticWallMap: created from an ini [MetricMap] section with map_file", "[map]")

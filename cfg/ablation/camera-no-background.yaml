@@ -1,4 +1,0 @@
-# Ablation of the camera configuration: no background beams.
-base: ../camera.yaml
-likelihood:
-  use_background: false
