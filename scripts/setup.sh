@@ -15,6 +15,8 @@ PACKAGES=(
   nlohmann-json3-dev
   zlib1g-dev
   python3
+  python3-matplotlib
+  snakemake
 )
 
 missing=()

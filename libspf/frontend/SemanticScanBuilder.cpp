@@ -28,6 +28,11 @@ void TSemanticScanBuilderOptions::loadFromConfigFile(const mrpt::config::CConfig
 	maxBackgroundBeams = unsigned(cap);
 	const std::string u = c.read_string(s, "unknownClass", "");
 	if (!u.empty()) unknownClass = parseUnknownClassPolicy(u);
+	const std::string k = c.read_string(s, "classes", "");
+	if (k == "all") onlyClass.reset();
+	else if (k == "pole") onlyClass = LandmarkClass::Pole;
+	else if (k == "trunk") onlyClass = LandmarkClass::Trunk;
+	else if (!k.empty()) throw Error("[" + s + "] classes must be all, pole or trunk (got '" + k + "')");
 	validate();
 }
 
@@ -36,7 +41,7 @@ void TSemanticScanBuilderOptions::dumpToTextStream(std::ostream& o) const
 	o << "maxRange=" << maxRange << " minRange=" << minRange << " semanticRadius=" << semanticRadius
 	  << " maxBackgroundBeams=" << maxBackgroundBeams << " unknownClass="
 	  << (unknownClass == UnknownClassPolicy::Drop ? "drop" : unknownClass == UnknownClassPolicy::Trunk ? "trunk" : "pole")
-	  << "\n";
+	  << " classes=" << (!onlyClass ? "all" : *onlyClass == LandmarkClass::Pole ? "pole" : "trunk") << "\n";
 }
 
 void TSemanticScanBuilderOptions::validate() const
@@ -44,6 +49,26 @@ void TSemanticScanBuilderOptions::validate() const
 	if (!(maxRange > 0) || !(minRange >= 0) || !(minRange < maxRange))
 		throw Error("semantic scan builder: need 0 <= minRange < maxRange");
 	if (!(semanticRadius > 0)) throw Error("semantic scan builder: semanticRadius must be > 0");
+	if (onlyClass == LandmarkClass::Background) throw Error("semantic scan builder: classes must be all, pole or trunk");
+}
+
+namespace
+{
+std::optional<LandmarkClass> resolvedClass(const BevLandmark& l, UnknownClassPolicy unknown)
+{
+	if (l.cls) return l.cls;
+	if (unknown == UnknownClassPolicy::Trunk) return LandmarkClass::Trunk;
+	if (unknown == UnknownClassPolicy::Pole) return LandmarkClass::Pole;
+	return std::nullopt;
+}
+}  // namespace
+
+std::vector<BevLandmark> SemanticScanBuilder::selectClasses(std::vector<BevLandmark> landmarks) const
+{
+	if (!m_opts.onlyClass) return landmarks;
+	const auto other = [&](const BevLandmark& l) { return resolvedClass(l, m_opts.unknownClass) != m_opts.onlyClass; };
+	landmarks.erase(std::remove_if(landmarks.begin(), landmarks.end(), other), landmarks.end());
+	return landmarks;
 }
 
 SemanticScanBuilder::SemanticScanBuilder(TSemanticScanBuilderOptions opts) : m_opts(std::move(opts))
@@ -67,10 +92,8 @@ SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::v
 	for (const auto& l : landmarks)
 	{
 		if (!std::isfinite(l.x) || !std::isfinite(l.y)) throw Error("semantic scan builder: landmark with non-finite position");
-		std::optional<LandmarkClass> c = l.cls;
-		if (!c && m_opts.unknownClass == UnknownClassPolicy::Trunk) c = LandmarkClass::Trunk;
-		if (!c && m_opts.unknownClass == UnknownClassPolicy::Pole) c = LandmarkClass::Pole;
-		if (!c || *c == LandmarkClass::Background) continue;
+		const std::optional<LandmarkClass> c = resolvedClass(l, m_opts.unknownClass);
+		if (!c || *c == LandmarkClass::Background || (m_opts.onlyClass && *c != *m_opts.onlyClass)) continue;
 		lms.push_back({l.x, l.y, *c});
 	}
 

@@ -6,6 +6,7 @@
 
 #include <mrpt/config/CLoadableOptions.h>
 
+#include <optional>
 #include <vector>
 
 #include "libspf/frontend/FrontendTypes.h"
@@ -29,6 +30,10 @@ struct TSemanticScanBuilderOptions : public mrpt::config::CLoadableOptions
 	/** At most this many background beams, evenly spaced over the scan; 0 = keep all. */
 	unsigned maxBackgroundBeams = 120;
 	UnknownClassPolicy unknownClass = UnknownClassPolicy::Drop;
+	/** Ablation of one class (ini/YAML key `classes`: all | pole | trunk): only landmarks of
+	 * this class (after the unknown-class policy) are kept, as if the detector knew no other;
+	 * the beams on the others stay background. Empty = all. */
+	std::optional<LandmarkClass> onlyClass;
 
 	void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
 		const std::string& section) override;
@@ -46,6 +51,10 @@ class SemanticScanBuilder
 	 * robot frame through scan.sensorPose before the distance test; the output bearings stay in
 	 * the sensor frame. */
 	SemanticScanData build(const PlanarScan& scan, const std::vector<BevLandmark>& landmarksInRobotFrame) const;
+
+	/** The landmarks `onlyClass` keeps (all of them without it): what the front-ends pass on to
+	 * build() and to the point-landmark term. */
+	std::vector<BevLandmark> selectClasses(std::vector<BevLandmark> landmarks) const;
 
    private:
 	TSemanticScanBuilderOptions m_opts;

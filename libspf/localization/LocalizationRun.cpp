@@ -18,6 +18,7 @@
 #include <set>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlBase.h"
 #include "libspf/core/YamlOptions.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
 #include "libspf/eval/VineyardLayout.h"
@@ -53,20 +54,8 @@ TimingStats statsOf(std::vector<double> v)
 	return s;
 }
 
-YAML::Node loadYaml(const std::string& path)
-{
-	if (!std::filesystem::is_regular_file(path)) throw Error(path + ": configuration file not found");
-	try
-	{
-		YAML::Node n = YAML::LoadFile(path);
-		if (!n.IsMap()) throw Error(path + ": configuration must be a YAML mapping");
-		return n;
-	}
-	catch (const YAML::Exception& e)
-	{
-		throw Error(path + ": invalid YAML: " + e.what());
-	}
-}
+// A configuration may derive from another (`base:`, libspf/core/YamlBase.h).
+YAML::Node loadYaml(const std::string& path) { return loadYamlWithBase(path); }
 
 // The `likelihood` section overrides the map's likelihood options, through the options'
 // own ini loader, so the keys are exactly those of the [MetricMap] _likelihoodOpts section

@@ -103,6 +103,7 @@ class LidarFrontEnd : public ISemanticFrontEnd
 		// Before the filter has an estimate the classes cannot come from the map; the
 		// builder's unknown-class policy decides then.
 		if (m_classifier && posePrior) m_classifier->classify(landmarks, mrpt::poses::CPose2D(*posePrior));
+		landmarks = m_builder.selectClasses(std::move(landmarks));
 		return makeObservation(m_builder.build(scan, landmarks), landmarks);
 	}
 
@@ -146,7 +147,7 @@ class CameraFrontEnd : public ISemanticFrontEnd
 		if (!frame.scan) return CObservationSemanticScan::Create();
 
 		std::vector<frontend::BevLandmark> current;
-		if (m_landmarksTime && t - *m_landmarksTime <= m_holdS) current = carriedForward(frame);
+		if (m_landmarksTime && t - *m_landmarksTime <= m_holdS) current = m_builder.selectClasses(carriedForward(frame));
 		return makeObservation(m_builder.build(frontend::toPlanarScan(*frame.scan), current), current);
 	}
 

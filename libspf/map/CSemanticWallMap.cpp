@@ -60,11 +60,8 @@ void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& 
 		o.alpha_K >> o.alpha_min >> o.alpha_max >> o.adaptive_alpha >> o.static_alpha;
 	if (version >= 1)  // v0: the paper's behaviour
 		in >> o.alpha_per_particle >> o.range_error_cap >> o.landmark_weight >> o.landmark_sigma >> o.landmark_gate;
-<<<<<<< HEAD
 	if (version >= 2) in >> o.landmark_match_class;  // v1: class-blind landmark matching
-=======
 	if (version >= 3) in >> o.gps_outlier_k;  // v2: plain Gaussian GPS term
->>>>>>> 395a257 (Localiser: separate log-weights for corridor and along-row copies, GPS outlier cap, odometry scale)
 	o.validate();
 }
 

@@ -142,3 +142,48 @@ TEST_CASE("Scan builder rejects bad input", "[frontend]")
 	cfg.write("s", "maxBackgroundBeams", -1);
 	CHECK_THROWS_AS(o.loadFromConfigFile(cfg, "s"), spf::Error);
 }
+
+TEST_CASE("classes keeps one class: the other's beams stay background and its landmarks are dropped", "[frontend]")
+{
+	TSemanticScanBuilderOptions o;
+	o.maxBackgroundBeams = 0;
+	o.unknownClass = UnknownClassPolicy::Trunk;
+	const std::vector<BevLandmark> lms = {
+		lm(3, 0, LandmarkClass::Pole), lm(0, -3, LandmarkClass::Trunk), lm(-3, 0, std::nullopt)};
+	const auto countClass = [](const SemanticScanData& d, LandmarkClass c) {
+		return std::count_if(d.beams.begin(), d.beams.end(), [c](const SemanticBeam& b) { return b.cls == c; });
+	};
+	const auto all = SemanticScanBuilder(o).build(ringScan(), lms);
+	REQUIRE(countClass(all, LandmarkClass::Pole) > 10);
+	REQUIRE(countClass(all, LandmarkClass::Trunk) > 20);  // the real trunk and the unknown one
+
+	o.onlyClass = LandmarkClass::Pole;
+	const SemanticScanBuilder poles(o);
+	const auto p = poles.build(ringScan(), lms);
+	CHECK(p.beams.size() == all.beams.size());
+	CHECK(countClass(p, LandmarkClass::Trunk) == 0);
+	CHECK(countClass(p, LandmarkClass::Pole) == countClass(all, LandmarkClass::Pole));
+	const auto keptP = poles.selectClasses(lms);
+	REQUIRE(keptP.size() == 1);
+	CHECK(keptP[0].cls == LandmarkClass::Pole);
+
+	o.onlyClass = LandmarkClass::Trunk;
+	const SemanticScanBuilder trunks(o);
+	CHECK(countClass(trunks.build(ringScan(), lms), LandmarkClass::Pole) == 0);
+	CHECK(trunks.selectClasses(lms).size() == 2);  // the unknown one is a trunk by the policy
+	o.unknownClass = UnknownClassPolicy::Drop;
+	CHECK(SemanticScanBuilder(o).selectClasses(lms).size() == 1);
+	o.onlyClass.reset();
+	CHECK(SemanticScanBuilder(o).selectClasses(lms).size() == 3);  // all: unchanged
+
+	mrpt::config::CConfigFileMemory cfg;
+	TSemanticScanBuilderOptions loaded;
+	cfg.write("s", "classes", "trunk");
+	loaded.loadFromConfigFile(cfg, "s");
+	CHECK(loaded.onlyClass == LandmarkClass::Trunk);
+	cfg.write("s", "classes", "all");
+	loaded.loadFromConfigFile(cfg, "s");
+	CHECK(!loaded.onlyClass);
+	cfg.write("s", "classes", "background");
+	CHECK_THROWS_AS(loaded.loadFromConfigFile(cfg, "s"), spf::Error);
+}

@@ -229,26 +229,33 @@ TEST_CASE("CSemanticWallMap: unknown serialization version", "[map]")
 	const std::string name = "spf::CSemanticWallMap";
 	REQUIRE(bytes[0] == (name.size() | 0x80));
 	REQUIRE(std::string(reinterpret_cast<const char*>(bytes.data() + 1), name.size()) == name);
-	REQUIRE(bytes[kVersionByte] == 2);	// the current version
+	REQUIRE(bytes[kVersionByte] == 3);	// the current version
 	bytes[kVersionByte] = 5;
 	CHECK_THROWS_WITH(deserialize(bytes), Catch::Contains("unknown serialization version"));
 }
 
-TEST_CASE("CSemanticWallMap: a version-1 stream (no gps_outlier_k) still loads", "[map]")
+TEST_CASE("CSemanticWallMap: version-1 and version-2 streams still load", "[map]")
 {
-	// Version 2 appended gps_outlier_k (a double, 8 bytes) to the options, the last data
-	// before MRPT's end-of-object byte: a v1 stream is the v2 one without them, version 1.
+	// Each version appended options just before MRPT's end-of-object byte: v3 gps_outlier_k
+	// (a double), v2 landmark_match_class (a bool). An older stream is the current one
+	// without them, with its version byte.
 	CSemanticWallMap map(sampleGeometry());
 	map.likelihoodOptions = sampleOptions();
-	auto v1 = serializedBytes(map);
-	REQUIRE(v1[kVersionByte] == 2);
-	v1[kVersionByte] = 1;
-	v1.erase(v1.end() - 1 - 8, v1.end() - 1);  // keep the end-of-object byte
-	const auto back = std::dynamic_pointer_cast<CSemanticWallMap>(deserialize(v1));
-	REQUIRE(back);
-	requireSameGeometry(back->geometry(), map.geometry());
-	CHECK(back->likelihoodOptions.gps_outlier_k == 0.0);	 // v1: the plain Gaussian it had
-	CHECK(back->likelihoodOptions.static_alpha == map.likelihoodOptions.static_alpha);
+	map.likelihoodOptions.landmark_match_class = true;
+	for (const auto& [version, dropped] : {std::pair<int, std::size_t>{2, 8}, {1, 9}})
+	{
+		INFO("version " << version);
+		auto old = serializedBytes(map);
+		REQUIRE(old[kVersionByte] == 3);
+		old[kVersionByte] = static_cast<unsigned char>(version);
+		old.erase(old.end() - 1 - dropped, old.end() - 1);	// keep the end-of-object byte
+		const auto back = std::dynamic_pointer_cast<CSemanticWallMap>(deserialize(old));
+		REQUIRE(back);
+		requireSameGeometry(back->geometry(), map.geometry());
+		CHECK(back->likelihoodOptions.gps_outlier_k == 0.0);  // the plain Gaussian it had
+		CHECK(back->likelihoodOptions.landmark_match_class == (version >= 2));
+		CHECK(back->likelihoodOptions.static_alpha == map.likelihoodOptions.static_alpha);
+	}
 }
 
 TEST_CASE("CSemanticWallMap: created from an ini [MetricMap] section with map_file", "[map]")

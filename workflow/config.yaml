@@ -1,0 +1,25 @@
+# Configuration of the results workflow (workflow/Snakefile). Paths are relative to the
+# repository root (the workflow's working directory), so the same files work on a laptop and
+# on a cluster with a shared file system. Override any key on the command line, e.g.
+#   snakemake -s workflow/Snakefile --cores 2 --config real_dataset=/data/rh_run1
+spf: build/apps/spf            # the spf executable (scripts/build.sh)
+out: out/results               # everything the workflow writes
+
+# The real Riseholme traverse: imported once per GPS-noise seed (paper 2's gm model).
+real_dataset: ../shared/data/riseholme/rh_run1
+real_map: maps/riseholme/riseholme.spfmap
+real_config: cfg/riseholme.yaml          # our filter, LiDAR-only semantics
+real_seeds: [11, 22, 33]                 # GPS noise seeds = filter seeds
+real_ablations: [no-gps, poles-only, trunks-only, no-background, static-alpha, walls-only, points-only]
+
+# The lambda_h x lambda_m grid (paper Fig. 4) on the real traverse, derived from real_config.
+# range_error_cap follows lambda_m (a hit never costs more than a miss), as in real_config.
+lambda_values: [1, 2, 3, 4, 5]
+lambda_seeds: [11]
+
+# Simulated paper-like traverses with camera semantics, both directions; the same seed gives
+# both the same world and survey, so each direction's AMCL grid is mapped from the other.
+sim_scenarios: [paper, paper-reverse]
+sim_seeds: [11]
+sim_config: cfg/camera.yaml
+sim_ablations: [no-gps, poles-only, trunks-only, no-background, static-alpha, walls-and-points, points-only]
