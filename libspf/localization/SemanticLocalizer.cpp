@@ -61,7 +61,8 @@ SemanticLocalizer::SemanticLocalizer(
 	m_pdf->options.KLD_params = m_options.kld;
 	m_pf.setVerbosityLevel(mrpt::system::LVL_ERROR);
 
-	if (m_options.aliasingFraction > 0)
+	// The row spacing serves the corridor shadows and the recovery's corridor copies.
+	if (m_options.aliasingFraction > 0 || m_options.recoveryCorridorShare > 0)
 	{
 		try
 		{
@@ -98,31 +99,53 @@ SemanticLocalizer::SemanticLocalizer(
 	}
 }
 
+std::vector<std::size_t> SemanticLocalizer::leastLikely(std::size_t n) const
+{
+	const auto& parts = m_pdf->m_particles;
+	std::vector<std::size_t> order(parts.size());
+	std::iota(order.begin(), order.end(), 0);
+	n = std::min(n, parts.size());
+	std::partial_sort(order.begin(), order.begin() + n, order.end(),
+		[&](std::size_t a, std::size_t b) { return parts[a].log_w < parts[b].log_w; });
+	order.resize(n);
+	std::sort(order.begin(), order.end());
+	return order;
+}
+
+std::vector<double> SemanticLocalizer::weightCdf() const
+{
+	const auto& parts = m_pdf->m_particles;
+	double maxLogW = -std::numeric_limits<double>::infinity();
+	for (const auto& p : parts) maxLogW = std::max(maxLogW, p.log_w);
+	std::vector<double> cdf(parts.size());
+	double acc = 0;
+	for (std::size_t i = 0; i < parts.size(); ++i) cdf[i] = (acc += std::exp(parts[i].log_w - maxLogW));
+	return cdf;
+}
+
+std::size_t SemanticLocalizer::drawByWeightExcept(
+	const std::vector<double>& cdf, const std::vector<std::size_t>& excluded)
+{
+	// `excluded` (sorted) never holds every particle: callers replace at most half of them.
+	std::size_t src;
+	do
+		src = static_cast<std::size_t>(
+			std::upper_bound(cdf.begin(), cdf.end(), m_rng.drawUniform(0.0, cdf.back())) - cdf.begin());
+	while (src >= cdf.size() || std::binary_search(excluded.begin(), excluded.end(), src));
+	return src;
+}
+
 void SemanticLocalizer::injectCorridorShadows()
 {
 	if (!m_corridorShift || m_options.aliasingFraction <= 0) return;
 	auto& parts = m_pdf->m_particles;
 	const std::size_t n = static_cast<std::size_t>(std::floor(m_options.aliasingFraction * parts.size()));
 	if (n == 0) return;
-	std::vector<std::size_t> order(parts.size());
-	std::iota(order.begin(), order.end(), 0);
-	std::partial_sort(order.begin(), order.begin() + n, order.end(),
-		[&](std::size_t a, std::size_t b) { return parts[a].log_w < parts[b].log_w; });
-	// Sources drawn by weight among the particles that stay.
-	double maxLogW = -std::numeric_limits<double>::infinity();
-	for (const auto& p : parts) maxLogW = std::max(maxLogW, p.log_w);
-	std::vector<double> cdf(parts.size());
-	double acc = 0;
-	for (std::size_t i = 0; i < parts.size(); ++i) cdf[i] = (acc += std::exp(parts[i].log_w - maxLogW));
-	std::vector<std::size_t> replaced(order.begin(), order.begin() + n);
-	std::sort(replaced.begin(), replaced.end());
+	const std::vector<std::size_t> replaced = leastLikely(n);
+	const std::vector<double> cdf = weightCdf();  // sources drawn by weight among those that stay
 	for (const std::size_t dst : replaced)
 	{
-		std::size_t src;
-		do
-			src = static_cast<std::size_t>(
-				std::upper_bound(cdf.begin(), cdf.end(), m_rng.drawUniform(0.0, acc)) - cdf.begin());
-		while (src >= parts.size() || std::binary_search(replaced.begin(), replaced.end(), src));
+		const std::size_t src = drawByWeightExcept(cdf, replaced);
 		const uint32_t r = m_rng.drawUniform32bit();
 		const double sign = (r & 1u) ? 1.0 : -1.0;
 		mrpt::math::TPoint2D shift;
@@ -170,34 +193,74 @@ std::size_t SemanticLocalizer::maybeReseed(
 	if (!m_options.recoveryEnabled || m_options.recoveryFraction <= 0) return 0;
 	// Running mean of the normalised squared residual: ~2 when estimate and fixes agree
 	// (chi-square, 2 dof), much larger when the filter sits in the wrong place.
-	while (!m_residuals.empty() && m_residuals.front().first < timeS - m_options.recoveryWindowS)
+	while (!m_residuals.empty() && m_residuals.front().t < timeS - m_options.recoveryWindowS)
 		m_residuals.pop_front();
 	if (m_residuals.size() < 3) return 0;
-	const double mean = std::accumulate(m_residuals.begin(), m_residuals.end(), 0.0,
-						   [](double a, const auto& r) { return a + r.second; }) /
-		static_cast<double>(m_residuals.size());
-	if (mean < m_options.recoveryThreshold || timeS - m_lastReseedS < m_options.recoveryCooldownS) return 0;
+	double mean = 0;
+	std::vector<double> z2, dx, dy;
+	for (const auto& r : m_residuals)
+	{
+		mean += r.z2;
+		z2.push_back(r.z2);
+		dx.push_back(r.dx);
+		dy.push_back(r.dy);
+	}
+	mean /= static_cast<double>(m_residuals.size());
+	const auto median = [](std::vector<double>& v) {
+		std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+		return v[v.size() / 2];
+	};
+	// The median ignores a few outlying fixes (heavy-tailed GPS errors), which alone can
+	// lift the mean over the threshold while the set is in the right place.
+	const double statistic = m_options.recoveryMedian ? median(z2) : mean;
+	if (statistic < m_options.recoveryThreshold || timeS - m_lastReseedS < m_options.recoveryCooldownS) return 0;
 
 	auto& parts = m_pdf->m_particles;
-	const std::size_t n = static_cast<std::size_t>(std::round(m_options.recoveryFraction * parts.size()));
+	const std::size_t n = std::min(parts.size() / 2,
+		static_cast<std::size_t>(std::round(m_options.recoveryFraction * parts.size())));
 	if (n == 0) return 0;
-	// Replace the least likely particles; keep the heading of the estimate (a wrong row
-	// or a kidnap rarely flips the direction of travel along the rows).
-	std::vector<std::size_t> order(parts.size());
-	std::iota(order.begin(), order.end(), 0);
-	std::partial_sort(order.begin(), order.begin() + n, order.end(),
-		[&](std::size_t a, std::size_t b) { return parts[a].log_w < parts[b].log_w; });
+	// Replace the least likely particles.
+	const std::vector<std::size_t> replaced = leastLikely(n);
 	double meanLogW = 0;
 	for (const auto& p : parts) meanLogW += p.log_w;
 	meanLogW /= static_cast<double>(parts.size());
 
+	// A share of them: copies of the set moved by the whole number of row spacings that
+	// brings it closest to the fixes. In a wrong corridor the set fits the semantics as well
+	// there as it would in the right one, so such copies compete at equal weight and the GPS
+	// decides over the next steps; random draws around the fix rarely land as well fitted.
+	std::size_t nCopies = 0;
+	int corridors = 0;
+	if (m_corridorShift)
+	{
+		const double s2 = m_corridorShift->x * m_corridorShift->x + m_corridorShift->y * m_corridorShift->y;
+		// Median offset, per axis: robust to outliers and to the window's older fixes from
+		// before the set went astray.
+		const double offX = median(dx), offY = median(dy);
+		corridors = static_cast<int>(std::lround((offX * m_corridorShift->x + offY * m_corridorShift->y) / s2));
+		if (corridors != 0)
+			nCopies = static_cast<std::size_t>(std::round(m_options.recoveryCorridorShare * static_cast<double>(n)));
+	}
+	const std::vector<double> cdf = weightCdf();
+	for (std::size_t k = 0; k < nCopies; ++k)
+	{
+		auto& p = parts[replaced[k]];
+		const auto& src = parts[drawByWeightExcept(cdf, replaced)];
+		p.d.x = src.d.x + corridors * m_corridorShift->x;
+		p.d.y = src.d.y + corridors * m_corridorShift->y;
+		p.d.phi = src.d.phi;
+		p.log_w = src.log_w;
+	}
+
+	// The others around the fix, keeping the heading of the estimate (a wrong row or a
+	// kidnap rarely flips the direction of travel along the rows).
 	LocalizerStep est;
 	computeEstimate(est);
 	const double sigma = scan.gpsSigma > 0 ? scan.gpsSigma : m_options.gpsUereIfNoSigma;
 	const double headingSigma = mrpt::DEG2RAD(m_options.recoveryHeadingSigmaDeg);
-	for (std::size_t k = 0; k < n; ++k)
+	for (std::size_t k = nCopies; k < n; ++k)
 	{
-		auto& p = parts[order[k]];
+		auto& p = parts[replaced[k]];
 		p.d.x = fix.x + m_rng.drawGaussian1D(0, sigma);
 		p.d.y = fix.y + m_rng.drawGaussian1D(0, sigma);
 		p.d.phi = wrapPi(est.pose.phi + m_rng.drawGaussian1D(0, headingSigma));
@@ -347,7 +410,7 @@ LocalizerStep SemanticLocalizer::step(
 		const double dx = out.pose.x - fix->x, dy = out.pose.y - fix->y;
 		out.gpsResidual = std::hypot(dx, dy);
 		const double sigma = scan->gpsSigma > 0 ? scan->gpsSigma : m_options.gpsUereIfNoSigma;
-		m_residuals.emplace_back(timeS, (dx * dx + dy * dy) / (sigma * sigma));
+		m_residuals.push_back({timeS, (dx * dx + dy * dy) / (sigma * sigma), -dx, -dy});
 		out.reseeded = maybeReseed(timeS, *scan, *fix);
 		if (out.reseeded) computeEstimate(out);
 	}

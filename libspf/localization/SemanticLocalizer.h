@@ -55,6 +55,11 @@ class SemanticLocalizer
 	std::size_t maybeReseed(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPoint2D& fix);
 	void computeEstimate(LocalizerStep& out) const;
 	void injectCorridorShadows();
+	/** Indices of the `n` least likely particles, ascending, and a sampler of the others by
+	 * weight: what both the shadows and the recovery replace and copy from. */
+	std::vector<std::size_t> leastLikely(std::size_t n) const;
+	std::size_t drawByWeightExcept(const std::vector<double>& cdf, const std::vector<std::size_t>& excluded);
+	std::vector<double> weightCdf() const;
 	/** Collects odometry/GPS pairs until the robot has moved enough, then weights the
 	 * particles by the heading of the odometry track rigidly aligned onto the fixes. */
 	void alignHeadingFromMotion(const std::optional<mrpt::poses::CPose2D>& increment,
@@ -67,7 +72,13 @@ class SemanticLocalizer
 	mrpt::bayes::CParticleFilter m_pf;
 	mrpt::random::CRandomGenerator m_rng;  //!< our own draws (init, re-seeding)
 	bool m_initialised = false;
-	std::deque<std::pair<double, double>> m_residuals;	//!< (time, normalised squared GPS residual)
+	struct GpsResidual
+	{
+		double t;  //!< [s]
+		double z2;	//!< |fix - estimate|^2 / sigma^2
+		double dx, dy;	//!< fix - estimate [m]
+	};
+	std::deque<GpsResidual> m_residuals;
 	double m_lastReseedS = -1e300;
 	std::optional<mrpt::math::TPoint2D> m_corridorShift;  //!< one row spacing across the rows (nullopt: < 2 rows)
 	std::optional<mrpt::math::TPoint2D> m_alongShift;  //!< one landmark spacing along the rows

@@ -135,6 +135,8 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 		 {"window_s", set(recoveryWindowS)},
 		 {"threshold", set(recoveryThreshold)},
 		 {"fraction", set(recoveryFraction)},
+		 {"corridor_share", set(recoveryCorridorShare)},
+		 {"median", set(recoveryMedian)},
 		 {"cooldown_s", set(recoveryCooldownS)},
 		 {"heading_sigma_deg", set(recoveryHeadingSigmaDeg)}});
 
@@ -144,6 +146,8 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 	if (initParticles < 1) throw Error(where + ": init.particles must be >= 1");
 	if (aliasingFraction < 0 || aliasingFraction > 0.5) throw Error(where + ": aliasing.fraction must be in [0, 0.5]");
 	if (aliasingMaxCorridors < 1) throw Error(where + ": aliasing.max_corridors must be >= 1");
-	if (recoveryFraction < 0 || recoveryFraction > 1) throw Error(where + ": recovery.fraction must be in [0, 1]");
+	if (recoveryFraction < 0 || recoveryFraction > 0.5) throw Error(where + ": recovery.fraction must be in [0, 0.5]");
+	if (recoveryCorridorShare < 0 || recoveryCorridorShare > 1)
+		throw Error(where + ": recovery.corridor_share must be in [0, 1]");
 }
 }  // namespace spf

@@ -64,7 +64,14 @@ struct TLocalizerOptions
 	bool recoveryEnabled = true;
 	double recoveryWindowS = 8.0;  //!< mean of the normalised squared GPS residual over this window
 	double recoveryThreshold = 6.0;	 //!< ... above which (chi-square, 2 dof per fix) we re-seed
-	double recoveryFraction = 0.3;	//!< share of the particles replaced
+	double recoveryFraction = 0.3;	//!< share of the particles replaced (at most half)
+	/** Share of the replaced particles that become copies of the set shifted by the whole
+	 * number of row spacings nearest to the mean GPS residual (the rest: drawn around the
+	 * fix). 0: all drawn around the fix. */
+	double recoveryCorridorShare = 0.0;
+	/** Compare the median of the window's normalised squared residuals with the threshold
+	 * instead of their mean (chi-square with 2 dof: median 1.39, mean 2 when in place). */
+	bool recoveryMedian = false;
 	double recoveryCooldownS = 5.0;	 //!< minimum time between two re-seedings
 	double recoveryHeadingSigmaDeg = 15.0;	//!< heading spread of the re-seeded particles around the estimate
 
