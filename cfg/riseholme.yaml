@@ -35,4 +35,8 @@ init:
 aliasing:
   log_weight: -10       # corridor copies: only the (drifting) GPS tells corridors apart
   along_log_weight: -3  # along-row copies: row ends and gaps tell them apart
-recovery: {}
+recovery:
+  window_s: 15          # the GPS bias drifts over ~30 s: judge the disagreement over longer
+  median: true          # heavy-tailed GPS outliers alone must not trigger a re-seeding
+  threshold: 4          # median |estimate - fix|^2 / sigma^2 (1.39 when in place)
+  corridor_share: 0.5   # half of the re-seeded particles: the set moved by whole corridors
