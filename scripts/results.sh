@@ -13,7 +13,8 @@ snakemake -s workflow/Snakefile --cores "$cores" --rerun-incomplete out/results/
   out/results/docs/results "$@"
 elapsed=$(( $(date +%s) - start ))
 wall="$(( elapsed / 60 )) min $(( elapsed % 60 )) s (workflow, ${cores} cores)"
-snakemake -s workflow/Snakefile --cores 1 --config wall_time="$wall" "$@"
+revision="$(git describe --always --dirty 2>/dev/null || echo unknown)"
+snakemake -s workflow/Snakefile --cores 1 --config wall_time="$wall" revision="$revision" "$@"
 rm -rf docs/results
 mkdir -p docs/results
 cp out/results/docs/results/*.png docs/results/

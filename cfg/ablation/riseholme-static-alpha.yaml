@@ -1,6 +1,6 @@
 # Ablation of the real-traverse configuration: a static GPS weight alpha = 0.5 instead of
 # eq. (7)'s alpha from the number of semantic beams. 0.5 is close to the adaptive alpha's
-# average on this traverse (mean 0.57, median 0.53 over the steps of the base run, seed 11),
+# average on this traverse (measured mean 0.57, median 0.53 over the steps of a base run),
 # so the ablation tests the adaptation, not a different overall GPS weight.
 base: ../riseholme.yaml
 likelihood:

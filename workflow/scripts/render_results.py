@@ -168,6 +168,7 @@ def main():
     ap.add_argument("--grid-csv", required=True)
     ap.add_argument("--plots", required=True)
     ap.add_argument("--real-config", default="cfg/riseholme.yaml", help="for its lambda values in the text")
+    ap.add_argument("--revision", default="", help="the source revision the numbers come from")
     ap.add_argument("--wall-time", default="", help="duration of the run that produced this, for the text")
     ap.add_argument("-o", "--output", required=True)
     a = ap.parse_args()
@@ -197,7 +198,9 @@ def main():
       "(`summary.json`, `runs.csv`, `lambda_grid.csv`; one `eval_raw.json` / `eval_aligned.json` "
       "per run); the published numbers are quoted from `../shared/data/riseholme/README.md` "
       "(paper 2) and the paper's Table II (paper 1)." +
-      (f" The run that wrote this file took {a.wall_time} on the 2-core development machine." if a.wall_time else "") + "\n")
+      (f" Source revision: `{a.revision}`." if a.revision else "") +
+      (f" The run that wrote this file took {a.wall_time} on the 2-core development machine "
+       "(shared with other work)." if a.wall_time else "") + "\n")
     w("Metrics (`spf eval`, definitions in `docs/evaluation.md`, identical to evo 1.38.1): translation "
       "RMSE of the APE without alignment (*raw*, `evo_ape tum`) and after SE(3) Umeyama alignment "
       "(*aligned*, `evo_ape -a`); RPE translation RMSE over consecutive poses (delta 1 frame, evo's "
