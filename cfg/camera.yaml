@@ -6,7 +6,9 @@ frontend:
   type: camera
   masks:
     source: rawlog      # masks in the rawlog (CObservation3DRangeScan::pixelLabels); png | yolo
-  projection: {}        # min depth under the mask, pinhole bearing (docs/frontend.md)
+  projection:           # pinhole bearing of the mask centroid (docs/frontend.md)
+    depthPercentile: 50 # median depth under the mask: the minimum is the front surface minus noise
+    surfaceToCentre: 0.03 # [m] median depth of a cylinder ~0.87 r in front of its centre (r ~ 0.035 m)
   labelling:
     maxRange: 5.0       # [m] the paper's 5 m
     semanticRadius: 0.5 # R_sem [m]
@@ -23,11 +25,21 @@ likelihood:             # eqs. (3)-(7); the paper's values
   alpha_min: 0.05
   alpha_max: 0.95
   alpha_per_particle: false
+  landmark_weight: 1.0  # detected trunk/post centres against the surveyed points (along-track)
+  landmark_match_class: true # posts against posts, trunks against trunks: no vine-spacing aliasing
 
 filter:
   particles_min: 80     # the paper: KLD between 80 and 500 particles
   particles_max: 500
 
 motion: {}
-init: {}
-recovery: {}
+init:
+  landmarks_after_heading: true # point matches from random headings lock onto an along-row alias
+aliasing:
+  fraction: 0.05
+  across_rows: false    # copies only along the rows: copies across leak into the neighbouring corridor
+  corridor_switch: true # corridors change when forgotten GPS evidence says so (docs/localization.md)
+  switch_memory_s: 30
+  switch_threshold: 60
+recovery:
+  reverse_fraction: 0.5 # half the re-seeded particles drive the other way (kidnap past a turn)

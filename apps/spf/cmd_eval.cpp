@@ -12,6 +12,7 @@
 #include "CommandRegistry.h"
 #include "MapInput.h"
 #include "libspf/core/Error.h"
+#include "libspf/eval/Recovery.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
 #include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/TumTrajectory.h"
@@ -28,6 +29,8 @@ struct EvalArgs
 	double tMaxDiff = 0.01, tOffset = 0.0;
 	double rpeDelta = 1;
 	std::string deltaUnit = "f";
+	std::optional<double> recoveryFrom;
+	double recoveryTolerance = 0.5, recoveryHold = 3.0;
 };
 
 nlohmann::json toJson(const ErrorStatistics& s)
@@ -174,6 +177,31 @@ void runEval(const EvalArgs& a)
 		vineyard = computeVineyardMetrics(layout, gtXy, estXy, vo);
 		printVineyard(*vineyard, layout.rows().size());
 	}
+	std::optional<RecoveryResult> recovery;
+	if (a.recoveryFrom)
+	{
+		std::vector<Eigen::Vector2d> gtXy, estXy;
+		for (std::size_t i = 0; i < r.ref.size(); ++i)
+		{
+			gtXy.push_back(r.ref[i].translation().head<2>());
+			estXy.push_back(r.est[i].translation().head<2>());
+		}
+		std::vector<bool> corridorOk;
+		if (vineyard)
+			for (std::size_t i = 0; i < r.ref.size(); ++i)
+				corridorOk.push_back(vineyard->headland[i] || vineyard->gtCorridor[i] == vineyard->estCorridor[i]);
+		RecoveryOptions ro;
+		ro.fromS = ref.front().t + *a.recoveryFrom;  // relative to the reference's first pose
+		ro.tolerance = a.recoveryTolerance;
+		ro.holdS = a.recoveryHold;
+		recovery = measureRecovery(r.stamps, gtXy, estXy, corridorOk, ro);
+		std::printf("\nrecovery from t0 + %g s (error <= %g m%s for %g s):", *a.recoveryFrom, ro.tolerance,
+			vineyard ? " and right corridor" : "", ro.holdS);
+		if (recovery->distance)
+			std::printf(" after %.2f m of travel (%.1f s)\n", *recovery->distance, *recovery->time);
+		else
+			std::printf(" not recovered in the remaining %.2f m\n", recovery->pathAfterStart);
+	}
 	if (!a.csv.empty())
 	{
 		writeCsv(a.csv, r, vineyard ? &*vineyard : nullptr);
@@ -214,6 +242,14 @@ void runEval(const EvalArgs& a)
 			j["vineyard"]["map"] = a.map;
 			j["vineyard"]["headland_margin_m"] = a.headlandMargin;
 		}
+		if (recovery)
+		{
+			j["recovery"] = {{"from_s", *a.recoveryFrom}, {"tolerance_m", a.recoveryTolerance},
+				{"hold_s", a.recoveryHold}, {"corridor_checked", vineyard.has_value()},
+				{"path_after_start_m", recovery->pathAfterStart}};
+			j["recovery"]["distance_m"] = recovery->distance ? nlohmann::json(*recovery->distance) : nlohmann::json();
+			j["recovery"]["time_s"] = recovery->time ? nlohmann::json(*recovery->time) : nlohmann::json();
+		}
 		std::ofstream out(a.json);
 		if (!out) throw spf::Error(a.json + ": cannot write JSON output");
 		out << j.dump(2) << "\n";
@@ -246,6 +282,11 @@ void setupEvalCommand(CLI::App& app)
 		   "--headland-margin", args->headlandMargin,
 		   "GT poses farther than this beyond the row ends are headland poses [m]")
 		->capture_default_str();
+	cmd->add_option("--recovery-from", args->recoveryFrom,
+		"recovery: GT path length from this instant (s after the reference's first pose) until the estimate is "
+		"within --recovery-tolerance (and, with --map, in the right corridor) for --recovery-hold s");
+	cmd->add_option("--recovery-tolerance", args->recoveryTolerance, "[m] see --recovery-from")->capture_default_str();
+	cmd->add_option("--recovery-hold", args->recoveryHold, "[s] see --recovery-from")->capture_default_str();
 	cmd->add_option("--json", args->json, "write all results to this JSON file");
 	cmd->add_option("--csv", args->csv, "write per-pose errors (and corridors with --map) to this CSV file");
 	cmd->callback([args] { runEval(*args); });

@@ -1,5 +1,5 @@
-# Ablation of the camera configuration (walls only, as the paper): walls and point landmarks,
-# the detected landmark centres also scored against the surveyed points.
+# Ablation of the camera configuration (walls + point landmarks at weight 1): the detected
+# landmark centres weigh 3 against the surveyed points.
 base: ../camera.yaml
 likelihood:
   landmark_weight: 3.0

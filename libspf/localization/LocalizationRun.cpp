@@ -88,7 +88,7 @@ class StepsCsv
 		if (!m_out) throw Error(path + ": cannot write");
 		m_out << "t,x,y,yaw,std_x,std_y,std_yaw_deg,particles,ess,beams_pole,beams_trunk,beams_background,"
 				 "correct_hits,wrong_hits,misses,background_hits,background_misses,n_sem,alpha,gps_residual,"
-				 "reseeded,frontend_ms,likelihood_ms,prediction_resampling_ms\n";
+				 "reseeded,frontend_ms,likelihood_ms,prediction_resampling_ms,corridor_switch\n";
 	}
 	void write(double t, const LocalizerStep& s, const CObservationSemanticScan& scan, double frontEndMs)
 	{
@@ -97,13 +97,13 @@ class StepsCsv
 		const auto& b = s.atEstimate;
 		char line[512];
 		std::snprintf(line, sizeof(line),
-			"%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.3f,%zu,%.4f,%zu,%zu,%zu,%d,%d,%d,%d,%d,%d,%.4f,%s,%zu,%.3f,%.3f,%.3f\n", t,
+			"%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.3f,%zu,%.4f,%zu,%zu,%zu,%d,%d,%d,%d,%d,%d,%.4f,%s,%zu,%.3f,%.3f,%.3f,%d\n", t,
 			s.pose.x, s.pose.y, s.pose.phi, std::sqrt(s.cov(0, 0)), std::sqrt(s.cov(1, 1)),
 			mrpt::RAD2DEG(std::sqrt(s.cov(2, 2))), s.particles, s.essBeforeResample,
 			byClass[classIndex(LandmarkClass::Pole)], byClass[classIndex(LandmarkClass::Trunk)],
 			byClass[classIndex(LandmarkClass::Background)], b.correctHits, b.wrongHits, b.misses, b.backgroundHits,
 			b.backgroundMisses, b.nSem, b.alpha, s.gpsResidual ? fmt("%.4f", *s.gpsResidual).c_str() : "", s.reseeded,
-			frontEndMs, s.timeLikelihoodMs, s.timeFilterMs - s.timeLikelihoodMs);
+			frontEndMs, s.timeLikelihoodMs, s.timeFilterMs - s.timeLikelihoodMs, s.corridorSwitch);
 		m_out << line;
 	}
 
@@ -252,6 +252,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		sumParticles += static_cast<double>(step.particles);
 		result.maxParticles = std::max(result.maxParticles, step.particles);
 		result.reseedings += step.reseeded ? 1 : 0;
+		result.corridorSwitches += step.corridorSwitch ? 1 : 0;
 		if (csv) csv->write(t, step, *scan, frontMs);
 
 		if (setup.progress && result.frames - lastProgress >= 50)
@@ -295,6 +296,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		j["mean_particles"] = result.meanParticles;
 		j["max_particles"] = result.maxParticles;
 		j["reseedings"] = result.reseedings;
+		j["corridor_switches"] = result.corridorSwitches;
 		auto timing = [](const TimingStats& s) {
 			return nlohmann::ordered_json{{"mean_ms", s.meanMs}, {"p95_ms", s.p95Ms}, {"max_ms", s.maxMs},
 				{"total_ms", s.totalMs}};
@@ -315,12 +317,12 @@ std::string formatRunSummary(const LocalizationRunResult& r)
 	std::string s;
 	std::snprintf(buf, sizeof(buf),
 		"frames %zu, filter steps %zu, front-end %s, semantic beams %zu, background beams %zu\n"
-		"particles: mean %.0f, max %zu; re-seedings %zu\n"
+		"particles: mean %.0f, max %zu; re-seedings %zu, corridor switches %zu\n"
 		"time per step [ms]: front-end %.3f (p95 %.3f), likelihood %.3f (p95 %.3f), prediction+resampling %.3f "
 		"(p95 %.3f)\n"
 		"wall time %.2f s\n",
 		r.frames, r.steps, r.frontEnd.c_str(), r.semanticBeams, r.backgroundBeams, r.meanParticles, r.maxParticles,
-		r.reseedings, r.frontEndTime.meanMs, r.frontEndTime.p95Ms, r.likelihoodTime.meanMs, r.likelihoodTime.p95Ms,
+		r.reseedings, r.corridorSwitches, r.frontEndTime.meanMs, r.frontEndTime.p95Ms, r.likelihoodTime.meanMs, r.likelihoodTime.p95Ms,
 		r.predictionResamplingTime.meanMs, r.predictionResamplingTime.p95Ms, r.wallTimeS);
 	s += buf;
 	if (r.apeRmse)

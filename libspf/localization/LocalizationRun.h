@@ -41,6 +41,7 @@ struct LocalizationRunResult
 	double meanParticles = 0;
 	std::size_t maxParticles = 0;
 	std::size_t reseedings = 0;
+	std::size_t corridorSwitches = 0;  //!< steps that moved the set one row spacing
 	std::size_t semanticBeams = 0, backgroundBeams = 0;
 	std::optional<double> apeRmse;	//!< translation RMSE vs --gt, evo's definition (no alignment)
 	std::optional<double> corridorCorrect;	//!< share of in-row poses in the right corridor (needs --gt)

@@ -61,8 +61,8 @@ SemanticLocalizer::SemanticLocalizer(
 	m_pdf->options.KLD_params = m_options.kld;
 	m_pf.setVerbosityLevel(mrpt::system::LVL_ERROR);
 
-	// The row spacing serves the corridor shadows and the recovery's corridor copies.
-	if (m_options.aliasingFraction > 0 || m_options.recoveryCorridorShare > 0)
+	// The row spacing serves the corridor shadows, the recovery's corridor copies and the switch.
+	if (m_options.aliasingFraction > 0 || m_options.recoveryCorridorShare > 0 || m_options.corridorSwitch)
 	{
 		try
 		{
@@ -138,6 +138,7 @@ std::size_t SemanticLocalizer::drawByWeightExcept(
 void SemanticLocalizer::injectCorridorShadows()
 {
 	if (!m_corridorShift || m_options.aliasingFraction <= 0) return;
+	if (!m_options.aliasingAcross && !m_alongShift) return;
 	auto& parts = m_pdf->m_particles;
 	const std::size_t n = static_cast<std::size_t>(std::floor(m_options.aliasingFraction * parts.size()));
 	if (n == 0) return;
@@ -150,7 +151,7 @@ void SemanticLocalizer::injectCorridorShadows()
 		const double sign = (r & 1u) ? 1.0 : -1.0;
 		mrpt::math::TPoint2D shift;
 		double logWeight = m_options.aliasingLogWeight;
-		if (m_alongShift && (r & 2u))
+		if (m_alongShift && (!m_options.aliasingAcross || (r & 2u)))
 		{
 			shift = {sign * m_alongShift->x, sign * m_alongShift->y};
 			logWeight = m_options.aliasingAlongLogWeight;
@@ -165,6 +166,47 @@ void SemanticLocalizer::injectCorridorShadows()
 		parts[dst].d.phi = parts[src].d.phi;
 		parts[dst].log_w = parts[src].log_w + logWeight;
 	}
+}
+
+int SemanticLocalizer::maybeSwitchCorridor(double timeS, const CObservationSemanticScan& scan,
+	const mrpt::math::TPoint2D& fix, const mrpt::math::TPose2D& estimate)
+{
+	if (!m_options.corridorSwitch || !m_corridorShift) return 0;
+	const double forget =
+		m_switchLastS ? std::exp(-std::max(0.0, timeS - *m_switchLastS) / m_options.corridorSwitchMemoryS) : 1.0;
+	m_switchLastS = timeS;
+	const double sigma = scan.gpsSigma > 0 ? scan.gpsSigma : m_options.gpsUereIfNoSigma;
+	const double rx = estimate.x - fix.x, ry = estimate.y - fix.y;
+	int best = 0;
+	for (int k = 0; k < 2; ++k)
+	{
+		// log N(fix; estimate + shift) - log N(fix; estimate), per fix
+		const double sign = k == 0 ? -1.0 : 1.0;
+		const double sx = rx + sign * m_corridorShift->x, sy = ry + sign * m_corridorShift->y;
+		// Floored at -threshold: agreement in the past (with a GPS whose bias is correlated over
+		// tens of seconds) must not delay leaving a corridor the recent fixes contradict.
+		m_switchEvidence[k] = std::max(-m_options.corridorSwitchThreshold,
+			forget * m_switchEvidence[k] + (rx * rx + ry * ry - sx * sx - sy * sy) / (2 * sigma * sigma));
+		if (m_switchEvidence[k] > m_options.corridorSwitchThreshold &&
+			(best == 0 || m_switchEvidence[k] > m_switchEvidence[best > 0 ? 1 : 0]))
+			best = k == 0 ? -1 : 1;
+	}
+	if (best == 0) return 0;
+	const mrpt::math::TPoint2D shift(best * m_corridorShift->x, best * m_corridorShift->y);
+	// Only into a corridor whose semantics fit as well: beyond the outer rows they do not.
+	LikelihoodBreakdown here, there;
+	m_map->evaluate(scan, mrpt::poses::CPose2D(estimate), &here);
+	m_map->evaluate(
+		scan, mrpt::poses::CPose2D(estimate.x + shift.x, estimate.y + shift.y, estimate.phi), &there);
+	if (there.logPObs < here.logPObs - m_options.corridorSwitchSemanticMargin) return 0;
+	for (auto& p : m_pdf->m_particles)
+	{
+		p.d.x += shift.x;
+		p.d.y += shift.y;
+	}
+	m_switchEvidence[0] = m_switchEvidence[1] = 0;
+	m_residuals.clear();  // the residuals were those of the old corridor
+	return best;
 }
 
 SemanticLocalizer::~SemanticLocalizer() = default;
@@ -263,7 +305,9 @@ std::size_t SemanticLocalizer::maybeReseed(
 		auto& p = parts[replaced[k]];
 		p.d.x = fix.x + m_rng.drawGaussian1D(0, sigma);
 		p.d.y = fix.y + m_rng.drawGaussian1D(0, sigma);
-		p.d.phi = wrapPi(est.pose.phi + m_rng.drawGaussian1D(0, headingSigma));
+		// Every 1/f-th re-seeded particle (evenly spread, deterministic) drives the other way.
+		const bool reverse = std::floor((k + 1) * m_options.recoveryReverseFraction) > std::floor(k * m_options.recoveryReverseFraction);
+		p.d.phi = wrapPi(est.pose.phi + (reverse ? M_PI : 0.0) + m_rng.drawGaussian1D(0, headingSigma));
 		p.log_w = meanLogW;
 	}
 	m_lastReseedS = timeS;
@@ -394,7 +438,15 @@ LocalizerStep SemanticLocalizer::step(
 		actions.insert(move);
 	}
 	mrpt::obs::CSensoryFrame sf;
-	sf.insert(scan);
+	if (m_options.landmarksAfterHeading && !m_headingAligned && m_options.headingAlignTravelM > 0 &&
+		!scan->landmarks.empty())
+	{
+		auto withoutLandmarks = CObservationSemanticScan::Create(*scan);
+		withoutLandmarks->landmarks.clear();
+		sf.insert(withoutLandmarks);
+	}
+	else
+		sf.insert(scan);
 
 	const auto t0 = Clock::now();
 	m_pdf->likelihoodMs = 0;
@@ -411,8 +463,13 @@ LocalizerStep SemanticLocalizer::step(
 		out.gpsResidual = std::hypot(dx, dy);
 		const double sigma = scan->gpsSigma > 0 ? scan->gpsSigma : m_options.gpsUereIfNoSigma;
 		m_residuals.push_back({timeS, (dx * dx + dy * dy) / (sigma * sigma), -dx, -dy});
-		out.reseeded = maybeReseed(timeS, *scan, *fix);
-		if (out.reseeded) computeEstimate(out);
+		out.corridorSwitch = maybeSwitchCorridor(timeS, *scan, *fix, out.pose);
+		if (out.corridorSwitch) computeEstimate(out);
+		else
+		{
+			out.reseeded = maybeReseed(timeS, *scan, *fix);
+			if (out.reseeded) computeEstimate(out);
+		}
 	}
 	injectCorridorShadows();
 	out.atEstimate = {};
@@ -422,3 +479,4 @@ LocalizerStep SemanticLocalizer::step(
 	return out;
 }
 }  // namespace spf
+

@@ -31,6 +31,7 @@ struct LocalizerStep
 	std::optional<double> gpsResidual;	//!< |estimate - fix| [m] when this step had a fix
 	std::size_t reseeded = 0;  //!< particles re-seeded around the GPS in this step
 	bool headingAligned = false;  //!< this step re-drew the particles from the motion/GPS alignment
+	int corridorSwitch = 0;	 //!< +1 / -1: this step moved the set one row spacing (aliasing.corridor_switch)
 	double timeFilterMs = 0;  //!< prediction + update + resampling
 	double timeLikelihoodMs = 0;  //!< the part of it spent in the map's likelihood
 };
@@ -60,6 +61,10 @@ class SemanticLocalizer
 	std::vector<std::size_t> leastLikely(std::size_t n) const;
 	std::size_t drawByWeightExcept(const std::vector<double>& cdf, const std::vector<std::size_t>& excluded);
 	std::vector<double> weightCdf() const;
+	/** Accumulates the GPS evidence for the neighbouring corridors; moves the set when it is
+	 * strong enough. Returns the direction moved (0: none). */
+	int maybeSwitchCorridor(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPoint2D& fix,
+		const mrpt::math::TPose2D& estimate);
 	/** Collects odometry/GPS pairs until the robot has moved enough, then weights the
 	 * particles by the heading of the odometry track rigidly aligned onto the fixes. */
 	void alignHeadingFromMotion(const std::optional<mrpt::poses::CPose2D>& increment,
@@ -82,6 +87,8 @@ class SemanticLocalizer
 	double m_lastReseedS = -1e300;
 	std::optional<mrpt::math::TPoint2D> m_corridorShift;  //!< one row spacing across the rows (nullopt: < 2 rows)
 	std::optional<mrpt::math::TPoint2D> m_alongShift;  //!< one landmark spacing along the rows
+	double m_switchEvidence[2] = {0, 0};  //!< forgotten GPS log-likelihood ratio for -1 / +1 corridor
+	std::optional<double> m_switchLastS;  //!< time of the last evidence update
 	// heading from motion
 	bool m_headingAligned = false;
 	mrpt::poses::CPose2D m_odomSinceInit;  //!< odometry integrated since the first fix

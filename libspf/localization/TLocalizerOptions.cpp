@@ -119,7 +119,8 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 		 {"sigma_scale", set(initSigmaScale)},
 		 {"gps_uere_m", set(gpsUereIfNoSigma)},
 		 {"heading_align_travel_m", set(headingAlignTravelM)},
-		 {"heading_align_sigma_deg", set(headingAlignSigmaDeg)}});
+		 {"heading_align_sigma_deg", set(headingAlignSigmaDeg)},
+		 {"landmarks_after_heading", set(landmarksAfterHeading)}});
 
 	applySection(
 		root, "aliasing", where,
@@ -127,7 +128,12 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 		 {"max_corridors", set(aliasingMaxCorridors)},
 		 {"along_rows", set(aliasingAlong)},
 		 {"log_weight", set(aliasingLogWeight)},
-		 {"along_log_weight", set(aliasingAlongLogWeight)}});
+		 {"along_log_weight", set(aliasingAlongLogWeight)},
+		 {"across_rows", set(aliasingAcross)},
+		 {"corridor_switch", set(corridorSwitch)},
+		 {"switch_memory_s", set(corridorSwitchMemoryS)},
+		 {"switch_threshold", set(corridorSwitchThreshold)},
+		 {"switch_semantic_margin", set(corridorSwitchSemanticMargin)}});
 
 	applySection(
 		root, "recovery", where,
@@ -138,16 +144,24 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 		 {"corridor_share", set(recoveryCorridorShare)},
 		 {"median", set(recoveryMedian)},
 		 {"cooldown_s", set(recoveryCooldownS)},
-		 {"heading_sigma_deg", set(recoveryHeadingSigmaDeg)}});
+		 {"heading_sigma_deg", set(recoveryHeadingSigmaDeg)},
+		 {"reverse_fraction", set(recoveryReverseFraction)}});
 
 	if (kld.KLD_minSampleSize < 1 || kld.KLD_maxSampleSize < kld.KLD_minSampleSize)
 		throw Error(where + ": filter.particles_min must be >= 1 and <= filter.particles_max");
 	if (!(odometryScale > 0.5 && odometryScale < 2.0)) throw Error(where + ": motion.odometry_scale must be in (0.5, 2)");
 	if (initParticles < 1) throw Error(where + ": init.particles must be >= 1");
 	if (aliasingFraction < 0 || aliasingFraction > 0.5) throw Error(where + ": aliasing.fraction must be in [0, 0.5]");
+	if (!(corridorSwitchMemoryS > 0)) throw Error(where + ": aliasing.switch_memory_s must be > 0");
+	if (!(corridorSwitchThreshold > 0)) throw Error(where + ": aliasing.switch_threshold must be > 0");
+	if (!(corridorSwitchSemanticMargin >= 0)) throw Error(where + ": aliasing.switch_semantic_margin must be >= 0");
+	if (!aliasingAcross && !aliasingAlong && aliasingFraction > 0)
+		throw Error(where + ": aliasing: across_rows and along_rows both false (set fraction: 0 instead)");
 	if (aliasingMaxCorridors < 1) throw Error(where + ": aliasing.max_corridors must be >= 1");
 	if (recoveryFraction < 0 || recoveryFraction > 0.5) throw Error(where + ": recovery.fraction must be in [0, 0.5]");
 	if (recoveryCorridorShare < 0 || recoveryCorridorShare > 1)
 		throw Error(where + ": recovery.corridor_share must be in [0, 1]");
+	if (recoveryReverseFraction < 0 || recoveryReverseFraction > 1)
+		throw Error(where + ": recovery.reverse_fraction must be in [0, 1]");
 }
 }  // namespace spf

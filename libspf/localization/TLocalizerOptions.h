@@ -43,6 +43,10 @@ struct TLocalizerOptions
 	 * (heading from the filter alone). */
 	double headingAlignTravelM = 4.0;
 	double headingAlignSigmaDeg = 10.0;	 //!< sigma of that heading measurement [deg]
+	/** Ignore the detected landmark centres (the point-landmark term) until the heading from
+	 * motion is known: matched from particles of arbitrary heading, they fit somewhere along
+	 * the periodic rows and lock the set onto an alias before the GPS can tell. */
+	bool landmarksAfterHeading = false;
 
 	// --- row aliasing: corridor "shadow" hypotheses ---
 	/** Every step, this share of the particles (the least likely) is replaced by copies of
@@ -60,6 +64,22 @@ struct TLocalizerOptions
 	 * GPS can, and its slowly drifting bias would pull the whole set into a neighbour
 	 * corridor if corridor copies were as cheap. */
 	double aliasingAlongLogWeight = -3.0;
+	/** false: no copies across the rows, only along them (needs aliasingAlong). Corridors then
+	 * change only through the corridor switch or re-seeding: copies across identical rows are
+	 * told apart by the GPS alone, and resampled copies leak into the neighbouring corridor. */
+	bool aliasingAcross = true;
+	/** Corridor switch: the GPS evidence that the estimate's track would fit the fixes better one
+	 * row spacing to either side, as a log-likelihood ratio summed over the fixes with
+	 * exponential forgetting; above the threshold the whole particle set moves over by that
+	 * spacing (if the semantics fit there too). Identical rows leave only the GPS to tell
+	 * corridors apart, and its bias wanders over tens of seconds: the forgetting time and the
+	 * threshold trade the speed of leaving a wrong corridor against following a GPS bias. */
+	bool corridorSwitch = false;
+	double corridorSwitchMemoryS = 30.0;  //!< [s] time constant of the forgetting
+	double corridorSwitchThreshold = 100.0;	 //!< [nats] evidence needed to switch
+	/** The shifted pose's semantic term (log p_obs, per beam) may be at most this much below
+	 * the estimate's: no switch into a corridor that does not exist (beyond the outer rows). */
+	double corridorSwitchSemanticMargin = 1.0;
 	// --- recovery: re-seed around the GPS when the estimate and the fixes disagree ---
 	bool recoveryEnabled = true;
 	double recoveryWindowS = 8.0;  //!< mean of the normalised squared GPS residual over this window
@@ -74,6 +94,9 @@ struct TLocalizerOptions
 	bool recoveryMedian = false;
 	double recoveryCooldownS = 5.0;	 //!< minimum time between two re-seedings
 	double recoveryHeadingSigmaDeg = 15.0;	//!< heading spread of the re-seeded particles around the estimate
+	/** Share of the re-seeded particles that take the estimate's heading reversed: after a
+	 * kidnap past a headland turn the robot drives the other way down the rows. */
+	double recoveryReverseFraction = 0.0;
 
 	/** Reads the sections `filter`, `motion`, `init`, `recovery` of a config (missing keys keep
 	 * their defaults; unknown keys are errors, named with `where`). */

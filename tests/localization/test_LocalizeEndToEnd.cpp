@@ -222,7 +222,7 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	const std::vector<std::string> expected = {"t", "x", "y", "yaw", "std_x", "std_y", "std_yaw_deg", "particles",
 		"ess", "beams_pole", "beams_trunk", "beams_background", "correct_hits", "wrong_hits", "misses",
 		"background_hits", "background_misses", "n_sem", "alpha", "gps_residual", "reseeded", "frontend_ms",
-		"likelihood_ms", "prediction_resampling_ms"};
+		"likelihood_ms", "prediction_resampling_ms", "corridor_switch"};
 	CHECK(split(rows[0]) == expected);
 	std::size_t withGps = 0, semanticRows = 0;
 	for (std::size_t i = 1; i < rows.size(); ++i)
