@@ -78,3 +78,52 @@ TEST_CASE("Corridor switch: fixes that agree, or lean less than half a row, neve
 	CHECK(run(true, 1.0, 200).switches == 0);  // evidence per fix (1 - 2.25) / 2 < 0
 }
 
+
+// After a kidnap past a headland turn the robot drives the other way: with
+// recovery.reverse_fraction the re-seeded particles carry both headings.
+TEST_CASE("Recovery re-seeding: a share of the particles takes the reversed heading", "[localization]")
+{
+	const auto spec = riseholmeLikeSpec();
+	auto map = std::make_shared<CSemanticWallMap>(makeSyntheticVineyard(spec));
+	for (const double reverse : {0.0, 0.5})
+	{
+		TLocalizerOptions o;
+		o.aliasingFraction = 0;
+		o.headingAlignTravelM = 0;
+		o.initSigmaScale = 0.1;
+		o.recoveryReverseFraction = reverse;
+		SemanticLocalizer loc(map, o, 5);
+		std::size_t reseeded = 0;
+		for (int k = 0; k < 40 && !reseeded; ++k)
+		{
+			auto scan = CObservationSemanticScan::Create();
+			scan->hasGps = true;
+			// the first fix at x = 2, the later ones 10 m further along: the set is far off
+			scan->gps = spec.origin.toGeodetic({k == 0 ? 2.0 : 12.0, 11.25, 0.0});
+			scan->gpsSigma = 1.0;
+			reseeded = loc.step(k / 3.4, mrpt::poses::CPose2D(0, 0, 0), scan).reseeded;
+		}
+		REQUIRE(reseeded > 0);
+		// Headings near the new fix: their axis (mean of the doubled angles) splits them into the
+		// two directions along it; count the minority direction.
+		std::size_t near = 0, reversed = 0;
+		double sx = 0, sy = 0;
+		for (const auto& p : loc.particles().m_particles)
+			if (std::hypot(p.d.x - 12.0, p.d.y - 11.25) < 4.0) sx += std::cos(2 * p.d.phi), sy += std::sin(2 * p.d.phi);
+		const double axis = 0.5 * std::atan2(sy, sx);
+		std::size_t forward = 0;
+		for (const auto& p : loc.particles().m_particles)
+		{
+			if (std::hypot(p.d.x - 12.0, p.d.y - 11.25) >= 4.0) continue;
+			++near;
+			(std::cos(p.d.phi - axis) > 0 ? forward : reversed)++;
+		}
+		reversed = std::min(forward, reversed);
+		INFO("reverse_fraction " << reverse << ": " << reversed << " of " << near << " near the fix reversed");
+		REQUIRE(near >= reseeded / 2);
+		if (reverse == 0)
+			CHECK(reversed < near / 10);
+		else
+			CHECK((reversed > near / 3 && reversed < 2 * near / 3));
+	}
+}
