@@ -237,7 +237,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 			ini.semanticRawlogPath = fs::absolute(setup.semanticRawlogPath).string();
 			ini.logOutputDir = fs::absolute(setup.stockAppIniPath).parent_path().string() + "/pf-localization-out";
 			ini.firstFix = {fix.x, fix.y};
-			ini.firstFixSigma = scan->gpsSigma > 0 ? scan->gpsSigma : options.gpsUereIfNoSigma;
+			ini.firstFixSigma = options.fixSigma(scan->gpsSigma);
 			writeStockAppIni(setup.stockAppIniPath, ini, options, map->likelihoodOptions);
 		}
 		prior = step.pose;

@@ -22,6 +22,17 @@ using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 double wrapPi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+/** Median (upper, for an even count) of `field` over a non-empty container. */
+template <typename Container, typename Field>
+double medianOf(const Container& items, Field field)
+{
+	std::vector<double> v;
+	v.reserve(items.size());
+	for (const auto& item : items) v.push_back(field(item));
+	std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+	return v[v.size() / 2];
+}
 }  // namespace
 
 // MRPT's MCL with the time spent in the map's likelihood measured: the particle loop is
@@ -175,7 +186,7 @@ int SemanticLocalizer::maybeSwitchCorridor(double timeS, const CObservationSeman
 	const double forget =
 		m_switchLastS ? std::exp(-std::max(0.0, timeS - *m_switchLastS) / m_options.corridorSwitchMemoryS) : 1.0;
 	m_switchLastS = timeS;
-	const double sigma = scan.gpsSigma > 0 ? scan.gpsSigma : m_options.gpsUereIfNoSigma;
+	const double sigma = m_options.fixSigma(scan.gpsSigma);
 	const double rx = estimate.x - fix.x, ry = estimate.y - fix.y;
 	int best = 0;
 	for (int k = 0; k < 2; ++k)
@@ -233,29 +244,18 @@ std::size_t SemanticLocalizer::maybeReseed(
 	double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPoint2D& fix)
 {
 	if (!m_options.recoveryEnabled || m_options.recoveryFraction <= 0) return 0;
-	// Running mean of the normalised squared residual: ~2 when estimate and fixes agree
-	// (chi-square, 2 dof), much larger when the filter sits in the wrong place.
+	// The normalised squared residuals of the window: chi-square with 2 dof (mean 2, median
+	// 1.39) when estimate and fixes agree, much larger when the filter sits in the wrong place.
 	while (!m_residuals.empty() && m_residuals.front().t < timeS - m_options.recoveryWindowS)
 		m_residuals.pop_front();
-	if (m_residuals.size() < 3) return 0;
-	double mean = 0;
-	std::vector<double> z2, dx, dy;
-	for (const auto& r : m_residuals)
-	{
-		mean += r.z2;
-		z2.push_back(r.z2);
-		dx.push_back(r.dx);
-		dy.push_back(r.dy);
-	}
-	mean /= static_cast<double>(m_residuals.size());
-	const auto median = [](std::vector<double>& v) {
-		std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-		return v[v.size() / 2];
-	};
+	if (m_residuals.size() < 3 || timeS - m_lastReseedS < m_options.recoveryCooldownS) return 0;
 	// The median ignores a few outlying fixes (heavy-tailed GPS errors), which alone can
 	// lift the mean over the threshold while the set is in the right place.
-	const double statistic = m_options.recoveryMedian ? median(z2) : mean;
-	if (statistic < m_options.recoveryThreshold || timeS - m_lastReseedS < m_options.recoveryCooldownS) return 0;
+	const double statistic = m_options.recoveryMedian
+		? medianOf(m_residuals, [](const GpsResidual& r) { return r.z2; })
+		: std::accumulate(m_residuals.begin(), m_residuals.end(), 0.0,
+			  [](double a, const GpsResidual& r) { return a + r.z2; }) / static_cast<double>(m_residuals.size());
+	if (statistic < m_options.recoveryThreshold) return 0;
 
 	auto& parts = m_pdf->m_particles;
 	const std::size_t n = std::min(parts.size() / 2,
@@ -278,7 +278,8 @@ std::size_t SemanticLocalizer::maybeReseed(
 		const double s2 = m_corridorShift->x * m_corridorShift->x + m_corridorShift->y * m_corridorShift->y;
 		// Median offset, per axis: robust to outliers and to the window's older fixes from
 		// before the set went astray.
-		const double offX = median(dx), offY = median(dy);
+		const double offX = medianOf(m_residuals, [](const GpsResidual& r) { return r.dx; });
+		const double offY = medianOf(m_residuals, [](const GpsResidual& r) { return r.dy; });
 		corridors = static_cast<int>(std::lround((offX * m_corridorShift->x + offY * m_corridorShift->y) / s2));
 		if (corridors != 0)
 			nCopies = static_cast<std::size_t>(std::round(m_options.recoveryCorridorShare * static_cast<double>(n)));
@@ -298,7 +299,7 @@ std::size_t SemanticLocalizer::maybeReseed(
 	// kidnap rarely flips the direction of travel along the rows).
 	LocalizerStep est;
 	computeEstimate(est);
-	const double sigma = scan.gpsSigma > 0 ? scan.gpsSigma : m_options.gpsUereIfNoSigma;
+	const double sigma = m_options.fixSigma(scan.gpsSigma);
 	const double headingSigma = mrpt::DEG2RAD(m_options.recoveryHeadingSigmaDeg);
 	for (std::size_t k = nCopies; k < n; ++k)
 	{
@@ -410,7 +411,7 @@ LocalizerStep SemanticLocalizer::step(
 	if (!m_initialised)
 	{
 		if (!fix) return out;  // wait for the first fix: never start from anything else
-		const double sigma = scan->gpsSigma > 0 ? scan->gpsSigma : m_options.gpsUereIfNoSigma;
+		const double sigma = m_options.fixSigma(scan->gpsSigma);
 		initialiseAround(*fix, m_options.initSigmaScale * sigma,
 			m_options.adaptiveSampleSize ? m_options.initParticles : m_options.fixedSampleSize);
 	}
@@ -461,7 +462,7 @@ LocalizerStep SemanticLocalizer::step(
 	{
 		const double dx = out.pose.x - fix->x, dy = out.pose.y - fix->y;
 		out.gpsResidual = std::hypot(dx, dy);
-		const double sigma = scan->gpsSigma > 0 ? scan->gpsSigma : m_options.gpsUereIfNoSigma;
+		const double sigma = m_options.fixSigma(scan->gpsSigma);
 		m_residuals.push_back({timeS, (dx * dx + dy * dy) / (sigma * sigma), -dx, -dy});
 		out.corridorSwitch = maybeSwitchCorridor(timeS, *scan, *fix, out.pose);
 		if (out.corridorSwitch) computeEstimate(out);

@@ -37,6 +37,8 @@ struct TLocalizerOptions
 	std::size_t initParticles = 2000;  //!< particles drawn around the first fix
 	double initSigmaScale = 2.0;  //!< spread = this x the fix's stated sigma
 	double gpsUereIfNoSigma = 2.0;	//!< [m] sigma = HDOP x this, for fixes without a stated sigma
+	/** The sigma [m] a fix is used with: its stated one, or gpsUereIfNoSigma without one. */
+	double fixSigma(double statedSigma) const { return statedSigma > 0 ? statedSigma : gpsUereIfNoSigma; }
 	/** Heading from motion: once odometry has travelled this far [m] since the first fix, the
 	 * odometry track is aligned (rigidly) onto the GPS fixes; the particles are weighted by
 	 * that heading, and those more than 3 sigma off take a heading drawn from it. <= 0: never

@@ -31,6 +31,16 @@ spf::CObservationSemanticScan::Ptr fixAt(const spf::GeoOrigin& origin, double x,
 	s->gpsSigma = sigma;
 	return s;
 }
+/** Starts the filter in the corridor centred on x = 1.5 with a precise fix, then feeds fixes
+ * two corridors east (x = 7.5, sigma 1 m: normalised squared residual 36) until it re-seeds;
+ * returns the number of particles re-seeded (0: it never did within 3 s). */
+std::size_t stepUntilReseeded(spf::SemanticLocalizer& loc, const spf::GeoOrigin& origin)
+{
+	if (!loc.step(0.0, std::nullopt, fixAt(origin, 1.5, 5.0, 0.05, 0.0)).initialised) return 0;
+	for (double t = 0.3; t < 3.0; t += 0.3)
+		if (const std::size_t n = loc.step(t, std::nullopt, fixAt(origin, 7.5, 5.0, 1.0, t)).reseeded) return n;
+	return 0;
+}
 }  // namespace
 
 TEST_CASE("Recovery: corridor copies of the set land the whole row spacings towards the fixes", "[localization]")
@@ -49,19 +59,8 @@ TEST_CASE("Recovery: corridor copies of the set land the whole row spacings towa
 	o.recoveryCorridorShare = 1.0;
 	spf::SemanticLocalizer loc(map, o, 7);
 
-	// Start in the corridor centred on x = 1.5 with a precise fix; then the fixes say x = 7.5,
-	// two corridors east (sigma 1 m: normalised squared residual 36).
 	const auto& origin = map->geometry().origin;
-	auto step = loc.step(0.0, std::nullopt, fixAt(origin, 1.5, 5.0, 0.05, 0.0));
-	REQUIRE(step.initialised);
-	std::size_t reseeded = 0;
-	double t = 0;
-	while (reseeded == 0 && t < 3.0)
-	{
-		t += 0.3;
-		step = loc.step(t, std::nullopt, fixAt(origin, 7.5, 5.0, 1.0, t));
-		reseeded = step.reseeded;
-	}
+	const std::size_t reseeded = stepUntilReseeded(loc, origin);
 	REQUIRE(reseeded == 80);  // 0.4 x 200
 
 	// Every replaced particle is a copy moved by exactly two spacings (6 m): positions near
@@ -81,9 +80,7 @@ TEST_CASE("Recovery: corridor copies of the set land the whole row spacings towa
 	{
 		o.recoveryCorridorShare = 0;
 		spf::SemanticLocalizer plain(map, o, 7);
-		plain.step(0.0, std::nullopt, fixAt(origin, 1.5, 5.0, 0.05, 0.0));
-		std::size_t n = 0;
-		for (double tt = 0.3; n == 0 && tt < 3.0; tt += 0.3) n = plain.step(tt, std::nullopt, fixAt(origin, 7.5, 5.0, 1.0, tt)).reseeded;
+		const std::size_t n = stepUntilReseeded(plain, origin);
 		REQUIRE(n == 80);
 		std::size_t spread = 0;
 		for (const auto& p : plain.particles().m_particles)
