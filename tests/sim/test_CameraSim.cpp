@@ -3,7 +3,11 @@
 #include <mrpt/maps/CSimplePointsMap.h>
 #include <mrpt/obs/T3DPointsProjectionParams.h>
 
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "SimTestWorlds.h"
@@ -227,4 +231,113 @@ TEST_CASE("CameraSim: the front-end's camera path puts simulated trunks where th
 		}
 	}
 	CHECK(projected > 20);
+}
+
+namespace
+{
+// A row of 40 posts or trunks 1.2 m to the right of a robot at the origin looking along +y.
+World rowWorld(spf::LandmarkClass cls)
+{
+	std::vector<std::pair<double, double>> row;
+	for (int k = 0; k < 40; ++k) row.emplace_back(1.2, 1.0 + 0.2 * k);
+	WorldParams wp;
+	std::mt19937_64 wrng(2);
+	return buildWorld(test::siteWithLandmarks(row, cls), wp, wrng);
+}
+
+TruthSample lookingAlongRow()
+{
+	TruthSample pose;
+	pose.yaw = M_PI / 2;
+	return pose;
+}
+}  // namespace
+
+TEST_CASE("CameraSim: pole misses and false positives follow their configuration", "[sim]")
+{
+	const World w = rowWorld(spf::LandmarkClass::Pole);
+	CameraParams cp = exactCamera();
+	cp.missPole = 0.5;
+	cp.missTrunk = 0.0;	 // must not apply to poles
+	cp.falsePositives = 1.5;
+	const CameraSim cam(w, cp);
+	long visible = 0, detected = 0, falsePositives = 0;
+	const int frames = 300;
+	for (int k = 0; k < frames; ++k)
+	{
+		std::mt19937_64 rng(500 + k);
+		const CameraFrame f = cam.render(lookingAlongRow(), rng);
+		REQUIRE(static_cast<int>(f.detections.size()) < cp.maxInstances);	 // nothing capped away
+		visible += f.visibleInstances;
+		for (const auto& d : f.detections)
+		{
+			if (d.landmark < 0)
+			{
+				++falsePositives;
+				CHECK(d.trueCls == spf::LandmarkClass::Background);
+				CHECK(d.box.area() > 0);
+				CHECK(cv::countNonZero(d.mask) > 0);
+				continue;
+			}
+			CHECK(d.trueCls == spf::LandmarkClass::Pole);
+			++detected;
+		}
+	}
+	REQUIRE(visible > 1500);
+	CHECK(1.0 - static_cast<double>(detected) / visible == Approx(0.5).margin(0.04));
+	// Poisson mean 1.5 per frame: the standard error over 300 frames is 0.07.
+	CHECK(static_cast<double>(falsePositives) / frames == Approx(1.5).margin(0.25));
+}
+
+TEST_CASE("CameraSim: masks are eroded or dilated by up to mask_morph_px, uniformly", "[sim]")
+{
+	const World w = rowWorld(spf::LandmarkClass::Trunk);
+	CameraParams cp = exactCamera();
+	cp.maskMorphPx = 2;
+	const CameraSim cam(w, cp);
+	std::map<int, int> byK;	 // erosion (< 0) / dilation (> 0) in pixels -> count
+	int compared = 0;
+	for (int k = 0; k < 80; ++k)
+	{
+		std::mt19937_64 truthRng(1), rng(900 + k);
+		const CameraFrame truth = cam.renderTruth(lookingAlongRow(), truthRng);
+		const CameraFrame f = cam.render(lookingAlongRow(), rng);
+		for (const auto& d : f.detections)
+		{
+			REQUIRE(d.landmark >= 0);
+			const auto t = std::find_if(truth.detections.begin(), truth.detections.end(), [&](const Detection& x) {
+				return x.landmark == d.landmark;
+			});
+			REQUIRE(t != truth.detections.end());
+			// Only masks clear of the image border and wide enough to survive a 2 px erosion.
+			if (t->box.x < 3 || t->box.x + t->box.width > cp.width - 3 || t->box.y < 3 ||
+				t->box.y + t->box.height > cp.height - 3 || t->box.width < 8)
+				continue;
+			const int morph = (d.box.width - t->box.width) / 2;
+			REQUIRE(std::abs(morph) <= 2);
+			// The mask is exactly the true mask eroded/dilated by a (2|k|+1)^2 square.
+			cv::Mat full = cv::Mat::zeros(cp.height, cp.width, CV_8U), expected;
+			full(t->box).setTo(255, t->mask);
+			if (morph == 0)
+				expected = full;
+			else
+			{
+				const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * std::abs(morph) + 1, 2 * std::abs(morph) + 1));
+				if (morph > 0) cv::dilate(full, expected, kernel);
+				else
+					cv::erode(full, expected, kernel);
+			}
+			cv::Mat got = cv::Mat::zeros(cp.height, cp.width, CV_8U);
+			got(d.box).setTo(255, d.mask);
+			CHECK(cv::countNonZero(got != expected) == 0);
+			++byK[morph];
+			++compared;
+		}
+	}
+	REQUIRE(compared > 200);
+	for (int m = -2; m <= 2; ++m)
+	{
+		INFO("morph " << m);
+		CHECK(static_cast<double>(byK[m]) / compared == Approx(0.2).margin(0.06));
+	}
 }

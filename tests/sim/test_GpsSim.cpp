@@ -116,3 +116,37 @@ TEST_CASE("GpsSim: outages give no fix, offsets shift the fix across the rows", 
 	}
 	CHECK(inOutage == 50);
 }
+
+TEST_CASE("GpsSim: the importer's model spec, outliers at their rate, a fix every N-th frame", "[sim]")
+{
+	// The same spec string `spf import --gps-noise` takes gives the same noise parameters.
+	GpsParams p;
+	p.model = "gm:white=0.4,bias=0.3,tau=20,outlier_rate=0.05,outlier_scale=6";
+	p.every = 3;
+	const Site site = test::siteWithLandmarks({{0, 0}});
+	GpsSim gps(p, 33, site);
+	const spf::GpsNoiseParams expected = spf::parseGpsNoiseSpec(p.model);
+	CHECK(gps.noise().describe() == expected.describe());
+	// The same seed and timestamps give the importer's noise sample for sample.
+	spf::GpsNoiseModel reference(expected, 33);
+	int fixes = 0, outliers = 0, frames = 30000;
+	for (int i = 0; i < frames; ++i)
+	{
+		TruthSample s;
+		s.t = i / 3.4;
+		s.x = 0.2 * s.t;
+		const auto fix = gps.step(i, s, mrpt::Clock::fromDouble(1e9 + s.t));
+		CHECK(fix.has_value() == (i % 3 == 0));
+		if (!fix) continue;
+		++fixes;
+		outliers += fix->outlier;
+		const spf::GpsNoiseSample ref = reference.sample(s.t);
+		CHECK(fix->east - fix->trueEast == Approx(ref.east).margin(1e-9));
+		CHECK(fix->north - fix->trueNorth == Approx(ref.north).margin(1e-9));
+		CHECK(fix->outlier == ref.outlier);
+		// The stated accuracy is the model's (a receiver does not know about its outliers).
+		CHECK(fix->fix.sigma_m == Approx(std::sqrt(0.4 * 0.4 + 0.3 * 0.3)));
+	}
+	CHECK(fixes == frames / 3);
+	CHECK(static_cast<double>(outliers) / fixes == Approx(0.05).margin(0.008));
+}

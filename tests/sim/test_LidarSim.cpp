@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include "SimTestWorlds.h"
 #include "libspf/sim/LidarSim.h"
@@ -111,4 +112,68 @@ TEST_CASE("LidarSim: range noise and dropouts follow their configuration", "[sim
 	REQUIRE(total > 15000);
 	CHECK(std::sqrt(sum2 / n) == Approx(0.02).epsilon(0.05));
 	CHECK(static_cast<double>(dropped) / total == Approx(0.1).margin(0.01));
+}
+
+TEST_CASE("LidarSim: clutter in the scan plane blocks the beam, clutter below or above it does not", "[sim]")
+{
+	// The middle beam of a sensor at the origin looks along +x (scan height 0.3 m).
+	// A trunk 5 m ahead; in front of it, per case, a weed or foliage cylinder at 2 m.
+	struct Case
+	{
+		const char* what;
+		CylinderKind kind;
+		double z0, z1;
+		bool blocks;
+	};
+	for (const Case& k : {Case{"short grass", CylinderKind::Weed, 0.0, 0.2, false},
+						  Case{"tall weed", CylinderKind::Weed, 0.0, 0.5, true},
+						  Case{"foliage at scan height", CylinderKind::Foliage, 0.15, 1.6, true},
+						  Case{"foliage above the scan", CylinderKind::Foliage, 0.5, 1.6, false},
+						  Case{"headland object", CylinderKind::HeadlandObject, 0.0, 1.0, true}})
+	{
+		INFO(k.what);
+		World w = worldOf(test::siteWithLandmarks({{5.0, 0.0}}), 0.06);
+		Cylinder c;
+		c.x = 2.0;
+		c.y = 0.0;
+		c.r = 0.01;
+		c.z0 = k.z0;
+		c.z1 = k.z1;
+		c.kind = k.kind;
+		w.cylinders.push_back(c);
+		LidarParams lp;
+		lp.rangeSigma = 0;
+		lp.dropout = 0;
+		lp.beams = 361;  // odd: the middle beam points along +x
+		const LidarSim lidar(w, lp);
+		const int ahead = 180;	// beams are centred on +x: beam 180 of 361 is at angle 0
+		REQUIRE(std::abs(lidar.beamAngles()[ahead]) < 1e-12);
+		std::mt19937_64 rng(1);
+		const LidarScan scan = lidar.scan(TruthSample{}, rng);
+		REQUIRE(scan.valid[ahead]);
+		CHECK(scan.ranges[ahead] == Approx(k.blocks ? 1.99 : 4.97).margin(1e-6));
+	}
+}
+
+TEST_CASE("LidarSim: targets beyond max range or nearer than min range give no return", "[sim]")
+{
+	for (const auto& [x, maxRange, expectValid] :
+		 {std::tuple{8.0, 10.0, true}, std::tuple{12.0, 10.0, false}, std::tuple{0.25, 10.0, false}})
+	{
+		INFO("trunk at " << x << " m, max range " << maxRange);
+		const World w = worldOf(test::siteWithLandmarks({{x, 0.0}}), 0.06);
+		LidarParams lp;
+		lp.rangeSigma = 0;
+		lp.dropout = 0;
+		lp.beams = 361;  // odd: the middle beam points along +x
+		lp.maxRange = maxRange;
+		lp.minRange = 0.3;
+		const LidarSim lidar(w, lp);
+		std::mt19937_64 rng(1);
+		const LidarScan scan = lidar.scan(TruthSample{}, rng);
+		CHECK(static_cast<bool>(scan.valid[180]) == expectValid);
+		if (expectValid) CHECK(scan.ranges[180] == Approx(x - 0.03).margin(1e-6));
+		// The dataset layout's "no return" is max range + 1.
+		if (!expectValid) CHECK(lidar.toCsvScan(scan).ranges[180] == Approx(maxRange + 1));
+	}
 }

@@ -197,6 +197,26 @@ TEST_CASE("OdometrySim: scale error, slip and heading drift as configured", "[si
 		const double expected = 0.5 * std::sqrt(10.0) * M_PI / 180;
 		CHECK(std::sqrt(sum2 / trials) == Approx(expected).epsilon(0.1));
 	}
+	SECTION("heading scale error scales the measured turns")
+	{
+		OdometryParams p{};
+		p.scaleError = p.slipSigma = p.lateralSlipSigma = p.headingDriftDegPerM = p.headingNoiseDegPerSqrtM = 0;
+		p.headingScaleError = 0.05;
+		OdometrySim odo(p);
+		std::mt19937_64 rng(1);
+		// A quarter circle of radius 2 m in 1 deg steps: the true turn is 90 deg.
+		mrpt::poses::CPose2D last;
+		for (int k = 0; k <= 90; ++k)
+		{
+			TruthSample s;
+			const double a = k * M_PI / 180;
+			s.x = 2 * std::sin(a);
+			s.y = 2 * (1 - std::cos(a));
+			s.yaw = a;
+			last = odo.step(s, rng);
+		}
+		CHECK(last.phi() == Approx(1.05 * M_PI / 2).epsilon(1e-9));
+	}
 	SECTION("a kidnap moves the robot, not the odometry")
 	{
 		OdometryParams p{};

@@ -1,0 +1,78 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "libspf/sim/Scenario.h"
+#include "libspf/sim/Site.h"
+
+using namespace spf::sim;
+namespace fs = std::filesystem;
+
+namespace
+{
+Scenario scenario(const std::string& name)
+{
+	return loadScenario(std::string(SPF_SOURCE_DIR) + "/cfg/sim/" + name + ".yaml");
+}
+}  // namespace
+
+TEST_CASE("cfg/sim: every scenario and layout loads and names an existing layout", "[sim]")
+{
+	int scenarios = 0;
+	for (const auto& e : fs::directory_iterator(fs::path(SPF_SOURCE_DIR) / "cfg" / "sim"))
+	{
+		if (e.path().extension() != ".yaml") continue;
+		INFO(e.path().string());
+		if (e.path().filename().string().rfind("layout-", 0) == 0)
+		{
+			CHECK_NOTHROW(loadLayoutParams(e.path().string()));
+			continue;
+		}
+		const Scenario sc = loadScenario(e.path().string());
+		REQUIRE_FALSE(sc.layoutFile.empty());
+		CHECK(fs::exists(sc.layoutFile));
+		CHECK_NOTHROW(loadLayoutParams(sc.layoutFile));
+		++scenarios;
+	}
+	CHECK(scenarios >= 9);
+}
+
+TEST_CASE("cfg/sim: the paper-like traverses and the stress scenarios are what they claim", "[sim]")
+{
+	const Scenario paper = scenario("paper"), reverse = scenario("paper-reverse");
+	const LayoutParams layout = loadLayoutParams(paper.layoutFile);
+	CHECK(layout.rows == 10);  // a 10-row vineyard
+	CHECK_FALSE(paper.trajectory.reverse);
+	CHECK(reverse.trajectory.reverse);
+	CHECK(reverse.layoutFile == paper.layoutFile);
+	CHECK(paper.trajectory.corridors == "inner");
+	CHECK(reverse.trajectory.speed == paper.trajectory.speed);
+	CHECK(paper.camera.enabled);
+	CHECK(paper.lidar.beams == 1083);
+	CHECK(paper.lidar.fovDeg == 360);
+
+	// Wrong-row start: the GPS is offset by one row spacing across the rows from the start.
+	const Scenario wrongRow = scenario("stress-wrong-row");
+	REQUIRE(wrongRow.gps.offsets.size() == 1);
+	CHECK(wrongRow.gps.offsets[0].start == 0);
+	CHECK(std::abs(wrongRow.gps.offsets[0].across) == Approx(loadLayoutParams(wrongRow.layoutFile).rowSpacing));
+
+	const Scenario outage = scenario("stress-gps-outage");
+	REQUIRE(outage.gps.outages.size() == 1);
+	CHECK(outage.gps.outages[0].duration == 60);
+
+	const Scenario missed = scenario("stress-missed-detections");
+	CHECK(missed.camera.missTrunk == 0.4);
+	CHECK(missed.camera.missPole == 0.4);
+
+	const Scenario removed = scenario("stress-landmarks-removed");
+	CHECK(removed.survey.removeFraction == 0.3);
+
+	const Scenario foliage = scenario("stress-heavy-foliage");
+	CHECK(foliage.world.foliagePerM >= 5 * paper.world.foliagePerM);
+
+	const Scenario kidnap = scenario("stress-kidnap");
+	bool hasKidnap = false;
+	for (const auto& e : kidnap.events) hasKidnap |= e.type == MotionEvent::Type::Kidnap;
+	CHECK(hasKidnap);
+}
