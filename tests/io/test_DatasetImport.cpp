@@ -59,6 +59,11 @@ TEST_CASE("Import: every frame gives a LIDAR, ODOMETRY and GPS observation", "[i
 	CHECK(s.skipped.empty());
 	CHECK(s.imageNote.find("all " + std::to_string(n) + " frames are absent") != std::string::npos);
 
+	// A gzip stream (magic 1f 8b), read back with MRPT's own CRawlog reader.
+	const auto bytes = slurp(opts.rawlogPath);
+	REQUIRE(bytes.size() > 2);
+	CHECK(static_cast<unsigned char>(bytes[0]) == 0x1f);
+	CHECK(static_cast<unsigned char>(bytes[1]) == 0x8b);
 	const auto obs = readRawlogObservations(opts.rawlogPath);
 	REQUIRE(obs.size() == 3 * n);
 	for (std::size_t k = 0; k < n; ++k)

@@ -1,9 +1,17 @@
 #include <catch2/catch.hpp>
 
+#include <map>
 #include <regex>
+
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservation3DRangeScan.h>
+#include <mrpt/obs/CObservationGPS.h>
+#include <mrpt/obs/CObservationOdometry.h>
 
 #include "SyntheticDataset.h"
 #include "libspf/io/TumTrajectory.h"
+#include "libspf/obs/GpsFix.h"
+#include "tests/support/RawlogContents.h"
 #include "libspf/map/CSemanticWallMap.h"
 #include "tests/support/TempPath.h"
 
@@ -62,6 +70,8 @@ TEST_CASE("spf import: bad input fails with file and line", "[io]")
 		auto d = freshDataset("bad_column");
 		d.replaceCsvLine(1, std::regex_replace(d.csvLine(1), std::regex("latitude,"), "lat,"));
 		requireError(importCli(d), "data.csv:1: missing column 'latitude'");
+		// Problems of the whole file are fatal even with --skip-bad.
+		requireError(importCli(d, "--skip-bad"), "data.csv:1: missing column 'latitude'");
 	}
 	SECTION("malformed line (too few fields)")
 	{
@@ -99,6 +109,8 @@ TEST_CASE("spf import: bad input fails with file and line", "[io]")
 		fs::remove_all(dir);
 		fs::create_directories(dir);
 		requireError(runCli("import " + quote(dir) + " -o " + quote(dir + "/x.rawlog")), "no data.csv");
+		requireError(runCli("import " + quote(dir) + " -o " + quote(dir + "/x.rawlog") + " --skip-bad"), "no data.csv");
+		CHECK_FALSE(fs::exists(dir + "/x.rawlog"));
 	}
 	SECTION("header only / empty data.csv / no folder")
 	{
@@ -133,25 +145,43 @@ TEST_CASE("spf import --skip-bad: every skipped frame counted by reason", "[io]"
 	auto d = freshDataset("skip_bad");	// frames 100..109, data.csv lines 2..11
 	d.replaceCsvLine(3, "101,garbage");	// malformed
 	d.setCsvField(4, 8, "inf");	// odom_pos_z
+	d.setCsvField(6, 12, "0.5");  // odom_orient_w: quaternion not normalised
 	fs::remove(d.dir + "/lidar/lidar_00105.csv");
 	writeLidarCsv(d.dir + "/lidar/lidar_00107.csv", 300);
+	fs::create_directories(d.dir + "/depth");
+	fs::create_directories(d.dir + "/masks");
+	std::ofstream(d.dir + "/depth/depth_00108.png") << "not a png";
+	// Frame 109: a good depth image but an instance mask of another size.
+	REQUIRE(cv::imwrite(d.dir + "/depth/depth_00109.png", cv::Mat(480, 848, CV_16UC1, cv::Scalar(900))));
+	REQUIRE(cv::imwrite(d.dir + "/masks/mask_00109.png", cv::Mat(10, 10, CV_8UC1, cv::Scalar(1))));
 	const auto r = importCli(d, "--skip-bad " + kOrigin + " --gt " + quote(d.dir + "/gt.tum"));
 	INFO(r.out << r.err);
 	REQUIRE(r.exitCode == 0);
-	CHECK(r.out.find("frames: 6 written of 10 rows") != std::string::npos);
-	CHECK(r.out.find("skipped: 4") != std::string::npos);
+	CHECK(r.out.find("frames: 3 written of 10 rows") != std::string::npos);
+	CHECK(r.out.find("skipped: 7") != std::string::npos);
 	CHECK(r.out.find("malformed line: 1 (data.csv lines 3)") != std::string::npos);
 	CHECK(r.out.find("non-finite value: 1 (data.csv lines 4)") != std::string::npos);
+	CHECK(r.out.find("invalid value: 1 (data.csv lines 6)") != std::string::npos);
+	CHECK(r.out.find("data.csv:6: odometry quaternion not normalised") != std::string::npos);
 	CHECK(r.out.find("missing LiDAR file: 1 (data.csv lines 7)") != std::string::npos);
 	CHECK(r.out.find("bad LiDAR file: 1 (data.csv lines 9)") != std::string::npos);
 	CHECK(r.out.find("lidar_00107.csv:308: truncated scan") != std::string::npos);
-	std::ifstream gt(d.dir + "/gt.tum");
-	std::size_t poses = 0;
-	for (std::string l; std::getline(gt, l);) poses += l[0] != '#';
-	CHECK(poses == 6);
+	CHECK(r.out.find("bad image: 1 (data.csv lines 10)") != std::string::npos);
+	CHECK(r.out.find("depth_00108.png: cannot decode depth image") != std::string::npos);
+	CHECK(r.out.find("bad instance mask: 1 (data.csv lines 11)") != std::string::npos);
+	CHECK(r.out.find("mask_00109.png: mask size differs") != std::string::npos);
+	// The frames that are left: 100, 103, 106.
+	const auto gt = spf::readTum(d.dir + "/gt.tum");
+	REQUIRE(gt.size() == 3);
+	CHECK(gt[0].t == Approx(1.0e9 + 100 / 3.4).margin(1e-6));
+	CHECK(gt[1].t == Approx(1.0e9 + 103 / 3.4).margin(1e-6));
+	CHECK(gt[2].t == Approx(1.0e9 + 106 / 3.4).margin(1e-6));
 
 	// Without --skip-bad the same folder fails at the first problem.
 	requireError(importCli(d, kOrigin), "data.csv:3: expected 14 fields, found 2");
+	// With --skip-bad, a folder whose every frame is bad still fails: nothing to import.
+	for (const char* idx : {"00100", "00103", "00106"}) fs::remove(d.dir + "/lidar/lidar_" + std::string(idx) + ".csv");
+	requireError(importCli(d, "--skip-bad"), "every selected frame was bad, nothing imported");
 }
 
 TEST_CASE("spf import --map: ground truth in the map's own frame", "[io]")
@@ -180,4 +210,95 @@ TEST_CASE("spf import --map: ground truth in the map's own frame", "[io]")
 	}
 	requireError(importCli(d, "--map " + quote(d.dir + "/nope.map") + " --gt x.tum"), "nope.map");
 	requireError(importCli(d, "--map " + quote(mapPath) + " " + kOrigin), "not both");
+}
+
+TEST_CASE("spf import: every option reaches the rawlog and the TUM files", "[io]")
+{
+	// Frames 100..109; odometry heading = track heading + 30 deg; a depth image for frame 104.
+	auto d = freshDataset("cli_options");
+	fs::create_directories(d.dir + "/depth");
+	REQUIRE(cv::imwrite(d.dir + "/depth/depth_00104.png", cv::Mat(480, 848, CV_16UC1, cv::Scalar(1200))));
+	// The camera config of cfg/ with one intrinsic changed: it must be the one in the rawlog.
+	std::string yaml = slurp(std::string(SPF_SOURCE_DIR) + "/cfg/camera/d435i.yaml");
+	const auto fxAt = yaml.find("fx: 419.92");
+	REQUIRE(fxAt != std::string::npos);
+	yaml.replace(fxAt, 10, "fx: 400.5");
+	const std::string camYaml = d.dir + "/camera.yaml";
+	std::ofstream(camYaml) << yaml;
+
+	const std::string gt = d.dir + "/gt.tum", ngps = d.dir + "/ngps.tum", rawlog = d.dir + "/out.rawlog";
+	// gm with every random part switched off by its own option: the fixes are the RTK track.
+	const auto r = importCli(
+		d, kOrigin + " --frames 102:109 --every 2 --rate 10 --odom-yaw-offset 180 --lidar-pose 0.1,0.2,0.3,90,0,0" +
+			   " --gps-noise gm --gps-white-sigma 0 --gps-bias-sigma 0 --gps-outlier-rate 0 --gps-stated-sigma 2.5" +
+			   " --camera " + quote(camYaml) + " --seed 5 --gt " + quote(gt) + " --noisy-gps-tum " + quote(ngps));
+	INFO(r.out << r.err);
+	REQUIRE(r.exitCode == 0);
+	CHECK(r.out.find("frames: 4 written of 10 rows (4 selected)") != std::string::npos);
+	CHECK(r.out.find("gm:white=0,bias=0,tau=30,outlier_rate=0,outlier_dof=3,outlier_scale=4,stated=2.5") !=
+		  std::string::npos);
+	CHECK(r.out.find("index / 10.000000 Hz") != std::string::npos);
+	CHECK(r.out.find("CAMERA 1") != std::string::npos);
+
+	// --frames 102:109 --every 2: frames 102, 104, 106, 108 at t = 1e9 + index / 10.
+	const long long kept[] = {102, 104, 106, 108};
+	const auto truth = spf::readTum(gt), noisy = spf::readTum(ngps);
+	REQUIRE(truth.size() == 4);
+	REQUIRE(noisy.size() == 4);
+	for (std::size_t k = 0; k < 4; ++k)
+	{
+		INFO("frame " << kept[k]);
+		const auto& f = d.frames[std::size_t(kept[k] - 100)];
+		CHECK(truth[k].t == Approx(1.0e9 + double(kept[k]) / 10.0).margin(1e-6));
+		CHECK(noisy[k].t == truth[k].t);
+		CHECK(truth[k].x == Approx(f.x).margin(1e-4));
+		CHECK(truth[k].y == Approx(f.y).margin(1e-4));
+		CHECK(noisy[k].x == Approx(truth[k].x).margin(1e-6));
+		CHECK(noisy[k].y == Approx(truth[k].y).margin(1e-6));
+	}
+
+	std::map<std::string, std::vector<mrpt::obs::CObservation::Ptr>> obs;
+	for (auto& o : readRawlogObservations(rawlog)) obs[o->sensorLabel].push_back(o);
+	REQUIRE(obs["LIDAR"].size() == 4);
+	REQUIRE(obs["ODOMETRY"].size() == 4);
+	REQUIRE(obs["GPS"].size() == 4);
+	REQUIRE(obs["CAMERA"].size() == 1);
+	// --lidar-pose: metres and degrees; beam 0 points at yaw 90 deg + angle_min in the robot frame.
+	auto scan = std::dynamic_pointer_cast<mrpt::obs::CObservation2DRangeScan>(obs["LIDAR"][0]);
+	REQUIRE(scan);
+	CHECK(scan->sensorPose.x() == Approx(0.1));
+	CHECK(scan->sensorPose.y() == Approx(0.2));
+	CHECK(scan->sensorPose.z() == Approx(0.3));
+	CHECK(std::abs(std::remainder(scan->sensorPose.yaw() + scan->getScanAngle(0) - (M_PI / 2 + kAngleMin), 2 * M_PI)) <
+		  1e-5);
+	// --odom-yaw-offset 180: the heading turned by pi, the position untouched.
+	for (std::size_t k = 0; k < 4; ++k)
+	{
+		const auto& f = d.frames[std::size_t(kept[k] - 100)];
+		auto odo = std::dynamic_pointer_cast<mrpt::obs::CObservationOdometry>(obs["ODOMETRY"][k]);
+		REQUIRE(odo);
+		CHECK(odo->odometry.x() == Approx(f.odomX).margin(1e-8));
+		CHECK(std::abs(std::remainder(odo->odometry.phi() - (f.odomYaw + M_PI), 2 * M_PI)) < 1e-9);
+		// --gps-stated-sigma: the accuracy the fix carries.
+		const auto fix = spf::readGpsFix(*std::dynamic_pointer_cast<mrpt::obs::CObservationGPS>(obs["GPS"][k]), 10.0);
+		REQUIRE(fix);
+		CHECK(fix->sigma_m == Approx(2.5));
+	}
+	// --camera: the intrinsics of the given YAML.
+	auto cam = std::dynamic_pointer_cast<mrpt::obs::CObservation3DRangeScan>(obs["CAMERA"][0]);
+	REQUIRE(cam);
+	CHECK(cam->cameraParams.fx() == 400.5);
+	CHECK(cam->cameraParams.fy() == 419.92);
+	CHECK(mrpt::Clock::toDouble(cam->timestamp) == Approx(1.0e9 + 10.4).margin(1e-6));
+
+	// Each gm parameter has its own option.
+	const auto r2 = importCli(
+		d, kOrigin + " --gps-noise gm --gps-white-sigma 0.5 --gps-bias-sigma 0.7 --gps-bias-tau 12" +
+			   " --gps-outlier-rate 0.01 --gps-outlier-dof 5 --gps-outlier-scale 2");
+	INFO(r2.out << r2.err);
+	REQUIRE(r2.exitCode == 0);
+	CHECK(r2.out.find("gps noise: gm:white=0.5,bias=0.7,tau=12,outlier_rate=0.01,outlier_dof=5,outlier_scale=2, "
+					  "stated sigma 0.860 m") != std::string::npos);
+	requireError(importCli(d, "--gps-noise gm --gps-bias-tau 0"), "bias tau must be > 0");
+	requireError(importCli(d, "--gps-noise gm --gps-outlier-rate 1.5"), "outlier rate must be in [0, 1]");
 }
