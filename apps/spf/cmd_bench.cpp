@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "BenchGroup.h"
 #include "CommandRegistry.h"
 #include "libspf/core/Error.h"
 #include "libspf/map/CSemanticWallMap.h"
@@ -317,8 +318,7 @@ void runRaycastBench(const BenchOptions& o)
 
 void setupBenchCommands(CLI::App& app)
 {
-	auto* bench = app.add_subcommand("bench", "Benchmarks");
-	bench->require_subcommand(1);
+	auto* bench = spf::cli::benchGroup(app);
 	auto opts = std::make_shared<BenchOptions>();
 	auto* ray = bench->add_subcommand(
 		"raycast", "Ray casts per second and one likelihood update, small and large vineyard");

@@ -11,6 +11,7 @@
 #include <functional>
 #include <random>
 
+#include "BenchGroup.h"
 #include "CommandRegistry.h"
 #include "libspf/core/Error.h"
 #include "libspf/frontend/CameraLandmarkProjector.h"
@@ -219,17 +220,7 @@ void runBench(const BenchFrontendOptions& o)
 
 void setupBenchFrontend(CLI::App& app)
 {
-	// `bench` may already exist (other benchmarks register into the same group).
-	CLI::App* bench = nullptr;
-	try
-	{
-		bench = app.get_subcommand("bench");
-	}
-	catch (const CLI::OptionNotFound&)
-	{
-		bench = app.add_subcommand("bench", "Benchmarks");
-		bench->require_subcommand(1);
-	}
+	CLI::App* bench = spf::cli::benchGroup(app);
 	auto o = std::make_shared<BenchFrontendOptions>();
 	auto* fe = bench->add_subcommand("frontend", "Time per frame of the semantic front-end steps [us]");
 	fe->add_option("--dataset", o->dataset, "Also time real scans of this dataset folder (data.csv + lidar/)");

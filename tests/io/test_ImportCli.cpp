@@ -302,3 +302,17 @@ TEST_CASE("spf import: every option reaches the rawlog and the TUM files", "[io]
 	requireError(importCli(d, "--gps-noise gm --gps-bias-tau 0"), "bias tau must be > 0");
 	requireError(importCli(d, "--gps-noise gm --gps-outlier-rate 1.5"), "outlier rate must be in [0, 1]");
 }
+
+TEST_CASE("spf bench import: times a whole import against a target", "[io]")
+{
+	auto d = freshDataset("bench_import");
+	const auto r = runCli("bench import " + quote(d.dir) + " --repeats 2");
+	INFO(r.out << r.err);
+	REQUIRE(r.exitCode == 0);
+	CHECK(r.out.find("run 2: 10 frames") != std::string::npos);
+	CHECK(std::regex_search(r.out, std::regex(R"(10 frames \(10830 LiDAR beams\), best of 2: [0-9.]+ s wall)")));
+	CHECK(r.out.find("target: whole import < 10 s: met") != std::string::npos);
+	// A target no import can meet fails the benchmark.
+	requireError(runCli("bench import " + quote(d.dir) + " --repeats 1 --max-seconds 1e-9"), "exceeds the target");
+	requireError(runCli("bench import " + quote(d.dir + "/nope")), "not a dataset folder");
+}
