@@ -29,6 +29,23 @@ inline int runCli(const std::string& args, const std::string& log)
 	return std::system(cmd.c_str());
 }
 
+/** Writes a scenario YAML into the process scratch directory test-sim/NAME.yaml; its path. */
+inline std::string writeScenario(const std::string& name, const std::string& yaml)
+{
+	namespace fs = std::filesystem;
+	const fs::path dir = spf::test::scratchDir() / "test-sim";
+	fs::create_directories(dir);
+	const fs::path path = dir / (name + ".yaml");
+	std::ofstream(path) << yaml;
+	return path.string();
+}
+
+/** A `layout:` line naming a layout of cfg/sim (scenario files outside cfg/sim need it absolute). */
+inline std::string layoutLine(const std::string& layoutFile)
+{
+	return "layout: " + std::string(SPF_SOURCE_DIR) + "/cfg/sim/" + layoutFile + "\n";
+}
+
 /** `spf simulate` of a cfg/sim scenario into the process scratch directory test-sim/NAME (REQUIREs success). */
 inline std::filesystem::path simulate(
 	const std::string& name, const std::string& scenario, int seed, const std::string& extra = "")

@@ -341,3 +341,100 @@ TEST_CASE("CameraSim: masks are eroded or dilated by up to mask_morph_px, unifor
 		CHECK(static_cast<double>(byK[m]) / compared == Approx(0.2).margin(0.06));
 	}
 }
+
+TEST_CASE("CameraSim: a yawed, offset mount renders where MRPT and the front-end put it", "[sim]")
+{
+	// The camera looks 30 deg to the left of the robot's heading, mounted off-centre.
+	CameraParams cp = exactCamera();
+	cp.yawDeg = 30;
+	cp.x = 0.2;
+	cp.y = 0.15;
+	const double mountYaw = cp.yawDeg * M_PI / 180;
+	for (const auto& [along, left] : {std::pair{3.0, 0.3}, std::pair{4.5, -0.6}})
+	{
+		// The trunk `along` m along the camera's optical axis, `left` m to its left.
+		TruthSample pose;
+		pose.x = -1;
+		pose.y = 0.5;
+		pose.yaw = -0.4;
+		const double h = pose.yaw + mountYaw;
+		const double camX = pose.x + std::cos(pose.yaw) * cp.x - std::sin(pose.yaw) * cp.y;
+		const double camY = pose.y + std::sin(pose.yaw) * cp.x + std::cos(pose.yaw) * cp.y;
+		const double tx = camX + std::cos(h) * along - std::sin(h) * left;
+		const double ty = camY + std::sin(h) * along + std::cos(h) * left;
+		WorldParams wp;
+		wp.trunkDiameterMin = wp.trunkDiameterMax = 0.07;
+		std::mt19937_64 wrng(1);
+		const World w = buildWorld(test::siteWithLandmarks({{tx, ty}}), wp, wrng);
+		const CameraSim cam(w, cp);
+		std::mt19937_64 rng(2);
+		const auto obs = cam.toObservation(cam.render(pose, rng), mrpt::Clock::fromDouble(1e9));
+		INFO("trunk " << along << " m ahead of the camera, " << left << " m left");
+		CHECK(obs->sensorPose.yaw() == Approx(mountYaw));
+		CHECK(obs->sensorPose.y() == Approx(cp.y));
+		// MRPT's unprojection into the robot frame, then the world: the trunk's surface.
+		mrpt::maps::CSimplePointsMap pts;
+		mrpt::obs::T3DPointsProjectionParams pp;
+		pp.takeIntoAccountSensorPoseOnRobot = true;
+		obs->unprojectInto(pts, pp);
+		int onTrunk = 0;
+		for (std::size_t i = 0; i < pts.size(); ++i)
+		{
+			float x, y, z;
+			pts.getPoint(i, x, y, z);
+			if (z < 0.05) continue;	 // ground
+			const double wx = pose.x + std::cos(pose.yaw) * x - std::sin(pose.yaw) * y;
+			const double wy = pose.y + std::sin(pose.yaw) * x + std::cos(pose.yaw) * y;
+			CHECK(std::abs(std::hypot(wx - tx, wy - ty) - 0.035) < 0.01);
+			++onTrunk;
+		}
+		CHECK(onTrunk > 100);
+		// The front-end's BEV projection (min depth under the mask, pinhole, extrinsic) + radius.
+		spf::frontend::TCameraProjectorOptions opts;
+		opts.surfaceToCentre = 0.035;
+		const auto lms = spf::frontend::CameraLandmarkProjector(opts).project(
+			spf::frontend::cameraFrameFrom(*obs), spf::frontend::masksFromPixelLabels(*obs, std::nullopt));
+		REQUIRE(lms.size() == 1);
+		const double wx = pose.x + std::cos(pose.yaw) * lms[0].x - std::sin(pose.yaw) * lms[0].y;
+		const double wy = pose.y + std::sin(pose.yaw) * lms[0].x + std::cos(pose.yaw) * lms[0].y;
+		CHECK(std::hypot(wx - tx, wy - ty) < 0.02);
+	}
+}
+
+TEST_CASE("CameraSim: depth noise grows with the square of the depth", "[sim]")
+{
+	// Trunks at 2 m and 5 m straight ahead, left and right of the optical axis.
+	WorldParams wp;
+	wp.trunkDiameterMin = wp.trunkDiameterMax = 0.1;
+	std::mt19937_64 wrng(1);
+	const World w = buildWorld(test::siteWithLandmarks({{2.0, 0.3}, {5.0, -0.5}}), wp, wrng);
+	CameraParams exact = exactCamera(), noisy = exactCamera();
+	exact.x = noisy.x = exact.y = noisy.y = 0;
+	exact.ground = noisy.ground = false;
+	noisy.depthNoiseAt1m = 0.004;
+	const CameraSim a(w, exact), b(w, noisy);
+	std::map<int, std::pair<double, int>> byTrunk;	// landmark -> (sum of squared errors, n)
+	for (int k = 0; k < 300; ++k)
+	{
+		std::mt19937_64 ra(k), rb(k);
+		const CameraFrame fa = a.renderTruth(TruthSample{}, ra), fb = b.renderTruth(TruthSample{}, rb);
+		for (int r = 0; r < fa.depth.rows; r += 8)
+			for (int c = 0; c < fa.depth.cols; ++c)
+			{
+				const int id = fa.cylinderIds.at<std::int32_t>(r, c) - 1;
+				if (id < 0 || fa.depth.at<std::uint16_t>(r, c) == 0) continue;
+				// One noise draw per column and cylinder: sample each column once.
+				if (r > 0 && fa.cylinderIds.at<std::int32_t>(r - 8, c) == id + 1) continue;
+				const double e = 0.001 * (fb.depth.at<std::uint16_t>(r, c) - fa.depth.at<std::uint16_t>(r, c));
+				auto& [s2, n] = byTrunk[w.cylinders[id].landmark];
+				s2 += e * e;
+				++n;
+			}
+	}
+	REQUIRE(byTrunk.size() == 2);
+	const double near = std::sqrt(byTrunk[0].first / byTrunk[0].second);
+	const double far = std::sqrt(byTrunk[1].first / byTrunk[1].second);
+	INFO("sigma at 2 m " << near << ", at 5 m " << far << " (n " << byTrunk[0].second << ", " << byTrunk[1].second << ")");
+	CHECK(near == Approx(0.004 * 4).epsilon(0.1));	 // (millimetre rounding: 0.3 mm rms, negligible)
+	CHECK(far == Approx(0.004 * 25).epsilon(0.1));
+}

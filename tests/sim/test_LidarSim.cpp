@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <mrpt/maps/CSimplePointsMap.h>
+#include <mrpt/poses/CPose3D.h>
+
 #include <cmath>
 #include <random>
 #include <tuple>
@@ -176,4 +179,40 @@ TEST_CASE("LidarSim: targets beyond max range or nearer than min range give no r
 		// The dataset layout's "no return" is max range + 1.
 		if (!expectValid) CHECK(lidar.toCsvScan(scan).ranges[180] == Approx(maxRange + 1));
 	}
+}
+
+TEST_CASE("LidarSim: with a yawed, offset mount MRPT's own projection of the scan lands on the trunks", "[sim]")
+{
+	std::vector<std::pair<double, double>> trunks{{3.0, 1.0}, {-2.0, 2.5}, {0.5, -4.0}, {6.0, -1.0}};
+	const World w = worldOf(test::siteWithLandmarks(trunks), 0.08);
+	LidarParams lp;
+	lp.rangeSigma = 0;
+	lp.dropout = 0;
+	lp.x = 0.25;
+	lp.y = -0.1;
+	lp.yawDeg = 90;	 // mounted sideways
+	const LidarSim lidar(w, lp);
+	TruthSample pose;
+	pose.x = 0.3;
+	pose.y = -0.2;
+	pose.yaw = 0.7;
+	std::mt19937_64 rng(1);
+	const auto obs = lidar.toObservation(lidar.scan(pose, rng), mrpt::Clock::fromDouble(1e9));
+	mrpt::maps::CSimplePointsMap pts;
+	const mrpt::poses::CPose3D robot(pose.x, pose.y, 0, pose.yaw, 0, 0);
+	pts.insertObservation(*obs, robot);
+	std::vector<int> hitsPerTrunk(trunks.size(), 0);
+	REQUIRE(pts.size() > 4);
+	for (std::size_t i = 0; i < pts.size(); ++i)
+	{
+		float x, y, z;
+		pts.getPoint(i, x, y, z);
+		std::size_t best = 0;
+		for (std::size_t k = 1; k < trunks.size(); ++k)
+			if (std::hypot(x - trunks[k].first, y - trunks[k].second) < std::hypot(x - trunks[best].first, y - trunks[best].second))
+				best = k;
+		CHECK(std::abs(std::hypot(x - trunks[best].first, y - trunks[best].second) - 0.04) < 1e-4);
+		++hitsPerTrunk[best];
+	}
+	for (int n : hitsPerTrunk) CHECK(n >= 1);
 }

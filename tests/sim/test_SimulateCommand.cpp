@@ -4,7 +4,9 @@
 #include <mrpt/obs/CObservation3DRangeScan.h>
 #include <mrpt/obs/CObservationGPS.h>
 #include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/poses/CPose2D.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -161,4 +163,57 @@ TEST_CASE("spf simulate: bad scenarios are clear errors", "[sim]")
 	expectError("gps: {model: 'iid:abc'}\n", "gps");
 	expectError("frame_rate: [1, 2]\n", "'frame_rate' must be a number");
 	expectError("world: {foliage_per_m: 5\n", "malformed YAML");
+}
+
+TEST_CASE("spf simulate: the rawlog's odometry and GPS carry the configured errors against the ground truth", "[sim]")
+{
+	// Only a 4 % odometry scale error and 0.5 deg/m heading drift; i.i.d. GPS with a 1 m CEP.
+	const std::string scenario = writeScenario(
+		"errors", layoutLine("layout-small.yaml") +
+			"trajectory: {corridors: all}\ncamera: {enabled: false}\n"
+			"odometry: {scale_error: 0.04, slip_sigma: 0, lateral_slip_sigma: 0, "
+			"heading_drift_deg_per_m: 0.5, heading_noise_deg_per_sqrt_m: 0}\n"
+			"gps: {model: 'iid:1.0'}\n");
+	const fs::path out = simulate("errors", scenario, 3);
+	const auto gt = spf::readTum((out / "ground_truth.tum").string());
+	std::vector<mrpt::poses::CPose2D> odo;
+	std::vector<double> radial;
+	for (const auto& o : readRawlog((out / "run.rawlog").string()))
+	{
+		if (auto od = std::dynamic_pointer_cast<mrpt::obs::CObservationOdometry>(o)) odo.push_back(od->odometry);
+		else if (auto g = std::dynamic_pointer_cast<mrpt::obs::CObservationGPS>(o))
+		{
+			const auto fix = spf::readGpsFix(*g, 1.0);
+			REQUIRE(fix);
+			CHECK(fix->sigma_m == Approx(1.0 / 1.1774).epsilon(1e-3));
+		}
+	}
+	REQUIRE(odo.size() == gt.size());
+	REQUIRE(gt.size() > 200);
+	// Per frame: the odometry increment is the true one (in the previous robot frame) scaled by
+	// 1.04, turned by 0.5 deg per metre more.
+	double trueLength = 0, odoLength = 0;
+	for (std::size_t i = 1; i < gt.size(); ++i)
+	{
+		const mrpt::poses::CPose2D a(gt[i - 1].x, gt[i - 1].y, gt[i - 1].yaw()), b(gt[i].x, gt[i].y, gt[i].yaw());
+		const mrpt::poses::CPose2D t = b - a, m = odo[i] - odo[i - 1];
+		const double dist = std::hypot(t.x(), t.y());
+		CHECK(m.x() == Approx(1.04 * t.x()).margin(2e-5));
+		CHECK(m.y() == Approx(1.04 * t.y()).margin(2e-5));
+		CHECK(m.phi() == Approx(t.phi() + 0.5 * M_PI / 180 * dist).margin(2e-5));
+		trueLength += dist;
+		odoLength += std::hypot(m.x(), m.y());
+	}
+	CHECK(odoLength / trueLength == Approx(1.04).epsilon(1e-4));
+	// noisy_gps.tum holds the fixes of the rawlog; their error against the ground truth (the
+	// antenna is over the base) has the configured CEP.
+	const auto gps = spf::readTum((out / "noisy_gps.tum").string());
+	REQUIRE(gps.size() == gt.size());
+	for (std::size_t i = 0; i < gt.size(); ++i)
+	{
+		CHECK(gps[i].t == gt[i].t);
+		radial.push_back(std::hypot(gps[i].x - gt[i].x, gps[i].y - gt[i].y));
+	}
+	std::nth_element(radial.begin(), radial.begin() + radial.size() / 2, radial.end());
+	CHECK(radial[radial.size() / 2] == Approx(1.0).margin(0.15));
 }

@@ -4,6 +4,7 @@
 #include <mrpt/obs/CObservation3DRangeScan.h>
 #include <mrpt/obs/CObservationOdometry.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -116,13 +117,11 @@ TEST_CASE("spf simulate --dataset: the flat folder imports with spf import to th
 
 TEST_CASE("spf simulate: survey.geojson builds into a map in the frame of the ground truth", "[sim]")
 {
-	const fs::path dir = spf::test::scratchDir() / "test-sim";
-	fs::create_directories(dir);
-	const fs::path scenario = dir / "removed.yaml";
-	std::ofstream(scenario) << "layout: " << SPF_SOURCE_DIR << "/cfg/sim/layout-riseholme.yaml\n"
-							<< "trajectory: {max_duration: 5}\ncamera: {enabled: false}\n"
-							<< "survey: {remove_fraction: 0.3, remove_middle_only: true}\n";
-	const fs::path out = simulate("removed", scenario.string(), 2);
+	const std::string scenario = writeScenario(
+		"removed", layoutLine("layout-riseholme.yaml") +
+			"trajectory: {max_duration: 5}\ncamera: {enabled: false}\n"
+			"survey: {remove_fraction: 0.3, remove_middle_only: true}\n");
+	const fs::path out = simulate("removed", scenario, 2);
 	const spf::MapGeometry map = spf::buildMapFromSurvey((out / "survey.geojson").string(), spf::SurveyConfig{});
 	CHECK(map.landmarks.size() == 112);	 // 160 - 30 %
 	CHECK(map.rowNames.size() == 10);
@@ -147,21 +146,48 @@ TEST_CASE("spf simulate: survey.geojson builds into a map in the frame of the gr
 		REQUIRE(truth.count(lm.id));
 		CHECK(std::hypot(lm.x - truth[lm.id].first, lm.y - truth[lm.id].second) < 1e-3);
 	}
-	// The ground truth starts in the first corridor of that map: between its rows 1 and 2.
+	// The ground truth starts in the first corridor of that map, on its centre line between
+	// rows row_1 and row_2 (straight rows 2.5 m apart): 1.25 m from each row line, between them.
 	const auto gt = spf::readTum((out / "ground_truth.tum").string());
-	REQUIRE_FALSE(gt.empty());
+	REQUIRE(gt.size() > 10);
+	struct Line
+	{
+		double x0, y0, ux, uy;	// a point and the unit direction
+		double signedDistance(double x, double y) const { return (x - x0) * uy - (y - y0) * ux; }
+	};
+	auto rowLine = [&](const std::string& name) {
+		const auto it = std::find(map.rowNames.begin(), map.rowNames.end(), name);
+		REQUIRE(it != map.rowNames.end());
+		const int row = static_cast<int>(it - map.rowNames.begin());
+		std::vector<const spf::Landmark*> lms;
+		for (const auto& lm : map.landmarks)
+			if (lm.row == row) lms.push_back(&lm);
+		REQUIRE(lms.size() >= 2);
+		// The row's end posts (kept by remove_middle_only): the two landmarks farthest apart.
+		const spf::Landmark *a = lms[0], *b = lms[1];
+		for (const auto* p : lms)
+			for (const auto* q : lms)
+				if (std::hypot(p->x - q->x, p->y - q->y) > std::hypot(a->x - b->x, a->y - b->y)) a = p, b = q;
+		const double len = std::hypot(b->x - a->x, b->y - a->y);
+		return Line{a->x, a->y, (b->x - a->x) / len, (b->y - a->y) / len};
+	};
+	const Line r1 = rowLine("row_1"), r2 = rowLine("row_2");
+	for (const auto& p : gt)
+	{
+		const double d1 = r1.signedDistance(p.x, p.y), d2 = r2.signedDistance(p.x, p.y);
+		CHECK(std::abs(d1) == Approx(1.25).margin(1e-3));
+		CHECK(std::abs(d2) == Approx(1.25).margin(1e-3));
+		CHECK(d1 * d2 < 0);	 // between the two rows
+	}
 	CHECK(readFile(out / "ground_truth.tum").find("the default map of survey.geojson") != std::string::npos);
 }
 
 TEST_CASE("spf simulate --survey: a world from a real survey", "[sim]")
 {
-	const fs::path dir = spf::test::scratchDir() / "test-sim";
-	fs::create_directories(dir);
-	const fs::path scenario = dir / "survey-world.yaml";
-	std::ofstream(scenario) << "trajectory: {max_duration: 20}\ncamera: {enabled: false}\n";
+	const std::string scenario = writeScenario("survey-world", "trajectory: {max_duration: 20}\ncamera: {enabled: false}\n");
 	const std::string survey = std::string(SPF_SOURCE_DIR) + "/maps/riseholme/riseholme_poles_trunk.geojson";
 	if (!fs::exists(survey)) FAIL("the Riseholme survey is missing: " << survey);
-	const fs::path out = simulate("survey-world", scenario.string(), 1, "--survey " + survey);
+	const fs::path out = simulate("survey-world", scenario, 1, "--survey " + survey);
 	const std::string summary = readFile(out / "summary.json");
 	CHECK(summary.find("\"landmarks\": 160") != std::string::npos);
 	CHECK(summary.find("\"corridors\": 9") != std::string::npos);
