@@ -6,22 +6,15 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/gps/GpsNoise.h"
+#include "tests/support/Autocorrelation.h"
 
 using spf::GpsNoiseModel;
 using spf::GpsNoiseParams;
 using spf::parseGpsNoiseSpec;
+using spf::test::autocorrelation;
 
 namespace
 {
-// Sample autocorrelation of x at the given lag (x treated as zero-mean: the model's is).
-double autocorrelation(const std::vector<double>& x, std::size_t lag)
-{
-	double num = 0, den = 0;
-	for (std::size_t i = 0; i < x.size(); ++i) den += x[i] * x[i];
-	for (std::size_t i = 0; i + lag < x.size(); ++i) num += x[i] * x[i + lag];
-	return (num / double(x.size() - lag)) / (den / double(x.size()));
-}
-
 double variance(const std::vector<double>& x)
 {
 	double s = 0;

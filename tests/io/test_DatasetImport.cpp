@@ -14,6 +14,7 @@
 #include "libspf/io/DatasetImporter.h"
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/obs/GpsFix.h"
+#include "tests/support/Autocorrelation.h"
 #include "tests/support/TempPath.h"
 
 using namespace spf::test;
@@ -137,6 +138,7 @@ TEST_CASE("Import: timestamps from a timestamp column and from --rate", "[io]")
 	const auto gt = spf::readTum(opts.gtTumPath);
 	REQUIRE(gt.size() == d.frames.size());
 	CHECK(gt[3].t == Approx(d.frames[3].timestamp).margin(1e-6));
+	CHECK(slurp(opts.gtTumPath).find("# timestamps: data.csv column 'timestamp'") != std::string::npos);
 
 	// Without the column, another rate: t = 1e9 + index / rate.
 	d.timestampColumn = false;
@@ -144,6 +146,11 @@ TEST_CASE("Import: timestamps from a timestamp column and from --rate", "[io]")
 	opts.rate = 10.0;
 	const auto s2 = spf::importDataset(opts);
 	CHECK(s2.timestampSource.find("synthesised") != std::string::npos);
+	// Said in the summary and in the TUM file too.
+	CHECK(spf::formatSummary(s2).find("timestamps: synthesised: t = 1000000000 s + index / 10.000000 Hz") !=
+		  std::string::npos);
+	CHECK(slurp(opts.gtTumPath).find("# timestamps: synthesised: t = 1000000000 s + index / 10.000000 Hz") !=
+		  std::string::npos);
 	const auto obs2 = readRawlogObservations(opts.rawlogPath);
 	CHECK(mrpt::Clock::toDouble(obs2[0]->timestamp) == Approx(1.0e9 + 10.0).margin(1e-6));
 	CHECK(mrpt::Clock::toDouble(obs2.back()->timestamp) ==
@@ -246,6 +253,25 @@ TEST_CASE("Import: degraded GPS has the model's statistics and stated sigma", "[
 	const auto fix3 = spf::readGpsFix(*std::dynamic_pointer_cast<CObservationGPS>(byLabel(opts.rawlogPath).at("GPS")[0]), 10.0);
 	CHECK(fix3->sigma_m == Approx(3.0));
 	CHECK(sg3.noiseRmsEast > 0.8);
+
+	// The bias runs on the frame timestamps: at --rate 0.1 (10 s a frame) and tau = 30 s, fixes
+	// 3 frames apart correlate by e^-1 (by e^-0.1 if frame counts were taken for seconds).
+	// Bias only (white and outliers off), 2000 frames: standard error of r(3) ~0.03.
+	opts.endIndex.reset();
+	opts.rate = 0.1;
+	opts.gpsNoise = spf::parseGpsNoiseSpec("gm:white=0,outlier_rate=0");
+	spf::importDataset(opts);
+	const auto gtSlow = spf::readTum(opts.gtTumPath), noisySlow = spf::readTum(opts.noisyGpsTumPath);
+	REQUIRE(noisySlow.size() == 2000);
+	std::vector<double> biasEast, biasNorth;
+	for (std::size_t k = 0; k < gtSlow.size(); ++k)
+	{
+		biasEast.push_back(noisySlow[k].x - gtSlow[k].x);
+		biasNorth.push_back(noisySlow[k].y - gtSlow[k].y);
+	}
+	CHECK(autocorrelation(biasEast, 3) == Approx(std::exp(-1.0)).margin(0.1));
+	CHECK(autocorrelation(biasNorth, 3) == Approx(std::exp(-1.0)).margin(0.1));
+	CHECK(autocorrelation(biasEast, 1) == Approx(std::exp(-1.0 / 3.0)).margin(0.1));
 }
 
 TEST_CASE("Import: byte-identical output for one seed, different for another", "[io]")
