@@ -59,6 +59,7 @@ TEST_CASE("spf import: a good folder imports with a summary", "[io]")
 	const auto first = r.out.find("no images");
 	REQUIRE(first != std::string::npos);
 	CHECK(r.out.find("no images", first + 1) == std::string::npos);
+	CHECK(r.err.find("image") == std::string::npos);  // no per-frame warnings on stderr either
 	CHECK(fs::exists(d.dir + "/out.rawlog"));
 	CHECK_FALSE(fs::exists(d.dir + "/out.rawlog.partial"));
 }
