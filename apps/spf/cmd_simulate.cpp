@@ -1,16 +1,11 @@
 // `spf simulate`: synthetic vineyard recordings with exact ground truth (docs/simulator.md).
 
-#include <malloc.h>
-
 #include <cstdio>
 #include <string>
 
 #include "CommandRegistry.h"
-#include "libspf/core/Error.h"
-#include "libspf/sim/Scenario.h"
+#include "SimulateSetup.h"
 #include "libspf/sim/Simulator.h"
-#include "libspf/sim/Site.h"
-#include "libspf/sim/SurveySite.h"
 
 namespace
 {
@@ -23,29 +18,12 @@ struct SimulateOptions
 
 void runSimulate(const SimulateOptions& o)
 {
-	// Every camera frame allocates a few megabytes of images and label fields: keep such blocks
-	// in the heap instead of mapping and unmapping them each frame (page faults dominated the
-	// system time).
-	mallopt(M_MMAP_THRESHOLD, 64 << 20);
-	mallopt(M_TRIM_THRESHOLD, 256 << 20);
+	spf::cli::keepImageBuffersInHeap();
 	using namespace spf::sim;
 	Scenario sc = loadScenario(o.scenario);
 	if (o.dataset) sc.output.dataset = true;
-	Site site;
 	std::string worldFrom;
-	if (!o.survey.empty())
-	{
-		site = siteFromSurvey(o.survey, o.surveyConfig);
-		worldFrom = "survey " + o.survey;
-	}
-	else
-	{
-		const std::string layout = !o.layout.empty() ? o.layout : sc.layoutFile;
-		if (layout.empty())
-			throw spf::Error(o.scenario + ": names no layout; give --layout PARAMS.yaml or --survey SURVEY");
-		site = siteFromLayout(loadLayoutParams(layout));
-		worldFrom = "layout " + layout;
-	}
+	const Site site = spf::cli::simulationSite(sc, o.survey, o.surveyConfig, o.layout, worldFrom);
 	std::fprintf(stderr, "simulate: scenario '%s' on %s, seed %llu\n", sc.name.c_str(), worldFrom.c_str(), o.seed);
 	int lastPercent = -10;
 	const auto progress = [&](double f) {

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "libspf/io/RawlogFrameReader.h"
@@ -20,6 +21,7 @@
 #include "libspf/obs/GpsFix.h"
 
 #include "SimTestRun.h"
+#include "tests/support/RunCli.h"
 #include "tests/support/TempPath.h"
 
 namespace fs = std::filesystem;
@@ -216,4 +218,22 @@ TEST_CASE("spf simulate: the rawlog's odometry and GPS carry the configured erro
 	}
 	std::nth_element(radial.begin(), radial.begin() + radial.size() / 2, radial.end());
 	CHECK(radial[radial.size() / 2] == Approx(1.0).margin(0.15));
+}
+
+TEST_CASE("spf bench simulate: times a whole generation against a target", "[sim]")
+{
+	const std::string scenario = std::string(SPF_SOURCE_DIR) + "/cfg/sim/small.yaml";
+	const auto r = spf::test::runCli("bench simulate --scenario " + scenario + " --repeats 2");
+	INFO(r.output);
+	REQUIRE(r.exitCode == 0);
+	CHECK(r.output.find("run 2: 86 frames (43 camera)") != std::string::npos);
+	CHECK(std::regex_search(r.output, std::regex(R"(simulate 'small' on layout .*layout-small.yaml: 86 frames \(43 camera frames\), best of 2: [0-9.]+ s wall)")));
+	CHECK(r.output.find("target: whole generation < 30 s: met") != std::string::npos);
+	// A target no run can meet fails the benchmark; bad inputs are errors.
+	const auto slow = spf::test::runCli("bench simulate --scenario " + scenario + " --max-seconds 1e-9");
+	CHECK(slow.exitCode != 0);
+	CHECK(slow.output.find("exceeds the target") != std::string::npos);
+	const auto bad = spf::test::runCli("bench simulate --scenario " + scenario + "-nope");
+	CHECK(bad.exitCode != 0);
+	CHECK(bad.output.find("cannot read the file") != std::string::npos);
 }
