@@ -21,7 +21,9 @@ likelihood:             # eqs. (3)-(7); the paper's values
   lambda_h: 0.5
   lambda_m: 0.5
   max_range: 5.0
-  alpha_K: 4
+  adaptive_alpha: false # a static GPS weight: eq. (7) measured worse here (docs/localization.md)
+  static_alpha: 0.5
+  alpha_K: 4            # eq. (7), with adaptive_alpha: true (cfg/ablation/camera-adaptive-alpha.yaml)
   alpha_min: 0.05
   alpha_max: 0.95
   alpha_per_particle: false
@@ -42,4 +44,8 @@ aliasing:
   switch_memory_s: 30
   switch_threshold: 60
 recovery:
+  window_s: 15          # the GPS bias drifts over ~30 s: judge the disagreement over longer
+  median: true          # heavy-tailed GPS outliers alone must not trigger a re-seeding
+  threshold: 4          # median |estimate - fix|^2 / sigma^2 (1.39 when in place)
+  corridor_share: 0.5   # half of the re-seeded particles: the set moved by whole corridors
   reverse_fraction: 0.5 # half the re-seeded particles drive the other way (kidnap past a turn)

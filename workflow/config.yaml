@@ -22,4 +22,4 @@ lambda_seeds: [11]
 sim_scenarios: [paper, paper-reverse]
 sim_seeds: [11]
 sim_config: cfg/camera.yaml
-sim_ablations: [no-gps, poles-only, trunks-only, no-background, static-alpha, walls-and-points, points-only]
+sim_ablations: [no-gps, poles-only, trunks-only, no-background, adaptive-alpha, walls-and-points, points-only]

@@ -75,14 +75,14 @@ std::string stepsWithoutTiming(const std::string& csv)
 }  // namespace
 
 // Convergence bounds, from measurements (docs/localization.md, "Tests and measured accuracy").
-// cfg/camera.yaml, localiser seed 1, small scenario seeds 1..6: APE RMSE 0.31, 0.55, 1.24, 0.77,
-// 1.24, 1.22 m; GPS alone on the same runs: 1.73, 1.72, 1.81, 1.98, 2.20, 1.51 m. Scenario
-// seed 1 with localiser seeds 1..5: 0.31, 0.89, 0.51, 0.62, 0.73 m. The filter sometimes holds
+// cfg/camera.yaml, localiser seed 1, small scenario seeds 1..6: APE RMSE 0.24, 1.37, 0.68, 0.53,
+// 1.11, 0.69 m; GPS alone on the same runs: 1.73, 1.72, 1.81, 1.98, 2.20, 1.51 m. Scenario
+// seed 1 with localiser seeds 1..5: 0.24, 0.73, 0.32, 0.44, 0.68 m. The filter sometimes holds
 // a neighbouring corridor (2.5 m rows) for part of this short (25 s) run, so a single run is
 // only bounded below one row spacing; on average it must clearly beat GPS alone.
 constexpr double kRowSpacing = 2.5;	 // cfg/sim/layout-small.yaml
-constexpr double kCameraApeBound = 0.8 * kRowSpacing;  // per run: worst of seeds 1..3 is 1.24 m
-constexpr double kCameraVsGpsRatio = 0.7;  // mean APE / mean GPS-only APE; measured 0.40 (seeds 1..3)
+constexpr double kCameraApeBound = 0.8 * kRowSpacing;  // per run: worst of seeds 1..3 is 1.37 m
+constexpr double kCameraVsGpsRatio = 0.7;  // mean APE / mean GPS-only APE; measured 0.43 (seeds 1..3)
 
 double gpsOnlyApe(const SimulatedScenario& s)
 {

@@ -35,6 +35,7 @@ NAMES = {
     "abl-trunks-only": "ablation: trunks only",
     "abl-no-background": "ablation: no background beams",
     "abl-static-alpha": "ablation: static α = 0.5",
+    "abl-adaptive-alpha": "ablation: adaptive α, eq. (7)",
     "abl-walls-only": "ablation: walls only (no point landmarks)",
     "abl-points-only": "ablation: point landmarks only (walls weigh 0)",
     "abl-walls-and-points": "ablation: walls + point landmarks",
