@@ -162,16 +162,11 @@ void runEval(const EvalArgs& a)
 	printRow("RPE world-frame trans. [m]", r.rpeTranslationWorld);
 	std::printf("RPE pairs: %zu, delta %g %s\n", r.rpePairs.size(), a.rpeDelta, a.deltaUnit == "f" ? "frames" : "m");
 
+	const std::vector<Eigen::Vector2d> gtXy = planarPositions(r.ref), estXy = planarPositions(r.est);
 	std::optional<VineyardMetrics> vineyard;
 	if (!a.map.empty())
 	{
 		const VineyardLayout layout(spf::cli::loadMapInput(a.map, a.surveyConfig));
-		std::vector<Eigen::Vector2d> gtXy, estXy;
-		for (std::size_t i = 0; i < r.ref.size(); ++i)
-		{
-			gtXy.push_back(r.ref[i].translation().head<2>());
-			estXy.push_back(r.est[i].translation().head<2>());
-		}
 		VineyardMetricsOptions vo;
 		vo.headlandMargin = a.headlandMargin;
 		vineyard = computeVineyardMetrics(layout, gtXy, estXy, vo);
@@ -180,12 +175,6 @@ void runEval(const EvalArgs& a)
 	std::optional<RecoveryResult> recovery;
 	if (a.recoveryFrom)
 	{
-		std::vector<Eigen::Vector2d> gtXy, estXy;
-		for (std::size_t i = 0; i < r.ref.size(); ++i)
-		{
-			gtXy.push_back(r.ref[i].translation().head<2>());
-			estXy.push_back(r.est[i].translation().head<2>());
-		}
 		std::vector<bool> corridorOk;
 		if (vineyard)
 			for (std::size_t i = 0; i < r.ref.size(); ++i)

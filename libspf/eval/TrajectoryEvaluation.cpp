@@ -10,6 +10,14 @@ Pose3 applySimilarity(const Sim3& T, const Pose3& p)
 	return out;
 }
 
+std::vector<Eigen::Vector2d> planarPositions(const std::vector<Pose3>& poses)
+{
+	std::vector<Eigen::Vector2d> xy;
+	xy.reserve(poses.size());
+	for (const Pose3& p : poses) xy.push_back(p.translation().head<2>());
+	return xy;
+}
+
 namespace
 {
 Sim3 estimateAlignment(

@@ -45,4 +45,8 @@ EvaluationResult evaluateTrajectories(
 /** Applies a similarity to a pose as evo does: position scaled, then rotated and translated;
  * orientation rotated. */
 Pose3 applySimilarity(const Sim3& T, const Pose3& p);
+
+/** The (x, y) positions of poses, e.g. of EvaluationResult::ref / est for the vineyard
+ * metrics and the recovery measure. */
+std::vector<Eigen::Vector2d> planarPositions(const std::vector<Pose3>& poses);
 }  // namespace spf::eval

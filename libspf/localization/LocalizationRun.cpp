@@ -119,13 +119,8 @@ void evaluateAgainstGroundTruth(LocalizationRunResult& result, const std::string
 	try
 	{
 		const eval::VineyardLayout layout(map);
-		std::vector<Eigen::Vector2d> gt, est;
-		for (std::size_t i = 0; i < evaluation.ref.size(); ++i)
-		{
-			gt.push_back(evaluation.ref[i].translation().head<2>());
-			est.push_back(evaluation.est[i].translation().head<2>());
-		}
-		const auto v = eval::computeVineyardMetrics(layout, gt, est);
+		const auto v = eval::computeVineyardMetrics(
+			layout, eval::planarPositions(evaluation.ref), eval::planarPositions(evaluation.est));
 		if (v.inRowPoses > 0) result.corridorCorrect = v.corridorCorrectFraction;
 	}
 	catch (const Error&)

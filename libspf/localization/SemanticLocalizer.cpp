@@ -87,9 +87,8 @@ SemanticLocalizer::SemanticLocalizer(
 				spacing.push_back((rows[k + 1].centre - rows[k].centre).dot(rows[k].normal));
 				normal += rows[k].normal;
 			}
-			std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
 			normal.normalize();
-			const double s = spacing[spacing.size() / 2];
+			const double s = medianOf(spacing, [](double d) { return d; });
 			m_corridorShift = mrpt::math::TPoint2D(s * normal.x(), s * normal.y());
 			// Along the rows, the landmarks repeat every vine spacing: the second aliasing.
 			std::vector<double> gaps;
@@ -98,8 +97,7 @@ SemanticLocalizer::SemanticLocalizer(
 				if (lms[i].row == lms[i + 1].row) gaps.push_back(std::hypot(lms[i + 1].x - lms[i].x, lms[i + 1].y - lms[i].y));
 			if (!gaps.empty() && m_options.aliasingAlong)
 			{
-				std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-				const double g = gaps[gaps.size() / 2];
+				const double g = medianOf(gaps, [](double d) { return d; });
 				m_alongShift = mrpt::math::TPoint2D(-g * normal.y(), g * normal.x());
 			}
 		}

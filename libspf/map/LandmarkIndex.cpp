@@ -33,14 +33,17 @@ LandmarkIndex::LandmarkIndex(const std::vector<Landmark>& landmarks, double cell
 	for (const auto& l : landmarks) ++count[cellOf(l.x, l.y) + 1];
 	for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
 	m_cellStart = count;
-	m_ids.resize(landmarks.size());
+	// The points themselves in cell order: a query reads each cell's points contiguously.
+	m_x.resize(landmarks.size());
+	m_y.resize(landmarks.size());
+	m_cls.resize(landmarks.size());
 	std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
-	for (std::uint32_t i = 0; i < landmarks.size(); ++i) m_ids[fill[cellOf(landmarks[i].x, landmarks[i].y)]++] = i;
 	for (const auto& l : landmarks)
 	{
-		m_x.push_back(l.x);
-		m_y.push_back(l.y);
-		m_cls.push_back(l.cls);
+		const std::uint32_t at = fill[cellOf(l.x, l.y)]++;
+		m_x[at] = l.x;
+		m_y[at] = l.y;
+		m_cls[at] = l.cls;
 	}
 }
 
@@ -59,8 +62,8 @@ double LandmarkIndex::nearestSquaredDistance(
 			const std::size_t c = static_cast<std::size_t>(iy * m_nx + ix);
 			for (std::uint32_t k = m_cellStart[c]; k < m_cellStart[c + 1]; ++k)
 			{
-				if (cls && m_cls[m_ids[k]] != *cls) continue;
-				const double dx = m_x[m_ids[k]] - x, dy = m_y[m_ids[k]] - y;
+				if (cls && m_cls[k] != *cls) continue;
+				const double dx = m_x[k] - x, dy = m_y[k] - y;
 				best = std::min(best, dx * dx + dy * dy);
 			}
 		}

@@ -31,9 +31,8 @@ class LandmarkIndex
    private:
 	double m_cell = 1.0, m_x0 = 0, m_y0 = 0;
 	long m_nx = 0, m_ny = 0;
-	std::vector<std::uint32_t> m_cellStart;	 //!< CSR: landmarks of cell c are m_ids[m_cellStart[c] .. m_cellStart[c+1])
-	std::vector<std::uint32_t> m_ids;
-	std::vector<double> m_x, m_y;
+	std::vector<std::uint32_t> m_cellStart;	 //!< CSR: the points of cell c are [m_cellStart[c], m_cellStart[c+1])
+	std::vector<double> m_x, m_y;  //!< the landmarks, grouped by cell
 	std::vector<LandmarkClass> m_cls;
 };
 }  // namespace spf

@@ -288,14 +288,21 @@ RayHit WallIndex::castDirection(double ox, double oy, double dx, double dy, doub
 		tMaxY += alongX ? 0.0 : tDeltaY;
 		if ((unsigned(ix) >= unsigned(m_nx)) | (unsigned(iy) >= unsigned(m_ny))) break;
 	}
-	if (bestWall >= 0)
+	return hitOf(bestWall, bestT, maxRange);
+}
+
+RayHit WallIndex::hitOf(int wall, double t, double maxRange) const
+{
+	RayHit h;
+	h.range = maxRange;
+	if (wall >= 0)
 	{
-		out.hit = true;
-		out.range = bestT;
-		out.wall = bestWall;
-		out.cls = m_wallClass[std::size_t(bestWall)];
+		h.hit = true;
+		h.range = t;
+		h.wall = wall;
+		h.cls = m_wallClass[std::size_t(wall)];
 	}
-	return out;
+	return h;
 }
 
 // castFan: why it returns exactly what castDirection (and brute force) returns.
@@ -444,16 +451,7 @@ void WallIndex::castFan(double ox, double oy, const double* dx, const double* dy
 				bestWall = wall;
 			}
 		}
-		RayHit& h = out[i];
-		h = RayHit{};
-		h.range = maxRange;
-		if (bestWall >= 0)
-		{
-			h.hit = true;
-			h.range = bestT;
-			h.wall = bestWall;
-			h.cls = m_wallClass[std::size_t(bestWall)];
-		}
+		out[i] = hitOf(bestWall, bestT, maxRange);
 	}
 }
 

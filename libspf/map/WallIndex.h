@@ -75,6 +75,8 @@ class WallIndex
 	std::size_t entryCount() const { return m_entries.size(); }
 
    private:
+	/** The result of a cast: the nearest wall found (`wall` < 0: none) at range `t`. */
+	RayHit hitOf(int wall, double t, double maxRange) const;
 
 	double m_minX = 0, m_minY = 0, m_maxX = 0, m_maxY = 0;	//!< grid box [m]
 	double m_cell = kDefaultCellSize, m_invCell = 1.0 / kDefaultCellSize;
