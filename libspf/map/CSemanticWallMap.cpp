@@ -58,9 +58,9 @@ void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& 
 	in >> o.sigma_obs >> o.lambda_h >> o.lambda_m >> o.max_range >> o.weight_pole >>
 		o.weight_trunk >> o.weight_background >> o.use_background >> o.use_gps >> o.gps_sigma >>
 		o.alpha_K >> o.alpha_min >> o.alpha_max >> o.adaptive_alpha >> o.static_alpha;
-	if (version >= 1)  // v0: the paper's behaviour
-		in >> o.alpha_per_particle >> o.range_error_cap >> o.landmark_weight >> o.landmark_sigma >> o.landmark_gate;
-	if (version >= 2) in >> o.landmark_match_class;  // v1: class-blind landmark matching
+	if (version >= 1) in >> o.alpha_per_particle >> o.range_error_cap;	 // v0: the paper's behaviour
+	if (version >= 2)  // v1: no point-landmark term
+		in >> o.landmark_weight >> o.landmark_sigma >> o.landmark_gate >> o.landmark_match_class;
 	if (version >= 3) in >> o.gps_outlier_k;  // v2: plain Gaussian GPS term
 	o.validate();
 }

@@ -237,12 +237,15 @@ TEST_CASE("CSemanticWallMap: unknown serialization version", "[map]")
 TEST_CASE("CSemanticWallMap: version-1 and version-2 streams still load", "[map]")
 {
 	// Each version appended options just before MRPT's end-of-object byte: v3 gps_outlier_k
-	// (a double), v2 landmark_match_class (a bool). An older stream is the current one
-	// without them, with its version byte.
+	// (a double), v2 landmark_weight, landmark_sigma, landmark_gate (doubles) and
+	// landmark_match_class (a bool). An older stream is the current one without them, with
+	// its version byte.
 	CSemanticWallMap map(sampleGeometry());
 	map.likelihoodOptions = sampleOptions();
 	map.likelihoodOptions.landmark_match_class = true;
-	for (const auto& [version, dropped] : {std::pair<int, std::size_t>{2, 8}, {1, 9}})
+	map.likelihoodOptions.landmark_weight = 2.5;
+	map.likelihoodOptions.range_error_cap = 0.4;
+	for (const auto& [version, dropped] : {std::pair<int, std::size_t>{2, 8}, {1, 8 + 3 * 8 + 1}})
 	{
 		INFO("version " << version);
 		auto old = serializedBytes(map);
@@ -254,6 +257,8 @@ TEST_CASE("CSemanticWallMap: version-1 and version-2 streams still load", "[map]
 		requireSameGeometry(back->geometry(), map.geometry());
 		CHECK(back->likelihoodOptions.gps_outlier_k == 0.0);  // the plain Gaussian it had
 		CHECK(back->likelihoodOptions.landmark_match_class == (version >= 2));
+		CHECK(back->likelihoodOptions.landmark_weight == (version >= 2 ? 2.5 : 0.0));  // v1: no point term
+		CHECK(back->likelihoodOptions.range_error_cap == map.likelihoodOptions.range_error_cap);
 		CHECK(back->likelihoodOptions.static_alpha == map.likelihoodOptions.static_alpha);
 	}
 }
