@@ -29,6 +29,7 @@ likelihood:             # eqs. (3)-(7); the paper's values
   alpha_per_particle: false
   landmark_weight: 1.0  # detected trunk/post centres against the surveyed points (along-track)
   landmark_match_class: true # posts against posts, trunks against trunks: no vine-spacing aliasing
+  obs_scale: 2          # a scan weighs like two beams (eq. 4: one): the walls hold the heading
 
 filter:
   particles_min: 80     # the paper: KLD between 80 and 500 particles
@@ -42,7 +43,7 @@ aliasing:
   across_rows: false    # copies only along the rows: copies across leak into the neighbouring corridor
   corridor_switch: true # corridors change when forgotten GPS evidence says so (docs/localization.md)
   switch_memory_s: 30
-  switch_threshold: 60
+  switch_threshold: 5   # [nats] of GPS evidence, fixes taken as independent (the paper's GPS)
 recovery:
   window_s: 15          # the GPS bias drifts over ~30 s: judge the disagreement over longer
   median: true          # heavy-tailed GPS outliers alone must not trigger a re-seeding

@@ -3,6 +3,6 @@ name: stress-gps-outage
 layout: layout-riseholme.yaml
 world: {weeds_per_m2: 0.5, foliage_per_m: 4, headland_objects: 6, missing_vines: 0.03}
 gps:
-  model: gm
+  model: "iid:2.0"
   outages:
     - {start: 150, duration: 60}

@@ -10,4 +10,4 @@ world:
   missing_vines: 0.03
 camera:
   detection: {false_positives: 1.0}
-gps: {model: gm}
+gps: {model: "iid:2.0"}

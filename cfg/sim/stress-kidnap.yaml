@@ -7,4 +7,4 @@ events:
   - {type: stop, at: 60, duration: 8}
   - {type: reverse, at: 90, distance: 3}
   - {type: kidnap, at: 120, jump: 20}
-gps: {model: gm}
+gps: {model: "iid:2.0"}

@@ -33,6 +33,7 @@ void TSemanticLikelihoodOptions::validate() const
 			"weight_background must be >= 0");
 	require(!std::isnan(gps_sigma), "gps_sigma must be a number");
 	require(std::isfinite(gps_outlier_k) && gps_outlier_k >= 0, "gps_outlier_k must be >= 0");
+	require(std::isfinite(obs_scale) && obs_scale > 0, "obs_scale must be > 0");
 	require(std::isfinite(alpha_K) && alpha_K > 0, "alpha_K must be > 0");
 	require(alpha_min >= 0 && alpha_max <= 1 && alpha_min <= alpha_max,
 			"need 0 <= alpha_min <= alpha_max <= 1");
@@ -64,6 +65,7 @@ void TSemanticLikelihoodOptions::loadFromConfigFile(
 	MRPT_LOAD_CONFIG_VAR(use_gps, bool, source, section);
 	MRPT_LOAD_CONFIG_VAR(gps_sigma, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(gps_outlier_k, double, source, section);
+	MRPT_LOAD_CONFIG_VAR(obs_scale, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(alpha_K, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(alpha_min, double, source, section);
 	MRPT_LOAD_CONFIG_VAR(alpha_max, double, source, section);
@@ -98,6 +100,7 @@ void TSemanticLikelihoodOptions::saveToConfigFile(
 	MRPT_SAVE_CONFIG_VAR_COMMENT(use_background, "use background beams (hit/miss only)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(use_gps, "fuse the GPS fix carried by the scan");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(gps_sigma, "[m] GPS sigma per axis; <= 0: the fix's stated sigma");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(obs_scale, "multiplies log p_obs: the weight of a whole scan (1: eq. 4, a scan weighs like one beam)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(gps_outlier_k, "GPS residuals beyond this many sigmas cost no more (0: plain Gaussian)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_K, "K of alpha = 1 / (1 + N_sem / K)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(alpha_min, "lower clamp of alpha");
@@ -120,7 +123,7 @@ bool operator==(const TSemanticLikelihoodOptions& a, const TSemanticLikelihoodOp
 		   a.max_range == b.max_range && a.weight_pole == b.weight_pole &&
 		   a.weight_trunk == b.weight_trunk && a.weight_background == b.weight_background &&
 		   a.use_background == b.use_background && a.use_gps == b.use_gps &&
-		   a.gps_sigma == b.gps_sigma && a.gps_outlier_k == b.gps_outlier_k && a.alpha_K == b.alpha_K && a.alpha_min == b.alpha_min &&
+		   a.gps_sigma == b.gps_sigma && a.gps_outlier_k == b.gps_outlier_k && a.obs_scale == b.obs_scale && a.alpha_K == b.alpha_K && a.alpha_min == b.alpha_min &&
 		   a.alpha_max == b.alpha_max && a.adaptive_alpha == b.adaptive_alpha && a.alpha_per_particle == b.alpha_per_particle && a.range_error_cap == b.range_error_cap && a.landmark_weight == b.landmark_weight &&
 		   a.landmark_sigma == b.landmark_sigma && a.landmark_gate == b.landmark_gate &&
 		   a.landmark_match_class == b.landmark_match_class &&
@@ -282,6 +285,7 @@ double semanticLogLikelihood(
 		b.logPLandmarks = -lsum / (2.0 * opt.landmark_sigma * opt.landmark_sigma * b.landmarksUsed);
 		b.logPObs += opt.landmark_weight * b.logPLandmarks;
 	}
+	b.logPObs *= opt.obs_scale;
 	b.nSem = opt.alpha_per_particle ? b.correctHits : b.correctHits + b.wrongHits + b.misses;
 	b.total = b.logPObs;
 

@@ -40,6 +40,10 @@ struct TSemanticLikelihoodOptions : public mrpt::config::CLoadableOptions
 	 * spacing, so a pose one vine along fits every trunk; posts break that symmetry. */
 	bool landmark_match_class = false;
 
+	/** Multiplies log p_obs (beams and landmark points). Eq. (4) averages over the beams, so
+	 * a whole scan weighs like one beam; 1: the paper. */
+	double obs_scale = 1.0;
+
 	bool use_gps = true;  //!< add the GPS term when the scan carries a fix
 	double gps_sigma = 0;  //!< [m] per axis; <= 0: the fix's own stated sigma
 	/** If > 0, a fix farther than this many sigmas from the particle costs no more than at

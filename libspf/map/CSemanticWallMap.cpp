@@ -50,7 +50,7 @@ void writeOptions(mrpt::serialization::CArchive& out, const TSemanticLikelihoodO
 		<< o.weight_trunk << o.weight_background << o.use_background << o.use_gps << o.gps_sigma
 		<< o.alpha_K << o.alpha_min << o.alpha_max << o.adaptive_alpha << o.static_alpha
 		<< o.alpha_per_particle << o.range_error_cap << o.landmark_weight << o.landmark_sigma << o.landmark_gate
-		<< o.landmark_match_class << o.gps_outlier_k;
+		<< o.landmark_match_class << o.gps_outlier_k << o.obs_scale;
 }
 
 void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& o, uint8_t version)
@@ -62,6 +62,7 @@ void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& 
 	if (version >= 2)  // v1: no point-landmark term
 		in >> o.landmark_weight >> o.landmark_sigma >> o.landmark_gate >> o.landmark_match_class;
 	if (version >= 3) in >> o.gps_outlier_k;  // v2: plain Gaussian GPS term
+	if (version >= 4) in >> o.obs_scale;  // v3: eq. (4) unscaled
 	o.validate();
 }
 
@@ -183,7 +184,7 @@ std::string CSemanticWallMap::asString() const
 
 // ---------------------------------------------------------------- serialization
 
-uint8_t CSemanticWallMap::serializeGetVersion() const { return 3; }
+uint8_t CSemanticWallMap::serializeGetVersion() const { return 4; }
 
 void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
 {
@@ -218,6 +219,7 @@ void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t 
 		case 1:
 		case 2:
 		case 3:
+		case 4:
 		{
 			MapGeometry g;
 			in >> genericMapParams;

@@ -367,3 +367,25 @@ TEST_CASE("Likelihood: point landmarks matched by class break the vine-spacing a
 	CHECK(at(1, true) == Approx(-4 * gate2 / (2 * o.landmark_sigma * o.landmark_sigma * 8)));
 	CHECK(at(0.1, true) > at(1, true));
 }
+
+TEST_CASE("Likelihood: obs_scale multiplies log p_obs only", "[likelihood]")
+{
+	// One pole beam 0.1 m short of its wall and a fix 1 sigma away: the scaled semantic term
+	// weighs s times as much against the same GPS term.
+	auto s = scan({{1.9f, 0.0f, LandmarkClass::Pole}});
+	addGps(s, 1.0, 0.0, 1.0);
+	TSemanticLikelihoodOptions o;
+	o.adaptive_alpha = false;
+	o.static_alpha = 0.5;
+	LikelihoodBreakdown plain, scaled;
+	eval(s, o, CPose2D(0, 0, 0), &plain);
+	REQUIRE(plain.logPObs < 0);
+	o.obs_scale = 3.0;
+	eval(s, o, CPose2D(0, 0, 0), &scaled);
+	CHECK(scaled.logPObs == Approx(3.0 * plain.logPObs).epsilon(1e-12));
+	CHECK(scaled.logPGps == plain.logPGps);
+	CHECK(scaled.correctHits == plain.correctHits);
+	CHECK(scaled.total == Approx(0.5 * 3.0 * plain.logPObs + 0.5 * plain.logPGps).epsilon(1e-12));
+	o.obs_scale = 0;
+	CHECK_THROWS_AS(o.validate(), spf::Error);
+}

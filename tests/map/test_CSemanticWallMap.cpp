@@ -59,6 +59,7 @@ spf::TSemanticLikelihoodOptions sampleOptions()
 	o.adaptive_alpha = false;
 	o.static_alpha = 0.35;
 	o.gps_outlier_k = 3.5;
+	o.obs_scale = 1.5;
 	return o;
 }
 
@@ -229,15 +230,15 @@ TEST_CASE("CSemanticWallMap: unknown serialization version", "[map]")
 	const std::string name = "spf::CSemanticWallMap";
 	REQUIRE(bytes[0] == (name.size() | 0x80));
 	REQUIRE(std::string(reinterpret_cast<const char*>(bytes.data() + 1), name.size()) == name);
-	REQUIRE(bytes[kVersionByte] == 3);	// the current version
+	REQUIRE(bytes[kVersionByte] == 4);	// the current version
 	bytes[kVersionByte] = 5;
 	CHECK_THROWS_WITH(deserialize(bytes), Catch::Contains("unknown serialization version"));
 }
 
-TEST_CASE("CSemanticWallMap: version-1 and version-2 streams still load", "[map]")
+TEST_CASE("CSemanticWallMap: version-1, -2 and -3 streams still load", "[map]")
 {
-	// Each version appended options just before MRPT's end-of-object byte: v3 gps_outlier_k
-	// (a double), v2 landmark_weight, landmark_sigma, landmark_gate (doubles) and
+	// Each version appended options just before MRPT's end-of-object byte: v4 obs_scale and v3
+	// gps_outlier_k (doubles), v2 landmark_weight, landmark_sigma, landmark_gate (doubles) and
 	// landmark_match_class (a bool). An older stream is the current one without them, with
 	// its version byte.
 	CSemanticWallMap map(sampleGeometry());
@@ -245,17 +246,19 @@ TEST_CASE("CSemanticWallMap: version-1 and version-2 streams still load", "[map]
 	map.likelihoodOptions.landmark_match_class = true;
 	map.likelihoodOptions.landmark_weight = 2.5;
 	map.likelihoodOptions.range_error_cap = 0.4;
-	for (const auto& [version, dropped] : {std::pair<int, std::size_t>{2, 8}, {1, 8 + 3 * 8 + 1}})
+	for (const auto& [version, dropped] :
+		{std::pair<int, std::size_t>{3, 8}, {2, 8 + 8}, {1, 8 + 8 + 3 * 8 + 1}})
 	{
 		INFO("version " << version);
 		auto old = serializedBytes(map);
-		REQUIRE(old[kVersionByte] == 3);
+		REQUIRE(old[kVersionByte] == 4);
 		old[kVersionByte] = static_cast<unsigned char>(version);
 		old.erase(old.end() - 1 - dropped, old.end() - 1);	// keep the end-of-object byte
 		const auto back = std::dynamic_pointer_cast<CSemanticWallMap>(deserialize(old));
 		REQUIRE(back);
 		requireSameGeometry(back->geometry(), map.geometry());
-		CHECK(back->likelihoodOptions.gps_outlier_k == 0.0);  // the plain Gaussian it had
+		CHECK(back->likelihoodOptions.obs_scale == 1.0);  // eq. (4) as it was
+		CHECK(back->likelihoodOptions.gps_outlier_k == (version >= 3 ? 3.5 : 0.0));  // v2: plain Gaussian
 		CHECK(back->likelihoodOptions.landmark_match_class == (version >= 2));
 		CHECK(back->likelihoodOptions.landmark_weight == (version >= 2 ? 2.5 : 0.0));  // v1: no point term
 		CHECK(back->likelihoodOptions.range_error_cap == map.likelihoodOptions.range_error_cap);
