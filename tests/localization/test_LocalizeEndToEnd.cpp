@@ -75,14 +75,15 @@ std::string stepsWithoutTiming(const std::string& csv)
 }  // namespace
 
 // Convergence bounds, from measurements (docs/localization.md, "Tests and measured accuracy").
-// cfg/camera.yaml, localiser seed 1, small scenario seeds 1..6: APE RMSE 0.24, 1.37, 0.68, 0.53,
-// 1.11, 0.69 m; GPS alone on the same runs: 1.73, 1.72, 1.81, 1.98, 2.20, 1.51 m. Scenario
-// seed 1 with localiser seeds 1..5: 0.24, 0.73, 0.32, 0.44, 0.68 m. The filter sometimes holds
-// a neighbouring corridor (2.5 m rows) for part of this short (25 s) run, so a single run is
-// only bounded below one row spacing; on average it must clearly beat GPS alone.
+// cfg/camera.yaml, localiser seed 1, small scenario seeds 1..6: APE RMSE 0.27, 0.77, 0.72, 0.61,
+// 1.43, 1.16 m; GPS alone on the same runs: 1.73, 1.72, 1.81, 1.98, 2.20, 1.51 m. Scenario
+// seed 1 with localiser seeds 1..5: 0.27, 0.69, 0.39, 0.48, 0.47 m. The filter sometimes holds
+// a neighbouring corridor (2.5 m rows) for part of this short (25 s) run with the scenario's
+// biased (gm) GPS, so a single run is only bounded below one row spacing; on average it must
+// clearly beat GPS alone.
 constexpr double kRowSpacing = 2.5;	 // cfg/sim/layout-small.yaml
-constexpr double kCameraApeBound = 0.8 * kRowSpacing;  // per run: worst of seeds 1..3 is 1.37 m
-constexpr double kCameraVsGpsRatio = 0.7;  // mean APE / mean GPS-only APE; measured 0.43 (seeds 1..3)
+constexpr double kCameraApeBound = 0.8 * kRowSpacing;  // per run: worst of seeds 1..3 is 0.77 m
+constexpr double kCameraVsGpsRatio = 0.7;  // mean APE / mean GPS-only APE; measured 0.33 (seeds 1..3)
 
 double gpsOnlyApe(const SimulatedScenario& s)
 {
