@@ -111,7 +111,7 @@ TEST_CASE("localize converges on the small simulated scenario with camera semant
 	CHECK(sumApe < kCameraVsGpsRatio * sumGps);
 }
 
-// The issue's target for camera semantics on the simulator (APE <= 0.3 m on every run). Not
+// The accuracy target for camera semantics, on the small scenario (APE <= 0.3 m on every run). Not
 // met yet (see the measurements above): hidden, run it with `test_localization "[target]"`.
 TEST_CASE("localize reaches the 0.3 m APE target on the small scenario", "[.][target]")
 {
