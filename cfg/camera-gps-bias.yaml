@@ -5,4 +5,4 @@ base: camera.yaml
 likelihood:
   obs_scale: 1
 aliasing:
-  switch_threshold: 60  # [nats], as if independent: ~30 s of a one-corridor disagreement
+  switch_threshold: 60  # [nats], as if independent: >= 14 s of a one-corridor disagreement

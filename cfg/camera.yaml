@@ -1,6 +1,8 @@
-# spf localize with the paper's defaults and camera semantics (RGB-D instance masks + depth ->
-# BEV landmarks -> labelled LiDAR beams), e.g. on simulated recordings (spf simulate), whose
-# rawlogs carry the masks. Every key is documented in docs/localization.md.
+# spf localize with camera semantics (RGB-D instance masks + depth -> BEV landmarks -> labelled
+# LiDAR beams), tuned on the simulated paper-like traverse with the paper's GPS (i.i.d., 2 m
+# CEP); the paper's own values are cfg/paper.yaml, a GPS biased over tens of seconds wants
+# cfg/camera-gps-bias.yaml. The simulated rawlogs (spf simulate) carry the masks. Every key is
+# documented in docs/localization.md.
 
 frontend:
   type: camera
@@ -15,7 +17,7 @@ frontend:
     maxBackgroundBeams: 120
   hold_s: 0.5           # [s] camera landmarks carried forward by odometry between camera frames
 
-likelihood:             # eqs. (3)-(7); the paper's values
+likelihood:             # eqs. (3)-(7)
   sigma_obs: 0.1
   range_error_cap: 0.5
   lambda_h: 0.5
@@ -45,8 +47,8 @@ aliasing:
   switch_memory_s: 30
   switch_threshold: 5   # [nats] of GPS evidence, fixes taken as independent (the paper's GPS)
 recovery:
-  window_s: 15          # the GPS bias drifts over ~30 s: judge the disagreement over longer
-  median: true          # heavy-tailed GPS outliers alone must not trigger a re-seeding
+  window_s: 15          # judge the disagreement over 15 s (a biased GPS drifts over ~30 s)
+  median: true          # a few outlying fixes alone must not trigger a re-seeding
   threshold: 4          # median |estimate - fix|^2 / sigma^2 (1.39 when in place)
   corridor_share: 0.5   # half of the re-seeded particles: the set moved by whole corridors
   reverse_fraction: 0.5 # half the re-seeded particles drive the other way (kidnap past a turn)
