@@ -1,4 +1,4 @@
-// `spf gridmap build`: an occupancy grid from a traverse's scans at known (ground-truth)
+// `spf gridmap build`: an occupancy grid from a recording's scans at known (ground-truth)
 // poses, for the AMCL baseline.
 
 #include <cstdio>
@@ -33,6 +33,7 @@ void runBuild(const GridArgs& a)
 	info.sourceRawlog = a.rawlog;
 	info.sourcePoses = a.poses;
 	info.scansInserted = rep.inserted;
+	info.scanFingerprints = rep.fingerprints;
 	spf::saveGridDirectory(a.out, grid, info);
 	std::printf(
 		"occupancy grid: %u x %u cells of %.3f m, x [%.1f, %.1f], y [%.1f, %.1f]\n"

@@ -1,16 +1,14 @@
 #include "libspf/baseline/AmclBaseline.h"
 
-#include <mrpt/bayes/CParticleFilter.h>
-#include <mrpt/obs/CActionCollection.h>
-#include <mrpt/obs/CActionRobotMovement2D.h>
-#include <mrpt/obs/CSensoryFrame.h>
-#include <mrpt/random/RandomGenerators.h>
-#include <mrpt/slam/CMonteCarloLocalization2D.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <random>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "libspf/core/Error.h"
 #include "libspf/obs/GpsFix.h"
@@ -19,59 +17,112 @@ namespace spf
 {
 namespace
 {
-mrpt::obs::CActionRobotMovement2D::TMotionModelOptions motionModel(const AmclOptions& o)
-{
-	// MRPT's Gaussian odometry model (std growing linearly with the translation and rotation of
-	// the increment, SI units) with ROS amcl's magnitudes. MRPT's Thrun sampler is not used: it
-	// takes the first rotation from atan2 of the translation even when that is ~0 or backwards
-	// (ROS amcl guards both), which scatters the particles at every turn on the spot.
-	mrpt::obs::CActionRobotMovement2D::TMotionModelOptions m;
-	m.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
-	m.gaussianModel.a1 = o.alpha3;	// translation from translation [m/m]
-	m.gaussianModel.a2 = o.alpha4;	// translation from rotation [m/rad]
-	m.gaussianModel.a3 = o.alpha2;	// rotation from translation [rad/m]
-	m.gaussianModel.a4 = o.alpha1;	// rotation from rotation [rad/rad]
-	return m;
-}
-
-void configureLikelihood(mrpt::maps::COccupancyGridMap2D& grid, const AmclOptions& o, std::size_t beams)
-{
-	auto& lo = grid.likelihoodOptions;
-	lo.likelihoodMethod = mrpt::maps::COccupancyGridMap2D::lmLikelihoodField_Thrun;
-	lo.LF_stdHit = static_cast<float>(o.sigmaHit);
-	lo.LF_zHit = static_cast<float>(o.zHit);
-	lo.LF_zRandom = static_cast<float>(o.zRandom);
-	lo.LF_maxCorrsDistance = static_cast<float>(o.likelihoodMaxDist);
-	// ROS amcl evaluates max_beams beams evenly spread over the scan.
-	lo.LF_decimation = static_cast<uint32_t>(std::max<std::size_t>(1, (beams + o.maxBeams - 1) / o.maxBeams));
-	lo.enableLikelihoodCache = true;
-}
-
 double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-}  // namespace
 
-AmclResult runAmcl(
-	const mrpt::maps::COccupancyGridMap2D::Ptr& grid, const std::vector<RawlogFrame>& frames, const AmclOptions& opts,
-	void (*progress)(std::size_t, std::size_t))
+double threadCpuSeconds()
 {
-	if (!grid) throw Error("amcl: no occupancy grid");
-	if (opts.minParticles == 0 || opts.maxParticles < opts.minParticles)
-		throw Error("amcl: need 0 < min particles <= max particles");
-	const auto t0 = std::chrono::steady_clock::now();
-	AmclResult res;
-	res.frames = frames.size();
+	timespec ts{};
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
-	// --- where and when to start
-	std::size_t start = frames.size();
-	double cx = 0, cy = 0, sigma = 0;
-	std::optional<double> yawDeg = opts.initYawDeg;
-	double yawSigmaDeg = opts.initYawSigmaDeg;
+struct Particle
+{
+	mrpt::math::TPose2D pose;
+	double weight = 0;
+};
+
+// amcl's kd-tree bins (pf_kdtree.c): 0.5 m x 0.5 m x 10 deg, keys floor(v / size), the heading
+// not wrapped (as in amcl).
+struct BinKey
+{
+	long long x, y, a;
+	bool operator==(const BinKey& o) const { return x == o.x && y == o.y && a == o.a; }
+};
+struct BinHash
+{
+	std::size_t operator()(const BinKey& k) const
+	{
+		return std::hash<long long>()(k.x * 73856093LL ^ k.y * 19349663LL ^ k.a * 83492791LL);
+	}
+};
+BinKey binOf(const mrpt::math::TPose2D& p)
+{
+	constexpr double kXY = 0.5, kA = 10.0 * M_PI / 180.0;
+	return {static_cast<long long>(std::floor(p.x / kXY)), static_cast<long long>(std::floor(p.y / kXY)),
+			static_cast<long long>(std::floor(p.phi / kA))};
+}
+
+// pf_cluster_stats + amcl's choice of hypothesis: bins adjacent in all three keys (26-neighbourhood)
+// form a cluster; the estimate is the weighted mean of the heaviest cluster.
+mrpt::math::TPose2D heaviestClusterMean(const std::vector<Particle>& set)
+{
+	std::unordered_map<BinKey, int, BinHash> label;
+	for (const auto& p : set) label.emplace(binOf(p.pose), -1);
+	int clusters = 0;
+	std::vector<BinKey> stack;
+	for (auto& [key, lab] : label)
+	{
+		if (lab >= 0) continue;
+		lab = clusters;
+		stack.assign(1, key);
+		while (!stack.empty())
+		{
+			const BinKey k = stack.back();
+			stack.pop_back();
+			for (long long dx = -1; dx <= 1; ++dx)
+				for (long long dy = -1; dy <= 1; ++dy)
+					for (long long da = -1; da <= 1; ++da)
+					{
+						auto it = label.find({k.x + dx, k.y + dy, k.a + da});
+						if (it == label.end() || it->second >= 0) continue;
+						it->second = clusters;
+						stack.push_back(it->first);
+					}
+		}
+		++clusters;
+	}
+	struct Acc
+	{
+		double w = 0, x = 0, y = 0, c = 0, s = 0;
+	};
+	std::vector<Acc> acc(static_cast<std::size_t>(clusters));
+	for (const auto& p : set)
+	{
+		Acc& a = acc[static_cast<std::size_t>(label.at(binOf(p.pose)))];
+		a.w += p.weight;
+		a.x += p.weight * p.pose.x;
+		a.y += p.weight * p.pose.y;
+		a.c += p.weight * std::cos(p.pose.phi);
+		a.s += p.weight * std::sin(p.pose.phi);
+	}
+	const Acc& best = *std::max_element(acc.begin(), acc.end(), [](const Acc& a, const Acc& b) { return a.w < b.w; });
+	if (!(best.w > 0)) return set.front().pose;
+	return {best.x / best.w, best.y / best.w, std::atan2(best.s, best.c)};
+}
+
+// Where and how the filter starts.
+struct Start
+{
+	std::size_t frame = 0;
+	double x = 0, y = 0, sigmaX = 0, sigmaY = 0;
+	std::optional<double> yawDeg;
+	double yawSigmaDeg = 0;
+};
+
+Start findStart(const std::vector<RawlogFrame>& frames, const AmclOptions& opts)
+{
+	Start s;
+	s.yawDeg = opts.initYawDeg;
+	s.yawSigmaDeg = opts.initYawSigmaDeg;
+	s.frame = frames.size();
 	if (opts.init == AmclOptions::Init::Gps)
 	{
-		if (!opts.origin) throw Error("amcl: GPS initialisation needs the map's georeference (--origin or --map)");
+		if (!opts.origin) throw Error("amcl: GPS start needs the map's georeference (--origin or --map)");
 		bool haveFirst = false;
 		double x0 = 0, y0 = 0;
-		for (std::size_t i = 0; i < frames.size() && start == frames.size(); ++i)
+		const bool headingFromTrack = !opts.initYawDeg && opts.gpsHeadingDistance > 0;
+		for (std::size_t i = 0; i < frames.size(); ++i)
 		{
 			if (!frames[i].gps) continue;
 			const auto fix = readGpsFix(*frames[i].gps, opts.gpsUere);
@@ -84,150 +135,335 @@ AmclResult runAmcl(
 				y0 = p.y;
 			}
 			const double chord = std::hypot(p.x - x0, p.y - y0);
-			const bool headingFromTrack = !opts.initYawDeg && opts.gpsHeadingDistance > 0;
 			if (headingFromTrack && chord < opts.gpsHeadingDistance) continue;
-			cx = p.x;
-			cy = p.y;
-			sigma = fix->sigma_m;
-			start = i;
+			s.x = p.x;
+			s.y = p.y;
+			s.sigmaX = s.sigmaY = fix->sigma_m;
+			s.frame = i;
 			if (headingFromTrack)
 			{
-				yawDeg = std::atan2(p.y - y0, p.x - x0) * 180.0 / M_PI;
-				yawSigmaDeg = std::atan2(2.0 * sigma, chord) * 180.0 / M_PI;
+				s.yawDeg = std::atan2(p.y - y0, p.x - x0) * 180.0 / M_PI;
+				s.yawSigmaDeg = std::atan2(2.0 * fix->sigma_m, chord) * 180.0 / M_PI;
 			}
-		}
-		if (start == frames.size())
-			throw Error(
-				opts.gpsHeadingDistance > 0 && !opts.initYawDeg
-					? "amcl: the GPS track never moves " + std::to_string(opts.gpsHeadingDistance) +
-						  " m from its first fix (needed for the initial heading; see --init-yaw)"
-					: std::string("amcl: the rawlog has no GPS fix to initialise from"));
-	}
-	else
-	{
-		if (!(opts.boxX1 > opts.boxX0 && opts.boxY1 > opts.boxY0)) throw Error("amcl: empty initialisation box");
-		for (start = 0; start < frames.size() && !frames[start].scan; ++start)
-		{
-		}
-		cx = 0.5 * (opts.boxX0 + opts.boxX1);
-		cy = 0.5 * (opts.boxY0 + opts.boxY1);
-	}
-	res.initX = cx;
-	res.initY = cy;
-	res.initSigma = sigma;
-	if (yawDeg)
-	{
-		res.initYawDeg = *yawDeg;
-		res.initYawSigmaDeg = yawSigmaDeg;
-	}
-	if (start < frames.size()) res.initStamp = frames[start].stamp();
-
-	// --- the filter
-	std::size_t beams = 0;
-	for (const auto& f : frames)
-		if (f.scan)
-		{
-			beams = f.scan->getScanSize();
 			break;
 		}
-	if (beams == 0) throw Error("amcl: the rawlog has no LiDAR scan");
-	if (std::none_of(frames.begin(), frames.end(), [](const RawlogFrame& f) { return bool(f.odometry); }))
-		throw Error("amcl: the rawlog has no odometry (label ODOMETRY)");
-	configureLikelihood(*grid, opts, beams);
-
-	// MRPT's particle filter draws from its global generator: replace it by a freshly seeded one
-	// for reproducible runs (randomize() alone keeps the normal distribution's cached spare
-	// value from whatever ran before).
-	mrpt::random::getRandomGenerator() = mrpt::random::CRandomGenerator(static_cast<uint32_t>(opts.seed));
-	std::mt19937_64 rng(opts.seed);
-
-	mrpt::slam::CMonteCarloLocalization2D pdf(opts.maxParticles);
-	pdf.options.metricMap = grid;
-	pdf.options.KLD_params.KLD_minSampleSize = opts.minParticles;
-	pdf.options.KLD_params.KLD_maxSampleSize = opts.maxParticles;
-	pdf.options.KLD_params.KLD_epsilon = opts.kldEpsilon;
-	pdf.options.KLD_params.KLD_delta = opts.kldDelta;
-	pdf.options.KLD_params.KLD_binSize_XY = opts.kldBinXY;
-	pdf.options.KLD_params.KLD_binSize_PHI = opts.kldBinPhiDeg * M_PI / 180.0;
-
-	// Initial particles (ROS amcl starts with max_particles around the initial pose).
+		if (s.frame == frames.size())
+			throw Error(
+				headingFromTrack ? "amcl: the GPS track never moves " + std::to_string(opts.gpsHeadingDistance) +
+									   " m from its first fix (needed for the initial heading; see --init-yaw)"
+								 : std::string("amcl: the rawlog has no GPS fix to start from"));
+		return s;
+	}
+	for (s.frame = 0; s.frame < frames.size() && !frames[s.frame].scan; ++s.frame)
 	{
-		std::normal_distribution<double> gauss(0.0, 1.0);
-		std::uniform_real_distribution<double> unit(0.0, 1.0);
-		for (auto& part : pdf.m_particles)
+	}
+	if (opts.init == AmclOptions::Init::Pose)
+	{
+		if (!(opts.poseSigmaX >= 0 && opts.poseSigmaY >= 0 && opts.initYawSigmaDeg >= 0))
+			throw Error("amcl: --init-pose standard deviations must be >= 0");
+		s.x = opts.poseX;
+		s.y = opts.poseY;
+		s.sigmaX = opts.poseSigmaX;
+		s.sigmaY = opts.poseSigmaY;
+		s.yawDeg = opts.poseYawDeg;
+		return s;
+	}
+	if (!(opts.boxX1 > opts.boxX0 && opts.boxY1 > opts.boxY0)) throw Error("amcl: empty initialisation box");
+	s.x = 0.5 * (opts.boxX0 + opts.boxX1);
+	s.y = 0.5 * (opts.boxY0 + opts.boxY1);
+	return s;
+}
+
+class Filter
+{
+   public:
+	Filter(const AmclLikelihoodField& field, const AmclOptions& o, std::mt19937_64& rng)
+		: m_field(field), m_o(o), m_rng(rng)
+	{
+	}
+
+	void init(const Start& s)
+	{
+		std::normal_distribution<double> n01(0.0, 1.0);
+		std::uniform_real_distribution<double> u01(0.0, 1.0);
+		m_set.resize(m_o.maxParticles);
+		for (auto& p : m_set)
 		{
 			double x, y;
-			if (opts.init == AmclOptions::Init::Gps)
+			if (m_o.init == AmclOptions::Init::Box)
 			{
-				x = cx + sigma * gauss(rng);
-				y = cy + sigma * gauss(rng);
+				x = m_o.boxX0 + (m_o.boxX1 - m_o.boxX0) * u01(m_rng);
+				y = m_o.boxY0 + (m_o.boxY1 - m_o.boxY0) * u01(m_rng);
 			}
 			else
 			{
-				x = opts.boxX0 + (opts.boxX1 - opts.boxX0) * unit(rng);
-				y = opts.boxY0 + (opts.boxY1 - opts.boxY0) * unit(rng);
+				x = s.x + s.sigmaX * n01(m_rng);
+				y = s.y + s.sigmaY * n01(m_rng);
 			}
-			const double yaw = yawDeg ? (*yawDeg + yawSigmaDeg * gauss(rng)) * M_PI / 180.0
-									  : -M_PI + 2 * M_PI * unit(rng);
-			part.d = mrpt::math::TPose2D(x, y, wrapAngle(yaw));
-			part.log_w = 0;
+			const double yaw =
+				s.yawDeg ? (*s.yawDeg + s.yawSigmaDeg * n01(m_rng)) * M_PI / 180.0 : -M_PI + 2 * M_PI * u01(m_rng);
+			p.pose = {x, y, wrapAngle(yaw)};
+			p.weight = 1.0 / static_cast<double>(m_set.size());
 		}
+		m_wSlow = m_wFast = 0;
+		m_estimate = heaviestClusterMean(m_set);
 	}
 
-	mrpt::bayes::CParticleFilter pf;
-	pf.m_options.PF_algorithm = mrpt::bayes::CParticleFilter::pfStandardProposal;
-	pf.m_options.adaptiveSampleSize = true;
-	pf.m_options.resamplingMethod = mrpt::bayes::CParticleFilter::prMultinomial;	// required by KLD
-	pf.m_options.BETA = 0.5;
-	pf.m_options.sampleSize = opts.maxParticles;
-	pf.setVerbosityLevel(mrpt::system::LVL_ERROR);
-	const auto motion = motionModel(opts);
+	void predict(const mrpt::math::TPose2D& increment)
+	{
+		const auto m = decomposeDiffMotion(increment, m_o.alphas);
+		for (auto& p : m_set) sampleDiffMotion(p.pose, m, m_rng);
+	}
 
-	std::optional<mrpt::poses::CPose2D> lastOdo;
-	mrpt::poses::CPose2D pending;  // odometry since the last filter update
-	mrpt::poses::CPose2D estimate;
-	bool first = true;
+	// pf_update_sensor: weights times the likelihood, normalised; w_slow / w_fast follow the
+	// average unnormalised weight.
+	void weigh(const LikelihoodFieldBeams& beams, const std::optional<GpsFix>& fix, const mrpt::math::TPoint2D& fixXY)
+	{
+		double total = 0;
+		const double gpsDenom = fix ? 2.0 * fix->sigma_m * fix->sigma_m : 1.0;
+		for (auto& p : m_set)
+		{
+			double l = m_field.scanLikelihood(beams, p.pose);
+			if (fix)
+			{
+				const double dx = p.pose.x - fixXY.x, dy = p.pose.y - fixXY.y;
+				l *= std::exp(-(dx * dx + dy * dy) / gpsDenom);
+			}
+			p.weight *= l;
+			total += p.weight;
+		}
+		if (total > 0)
+		{
+			const double wAvg = total / static_cast<double>(m_set.size());
+			for (auto& p : m_set) p.weight /= total;
+			m_wSlow = m_wSlow == 0 ? wAvg : m_wSlow + m_o.recoveryAlphaSlow * (wAvg - m_wSlow);
+			m_wFast = m_wFast == 0 ? wAvg : m_wFast + m_o.recoveryAlphaFast * (wAvg - m_wFast);
+		}
+		else
+			for (auto& p : m_set) p.weight = 1.0 / static_cast<double>(m_set.size());
+	}
+
+	// pf_update_resample: KLD sampling from the cumulative weights, random particles with
+	// probability max(0, 1 - w_fast / w_slow); the estimate is refreshed.
+	std::size_t resample()
+	{
+		const double wDiff = m_wSlow > 0 ? std::max(0.0, 1.0 - m_wFast / m_wSlow) : 0.0;
+		m_cumulative.resize(m_set.size() + 1);
+		m_cumulative[0] = 0;
+		for (std::size_t i = 0; i < m_set.size(); ++i) m_cumulative[i + 1] = m_cumulative[i] + m_set[i].weight;
+		m_bins.clear();
+		m_next.clear();
+		std::uniform_real_distribution<double> u01(0.0, 1.0);
+		const auto& freeCells = m_field.freeCells();
+		std::size_t random = 0;
+		while (m_next.size() < m_o.maxParticles)
+		{
+			Particle b;
+			if (wDiff > 0 && u01(m_rng) < wDiff && !freeCells.empty())
+			{
+				const std::size_t c = freeCells[std::uniform_int_distribution<std::size_t>(0, freeCells.size() - 1)(m_rng)];
+				b.pose = {m_field.cellX(c), m_field.cellY(c), -M_PI + 2 * M_PI * u01(m_rng)};
+				++random;
+			}
+			else
+			{
+				const double r = u01(m_rng) * m_cumulative.back();
+				const auto it = std::upper_bound(m_cumulative.begin() + 1, m_cumulative.end(), r);
+				const std::size_t i = std::min<std::size_t>(m_set.size() - 1, static_cast<std::size_t>(it - m_cumulative.begin()) - 1);
+				b.pose = m_set[i].pose;
+			}
+			b.weight = 1.0;
+			m_next.push_back(b);
+			m_bins.insert(binOf(b.pose));
+			if (m_next.size() > kldSampleLimit(m_bins.size(), m_o)) break;
+		}
+		// amcl: "Reset averages, to avoid spiraling off into complete randomness."
+		if (wDiff > 0) m_wSlow = m_wFast = 0;
+		for (auto& p : m_next) p.weight = 1.0 / static_cast<double>(m_next.size());
+		m_set.swap(m_next);
+		m_estimate = heaviestClusterMean(m_set);
+		return random;
+	}
+
+	std::size_t size() const { return m_set.size(); }
+	const mrpt::math::TPose2D& estimate() const { return m_estimate; }
+
+   private:
+	const AmclLikelihoodField& m_field;
+	const AmclOptions& m_o;
+	std::mt19937_64& m_rng;
+	std::vector<Particle> m_set, m_next;
+	std::vector<double> m_cumulative;
+	std::unordered_set<BinKey, BinHash> m_bins;
+	double m_wSlow = 0, m_wFast = 0;
+	mrpt::math::TPose2D m_estimate;
+};
+}  // namespace
+
+AmclOptions AmclOptions::ros1()
+{
+	AmclOptions o;
+	o.minParticles = 100;
+	o.maxParticles = 5000;
+	o.pfErr = 0.01;
+	o.pfZ = 0.99;
+	o.laser.maxBeams = 30;
+	o.laser.zHit = 0.95;
+	o.laser.zRand = 0.05;
+	o.updateMinD = 0.2;
+	o.updateMinA = M_PI / 6;
+	o.resampleInterval = 2;
+	return o;
+}
+
+void setInitPose(AmclOptions& o, const std::vector<double>& pose)
+{
+	if (pose.size() != 3 && pose.size() != 6)
+		throw Error("amcl: the initial pose is x,y,yaw_deg or x,y,yaw_deg,sx,sy,syaw_deg (" + std::to_string(pose.size()) + " values given)");
+	o.init = AmclOptions::Init::Pose;
+	o.poseX = pose[0];
+	o.poseY = pose[1];
+	o.poseYawDeg = pose[2];
+	if (pose.size() == 6)
+	{
+		o.poseSigmaX = pose[3];
+		o.poseSigmaY = pose[4];
+		o.initYawSigmaDeg = pose[5];
+	}
+}
+
+std::size_t kldSampleLimit(std::size_t k, const AmclOptions& o)
+{
+	if (k <= 1) return o.maxParticles;
+	const double b = 2.0 / (9.0 * static_cast<double>(k - 1));
+	const double x = 1.0 - b + std::sqrt(b) * o.pfZ;
+	const double n = std::ceil(static_cast<double>(k - 1) / (2.0 * o.pfErr) * x * x * x);
+	return std::clamp<std::size_t>(static_cast<std::size_t>(n), o.minParticles, o.maxParticles);
+}
+
+AmclResult runAmcl(
+	const mrpt::maps::COccupancyGridMap2D& grid, const std::vector<RawlogFrame>& frames, const AmclOptions& opts,
+	void (*progress)(std::size_t, std::size_t))
+{
+	if (opts.minParticles == 0 || opts.maxParticles < opts.minParticles)
+		throw Error("amcl: need 0 < min_particles <= max_particles");
+	if (opts.resampleInterval == 0) throw Error("amcl: resample_interval must be >= 1");
+	if (!(opts.pfErr > 0)) throw Error("amcl: pf_err must be > 0");
+	if (!(opts.odomRotationScale > 0)) throw Error("amcl: the odometry rotation scale must be > 0");
+	if (opts.gnss && !opts.origin) throw Error("amcl + GNSS needs the map's georeference (--origin or --map)");
+	if (std::none_of(frames.begin(), frames.end(), [](const RawlogFrame& f) { return bool(f.scan); }))
+		throw Error("amcl: the rawlog has no LiDAR scan");
+	if (std::none_of(frames.begin(), frames.end(), [](const RawlogFrame& f) { return bool(f.odometry); }))
+		throw Error("amcl: the rawlog has no odometry (label ODOMETRY)");
+
+	AmclResult res;
+	res.frames = frames.size();
+	const Start start = findStart(frames, opts);
+	res.initX = start.x;
+	res.initY = start.y;
+	res.initSigma = std::max(start.sigmaX, start.sigmaY);
+	if (start.yawDeg)
+	{
+		res.initYawDeg = *start.yawDeg;
+		res.initYawSigmaDeg = start.yawSigmaDeg;
+	}
+	if (start.frame < frames.size()) res.initStamp = frames[start.frame].stamp();
+
+	const auto t0 = std::chrono::steady_clock::now();
+	const double cpu0 = threadCpuSeconds();
+	const AmclLikelihoodField field(grid, opts.laser);
+	std::mt19937_64 rng(opts.seed);
+	Filter pf(field, opts, rng);
+	pf.init(start);
+
+	LikelihoodFieldBeams beams;
+	std::optional<mrpt::poses::CPose2D> odom;  // latest odometry
+	std::optional<mrpt::poses::CPose2D> pfOdom;	 // odometry at the last filter update
+	mrpt::poses::CPose2D odomAtEstimate;  // odometry when the estimate was last refreshed
+	mrpt::poses::CPose2D estimate(pf.estimate());
+	unsigned resampleCount = 0;
 	double particleSum = 0;
-	res.minParticles = pdf.size();
-	res.maxParticles = pdf.size();
+	res.minParticles = res.maxParticles = pf.size();
+	std::optional<mrpt::poses::CPose2D> rawOdom;	 // the recorded odometry, for the rotation scale
 	for (std::size_t i = 0; i < frames.size(); ++i)
 	{
 		const auto& f = frames[i];
 		if (f.odometry)
 		{
-			if (lastOdo && i > start) pending = pending + (f.odometry->odometry - *lastOdo);
-			lastOdo = f.odometry->odometry;
+			const auto& raw = f.odometry->odometry;
+			if (!odom || opts.odomRotationScale == 1.0)
+				odom = raw;
+			else
+			{
+				const mrpt::poses::CPose2D inc = raw - *rawOdom;
+				*odom = *odom + mrpt::poses::CPose2D(inc.x(), inc.y(), inc.phi() * opts.odomRotationScale);
+			}
+			rawOdom = raw;
 		}
-		if (i < start || !f.scan) continue;
+		if (i < start.frame || !f.scan || !odom) continue;
 
-		const bool moved = std::hypot(pending.x(), pending.y()) >= opts.updateMinD ||
-						   std::abs(pending.phi()) >= opts.updateMinA;
-		if (first || moved)
+		bool update = false;
+		if (!pfOdom)
 		{
-			mrpt::obs::CActionCollection actions;
-			mrpt::obs::CActionRobotMovement2D act;
-			act.timestamp = f.timestamp;
-			act.computeFromOdometry(pending, motion);
-			actions.insert(act);
-			mrpt::obs::CSensoryFrame sf;
-			sf.insert(f.scan);
-			pf.executeOn(pdf, &actions, &sf);
-			pending = mrpt::poses::CPose2D();
-			estimate = pdf.getMeanVal();
-			first = false;
-			++res.updates;
-			particleSum += static_cast<double>(pdf.size());
-			res.minParticles = std::min(res.minParticles, pdf.size());
-			res.maxParticles = std::max(res.maxParticles, pdf.size());
+			// amcl's first scan: the filter is weighed without a motion step.
+			pfOdom = *odom;
+			odomAtEstimate = *odom;
+			update = true;
 		}
-		// Between updates the estimate follows the odometry (like amcl's odom -> map transform).
-		const mrpt::poses::CPose2D now = estimate + pending;
+		else
+		{
+			// amcl: the odometry-frame change since the last update, per axis.
+			const double dx = odom->x() - pfOdom->x(), dy = odom->y() - pfOdom->y();
+			const double da = wrapAngle(odom->phi() - pfOdom->phi());
+			update = std::abs(dx) > opts.updateMinD || std::abs(dy) > opts.updateMinD || std::abs(da) > opts.updateMinA;
+			if (update)
+			{
+				const mrpt::poses::CPose2D inc = *odom - *pfOdom;  // in the frame of the last pose
+				pf.predict(mrpt::math::TPose2D(inc.x(), inc.y(), inc.phi()));
+				pfOdom = *odom;
+			}
+		}
+		if (update)
+		{
+			field.selectBeams(*f.scan, beams);
+			std::optional<GpsFix> fix;
+			mrpt::math::TPoint2D fixXY;
+			if (opts.gnss && f.gps)
+			{
+				fix = readGpsFix(*f.gps, opts.gpsUere);
+				if (fix)
+				{
+					const auto p = opts.origin->toLocal(fix->position);
+					fixXY = {p.x, p.y};
+					++res.gnssUpdates;
+				}
+			}
+			res.particleUpdates += pf.size();
+			particleSum += static_cast<double>(pf.size());
+			pf.weigh(beams, fix, fixXY);
+			++res.updates;
+			if (++resampleCount % opts.resampleInterval == 0 || res.updates == 1)
+			{
+				if (resampleCount % opts.resampleInterval == 0)
+				{
+					res.randomParticles += pf.resample();
+					++res.resamplings;
+				}
+				estimate = mrpt::poses::CPose2D(pf.estimate());
+				odomAtEstimate = *odom;
+			}
+			res.minParticles = std::min(res.minParticles, pf.size());
+			res.maxParticles = std::max(res.maxParticles, pf.size());
+		}
+		// Between refreshes the estimate follows the odometry (amcl's map -> odom transform).
+		const mrpt::poses::CPose2D now = estimate + (*odom - odomAtEstimate);
 		res.trajectory.push_back(TumPose::planar(f.stamp(), now.x(), now.y(), now.phi()));
 		if (progress && (i + 1) % 100 == 0) progress(i + 1, frames.size());
 	}
-	if (res.updates == 0) throw Error("amcl: no filter update (no scan after initialisation)");
+	if (res.updates == 0) throw Error("amcl: no filter update (no scan with odometry after the start)");
 	res.meanParticles = particleSum / static_cast<double>(res.updates);
 	res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+	res.cpuSeconds = threadCpuSeconds() - cpu0;
 	return res;
 }
 }  // namespace spf

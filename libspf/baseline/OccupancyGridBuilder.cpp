@@ -15,6 +15,37 @@
 
 namespace spf
 {
+std::uint64_t scanFingerprint(const mrpt::obs::CObservation2DRangeScan& scan)
+{
+	std::uint64_t h = 14695981039346656037ULL;
+	auto mix = [&h](const void* data, std::size_t n) {
+		const auto* b = static_cast<const unsigned char*>(data);
+		for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+	};
+	for (std::size_t i = 0; i < scan.getScanSize(); ++i)
+	{
+		const float r = scan.getScanRange(i);
+		const unsigned char v = scan.getScanRangeValidity(i) ? 1 : 0;
+		mix(&r, sizeof r);
+		mix(&v, 1);
+	}
+	return h;
+}
+
+std::optional<double> shareOfScansInGrid(const std::vector<RawlogFrame>& frames, const GridInfo& info)
+{
+	if (info.scanFingerprints.empty()) return std::nullopt;
+	std::size_t scans = 0, shared = 0;
+	for (const auto& f : frames)
+		if (f.scan)
+		{
+			++scans;
+			shared += std::binary_search(info.scanFingerprints.begin(), info.scanFingerprints.end(), scanFingerprint(*f.scan));
+		}
+	if (scans == 0) return std::nullopt;
+	return static_cast<double>(shared) / static_cast<double>(scans);
+}
+
 mrpt::maps::COccupancyGridMap2D buildOccupancyGrid(
 	const std::vector<RawlogFrame>& frames, const std::vector<TumPose>& gt, const GridBuildOptions& opts,
 	GridBuildReport* report)
@@ -62,8 +93,11 @@ mrpt::maps::COccupancyGridMap2D buildOccupancyGrid(
 	{
 		const auto& p = gt[gtIdx[k]];
 		const mrpt::poses::CPose3D robot(p.x, p.y, 0.0, p.yaw(), 0.0, 0.0);
-		grid.insertObservation(*frames[scanFrames[scanIdx[k]]].scan, robot);
+		const auto& scan = *frames[scanFrames[scanIdx[k]]].scan;
+		grid.insertObservation(scan, robot);
+		rep.fingerprints.push_back(scanFingerprint(scan));
 	}
+	if (report) *report = rep;
 	return grid;
 }
 
@@ -93,6 +127,11 @@ void saveGridDirectory(const std::string& dir, const mrpt::maps::COccupancyGridM
 		{"source_rawlog", info.sourceRawlog},
 		{"source_poses", info.sourcePoses},
 		{"scans_inserted", info.scansInserted}};
+	std::vector<std::uint64_t> fp = info.scanFingerprints;
+	std::sort(fp.begin(), fp.end());
+	nlohmann::json fps = nlohmann::json::array();
+	for (auto v : fp) fps.push_back(v);
+	j["scan_fingerprints"] = fps;  // scanFingerprint of the inserted scans: which recording mapped
 	if (info.origin)
 		j["origin"] = {{"lat_deg", info.origin->latDeg()}, {"lon_deg", info.origin->lonDeg()}, {"height_m", info.origin->heightM()}};
 	std::ofstream m(meta);
@@ -138,6 +177,9 @@ mrpt::maps::COccupancyGridMap2D::Ptr loadGridDirectory(const std::string& dir, G
 				info->sourceRawlog = j.value("source_rawlog", "");
 				info->sourcePoses = j.value("source_poses", "");
 				info->scansInserted = j.value("scans_inserted", std::size_t{0});
+				if (j.contains("scan_fingerprints"))
+					info->scanFingerprints = j["scan_fingerprints"].get<std::vector<std::uint64_t>>();
+				std::sort(info->scanFingerprints.begin(), info->scanFingerprints.end());
 			}
 			catch (const std::exception& e)
 			{

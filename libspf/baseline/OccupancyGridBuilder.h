@@ -6,6 +6,7 @@
 
 #include <mrpt/maps/COccupancyGridMap2D.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,7 +36,13 @@ struct GridBuildOptions
 struct GridBuildReport
 {
 	std::size_t scans = 0, inserted = 0, withoutPose = 0;
+	std::vector<std::uint64_t> fingerprints;  //!< scanFingerprint of every inserted scan
 };
+
+/** A hash of a scan's ranges and validity flags (FNV-1a): equal for the same scan imported
+ * twice (e.g. with different GPS seeds), different for scans of another recording. Lets a
+ * localiser say whether its grid was built from the traverse it localises in. */
+std::uint64_t scanFingerprint(const mrpt::obs::CObservation2DRangeScan& scan);
 
 /** Inserts every scan of `frames` whose timestamp has a GT pose within tMaxDiff (planar pose:
  * x, y, yaw of the TUM line; the scan's own sensorPose applies on top). Throws spf::Error if no
@@ -50,7 +57,12 @@ struct GridInfo
 	std::optional<GeoOrigin> origin;  //!< the local frame of the grid (if known when built)
 	std::string sourceRawlog, sourcePoses;
 	std::size_t scansInserted = 0;
+	std::vector<std::uint64_t> scanFingerprints;  //!< of the inserted scans (sorted)
 };
+
+/** Share of the scans of `frames` whose fingerprint is among the grid's: 1 when the grid was
+ * built from this very traverse, ~0 for another recording. nullopt if the grid has none. */
+std::optional<double> shareOfScansInGrid(const std::vector<RawlogFrame>& frames, const GridInfo& info);
 
 /** Writes DIR/grid.bin.gz, DIR/grid.png and DIR/grid.json (creating DIR). Throws spf::Error. */
 void saveGridDirectory(const std::string& dir, const mrpt::maps::COccupancyGridMap2D& grid, const GridInfo& info);

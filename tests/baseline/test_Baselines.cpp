@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -114,7 +115,7 @@ TEST_CASE("grid map from scans at known poses: walls occupied, the driven path f
 TEST_CASE("AMCL baseline: converges from the GPS fix, deterministic per seed", "[baseline]")
 {
 	const auto frames = spf::readRawlogFrames(run().rawlog);
-	auto grid = std::make_shared<mrpt::maps::COccupancyGridMap2D>(spf::buildOccupancyGrid(frames, run().gt, {}));
+	const auto grid = spf::buildOccupancyGrid(frames, run().gt, {});
 	spf::AmclOptions o;
 	o.origin = run().origin;
 	o.seed = 5;
@@ -129,9 +130,9 @@ TEST_CASE("AMCL baseline: converges from the GPS fix, deterministic per seed", "
 	REQUIRE(a.initYawDeg);
 	CHECK(*a.initYawDeg == Approx(0.0).margin(1e-6));
 	CHECK(*a.initYawSigmaDeg == Approx(std::atan2(2 * 0.8, 8.2) * 180 / M_PI));
-	CHECK(a.maxParticles <= 5000);
-	CHECK(a.minParticles >= 100);
-	CHECK(a.minParticles < 5000);  // KLD shrank the set once converged
+	CHECK(a.maxParticles == 2000);	// nav2_amcl starts with max_particles
+	CHECK(a.minParticles >= 500);
+	CHECK(a.minParticles < 2000);  // KLD shrank the set once converged
 	// After the first 10 m of travel the estimate is on the GT.
 	const double settled = run().gt[100].t;
 	const double rmse = rmseFrom(run().gt, a.trajectory, settled);
@@ -164,6 +165,88 @@ TEST_CASE("AMCL baseline: converges from the GPS fix, deterministic per seed", "
 	CHECK_THROWS_AS(spf::runAmcl(grid, frames, noOrigin), spf::Error);
 }
 
+TEST_CASE("AMCL baseline: known start, resample interval, recovery, AMCL + GNSS", "[baseline][amcl]")
+{
+	const auto frames = spf::readRawlogFrames(run().rawlog);
+	const auto grid = spf::buildOccupancyGrid(frames, run().gt, {});
+	const double settled = run().gt[100].t;
+
+	// Known start (amcl's initial_pose) at the first GT pose: tracks from the first frame.
+	spf::AmclOptions o;
+	o.init = spf::AmclOptions::Init::Pose;
+	o.poseX = run().gt[0].x;
+	o.poseY = run().gt[0].y;
+	o.poseYawDeg = 0;
+	o.seed = 2;
+	const auto known = spf::runAmcl(grid, frames, o);
+	REQUIRE(known.trajectory.size() == frames.size());
+	CHECK(known.initX == o.poseX);
+	CHECK(rmseFrom(run().gt, known.trajectory, 0.0) < 0.2);
+	CHECK(known.resamplings == known.updates);	// nav2: resample_interval 1
+
+	// ROS 1 defaults: resampling every second update, 100..5000 particles.
+	spf::AmclOptions r1 = spf::AmclOptions::ros1();
+	r1.init = o.init;
+	r1.poseX = o.poseX;
+	r1.poseY = o.poseY;
+	const auto ros1 = spf::runAmcl(grid, frames, r1);
+	CHECK(ros1.resamplings == ros1.updates / 2);
+	CHECK(ros1.maxParticles == 5000);
+	CHECK(rmseFrom(run().gt, ros1.trajectory, settled) < 0.25);
+
+	// A confident start at a wrong place: without recovery amcl has no way back and draws no
+	// random particle; with recovery_alpha_slow / fast (the values of amcl's example
+	// configurations) the falling weights make it inject random particles over the free cells.
+	// (With amcl's flat likelihood field, 1 + sum pz^3, they are few -- 28 on this run -- and
+	// do not take over within the 30 m of this yard.)
+	spf::AmclOptions wrong = o;
+	wrong.poseX = 12.0;	 // on the return leg, facing west, while the robot starts at (2, 2.5) facing east
+	wrong.poseY = 7.5;
+	wrong.poseYawDeg = 180;
+	wrong.poseSigmaX = wrong.poseSigmaY = 0.2;
+	const auto lost = spf::runAmcl(grid, frames, wrong);
+	CHECK(lost.randomParticles == 0);
+	const double lostRmse = rmseFrom(run().gt, lost.trajectory, run().gt[300].t);
+	INFO("after 30 m without recovery: " << lostRmse << " m");
+	CHECK(lostRmse > 1.0);
+	wrong.recoveryAlphaSlow = 0.001;
+	wrong.recoveryAlphaFast = 0.1;
+	const auto recovering = spf::runAmcl(grid, frames, wrong);
+	CHECK(recovering.randomParticles > 0);
+	o.recoveryAlphaSlow = 0.001;
+	o.recoveryAlphaFast = 0.1;
+	const auto tracking = spf::runAmcl(grid, frames, o);  // the right start: (almost) no injection
+	CHECK(tracking.randomParticles < recovering.randomParticles);
+	CHECK(rmseFrom(run().gt, tracking.trajectory, 0.0) < 0.2);
+	o.recoveryAlphaSlow = o.recoveryAlphaFast = 0;
+
+	// AMCL + GNSS with an uninformative laser (z_hit 0): the estimate follows the GPS, which is
+	// offset from the GT by (0.5, -0.3).
+	spf::AmclOptions g = o;
+	g.gnss = true;
+	g.origin = run().origin;
+	g.laser.zHit = 0;
+	const auto gnss = spf::runAmcl(grid, frames, g);
+	CHECK(gnss.gnssUpdates > 0);
+	CHECK(gnss.gnssUpdates <= gnss.updates);
+	double ex = 0, ey = 0;
+	std::size_t n = 0;
+	for (const auto& p : gnss.trajectory)
+	{
+		if (p.t < settled) continue;
+		const auto it = std::lower_bound(
+			run().gt.begin(), run().gt.end(), p.t, [](const spf::TumPose& a, double t) { return a.t < t - 1e-6; });
+		ex += p.x - it->x;
+		ey += p.y - it->y;
+		++n;
+	}
+	INFO("mean offset from GT with GNSS only: " << ex / n << ", " << ey / n);
+	CHECK(ex / n == Approx(0.5).margin(0.15));
+	CHECK(ey / n == Approx(-0.3).margin(0.15));
+	g.origin.reset();
+	CHECK_THROWS_AS(spf::runAmcl(grid, frames, g), spf::Error);
+}
+
 TEST_CASE("spf gridmap build, spf baseline amcl and gps from the command line", "[baseline][cli]")
 {
 	const auto& r = run();
@@ -184,6 +267,30 @@ TEST_CASE("spf gridmap build, spf baseline amcl and gps from the command line", 
 	std::ifstream(tempPath("cli_amcl") + "/summary.json") >> j;
 	CHECK(j["seed"] == 3);
 	CHECK(j["init"]["mode"] == "gps");
+	CHECK(j["method"] == "amcl");
+	CHECK(j["grid_share_of_scans"] == 1.0);	 // mapped from this very recording, and it says so
+	CHECK(j["grid_mapped_from"].get<std::string>().find("the same recording") == 0);
+	CHECK(j["parameters"]["max_particles"] == 2000);
+	CHECK(out.find("start: from the GPS") != std::string::npos);
+
+	// Known start, ROS 1 defaults with one override, AMCL + GNSS.
+	REQUIRE(runCli(
+				"baseline amcl --grid " + tempPath("cli_grid") + " --rawlog " + r.rawlog +
+					" --init-pose 2,2.5,0,0.3,0.3,10 --defaults ros1 --max-beams 20 --gnss -o " + tempPath("cli_amcl2"),
+				&out) == 0);
+	std::ifstream(tempPath("cli_amcl2") + "/summary.json") >> j;
+	CHECK(j["method"] == "amcl+gnss");
+	CHECK(j["init"]["mode"] == "pose");
+	CHECK(j["parameters"]["max_particles"] == 5000);
+	CHECK(j["parameters"]["max_beams"] == 20);
+	CHECK(j["parameters"]["z_hit"] == 0.95);
+	CHECK(j["gnss_updates"].get<int>() > 0);
+	CHECK(out.find("start: from a known pose (--init-pose): (2.00, 2.50, 0.0 deg) +- (0.30, 0.30 m, 10.0 deg)") !=
+		  std::string::npos);
+	CHECK(spf::readTum(tempPath("cli_amcl2") + "/trajectory.tum").size() == r.gt.size());
+	CHECK(runCli("baseline amcl --grid " + tempPath("cli_grid") + " --rawlog " + r.rawlog + " --init-pose 1,2 -o x", &out) != 0);
+	CHECK(runCli("baseline amcl --grid " + tempPath("cli_grid") + " --rawlog " + r.rawlog + " --defaults ros2 -o x", &out) == 1);
+	CHECK(out.find("--defaults") != std::string::npos);
 	REQUIRE(runCli(
 				"baseline gps --rawlog " + r.rawlog + " --origin 53.268,-0.524,10 -o " + tempPath("cli_gps"), &out) ==
 			0);

@@ -15,7 +15,8 @@ import yaml
 # GPS seeds 11/22/33, evo_ape tum raw and -a; "row correct" fraction.
 PUBLISHED = {
     "gps": ("3.04 ± 0.13", "2.98 ± 0.13", "0.64"),
-    "amcl": ("1.37 ± 0.47", "1.02 ± 0.30", "0.67"),
+    "amcl-known": ("1.37 ± 0.47", "1.02 ± 0.30", "0.67"),  # ROS AMCL; its start is not documented
+    "amcl-gnss": ("1.33", "", ""),  # AMCL+NGNSS (raw APE only is quoted)
     "spf": ("1.07 ± 0.09", "1.04 ± 0.10", "0.73"),
 }
 # Published, paper 1 (semantic_pf_vineyard.tex, Table II): APE mean (std) over the poses of one
@@ -29,7 +30,9 @@ PUBLISHED_ABLATION = {
 NAMES = {
     "spf": "our filter",
     "gps": "GPS alone (`spf baseline gps`)",
-    "amcl": "AMCL (`spf baseline amcl`)",
+    "amcl": "AMCL, GPS start (`spf baseline amcl`)",
+    "amcl-known": "AMCL, known start (`--init-pose`: first GT pose)",
+    "amcl-gnss": "AMCL + GNSS, GPS start (`--gnss`)",
     "abl-no-gps": "ablation: no GPS (semantics only)",
     "abl-poles-only": "ablation: poles only",
     "abl-trunks-only": "ablation: trunks only",
@@ -40,6 +43,9 @@ NAMES = {
     "abl-points-only": "ablation: point landmarks only (walls weigh 0)",
     "abl-walls-and-points": "ablation: walls + point landmarks",
 }
+
+
+BASELINES = ("gps", "amcl", "amcl-known", "amcl-gnss")
 
 
 def fmt(stat, digits=2):
@@ -53,7 +59,7 @@ def fmt(stat, digits=2):
 def method_order(methods):
     head = [m for m in ("spf",) if m in methods]
     abl = [m for m in methods if m.startswith("abl-")]
-    tail = [m for m in ("gps", "amcl") if m in methods]
+    tail = [m for m in BASELINES if m in methods]
     return head + abl + tail
 
 
@@ -90,7 +96,7 @@ def ablation_table(aggs, group):
     lines = ["| configuration | APE raw [m] | APE in rows [m] | APE headland [m] | corridor correct | paper 1 APE mean (std) |",
              "|---|---:|---:|---:|---:|---:|"]
     for m in method_order(list(rows)):
-        if m in ("gps", "amcl"):
+        if m in BASELINES:
             continue
         a = rows[m]
         lines.append(f"| {NAMES.get(m, m)} | {fmt(a['ape_raw_m'])} | {fmt(a['ape_in_rows_m'])} | "
@@ -133,13 +139,18 @@ def summary_lines(aggs, sim_groups):
                      f"{100 * (1 - ours / gps):.0f} % below the GPS alone ({gps:.2f} m; published 3.04 m "
                      f"with altitude error); corridor correct {v('real', 'spf', 'corridor_correct'):.2f} "
                      f"against {v('real', 'gps', 'corridor_correct'):.2f} for the GPS.")
-    if amcl is not None and ours is not None:
-        if amcl > 3 * ours:
-            lines.append(f"AMCL fails on the real traverse ({amcl:.2f} m; published ROS AMCL 1.37 m): "
-                         "GPS-initialised a few metres off, no global recovery, and a trunk lattice that a "
-                         "low 2D LiDAR sees as sparse clusters — see docs/evaluation.md.")
-        else:
-            lines.append(f"AMCL on the real traverse: {amcl:.2f} m (published ROS AMCL 1.37 m).")
+    known, gnss = v("real", "amcl-known"), v("real", "amcl-gnss")
+    if amcl is not None or known is not None:
+        parts = []
+        if amcl is not None:
+            parts.append(f"{amcl:.2f} m from the GPS start")
+        if known is not None:
+            parts.append(f"{known:.2f} m from the known start (published ROS AMCL 1.37 m)")
+        if gnss is not None:
+            parts.append(f"AMCL + GNSS {gnss:.2f} m (published 1.33 m)")
+        lines.append("AMCL (nav2_amcl's algorithm and defaults) on the real traverse: " + ", ".join(parts) +
+                     "; why it is lost at the headland turns (the odometry over-rotates every U-turn) is measured "
+                     "in docs/evaluation.md.")
     abl = [(v("real", m), m) for (g, m) in by if g == "real" and m.startswith("abl-") and v("real", m) is not None]
     if abl and ours is not None:
         best, bm = min(abl)
@@ -149,14 +160,14 @@ def summary_lines(aggs, sim_groups):
                      + (f"{short(bm)} is *better* than the full configuration ({best:.2f} m vs "
                         f"{ours:.2f} m)." if best < ours else f"none beats the full configuration."))
     for g in sim_groups:
-        o, am, gp = v(g, "spf"), v(g, "amcl"), v(g, "gps")
+        o, am, gp = v(g, "spf"), v(g, "amcl-known"), v(g, "gps")
         if o is None:
             continue
         text = f"{g} (camera semantics): our filter {o:.2f} m"
         if gp is not None:
             text += f", GPS alone {gp:.2f} m"
         if am is not None:
-            text += f", AMCL {am:.2f} m" + (" — better than our filter here (its grid is mapped from the "
+            text += f", AMCL (known start) {am:.2f} m" + (" — better than our filter here (its grid is mapped from the "
                                              "other direction in the same, static simulated world)" if am < o else "")
         lines.append(text + ".")
     return lines
@@ -229,11 +240,16 @@ def main():
       "altitude error, ours (2D) is lower. The simulated paper-like scenarios use the paper's own "
       "GPS, i.i.d. noise of 2.0 m CEP; paper 2's biased GPS on the same simulated traverse is the "
       "stress scenario `cfg/sim/stress-gps-bias.yaml` (docs/localization.md).\n"
-      "- **AMCL.** MRPT's `CMonteCarloLocalization2D` with ROS amcl's defaults, not ROS amcl; it is "
-      "initialised from the GPS (never from ground truth). On the real data its occupancy grid is "
-      "built from the *same* traverse it then localises in (only one real traverse exists; "
-      "optimistic for AMCL); on the simulated data the grid of each direction is built from the "
-      "*other* direction's scans at its ground-truth poses (same seed, same world).\n"
+      "- **AMCL.** Our re-implementation of nav2_amcl (its diff odometry model, likelihood field, "
+      "KLD resampling, update thresholds and defaults; parameters side by side in "
+      "`docs/evaluation.md`), not ROS's binary. Three start settings, each stated: from the GPS "
+      "(default; no ground truth), from the known first ground-truth pose (`--init-pose`, the "
+      "setting of published AMCL comparisons), and AMCL + GNSS (weights times the GPS fix "
+      "likelihood; GPS start). On the real data its occupancy grid is built from the *same* "
+      "traverse it then localises in (only one real traverse exists; optimistic for AMCL; each "
+      "run's summary.json says so, from the scans it shares with the grid); on the simulated data "
+      "the grid of each direction is built from the *other* direction's scans at its ground-truth "
+      "poses (same seed, same world).\n"
       "- **Ablations** follow the paper's definitions where it has them: *no GPS* removes the GPS "
       "term (the GPS still gives the initial particles; re-seeding and corridor shadow copies, which "
       "only the GPS can arbitrate, are off); *poles/trunks only* ignore the other class's "
@@ -249,6 +265,20 @@ def main():
     w(table(aggs, "real", True) + "\n")
     w("Published: paper 2, the authors' filter *with camera detections*, ROS AMCL, noisy GNSS "
       "(3 seeds).\n")
+    bench = summary.get("bench")
+    if bench:
+        w("### Time, side by side (`spf bench amcl`)\n")
+        w(f"Whole traverse `{bench['rawlog']}` (inputs read included), one core, our filter and AMCL "
+          f"({bench['amcl_defaults']} defaults, {bench['amcl_start']} start) one after the other in one job "
+          "on the shared 2-core machine:\n")
+        w("| method | wall [s] | CPU [s] | filter updates | mean particles | particle updates | per CPU second |")
+        w("|---|---:|---:|---:|---:|---:|---:|")
+        for name, key in (("our filter", "ours"), ("AMCL", "amcl")):
+            b = bench[key]
+            w(f"| {name} | {b['wall_s']:.2f} | {b['cpu_s']:.2f} | {b['updates']} | {b['mean_particles']:.0f} | "
+              f"{b['particle_updates']:.0f} | {b['particle_updates_per_cpu_s']:.0f} |")
+        w(f"\nCPU time ratio our filter / AMCL: {bench['cpu_ratio']:.2f} (target ≤ 1: "
+          f"{'met' if bench['target_met'] else 'NOT met'}).\n")
     w("### Ablations on the real traverse\n")
     w(ablation_table(aggs, "real") + "\n")
     w("### λ_h × λ_m (paper Fig. 4)\n")
@@ -296,6 +326,8 @@ def main():
         for parts in [(first, "command.txt"), ("real", "grid_command.txt"),
                       (first, "runs", "spf", "command.txt"), (first, "runs", "abl-no-gps", "command.txt"),
                       (first, "runs", "gps", "command.txt"), (first, "runs", "amcl", "command.txt"),
+                      (first, "runs", "amcl-known", "command.txt"), (first, "runs", "amcl-gnss", "command.txt"),
+                      ("bench", "command.txt"),
                       (first, "runs", "spf", "eval_command.txt")]:
             c = read_cmd(out, *parts)
             if c:

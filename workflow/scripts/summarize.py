@@ -88,6 +88,7 @@ def main():
     ap.add_argument("--runs-csv", required=True)
     ap.add_argument("--summary", required=True)
     ap.add_argument("--grid-csv", required=True)
+    ap.add_argument("--bench", help="JSON of `spf bench amcl` (our filter and AMCL timed side by side)")
     a = ap.parse_args()
 
     rows = [run_row(a.out, ds, m) for ds in a.real for m in a.real_methods]
@@ -117,8 +118,8 @@ def main():
             w.writerow(c)
 
     with open(a.summary, "w") as f:
-        json.dump({"aggregates": aggregate(rows), "runs": rows,
-                   "lambda_datasets": a.lambda_ds}, f, indent=1)
+        json.dump({"aggregates": aggregate(rows), "runs": rows, "lambda_datasets": a.lambda_ds,
+                   "bench": load(a.bench) if a.bench else None}, f, indent=1)
     print(f"summarize: {len(rows)} runs, {len(grid)} grid cells -> {a.summary}")
 
 
