@@ -10,6 +10,12 @@ real_dataset: ../shared/data/riseholme/rh_run1
 real_map: maps/riseholme/riseholme.spfmap
 real_config: cfg/riseholme.yaml          # our filter, LiDAR-only semantics
 real_seeds: [11, 22, 33]                 # GPS noise seeds = filter seeds
+# AMCL as it would need to be to follow the real robot (method amcl-tuned, known start): the
+# odometry over-rotates every U-turn by 1.208 (tools/odom_turn_ratio.py against the ground truth:
+# a calibration on this traverse), so its rotation is scaled by 1 / 1.208, and the odometry
+# alphas are 0.002 instead of 0.2 (of 0.2, 0.05, 0.02, 0.01, 0.005, 0.002 the most stable over
+# filter seeds 1-6; docs/evaluation.md). Both are tuned on the traverse they are evaluated on.
+amcl_tuned_args: "--odom-rotation-scale 0.828 --alpha1 0.002 --alpha2 0.002 --alpha3 0.002 --alpha4 0.002"
 real_ablations: [no-gps, poles-only, trunks-only, no-background, static-alpha, walls-only, points-only]
 
 # The lambda_h x lambda_m grid (paper Fig. 4) on the real traverse, derived from real_config.

@@ -33,6 +33,7 @@ NAMES = {
     "amcl": "AMCL, GPS start (`spf baseline amcl`)",
     "amcl-known": "AMCL, known start (`--init-pose`: first GT pose)",
     "amcl-gnss": "AMCL + GNSS, GPS start (`--gnss`)",
+    "amcl-tuned": "AMCL, known start, odometry rotation × 0.828 and α 0.002 (calibrated / tuned on this traverse)",
     "abl-no-gps": "ablation: no GPS (semantics only)",
     "abl-poles-only": "ablation: poles only",
     "abl-trunks-only": "ablation: trunks only",
@@ -45,7 +46,7 @@ NAMES = {
 }
 
 
-BASELINES = ("gps", "amcl", "amcl-known", "amcl-gnss")
+BASELINES = ("gps", "amcl", "amcl-known", "amcl-gnss", "amcl-tuned")
 
 
 def fmt(stat, digits=2):
@@ -139,7 +140,7 @@ def summary_lines(aggs, sim_groups):
                      f"{100 * (1 - ours / gps):.0f} % below the GPS alone ({gps:.2f} m; published 3.04 m "
                      f"with altitude error); corridor correct {v('real', 'spf', 'corridor_correct'):.2f} "
                      f"against {v('real', 'gps', 'corridor_correct'):.2f} for the GPS.")
-    known, gnss = v("real", "amcl-known"), v("real", "amcl-gnss")
+    known, gnss, tuned = v("real", "amcl-known"), v("real", "amcl-gnss"), v("real", "amcl-tuned")
     if amcl is not None or known is not None:
         parts = []
         if amcl is not None:
@@ -148,9 +149,12 @@ def summary_lines(aggs, sim_groups):
             parts.append(f"{known:.2f} m from the known start (published ROS AMCL 1.37 m)")
         if gnss is not None:
             parts.append(f"AMCL + GNSS {gnss:.2f} m (published 1.33 m)")
-        lines.append("AMCL (nav2_amcl's algorithm and defaults) on the real traverse: " + ", ".join(parts) +
-                     "; why it is lost at the headland turns (the odometry over-rotates every U-turn) is measured "
-                     "in docs/evaluation.md.")
+        text = "AMCL (nav2_amcl's algorithm and defaults) on the real traverse: " + ", ".join(parts) + "."
+        if tuned is not None:
+            text += (f" With the odometry's rotation corrected by a calibrated scale and smaller odometry alphas "
+                     f"(both fitted on this traverse), from the known start: {tuned:.2f} m — the odometry "
+                     "over-rotates every U-turn by 1.21 and amcl's defaults cannot absorb it (docs/evaluation.md).")
+        lines.append(text)
     abl = [(v("real", m), m) for (g, m) in by if g == "real" and m.startswith("abl-") and v("real", m) is not None]
     if abl and ours is not None:
         best, bm = min(abl)
@@ -327,6 +331,7 @@ def main():
                       (first, "runs", "spf", "command.txt"), (first, "runs", "abl-no-gps", "command.txt"),
                       (first, "runs", "gps", "command.txt"), (first, "runs", "amcl", "command.txt"),
                       (first, "runs", "amcl-known", "command.txt"), (first, "runs", "amcl-gnss", "command.txt"),
+                      (first, "runs", "amcl-tuned", "command.txt"),
                       ("bench", "command.txt"),
                       (first, "runs", "spf", "eval_command.txt")]:
             c = read_cmd(out, *parts)
