@@ -1,9 +1,73 @@
-# The library: one shared object so that the stock MRPT apps can load it
-# (LD_PRELOAD / rawlog-edit -p) and find our map and observation classes.
-file(GLOB_RECURSE SPF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(spf SHARED ${SPF_SOURCES})
-target_include_directories(spf PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(spf PUBLIC
+# The library: one module per directory (libspf/<module>/), each an OBJECT library that names
+# the modules it builds on, all combined into the one shared object libspf.so so that the stock
+# MRPT apps can load it (LD_PRELOAD / rawlog-edit -p) and find our map and observation classes.
+#
+# A module may include its own headers and those of the modules listed in its DEPENDS, nothing
+# else; a module can only depend on modules declared above it, so the graph has no cycles. The
+# test "layering: ..." (cmake/CheckLayering.cmake) checks every #include "libspf/<module>/..."
+# against this graph. Sources are globbed per module: adding a file to a module needs no edit
+# here; adding a module does. The modules, bottom-up, and what they hold: docs/architecture.md.
+
+# What every module compiles and links against (third-party libraries).
+add_library(spf_external INTERFACE)
+target_include_directories(spf_external INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(spf_external SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(spf_external INTERFACE
   mrpt::maps mrpt::obs mrpt::slam mrpt::topography
   GDAL::GDAL ${OpenCV_LIBS} yaml-cpp Eigen3::Eigen)
-target_include_directories(spf SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+set(SPF_MODULE_GRAPH_FILE ${PROJECT_BINARY_DIR}/spf_module_graph.txt)
+file(WRITE ${SPF_MODULE_GRAPH_FILE} "# module: the modules it may include (generated from libspf/CMakeLists.txt)\n")
+set_property(GLOBAL PROPERTY SPF_MODULES "")
+
+# spf_module(NAME [DEPENDS module...]): the OBJECT library spf_NAME from libspf/NAME/**.cpp.
+function(spf_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DEPENDS")
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT sources)
+    message(FATAL_ERROR "libspf/${name}: a module without sources")
+  endif()
+  add_library(spf_${name} OBJECT ${sources})
+  target_compile_definitions(spf_${name} PRIVATE spf_EXPORTS)
+  target_link_libraries(spf_${name} PUBLIC spf_external)
+  foreach(dep IN LISTS arg_DEPENDS)
+    if(NOT TARGET spf_${dep})
+      message(FATAL_ERROR "libspf/${name} depends on '${dep}', which is not a module declared above it")
+    endif()
+    target_link_libraries(spf_${name} PUBLIC spf_${dep})
+  endforeach()
+  set_property(GLOBAL APPEND PROPERTY SPF_MODULES ${name})
+  string(REPLACE ";" " " deps "${arg_DEPENDS}")
+  file(APPEND ${SPF_MODULE_GRAPH_FILE} "${name}: ${deps}\n")
+endfunction()
+
+spf_module(core)                                  # errors, types, YAML options reader
+spf_module(geo         DEPENDS core)              # WGS84 <-> local ENU, survey files (GDAL)
+spf_module(gps         DEPENDS core)              # GPS error models
+spf_module(geometry    DEPENDS core geo)          # map content, ray casting, rows, alignment
+spf_module(obs         DEPENDS core geo)          # MRPT observation classes
+spf_module(likelihood  DEPENDS core geo geometry obs)
+spf_module(map         DEPENDS core geo geometry likelihood)
+spf_module(io          DEPENDS core geo gps obs)  # dataset folders, rawlogs, TUM files
+spf_module(frontend    DEPENDS core io obs)
+spf_module(eval        DEPENDS core geometry io)
+spf_module(localization DEPENDS core eval frontend geometry io likelihood map obs)
+spf_module(sim         DEPENDS core geo geometry gps io map obs)
+spf_module(baseline    DEPENDS core eval geo io obs)
+
+# Every directory of libspf/ must be a declared module (or its sources would be left out).
+get_property(spf_modules GLOBAL PROPERTY SPF_MODULES)
+file(GLOB spf_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS spf_dirs)
+  get_filename_component(dir_name ${dir} NAME)
+  if(IS_DIRECTORY ${dir} AND NOT dir_name IN_LIST spf_modules)
+    message(FATAL_ERROR "libspf/${dir_name} is not declared with spf_module() in libspf/CMakeLists.txt")
+  endif()
+endforeach()
+
+# The shared library: every module's objects plus the class registration (which sees them all).
+add_library(spf SHARED ${CMAKE_CURRENT_SOURCE_DIR}/Registration.cpp)
+foreach(module IN LISTS spf_modules)
+  target_sources(spf PRIVATE $<TARGET_OBJECTS:spf_${module}>)
+endforeach()
+target_link_libraries(spf PUBLIC spf_external)

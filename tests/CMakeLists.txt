@@ -26,3 +26,24 @@ foreach(module_dir ${SPF_TEST_MODULES})
     endif()
   endif()
 endforeach()
+
+# The layering of libspf/ (cmake/CheckLayering.cmake against the graph of libspf/CMakeLists.txt),
+# and that the check catches both kinds of violation (fixture: tests/layering/fixture).
+if(POLICY CMP0110)
+  cmake_policy(SET CMP0110 NEW)  # test names with spaces, like the Catch2 tests'
+endif()
+set(SPF_LAYERING_CHECK ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+set(SPF_LAYERING_FIXTURE ${CMAKE_CURRENT_SOURCE_DIR}/layering/fixture)
+add_test(NAME "layering: libspf includes follow the declared module graph"
+  COMMAND ${CMAKE_COMMAND} -DSPF_MODULE_GRAPH=${PROJECT_BINARY_DIR}/spf_module_graph.txt
+          -DSPF_LIB_DIR=${PROJECT_SOURCE_DIR}/libspf -P ${SPF_LAYERING_CHECK})
+add_test(NAME "layering: an include against the graph fails the check"
+  COMMAND ${CMAKE_COMMAND} -DSPF_MODULE_GRAPH=${SPF_LAYERING_FIXTURE}/graph.txt
+          -DSPF_LIB_DIR=${SPF_LAYERING_FIXTURE}/libspf -P ${SPF_LAYERING_CHECK})
+set_tests_properties("layering: an include against the graph fails the check" PROPERTIES
+  PASS_REGULAR_EXPRESSION "libspf/low/Low.h:4: includes libspf/high/High.h, but module low does not depend on high")
+add_test(NAME "layering: a cyclic module graph fails the check"
+  COMMAND ${CMAKE_COMMAND} -DSPF_MODULE_GRAPH=${SPF_LAYERING_FIXTURE}/graph-cycle.txt
+          -DSPF_LIB_DIR=${SPF_LAYERING_FIXTURE}/libspf -P ${SPF_LAYERING_CHECK})
+set_tests_properties("layering: a cyclic module graph fails the check" PROPERTIES
+  PASS_REGULAR_EXPRESSION "the module graph has a cycle through: low, high")

@@ -1,7 +1,7 @@
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
-#include "libspf/core/Registration.h"
+#include "libspf/Registration.h"
 
 int main(int argc, char* argv[])
 {

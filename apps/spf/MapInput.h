@@ -6,7 +6,7 @@
 #include <string>
 
 #include "libspf/geo/GeoOrigin.h"
-#include "libspf/map/MapGeometry.h"
+#include "libspf/geometry/MapGeometry.h"
 
 namespace spf::cli
 {

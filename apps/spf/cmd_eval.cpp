@@ -20,6 +20,7 @@
 namespace
 {
 using namespace spf::eval;
+using spf::VineyardLayout;
 
 struct EvalArgs
 {

@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "CommandRegistry.h"
-#include "libspf/core/Registration.h"
+#include "libspf/Registration.h"
 
 namespace spf::cli
 {

@@ -9,7 +9,7 @@
 #include "libspf/eval/ErrorStatistics.h"
 #include "libspf/eval/PoseError.h"
 #include "libspf/eval/TrajectoryAssociation.h"
-#include "libspf/eval/Umeyama.h"
+#include "libspf/geometry/Umeyama.h"
 
 namespace spf::eval
 {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "libspf/eval/ErrorStatistics.h"
-#include "libspf/eval/VineyardLayout.h"
+#include "libspf/geometry/VineyardLayout.h"
 
 namespace spf::eval
 {

@@ -20,7 +20,7 @@
 #include "libspf/io/InstanceMaskFile.h"
 #include "libspf/io/RawlogWriter.h"
 #include "libspf/io/TumTrajectory.h"
-#include "libspf/obs/DatasetObservations.h"
+#include "libspf/io/DatasetObservations.h"
 #include "libspf/obs/GpsFix.h"
 
 namespace spf

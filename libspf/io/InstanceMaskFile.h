@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "libspf/obs/DatasetObservations.h"
+#include "libspf/io/DatasetObservations.h"
 
 namespace spf
 {

@@ -1,6 +1,6 @@
 #include "libspf/likelihood/SemanticLikelihood.h"
 
-#include "libspf/map/LandmarkIndex.h"
+#include "libspf/geometry/LandmarkIndex.h"
 
 #include <mrpt/config/CConfigFileBase.h>
 

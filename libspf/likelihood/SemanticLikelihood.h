@@ -6,7 +6,7 @@
 #include <mrpt/poses/CPose2D.h>
 
 #include "libspf/geo/GeoOrigin.h"
-#include "libspf/map/WallIndex.h"
+#include "libspf/geometry/WallIndex.h"
 #include "libspf/obs/CObservationSemanticScan.h"
 
 namespace spf

@@ -21,7 +21,7 @@
 #include "libspf/core/YamlBase.h"
 #include "libspf/core/YamlOptions.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
-#include "libspf/eval/VineyardLayout.h"
+#include "libspf/geometry/VineyardLayout.h"
 #include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/localization/OdometryTracker.h"
@@ -118,7 +118,7 @@ void evaluateAgainstGroundTruth(LocalizationRunResult& result, const std::string
 	// Corridor correctness over the in-row poses, as `spf eval --map` reports it.
 	try
 	{
-		const eval::VineyardLayout layout(map);
+		const VineyardLayout layout(map);
 		const auto v = eval::computeVineyardMetrics(
 			layout, eval::planarPositions(evaluation.ref), eval::planarPositions(evaluation.est));
 		if (v.inRowPoses > 0) result.corridorCorrect = v.corridorCorrectFraction;

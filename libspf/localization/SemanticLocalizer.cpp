@@ -11,8 +11,8 @@
 #include <numeric>
 
 #include "libspf/core/Error.h"
-#include "libspf/eval/Umeyama.h"
-#include "libspf/eval/VineyardLayout.h"
+#include "libspf/geometry/Umeyama.h"
+#include "libspf/geometry/VineyardLayout.h"
 
 namespace spf
 {
@@ -78,7 +78,7 @@ SemanticLocalizer::SemanticLocalizer(
 		try
 		{
 			// Median spacing between adjacent rows, along the mean row normal.
-			const eval::VineyardLayout layout(m_map->geometry());
+			const VineyardLayout layout(m_map->geometry());
 			const auto& rows = layout.rows();
 			std::vector<double> spacing;
 			Eigen::Vector2d normal = Eigen::Vector2d::Zero();
@@ -335,10 +335,10 @@ void SemanticLocalizer::alignHeadingFromMotion(
 		odo.col(i) << m_alignPairs[i].first.x, m_alignPairs[i].first.y;
 		gps.col(i) << m_alignPairs[i].second.x, m_alignPairs[i].second.y;
 	}
-	eval::Sim2 T;
+	Sim2 T;
 	try
 	{
-		T = eval::umeyamaAlignment2D(odo, gps, false);
+		T = umeyamaAlignment2D(odo, gps, false);
 	}
 	catch (const Error&)
 	{

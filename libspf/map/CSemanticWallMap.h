@@ -9,9 +9,9 @@
 #include <string>
 
 #include "libspf/likelihood/SemanticLikelihood.h"
-#include "libspf/map/MapGeometry.h"
-#include "libspf/map/LandmarkIndex.h"
-#include "libspf/map/WallIndex.h"
+#include "libspf/geometry/MapGeometry.h"
+#include "libspf/geometry/LandmarkIndex.h"
+#include "libspf/geometry/WallIndex.h"
 
 namespace spf
 {

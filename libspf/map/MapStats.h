@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "libspf/core/Types.h"
-#include "libspf/map/MapGeometry.h"
+#include "libspf/geometry/MapGeometry.h"
 
 namespace spf
 {

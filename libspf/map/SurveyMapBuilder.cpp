@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "libspf/core/Error.h"
-#include "libspf/map/RowGeometry.h"
+#include "libspf/geometry/RowGeometry.h"
 
 namespace spf
 {

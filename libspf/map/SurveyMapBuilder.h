@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "libspf/geo/SurveyReader.h"
-#include "libspf/map/MapGeometry.h"
+#include "libspf/geometry/MapGeometry.h"
 #include "libspf/map/SurveyConfig.h"
 
 namespace spf

@@ -2,7 +2,7 @@
 // Regular synthetic vineyards (straight parallel rows, posts at the bay ends, evenly spaced
 // trunks between them) for benchmarks, tests and simulations without a survey.
 
-#include "libspf/map/MapGeometry.h"
+#include "libspf/geometry/MapGeometry.h"
 
 namespace spf
 {

@@ -18,7 +18,7 @@
 
 #include "libspf/core/Types.h"
 #include "libspf/io/CameraConfig.h"
-#include "libspf/obs/DatasetObservations.h"
+#include "libspf/io/DatasetObservations.h"
 #include "libspf/sim/CylinderCaster.h"
 #include "libspf/sim/Trajectory.h"
 #include "libspf/sim/World.h"

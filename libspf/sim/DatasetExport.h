@@ -14,7 +14,7 @@
 #include "libspf/geo/GeoOrigin.h"
 #include "libspf/io/CameraConfig.h"
 #include "libspf/io/LidarCsv.h"
-#include "libspf/obs/DatasetObservations.h"
+#include "libspf/io/DatasetObservations.h"
 
 namespace spf::sim
 {

@@ -14,7 +14,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/io/TumTrajectory.h"
-#include "libspf/obs/DatasetObservations.h"
+#include "libspf/io/DatasetObservations.h"
 #include "libspf/sim/CameraSim.h"
 #include "libspf/sim/DatasetExport.h"
 #include "libspf/sim/GpsSim.h"

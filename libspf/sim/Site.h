@@ -8,7 +8,7 @@
 
 #include "libspf/core/Types.h"
 #include "libspf/geo/GeoOrigin.h"
-#include "libspf/map/MapGeometry.h"
+#include "libspf/geometry/MapGeometry.h"
 
 namespace spf::sim
 {

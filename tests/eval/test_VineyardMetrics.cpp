@@ -6,6 +6,7 @@
 #include "libspf/eval/VineyardMetrics.h"
 
 using namespace spf::eval;
+using spf::VineyardLayout;
 using V = Eigen::Vector2d;
 
 namespace

@@ -6,7 +6,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/likelihood/SemanticLikelihood.h"
-#include "libspf/map/LandmarkIndex.h"
+#include "libspf/geometry/LandmarkIndex.h"
 
 using spf::CObservationSemanticScan;
 using spf::LandmarkClass;

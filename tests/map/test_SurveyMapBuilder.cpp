@@ -11,7 +11,7 @@
 #include "tests/support/Errors.h"
 #include "libspf/geo/SurveyReader.h"
 #include "libspf/geo/VectorWriter.h"
-#include "libspf/map/RowGeometry.h"
+#include "libspf/geometry/RowGeometry.h"
 #include "libspf/map/SurveyMapBuilder.h"
 #include "tests/support/TempPath.h"
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "libspf/core/Types.h"
-#include "libspf/map/RaySegment.h"
+#include "libspf/geometry/RaySegment.h"
 
 namespace spf
 {

@@ -1,4 +1,4 @@
-#include "libspf/eval/Umeyama.h"
+#include "libspf/geometry/Umeyama.h"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -7,7 +7,7 @@
 
 #include "libspf/core/Error.h"
 
-namespace spf::eval
+namespace spf
 {
 namespace
 {
@@ -60,4 +60,4 @@ Sim2 umeyamaAlignment2D(const Eigen::Matrix2Xd& x, const Eigen::Matrix2Xd& y, bo
 {
 	return umeyama<2>(x, y, withScale);
 }
-}  // namespace spf::eval
+}  // namespace spf

@@ -1,4 +1,4 @@
-#include "libspf/eval/VineyardLayout.h"
+#include "libspf/geometry/VineyardLayout.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <string>
 
 #include "libspf/core/Error.h"
-#include "libspf/map/RowGeometry.h"
+#include "libspf/geometry/RowGeometry.h"
 
-namespace spf::eval
+namespace spf
 {
 namespace
 {
@@ -135,4 +135,4 @@ bool VineyardLayout::beyondRowEnds(std::size_t c, const Eigen::Vector2d& p, doub
 	if (c < R && within(c)) return false;
 	return true;
 }
-}  // namespace spf::eval
+}  // namespace spf

@@ -3,9 +3,9 @@
 #include <Eigen/Geometry>
 
 #include "libspf/core/Error.h"
-#include "libspf/eval/Umeyama.h"
+#include "libspf/geometry/Umeyama.h"
 
-using namespace spf::eval;
+using namespace spf;
 
 namespace
 {

@@ -2,7 +2,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/map/SyntheticVineyard.h"
-#include "libspf/map/WallIndex.h"
+#include "libspf/geometry/WallIndex.h"
 
 #include <array>
 #include <cmath>

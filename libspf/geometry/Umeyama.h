@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace spf::eval
+namespace spf
 {
 /** y ≈ scale * R * x + t */
 template <int D>
@@ -27,4 +27,4 @@ using Sim2 = SimilarityTransform<2>;
  * fewer than D-1 singular values exceed machine epsilon (degenerate, e.g. all points equal). */
 Sim3 umeyamaAlignment(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& y, bool withScale);
 Sim2 umeyamaAlignment2D(const Eigen::Matrix2Xd& x, const Eigen::Matrix2Xd& y, bool withScale);
-}  // namespace spf::eval
+}  // namespace spf

@@ -1,4 +1,4 @@
-#include "libspf/obs/DatasetObservations.h"
+#include "libspf/io/DatasetObservations.h"
 
 #include <mrpt/img/CImage.h>
 #include <mrpt/obs/TPixelLabelInfo.h>

@@ -6,9 +6,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "libspf/map/MapGeometry.h"
+#include "libspf/geometry/MapGeometry.h"
 
-namespace spf::eval
+namespace spf
 {
 struct RowLine
 {
@@ -47,4 +47,4 @@ class VineyardLayout
    private:
 	std::vector<RowLine> m_rows;
 };
-}  // namespace spf::eval
+}  // namespace spf

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "libspf/core/Error.h"
-#include "libspf/obs/DatasetObservations.h"
+#include "libspf/io/DatasetObservations.h"
 
 namespace
 {

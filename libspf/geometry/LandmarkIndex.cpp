@@ -1,4 +1,4 @@
-#include "libspf/map/LandmarkIndex.h"
+#include "libspf/geometry/LandmarkIndex.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "libspf/map/RowGeometry.h"
+#include "libspf/geometry/RowGeometry.h"
 
 using namespace spf::rows;
 

@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "libspf/map/LandmarkIndex.h"
+#include "libspf/geometry/LandmarkIndex.h"
 
 TEST_CASE("LandmarkIndex: nearest landmark equals the brute-force search", "[map]")
 {

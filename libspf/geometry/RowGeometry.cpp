@@ -1,4 +1,4 @@
-#include "libspf/map/RowGeometry.h"
+#include "libspf/geometry/RowGeometry.h"
 
 #include <Eigen/Dense>
 

@@ -1,4 +1,4 @@
-#include "libspf/core/Registration.h"
+#include "libspf/Registration.h"
 
 #include <mrpt/core/initializer.h>
 #include <mrpt/rtti/CObject.h>

@@ -1,4 +1,4 @@
-#include "libspf/map/WallIndex.h"
+#include "libspf/geometry/WallIndex.h"
 
 #include <algorithm>
 #include <cmath>
