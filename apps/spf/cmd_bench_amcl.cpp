@@ -26,6 +26,7 @@ struct BenchAmclOptions
 {
 	std::string map, rawlog, config, grid, json, defaults = "nav2";
 	std::uint64_t seed = 1;
+	std::size_t maxFrames = 0;
 	std::vector<double> pose;
 	bool gnss = false, noTarget = false;
 };
@@ -33,6 +34,7 @@ struct BenchAmclOptions
 struct Timed
 {
 	double wall = 0, cpu = 0;
+	double frontEndS = 0, likelihoodS = 0, predictionS = 0;	 // our filter's own split (wall)
 	double particleUpdates = 0, meanParticles = 0;
 	std::size_t updates = 0;
 };
@@ -57,11 +59,15 @@ void runBenchAmcl(const BenchAmclOptions& b)
 	setup.rawlogPath = b.rawlog;
 	setup.configPath = b.config;
 	setup.seed = b.seed;
+	setup.maxFrames = b.maxFrames;
 	const Timed ours = timed([&](Timed& t) {
 		const auto r = spf::runLocalization(setup);
 		t.updates = r.steps;
 		t.meanParticles = r.meanParticles;
 		t.particleUpdates = r.meanParticles * static_cast<double>(r.steps);
+		t.frontEndS = r.frontEndTime.totalMs / 1000.0;
+		t.likelihoodS = r.likelihoodTime.totalMs / 1000.0;
+		t.predictionS = r.predictionResamplingTime.totalMs / 1000.0;
 	});
 
 	spf::AmclOptions o = b.defaults == "ros1" ? spf::AmclOptions::ros1() : spf::AmclOptions{};
@@ -72,7 +78,8 @@ void runBenchAmcl(const BenchAmclOptions& b)
 	const Timed amcl = timed([&](Timed& t) {
 		spf::GridInfo info;
 		const auto grid = spf::loadGridDirectory(b.grid, &info);
-		const auto frames = spf::readRawlogFrames(b.rawlog);
+		auto frames = spf::readRawlogFrames(b.rawlog);
+		if (b.maxFrames > 0 && frames.size() > b.maxFrames) frames.resize(b.maxFrames);
 		const auto r = spf::runAmcl(*grid, frames, o);
 		t.updates = r.updates;
 		t.meanParticles = r.meanParticles;
@@ -91,6 +98,9 @@ void runBenchAmcl(const BenchAmclOptions& b)
 	line("our filter", ours);
 	const std::string amclName = std::string(o.gnss ? "AMCL+GNSS " : "AMCL ") + "(" + b.defaults + ")";
 	line(amclName.c_str(), amcl);
+	std::printf(
+		"our filter's split (wall): front-end %.2f s, likelihood %.2f s, prediction + resampling %.2f s\n",
+		ours.frontEndS, ours.likelihoodS, ours.predictionS);
 	const double ratio = ours.cpu / amcl.cpu;
 	std::printf("CPU time ratio our filter / AMCL: %.2f; wall ratio %.2f\n", ratio, ours.wall / amcl.wall);
 	const bool met = ours.cpu <= amcl.cpu;
@@ -107,6 +117,9 @@ void runBenchAmcl(const BenchAmclOptions& b)
 		out << nlohmann::json{{"rawlog", b.rawlog}, {"config", b.config}, {"grid", b.grid}, {"seed", b.seed},
 							  {"amcl_defaults", b.defaults}, {"amcl_start", b.pose.empty() ? "gps" : "pose"},
 							  {"amcl_gnss", b.gnss}, {"ours", j(ours)}, {"amcl", j(amcl)},
+							  {"ours_split_wall_s",
+							   {{"front_end", ours.frontEndS}, {"likelihood", ours.likelihoodS},
+								{"prediction_resampling", ours.predictionS}}},
 							  {"cpu_ratio", ratio}, {"target_met", met}}
 				   .dump(2)
 			<< "\n";
@@ -125,6 +138,7 @@ void setupBenchAmcl(CLI::App& app)
 	cmd->add_option("--config", o->config, "our filter's configuration")->required();
 	cmd->add_option("--grid", o->grid, "AMCL's grid directory (spf gridmap build)")->required();
 	cmd->add_option("--seed", o->seed, "random seed of both")->capture_default_str();
+	cmd->add_option("--max-frames", o->maxFrames, "only the first N frames, for both (0: all)")->capture_default_str();
 	cmd->add_option("--defaults", o->defaults, "AMCL's parameter defaults: nav2 or ros1")->capture_default_str();
 	cmd->add_option("--init-pose", o->pose, "AMCL from a known pose x,y,yaw_deg[,sx,sy,syaw_deg] (default: from the GPS)")
 		->delimiter(',')

@@ -305,3 +305,36 @@ TEST_CASE("spf gridmap build, spf baseline amcl and gps from the command line", 
 	CHECK(runCli("baseline gps --rawlog " + tempPath("missing.rawlog") + " --origin 1,2 -o " + tempPath("x"), &out) == 1);
 	CHECK(out.find("missing.rawlog") != std::string::npos);
 }
+
+TEST_CASE("spf bench amcl: our filter and AMCL timed side by side on the bundled traverse", "[baseline][cli]")
+{
+	const std::string data = std::string(SPF_SOURCE_DIR) + "/data/riseholme-run1/";
+	const std::string map = std::string(SPF_SOURCE_DIR) + "/maps/riseholme/riseholme.spfmap";
+	std::string out;
+	REQUIRE(runCli(
+				"gridmap build --rawlog " + data + "run1_gps-gm_seed11.rawlog --poses " + data +
+					"ground_truth.tum --map " + map + " -o " + tempPath("rh_grid"),
+				&out) == 0);
+	INFO(out);
+	const std::string json = tempPath("bench.json");
+	REQUIRE(runCli(
+				"bench amcl --map " + map + " --rawlog " + data + "run1_gps-gm_seed11.rawlog --config " +
+					std::string(SPF_SOURCE_DIR) + "/cfg/riseholme.yaml --grid " + tempPath("rh_grid") +
+					" --seed 3 --max-frames 120 --no-target --json " + json,
+				&out) == 0);
+	CHECK(out.find("our filter") != std::string::npos);
+	CHECK(out.find("AMCL (nav2)") != std::string::npos);
+	CHECK(out.find("CPU time ratio our filter / AMCL") != std::string::npos);
+	nlohmann::json j;
+	std::ifstream(json) >> j;
+	CHECK(j["ours"]["updates"].get<int>() > 0);
+	CHECK(j["ours"]["updates"].get<int>() <= 120);
+	CHECK(j["amcl"]["updates"].get<int>() > 0);
+	CHECK(j["amcl"]["mean_particles"].get<double>() <= 2000);
+	CHECK(j["amcl"]["particle_updates"].get<double>() ==
+		  Approx(j["amcl"]["mean_particles"].get<double>() * j["amcl"]["updates"].get<double>()));
+	CHECK(j["cpu_ratio"].get<double>() ==
+		  Approx(j["ours"]["cpu_s"].get<double>() / j["amcl"]["cpu_s"].get<double>()));
+	CHECK(j["target_met"].get<bool>() == (j["cpu_ratio"].get<double>() <= 1.0));
+	CHECK(j["amcl_start"] == "gps");
+}
