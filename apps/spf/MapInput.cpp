@@ -34,18 +34,17 @@ GeoOrigin parseOrigin(const std::string& text)
 {
 	std::vector<double> v;
 	std::stringstream ss(text);
-	std::string tok;
-	while (std::getline(ss, tok, ','))
+	std::string item;
+	while (std::getline(ss, item, ','))
 	{
 		char* end = nullptr;
-		const double d = std::strtod(tok.c_str(), &end);
-		if (tok.empty() || *end != '\0' || !std::isfinite(d))
-			throw Error("--origin: '" + text + "' is not lat,lon[,height] in degrees");
+		const double d = std::strtod(item.c_str(), &end);
+		if (item.empty() || *end != '\0' || !std::isfinite(d))
+			throw Error("--origin '" + text + "': '" + item + "' is not a number (expected lat,lon[,height])");
 		v.push_back(d);
 	}
-	if (v.size() < 2 || v.size() > 3) throw Error("--origin: '" + text + "' is not lat,lon[,height] in degrees");
-	if (std::abs(v[0]) > 90 || std::abs(v[1]) > 180) throw Error("--origin: latitude/longitude out of range in '" + text + "'");
-	return GeoOrigin(v[0], v[1], v.size() == 3 ? v[2] : 0.0);
+	if (v.size() != 2 && v.size() != 3) throw Error("--origin '" + text + "': expected lat,lon[,height]");
+	return GeoOrigin(v[0], v[1], v.size() == 3 ? v[2] : 0.0);  // throws for latitude/longitude out of range
 }
 
 std::optional<GeoOrigin> originFrom(const std::string& originText, const std::string& mapPath, const std::string& surveyConfig)

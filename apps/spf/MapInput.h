@@ -15,7 +15,8 @@ namespace spf::cli
  * defaults, which read the Riseholme schema). */
 MapGeometry loadMapInput(const std::string& path, const std::string& surveyConfig = "");
 
-/** Parses "lat,lon" or "lat,lon,height" (degrees, metres). Throws spf::Error. */
+/** The one parser of `--origin`: "lat,lon" or "lat,lon,height" (WGS84 degrees, metres).
+ * Throws spf::Error naming the bad item, or GeoOrigin's error for an out-of-range value. */
 GeoOrigin parseOrigin(const std::string& text);
 
 /** The georeference from --origin, else from --map, else nullopt. */

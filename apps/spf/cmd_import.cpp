@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "CommandRegistry.h"
+#include "MapInput.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/DatasetImporter.h"
 #include "libspf/map/CSemanticWallMap.h"
@@ -78,9 +79,7 @@ void runImport(const ImportArgs& a)
 	}
 	if (!a.origin.empty())
 	{
-		const auto v = parseNumbers(a.origin, "--origin");
-		if (v.size() != 2 && v.size() != 3) throw spf::Error("--origin needs lat,lon[,h]");
-		o.origin = spf::GeoOrigin(v[0], v[1], v.size() == 3 ? v[2] : 0.0);
+		o.origin = spf::cli::parseOrigin(a.origin);
 		o.originSource = "--origin";
 	}
 	o.gpsNoise = spf::parseGpsNoiseSpec(a.noise);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "CommandRegistry.h"
+#include "MapInput.h"
 #include "libspf/core/Error.h"
 #include "libspf/map/CSemanticWallMap.h"
 #include "libspf/map/MapExport.h"
@@ -15,31 +16,11 @@
 
 namespace
 {
-/** "lat,lon" or "lat,lon,h" (degrees, metres). */
+/** --origin as the survey configuration's origin. */
 spf::GeodeticPoint parseOrigin(const std::string& text)
 {
-	std::vector<double> v;
-	std::stringstream ss(text);
-	std::string item;
-	while (std::getline(ss, item, ','))
-	{
-		std::size_t used = 0;
-		double x = 0;
-		try
-		{
-			x = std::stod(item, &used);
-		}
-		catch (const std::exception&)
-		{
-			used = 0;
-		}
-		if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos)
-			throw spf::Error("--origin '" + text + "': '" + item + "' is not a number (expected lat,lon[,height])");
-		v.push_back(x);
-	}
-	if (v.size() != 2 && v.size() != 3) throw spf::Error("--origin '" + text + "': expected lat,lon[,height]");
-	spf::GeoOrigin check(v[0], v[1], v.size() == 3 ? v[2] : 0.0);  // validates ranges
-	return {check.latDeg(), check.lonDeg(), check.heightM()};
+	const spf::GeoOrigin o = spf::cli::parseOrigin(text);
+	return {o.latDeg(), o.lonDeg(), o.heightM()};
 }
 
 spf::MapGeometry loadGeometry(const std::string& path) { return spf::CSemanticWallMap::loadFromFile(path)->geometry(); }
