@@ -1,7 +1,6 @@
 #include "libspf/localization/LocalizationRun.h"
 
 #include <mrpt/config/CConfigFileMemory.h>
-#include <mrpt/io/CFileGZOutputStream.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CSensoryFrame.h>
@@ -24,6 +23,7 @@
 #include "libspf/geometry/VineyardLayout.h"
 #include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/RawlogFrameReader.h"
+#include "libspf/io/RawlogWriter.h"
 #include "libspf/localization/OdometryTracker.h"
 #include "libspf/localization/SemanticFrontEnd.h"
 #include "libspf/localization/SemanticLocalizer.h"
@@ -133,10 +133,7 @@ void evaluateAgainstGroundTruth(LocalizationRunResult& result, const std::string
 class SemanticRawlogWriter
 {
    public:
-	SemanticRawlogWriter(const std::string& path, const TLocalizerOptions& options) : m_path(path), m_options(options)
-	{
-		if (!m_out.open(path)) throw Error(path + ": cannot write rawlog");
-	}
+	SemanticRawlogWriter(const std::string& path, const TLocalizerOptions& options) : m_out(path), m_options(options) {}
 	void write(const std::optional<mrpt::poses::CPose2D>& increment, const CObservationSemanticScan::Ptr& scan)
 	{
 		mrpt::obs::CActionCollection actions;
@@ -146,14 +143,14 @@ class SemanticRawlogWriter
 		actions.insert(move);
 		mrpt::obs::CSensoryFrame sf;
 		sf.insert(scan);
-		auto arch = mrpt::serialization::archiveFrom(m_out);
-		arch << actions << sf;
+		m_out.write(actions);
+		m_out.write(sf);
 	}
+	void close() { m_out.close(); }
 
    private:
-	std::string m_path;
+	RawlogWriter m_out;
 	TLocalizerOptions m_options;
-	mrpt::io::CFileGZOutputStream m_out;
 };
 }  // namespace
 
@@ -261,6 +258,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	if (result.frames == 0) throw Error(setup.rawlogPath + ": rawlog has no observations");
 	if (result.steps == 0)
 		throw Error(setup.rawlogPath + ": no GPS fix in the rawlog: the filter cannot be initialised");
+	if (semanticOut) semanticOut->close();
 	if (framesWithOdometry == 0)
 		std::fprintf(stderr, "warning: %s has no odometry: motion is noise only\n", setup.rawlogPath.c_str());
 

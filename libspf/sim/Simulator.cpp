@@ -1,9 +1,6 @@
 #include "libspf/sim/Simulator.h"
 
 #include <mrpt/core/Clock.h>
-#include <mrpt/io/CFileGZOutputStream.h>
-#include <mrpt/io/CStream.h>
-#include <mrpt/serialization/CArchive.h>
 
 #include <chrono>
 #include <cmath>
@@ -15,6 +12,7 @@
 #include "libspf/core/Error.h"
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/io/DatasetObservations.h"
+#include "libspf/io/RawlogWriter.h"
 #include "libspf/sim/CameraSim.h"
 #include "libspf/sim/DatasetExport.h"
 #include "libspf/sim/GpsSim.h"
@@ -70,28 +68,6 @@ class FrameChange
    private:
 	GeoOrigin m_from, m_to;
 	bool m_same;
-};
-
-// Append-only in-memory stream whose allocation survives between observations (MRPT's
-// CMemoryStream frees it on clear(): megabytes of page faults per camera frame).
-class ReusableBuffer : public mrpt::io::CStream
-{
-   public:
-	size_t Read(void*, size_t) override { return 0; }
-	size_t Write(const void* p, size_t n) override
-	{
-		const auto* b = static_cast<const std::uint8_t*>(p);
-		m_data.insert(m_data.end(), b, b + n);
-		return n;
-	}
-	uint64_t Seek(int64_t, CStream::TSeekOrigin) override { return m_data.size(); }
-	uint64_t getTotalBytesCount() const override { return m_data.size(); }
-	uint64_t getPosition() const override { return m_data.size(); }
-	void reset() { m_data.clear(); }  // keeps the capacity
-	const std::uint8_t* data() const { return m_data.data(); }
-
-   private:
-	std::vector<std::uint8_t> m_data;
 };
 
 void writeWorldCsv(const std::string& path, const World& w, const FrameChange& frame)
@@ -207,18 +183,7 @@ SimulationSummary runSimulation(
 	writeWorldCsv((fs::path(outDir) / "world.csv").string(), world, toOutput);
 
 	const std::string rawlogPath = (fs::path(outDir) / "run.rawlog").string();
-	mrpt::io::CFileGZOutputStream rawlogFile;
-	if (!rawlogFile.open(rawlogPath, sc.output.rawlogCompression)) throw Error(rawlogPath + ": cannot write");
-	// Observations are serialised into memory and written to the gzip stream in one piece:
-	// MRPT writes images element by element, and per-element gzip writes dominate otherwise.
-	ReusableBuffer buffer;
-	auto memArch = mrpt::serialization::archiveFrom(buffer);
-	const auto writeObs = [&](const mrpt::serialization::CSerializable& obs) {
-		buffer.reset();
-		memArch << obs;
-		const auto n = buffer.getTotalBytesCount();
-		if (rawlogFile.Write(buffer.data(), n) != n) throw Error(rawlogPath + ": write failed");
-	};
+	RawlogWriter rawlog(rawlogPath, sc.output.rawlogCompression);
 	std::unique_ptr<DatasetWriter> dataset;
 	if (sc.output.dataset)
 		dataset = std::make_unique<DatasetWriter>(
@@ -237,16 +202,16 @@ SimulationSummary runSimulation(
 
 		std::mt19937_64 lidarRng(streamSeed(seed, kLidar, i));
 		const LidarScan scan = lidar.scan(s, lidarRng);
-		writeObs(*lidar.toObservation(scan, stamp));
+		rawlog.write(*lidar.toObservation(scan, stamp));
 		++sum.lidarScans;
 
 		const mrpt::poses::CPose2D odo = odometry.step(s, odoRng);
-		writeObs(*makeOdometryObservation(odo.x(), odo.y(), odo.phi(), stamp));
+		rawlog.write(*makeOdometryObservation(odo.x(), odo.y(), odo.phi(), stamp));
 		++sum.odometry;
 
 		if (auto fix = gps.step(static_cast<int>(i), s, stamp))
 		{
-			writeObs(*makeGpsObservation(fix->fix));
+			rawlog.write(*makeGpsObservation(fix->fix));
 			noisyGps.push_back(toOutput.pose(tumTime, fix->east, fix->north, 0.0));
 			++sum.gpsFixes;
 		}
@@ -260,7 +225,7 @@ SimulationSummary runSimulation(
 			std::mt19937_64 camRng(streamSeed(seed, kCamera, i));
 			frame = camera.render(s, camRng);
 			sum.visibleInstances += frame.visibleInstances;
-			writeObs(*camera.toObservation(frame, stamp));
+			rawlog.write(*camera.toObservation(frame, stamp));
 			++sum.cameraFrames;
 			for (const auto& d : frame.detections)
 			{
@@ -290,7 +255,7 @@ SimulationSummary runSimulation(
 		}
 		if (progress && (i % 50 == 0 || i + 1 == truth.size())) progress(static_cast<double>(i + 1) / truth.size());
 	}
-	rawlogFile.close();
+	rawlog.close();
 
 	const std::vector<std::string> comments{
 		"ground truth of simulated scenario '" + sc.name + "', seed " + std::to_string(seed),
