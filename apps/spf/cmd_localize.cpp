@@ -36,7 +36,7 @@ void setupLocalize(CLI::App& app)
 	cmd->add_option("--export-semantic-rawlog", setup->semanticRawlogPath,
 		"Also write the semantic scans + odometry as a rawlog for the stock pf-localization app");
 	cmd->add_option("--export-pf-ini", setup->stockAppIniPath,
-		"With --export-semantic-rawlog: the ini that runs the same filter in the stock pf-localization app");
+		"With --export-semantic-rawlog: an ini that runs our map and likelihood in the stock pf-localization app (a plainer filter than ours: no heading-from-motion, corridor shadows or re-seeding; docs/localization.md)");
 	cmd->add_flag("-q,--quiet", *quiet, "No progress display");
 	cmd->callback([setup, quiet] {
 		setup->progress = !*quiet;

@@ -1,7 +1,11 @@
 #pragma once
-// Writes the ini with which MRPT's stock `pf-localization` app runs the same filter as
-// `spf localize`: same map and likelihood options, same PF/KLD options, and an initial box
-// around the first GPS fix (the stock app cannot initialise from a fix itself).
+// Writes the ini with which MRPT's stock `pf-localization` app runs our map and likelihood on
+// the semantic rawlog of `spf localize`: the same map and likelihood options, the same PF/KLD
+// options, and an initial box around the first GPS fix (the stock app cannot initialise from a
+// fix itself). It is not the same filter: the stock app starts from that box with a uniform
+// heading, has no heading-from-motion, no corridor shadows and no re-seeding, steps on every
+// frame, and seeds its generator from the clock (docs/localization.md, "The stock MRPT
+// pf-localization app").
 
 #include <mrpt/math/TPoint2D.h>
 
