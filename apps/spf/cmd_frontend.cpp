@@ -31,7 +31,10 @@ struct EvalArgs
 {
 	std::string dataset, survey, surveyConfig, config, section = "LidarLandmarkDetector", csv;
 	int stride = 1;
-	double gate = 0.3, minTrackStep = 1.0, lidarForward = 0, lidarYawDeg = 0, maxTurnDeg = 10;
+	double gate = 0.3, minTrackStep = 1.0, lidarForward = 0, lidarLeft = 0, lidarYawDeg = 0, maxTurnDeg = 10;
+	double rtkDelayFrames = 0;	// the scan of frame i was taken at the RTK time of frame i + delay
+	long firstIndex = -1, lastIndex = -1;
+	std::vector<double> surveyShift{0, 0};	// the survey's offset from the RTK frame (east, north) [m]
 	double occluderRadius = 0.06, wallGate = 0.3;
 	bool align = false;
 	long plotFrame = -1;
@@ -163,7 +166,7 @@ void runEvalLidar(const EvalArgs& a)
 	const auto& frames = dataset.frames();
 	const GeoOrigin& origin = map.origin;
 	std::vector<ReferenceLandmark> mapLm;
-	for (const auto& l : map.landmarks) mapLm.push_back({l.x, l.y, l.cls, true});
+	for (const auto& l : map.landmarks) mapLm.push_back({l.x - a.surveyShift[0], l.y - a.surveyShift[1], l.cls, true});
 	std::vector<mrpt::math::TPoint3D> enu;
 	for (const auto& f : frames) enu.push_back(origin.toLocal(f.rtk));
 
@@ -172,7 +175,7 @@ void runEvalLidar(const EvalArgs& a)
 	{
 		csv = std::fopen(a.csv.c_str(), "w");
 		if (!csv) throw Error(a.csv + ": cannot write");
-		std::fprintf(csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn\n");
+		std::fprintf(csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn,align_x,align_y,align_yaw,step\n");
 	}
 	DetectionScore all, visible, observable;
 	LidarDetectionStats clusterStats;
@@ -194,6 +197,7 @@ void runEvalLidar(const EvalArgs& a)
 		const double odx = frames[l].odomX - frames[j].odomX, ody = frames[l].odomY - frames[j].odomY;
 		return odx * std::cos(frames[j].odomYaw()) + ody * std::sin(frames[j].odomYaw()) >= 0 ? 1 : -1;
 	};
+	std::vector<std::array<std::array<double, 3>, 2>> residuals(mapLm.size());  // sum dx, dy, n per direction
 	int votes = 0;
 	for (std::size_t i = 0; i < frames.size(); ++i)
 	{
@@ -203,6 +207,8 @@ void runEvalLidar(const EvalArgs& a)
 	const int forwardSign = votes >= 0 ? 1 : -1;
 	for (std::size_t i = 0; i < frames.size(); i += std::size_t(a.stride))
 	{
+		if ((a.firstIndex >= 0 && frames[i].index < a.firstIndex) || (a.lastIndex >= 0 && frames[i].index > a.lastIndex))
+			continue;
 		const auto [j, l] = window(i);
 		const double dx = enu[l].x - enu[j].x, dy = enu[l].y - enu[j].y;
 		const double turn = std::remainder(frames[l].odomYaw() - frames[j].odomYaw(), 2 * M_PI);
@@ -221,11 +227,18 @@ void runEvalLidar(const EvalArgs& a)
 			clusterStats.notIsolated += st.notIsolated, clusterStats.badFit += st.badFit, clusterStats.merged += st.merged, clusterStats.kept += st.kept;
 		// Reference landmarks in the sensor frame; "visible" = in range and not hidden behind a
 		// closer landmark (angular overlap of trunk-sized discs).
-		const double sx = enu[i].x + a.lidarForward * std::cos(heading),
-					 sy = enu[i].y + a.lidarForward * std::sin(heading);
+		// RTK position at the scan's time: frame i + delay (linear between frames).
+		const double ft = std::clamp(double(i) + a.rtkDelayFrames, 0.0, double(frames.size() - 1));
+		const std::size_t f0 = std::size_t(std::floor(ft)), f1 = std::min(f0 + 1, frames.size() - 1);
+		const double w1 = ft - double(f0);
+		const double px = (1 - w1) * enu[f0].x + w1 * enu[f1].x, py = (1 - w1) * enu[f0].y + w1 * enu[f1].y;
+		const double stepLen = std::hypot(enu[l].x - enu[j].x, enu[l].y - enu[j].y) / double(std::max<std::size_t>(1, l - j));
+		const double sx = px + a.lidarForward * std::cos(heading) - a.lidarLeft * std::sin(heading),
+					 sy = py + a.lidarForward * std::sin(heading) + a.lidarLeft * std::cos(heading);
 		const double sensorYaw = heading + a.lidarYawDeg * M_PI / 180;
 		const double c = std::cos(sensorYaw), s = std::sin(sensorYaw);
 		std::vector<ReferenceLandmark> ref, refVis;
+		std::vector<std::size_t> refIds;  // index in mapLm
 		std::vector<std::pair<double, double>> polar;  // range, bearing
 		for (const auto& m : mapLm)
 		{
@@ -235,6 +248,7 @@ void runEvalLidar(const EvalArgs& a)
 			if (rr > maxR + 0.5) continue;
 			r.counted = rr >= opts.minRange + 0.1 && rr <= maxR - 0.1;	// near the limits: optional
 			ref.push_back(r);
+			refIds.push_back(std::size_t(&m - mapLm.data()));
 			polar.emplace_back(rr, std::atan2(r.y, r.x));
 		}
 		mrpt::poses::CPose2D correction;  // scan frame -> reference frame
@@ -263,7 +277,20 @@ void runEvalLidar(const EvalArgs& a)
 								   scan.ranges[b] * std::sin(scan.angles[b]) - r.y) < 0.12;
 			r.counted = r.counted && nearPts >= 2;
 		}
-		observable += scoreDetections(det, refObs, a.gate);
+		std::vector<DetectionMatch> obsMatches;
+		observable += scoreDetections(det, refObs, a.gate, &obsMatches);
+		// World-frame offset of each matched detection from its surveyed landmark, split by the
+		// direction of travel (north- or southbound half-plane of the heading).
+		for (const auto& mt : obsMatches)
+		{
+			double qx, qy;
+			correction.composePoint(det[mt.detection].x, det[mt.detection].y, qx, qy);
+			const auto& m = mapLm[refIds[mt.reference]];
+			auto& acc = residuals[refIds[mt.reference]][std::sin(heading) >= 0 ? 0 : 1];
+			acc[0] += sx + c * qx - s * qy - m.x;
+			acc[1] += sy + s * qx + c * qy - m.y;
+			acc[2] += 1;
+		}
 		// Detections on the semantic walls (the map the filter uses) within the wall gate:
 		// a false positive there (a stake, an unsurveyed plant) still agrees with the map.
 		for (const auto& d : det)
@@ -290,8 +317,9 @@ void runEvalLidar(const EvalArgs& a)
 		{
 			int nref = 0, nvis = 0;
 			for (std::size_t k = 0; k < ref.size(); ++k) nref += ref[k].counted, nvis += refVis[k].counted;
-			std::fprintf(csv, "%lld,%.3f,%.3f,%.4f,%d,%d,%zu,%d,%d,%d\n", frames[i].index, enu[i].x, enu[i].y, heading,
-				nref, nvis, det.size(), sv.truePositives, sv.falsePositives, sv.falseNegatives);
+			std::fprintf(csv, "%lld,%.3f,%.3f,%.4f,%d,%d,%zu,%d,%d,%d,%.4f,%.4f,%.5f,%.4f\n", frames[i].index, enu[i].x,
+				enu[i].y, heading, nref, nvis, det.size(), sv.truePositives, sv.falsePositives, sv.falseNegatives,
+				correction.x(), correction.y(), correction.phi(), stepLen * (odomSign(j, l) == forwardSign ? 1 : -1));
 		}
 		if (used % 200 == 0) std::fprintf(stderr, "  %d frames evaluated\n", used);
 	}
@@ -312,13 +340,45 @@ void runEvalLidar(const EvalArgs& a)
 	std::printf("precision    : %.1f %% (%d false of %d detections), mean match error %.3f m\n",
 		pct(visible.precision()), visible.falsePositives, visible.truePositives + visible.falsePositives,
 		visible.meanMatchError());
+	std::printf("with >= 2 returns: precision %.1f %% (%d false of %d detections), mean match error %.3f m\n",
+		pct(observable.precision()), observable.falsePositives, observable.truePositives + observable.falsePositives,
+		observable.meanMatchError());
 	std::printf("on the map's walls: %.1f %% of detections within %.2f m of a semantic wall (%ld / %ld)\n",
 		detections ? 100.0 * onWall / detections : 0.0, a.wallGate, onWall, detections);
 	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d\n",
 		clusterStats.clusters, clusterStats.kept, clusterStats.tooFew, clusterStats.tooLarge, clusterStats.notIsolated,
 		clusterStats.badFit, clusterStats.merged);
+	{
+		// Per-landmark mean offset of the detections (both directions of travel seen at least
+		// 5 times each): the mean over both directions is the survey's own error at that landmark.
+		std::vector<double> common, half;
+		double se = 0, sn = 0;
+		for (const auto& r : residuals)
+		{
+			if (r[0][2] < 5 || r[1][2] < 5) continue;
+			const double ax = r[0][0] / r[0][2], ay = r[0][1] / r[0][2], bx = r[1][0] / r[1][2], by = r[1][1] / r[1][2];
+			common.push_back(std::hypot(0.5 * (ax + bx), 0.5 * (ay + by)));
+			half.push_back(0.5 * std::hypot(ax - bx, ay - by));
+			se += 0.5 * (ax + bx), sn += 0.5 * (ay + by);
+		}
+		auto median = [](std::vector<double> v) {
+			if (v.empty()) return 0.0;
+			std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+			return v[v.size() / 2];
+		};
+		if (!common.empty())
+			std::printf("per-landmark offset of the detections (%zu landmarks seen both ways): mean east %+.3f north %+.3f m, "
+						"median |common| %.3f m, median |direction-dependent| %.3f m\n",
+				common.size(), se / double(common.size()), sn / double(common.size()), median(common), median(half));
+	}
 	std::printf("class by diameter: %d of %d matched detections classified, %.1f %% correct\n", visible.classified,
 		visible.truePositives, visible.classified ? pct(double(visible.classCorrect) / visible.classified) : 0.0);
+	if (visible.classified)
+	{
+		const auto t = classIndex(LandmarkClass::Trunk), p = classIndex(LandmarkClass::Pole);
+		std::printf("class by diameter per surveyed class: trunks %d / %d right, poles %d / %d right\n",
+			visible.correctByClass[t], visible.classifiedByClass[t], visible.correctByClass[p], visible.classifiedByClass[p]);
+	}
 }
 
 void setupFrontendCommands(CLI::App& app)
@@ -338,7 +398,13 @@ void setupFrontendCommands(CLI::App& app)
 	ev->add_option("--stride", args->stride, "Use every N-th frame")->check(CLI::PositiveNumber);
 	ev->add_option("--gate", args->gate, "Match distance [m]")->check(CLI::PositiveNumber);
 	ev->add_option("--lidar-forward", args->lidarForward, "LiDAR ahead of the GPS antenna [m]");
+	ev->add_option("--lidar-left", args->lidarLeft, "LiDAR left of the GPS antenna [m]");
 	ev->add_option("--lidar-yaw", args->lidarYawDeg, "LiDAR yaw on the robot [deg]");
+	ev->add_option("--rtk-delay", args->rtkDelayFrames, "RTK fix delay behind the scan [frames]");
+	ev->add_option("--survey-shift", args->surveyShift, "Offset of the survey from the RTK frame, east north [m]")
+		->expected(2);
+	ev->add_option("--first-index", args->firstIndex, "First data.csv index evaluated");
+	ev->add_option("--last-index", args->lastIndex, "Last data.csv index evaluated");
 	ev->add_option("--plot-frame", args->plotFrame, "Draw this frame (data.csv index) to --plot");
 	ev->add_option("--plot", args->plotPath, "PNG path for --plot-frame");
 	ev->add_flag("--align", args->align,

@@ -1,7 +1,8 @@
 #pragma once
-// Circle fitting for the few LiDAR points a trunk or a post returns: an algebraic fit
-// (Kasa, closed form) refined by Gauss-Newton on the geometric distances, and a
-// fixed-radius fit for clusters too small to constrain the radius.
+// Circle fitting for the few LiDAR points a trunk or a post returns: a circle of known
+// radius behind the points (a few returns of a 3-12 cm object with ~1 cm range noise do not
+// constrain a free radius; on the Riseholme scans a free fit was trusted for ~3 % of the
+// detections and changed no result).
 
 #include <vector>
 
@@ -19,13 +20,6 @@ struct CircleFitResult
 	double rmsResidual = 0;	 //!< RMS of |p - c| - r over the points [m]
 	int iterations = 0;
 };
-
-/** Kasa algebraic fit (linear least squares on x^2+y^2+Dx+Ey+F=0). Needs >= 3 non-collinear points. */
-CircleFitResult fitCircleKasa(const std::vector<Point2>& pts);
-
-/** Geometric least squares (Gauss-Newton/Levenberg damping) from an initial circle. */
-CircleFitResult refineCircleGeometric(const std::vector<Point2>& pts, const CircleFitResult& init,
-	int maxIterations = 10);
 
 /** Best centre for a circle of known radius `r` seen from the origin (the sensor): the
  * centre lies behind the points, away from the sensor. Works from one point upwards. */

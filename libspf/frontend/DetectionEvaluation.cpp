@@ -31,6 +31,8 @@ DetectionScore& DetectionScore::operator+=(const DetectionScore& o)
 	{
 		refByClass[k] += o.refByClass[k];
 		foundByClass[k] += o.foundByClass[k];
+		classifiedByClass[k] += o.classifiedByClass[k];
+		correctByClass[k] += o.correctByClass[k];
 	}
 	classified += o.classified;
 	classCorrect += o.classCorrect;
@@ -39,8 +41,9 @@ DetectionScore& DetectionScore::operator+=(const DetectionScore& o)
 }
 
 DetectionScore scoreDetections(const std::vector<BevLandmark>& det,
-	const std::vector<ReferenceLandmark>& ref, double gate)
+	const std::vector<ReferenceLandmark>& ref, double gate, std::vector<DetectionMatch>* matches)
 {
+	if (matches) matches->clear();
 	std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
 	for (std::size_t i = 0; i < det.size(); ++i)
 		for (std::size_t j = 0; j < ref.size(); ++j)
@@ -59,12 +62,15 @@ DetectionScore scoreDetections(const std::vector<BevLandmark>& det,
 		detUsed[i] = refUsed[j] = 1;
 		if (!ref[j].counted) continue;	// absorbed: neither a hit nor a false alarm
 		++s.truePositives;
+		if (matches) matches->push_back({i, j});
 		++s.foundByClass[classIndex(ref[j].cls)];
 		s.sumMatchError += d;
 		if (det[i].cls)
 		{
 			++s.classified;
 			s.classCorrect += *det[i].cls == ref[j].cls;
+			++s.classifiedByClass[classIndex(ref[j].cls)];
+			s.correctByClass[classIndex(ref[j].cls)] += *det[i].cls == ref[j].cls;
 		}
 	}
 	for (std::size_t i = 0; i < det.size(); ++i) s.falsePositives += !detUsed[i];

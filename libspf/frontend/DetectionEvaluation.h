@@ -21,6 +21,7 @@ struct DetectionScore
 	int truePositives = 0, falsePositives = 0, falseNegatives = 0;
 	std::array<int, kNumClasses> refByClass{}, foundByClass{};	//!< counted references / matched
 	int classified = 0, classCorrect = 0;  //!< matched detections that carry a class / right class
+	std::array<int, kNumClasses> classifiedByClass{}, correctByClass{};	 //!< the same, per reference class
 	double sumMatchError = 0;  //!< over true positives [m]
 
 	double recall() const;
@@ -30,9 +31,16 @@ struct DetectionScore
 	DetectionScore& operator+=(const DetectionScore& o);
 };
 
+/** A true positive: detection index, reference index. */
+struct DetectionMatch
+{
+	std::size_t detection = 0, reference = 0;
+};
+
 /** Greedy nearest-pair matching within `gate` [m]. Uncounted references can absorb a
- * detection but never count as missed. */
+ * detection but never count as missed. `matches`, if given, receives the true positives. */
 DetectionScore scoreDetections(const std::vector<BevLandmark>& detections,
-	const std::vector<ReferenceLandmark>& references, double gate);
+	const std::vector<ReferenceLandmark>& references, double gate,
+	std::vector<DetectionMatch>* matches = nullptr);
 
 }  // namespace spf::frontend

@@ -20,8 +20,7 @@ struct BevLandmark
 	/** Class, or empty when the detector could not tell trunk from pole
 	 * (see MapLandmarkClassifier / resolveUnknownClasses). */
 	std::optional<LandmarkClass> cls;
-	double radius = 0;	//!< fitted or assumed radius [m] (0 when not measured)
-	bool radiusReliable = false;  //!< radius from a well-conditioned free circle fit
+	double radius = 0;	//!< measured radius [m] (0 when not measured)
 	int numPoints = 0;	//!< LiDAR points (or mask pixels) behind the detection
 	double score = 1;  //!< detector confidence in [0,1]
 };

@@ -26,12 +26,7 @@ void TLidarLandmarkDetectorOptions::loadFromConfigFile(
 	MRPT_LOAD_CONFIG_VAR(isolationWidth, double, c, s);
 	MRPT_LOAD_CONFIG_VAR(isolationMinBeams, int, c, s);
 	MRPT_LOAD_CONFIG_VAR(mergeDistance, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(freeFitMinPoints, int, c, s);
 	MRPT_LOAD_CONFIG_VAR(defaultRadius, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(minReliableRadius, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(maxReliableRadius, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(maxFitRms, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(minArcDeg, double, c, s);
 	MRPT_LOAD_CONFIG_VAR(classifyByDiameter, bool, c, s);
 	MRPT_LOAD_CONFIG_VAR(poleMinDiameter, double, c, s);
 	validate();
@@ -43,10 +38,8 @@ void TLidarLandmarkDetectorOptions::dumpToTextStream(std::ostream& o) const
 	  << breakpointLambdaDeg << " breakpointSigma=" << breakpointSigma << " maxGapBeams=" << maxGapBeams
 	  << " minPoints=" << minPoints << " maxDiameter=" << maxDiameter << " pointCountSlack="
 	  << pointCountSlack << " isolationMargin=" << isolationMargin << " isolationWidth=" << isolationWidth
-	  << " isolationMinBeams=" << isolationMinBeams << " mergeDistance=" << mergeDistance << " freeFitMinPoints=" << freeFitMinPoints
-	  << " defaultRadius=" << defaultRadius << " minReliableRadius=" << minReliableRadius
-	  << " maxReliableRadius=" << maxReliableRadius << " maxFitRms=" << maxFitRms
-	  << " minArcDeg=" << minArcDeg << " classifyByDiameter=" << classifyByDiameter
+	  << " isolationMinBeams=" << isolationMinBeams << " mergeDistance=" << mergeDistance
+	  << " defaultRadius=" << defaultRadius << " classifyByDiameter=" << classifyByDiameter
 	  << " poleMinDiameter=" << poleMinDiameter << "\n";
 }
 
@@ -65,11 +58,7 @@ void TLidarLandmarkDetectorOptions::validate() const
 	need(isolationMargin >= 0 && isolationWidth >= 0 && isolationMinBeams >= 0,
 		"isolation parameters must be >= 0");
 	need(mergeDistance >= 0, "mergeDistance must be >= 0");
-	need(freeFitMinPoints >= 3, "freeFitMinPoints must be >= 3");
 	need(defaultRadius > 0, "defaultRadius must be > 0");
-	need(minReliableRadius >= 0 && maxReliableRadius > minReliableRadius,
-		"need 0 <= minReliableRadius < maxReliableRadius");
-	need(maxFitRms > 0, "maxFitRms must be > 0");
 	need(poleMinDiameter > 0, "poleMinDiameter must be > 0");
 }
 
@@ -101,7 +90,6 @@ void mergeClose(std::vector<BevLandmark>& lms, double dist, int& merged)
 				a.x = (wa * a.x + wb * b.x) / w;
 				a.y = (wa * a.y + wb * b.y) / w;
 				if (a.cls != b.cls) a.cls.reset();
-				a.radiusReliable = a.radiusReliable && b.radiusReliable;
 				a.radius = std::max(a.radius, b.radius);
 				a.numPoints += b.numPoints;
 				lms.erase(lms.begin() + long(j));
@@ -239,44 +227,22 @@ std::vector<BevLandmark> LidarLandmarkDetector::detectInSensorFrame(
 			continue;
 		}
 
+		// Centre: a circle of the default radius behind the returns (a few returns of a 3-12 cm
+		// object with ~1 cm range noise do not constrain a free radius).
+		const CircleFitResult f = fitCircleFixedRadius(pts, m_opts.defaultRadius);
+		if (!f.ok || f.rmsResidual > kMaxFixedFitRms)
+		{
+			++stats.badFit;
+			continue;
+		}
 		BevLandmark lm;
 		lm.numPoints = int(np);
-		bool haveFree = false;
-		if (int(np) >= m_opts.freeFitMinPoints)
-		{
-			const CircleFitResult f = refineCircleGeometric(pts, fitCircleKasa(pts));
-			if (f.ok && f.r >= m_opts.minReliableRadius && f.r <= m_opts.maxReliableRadius &&
-				f.rmsResidual <= m_opts.maxFitRms)
-			{
-				const double a0 = std::atan2(pts.front().y - f.cy, pts.front().x - f.cx);
-				const double a1 = std::atan2(pts.back().y - f.cy, pts.back().x - f.cx);
-				double arc = std::abs(std::remainder(a1 - a0, 2 * M_PI));
-				// The centre must lie behind the points, as seen from the sensor.
-				const double mx = 0.5 * (pts.front().x + pts.back().x), my = 0.5 * (pts.front().y + pts.back().y);
-				const bool behind = std::hypot(f.cx, f.cy) > std::hypot(mx, my);
-				if (behind && arc * 180 / M_PI >= m_opts.minArcDeg)
-				{
-					lm.x = f.cx;
-					lm.y = f.cy;
-					lm.radius = f.r;
-					lm.radiusReliable = true;
-					haveFree = true;
-				}
-			}
-		}
-		if (!haveFree)
-		{
-			const CircleFitResult f = fitCircleFixedRadius(pts, m_opts.defaultRadius);
-			if (!f.ok || f.rmsResidual > kMaxFixedFitRms)
-			{
-				++stats.badFit;
-				continue;
-			}
-			lm.x = f.cx;
-			lm.y = f.cy;
-			lm.radius = f.r;
-		}
-		if (lm.radiusReliable && m_opts.classifyByDiameter)
+		lm.x = f.cx;
+		lm.y = f.cy;
+		// Size: the angle the object subtends, from the beams it spans (each return stands for
+		// one beam step): diameter = 2 d sin(span dphi / 2) at the centre's distance d.
+		lm.radius = std::hypot(f.cx, f.cy) * std::sin(0.5 * double(span) * dphi);
+		if (m_opts.classifyByDiameter)
 			lm.cls = 2 * lm.radius >= m_opts.poleMinDiameter ? LandmarkClass::Pole : LandmarkClass::Trunk;
 		out.push_back(lm);
 	}

@@ -8,9 +8,10 @@
 //  2. keeps small compact clusters: metric extent, point count consistent with an object
 //     of at most maxDiameter at that range, and isolation (no return within a margin in
 //     range on either side, which also rejects clusters cut by a closer occluder),
-//  3. fits a circle (Kasa + Gauss-Newton when enough points; otherwise a fixed radius),
-//  4. labels it pole/trunk by the fitted diameter only when the fit is well conditioned,
-//     otherwise leaves the class unknown (MapLandmarkClassifier can resolve it).
+//  3. places the centre by a fixed-radius circle fit behind the returns and measures the
+//     diameter from the angle the returns span,
+//  4. optionally labels it pole/trunk by that diameter, otherwise leaves the class unknown
+//     (MapLandmarkClassifier can resolve it).
 
 #include <mrpt/config/CLoadableOptions.h>
 
@@ -44,17 +45,12 @@ struct TLidarLandmarkDetectorOptions : public mrpt::config::CLoadableOptions
 	 * split by a missing return): merged, weighted by point count. 0 = no merging. */
 	double mergeDistance = 0.35;
 
-	// --- circle fit and class ---
-	int freeFitMinPoints = 6;  //!< free (centre + radius) fit from this many points
-	double defaultRadius = 0.04;  //!< [m] radius assumed for the fixed-radius fit
-	double minReliableRadius = 0.012;  //!< [m] free-fit radii outside [min,max] are not trusted
-	double maxReliableRadius = 0.08;
-	double maxFitRms = 0.008;  //!< [m] free fits with a larger RMS residual are not trusted
-	double minArcDeg = 70;	//!< free fits over a shorter arc (seen from the centre) are not trusted
-	/** Label reliable fits pole/trunk by diameter (off: on the Riseholme scans only ~3 % of
-	 * detections get a reliable fit and those are ~50 % right; the map classifier does better). */
+	// --- centre and class ---
+	double defaultRadius = 0.04;  //!< [m] radius of the circle fitted behind the returns
+	/** Label detections pole/trunk by the diameter their angular extent gives (off: on the
+	 * Riseholme scans posts and trunks look equally wide, see docs/frontend.md). */
 	bool classifyByDiameter = false;
-	double poleMinDiameter = 0.09;	//!< [m] reliable diameters >= this are poles
+	double poleMinDiameter = 0.09;	//!< [m] diameters >= this are poles
 
 	void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
 		const std::string& section) override;

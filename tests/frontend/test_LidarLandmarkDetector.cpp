@@ -13,23 +13,6 @@
 using namespace spf;
 using namespace spf::frontend;
 
-TEST_CASE("Kasa + Gauss-Newton recovers a circle from an arc", "[frontend]")
-{
-	std::vector<Point2> pts;
-	for (int i = 0; i < 12; ++i)
-	{
-		const double a = M_PI * 0.6 + i * (M_PI * 0.8 / 11);  // 144 deg arc facing the origin
-		pts.push_back({2.0 + 0.05 * std::cos(a), 1.0 + 0.05 * std::sin(a)});
-	}
-	const auto f = refineCircleGeometric(pts, fitCircleKasa(pts));
-	REQUIRE(f.ok);
-	CHECK(f.cx == Approx(2.0).margin(1e-6));
-	CHECK(f.cy == Approx(1.0).margin(1e-6));
-	CHECK(f.r == Approx(0.05).margin(1e-6));
-	// Collinear points have no circle.
-	CHECK_FALSE(fitCircleKasa({{1, 0}, {2, 0}, {3, 0}}).ok);
-}
-
 TEST_CASE("Fixed-radius fit puts the centre behind the points", "[frontend]")
 {
 	const auto f = fitCircleFixedRadius({{1.98, -0.01}, {1.98, 0.01}}, 0.04);
@@ -48,6 +31,35 @@ TEST_CASE("A single trunk in free space is found at its centre", "[frontend]")
 	REQUIRE(det.size() == 1);
 	CHECK(std::hypot(det[0].x - 2.0, det[0].y - 0.5) < 0.03);
 	CHECK(det[0].numPoints >= 5);
+}
+
+TEST_CASE("The diameter comes from the angle the returns span and tells posts from trunks", "[frontend]")
+{
+	for (const double range : {1.0, 2.0, 3.0})
+	{
+		SyntheticScanSpec spec;
+		spec.circles = {{range, 0.6, 0.055, LandmarkClass::Pole}, {range, -0.6, 0.025, LandmarkClass::Trunk}};
+		spec.rangeNoise = 0.005;
+		TLidarLandmarkDetectorOptions o;
+		o.classifyByDiameter = true;
+		const auto det = LidarLandmarkDetector(o).detectInSensorFrame(renderSyntheticScan(spec));
+		REQUIRE(det.size() == 2);
+		const auto& post = det[0].y > 0 ? det[0] : det[1];
+		const auto& trunk = det[0].y > 0 ? det[1] : det[0];
+		// Within one beam step at the object's distance.
+		const double beam = std::hypot(range, 0.6) * 0.0058;
+		INFO("range " << range << ": post " << 2 * post.radius << " trunk " << 2 * trunk.radius);
+		CHECK(std::abs(2 * post.radius - 0.11) <= beam);
+		CHECK(std::abs(2 * trunk.radius - 0.05) <= beam);
+		CHECK(post.cls == LandmarkClass::Pole);
+		CHECK(trunk.cls == LandmarkClass::Trunk);
+	}
+	// Off by default: the class is left to the map.
+	SyntheticScanSpec spec;
+	spec.circles = {{2.0, 0.6, 0.055, LandmarkClass::Pole}};
+	const auto det = LidarLandmarkDetector().detectInSensorFrame(renderSyntheticScan(spec));
+	REQUIRE(det.size() == 1);
+	CHECK_FALSE(det[0].cls.has_value());
 }
 
 TEST_CASE("Walls and large objects are not landmarks", "[frontend]")
@@ -177,4 +189,31 @@ TEST_CASE("Detector options: ini loading and bad values", "[frontend]")
 	CHECK_THROWS_AS(LidarLandmarkDetector().detect(bad), spf::Error);
 	bad.ranges = {1.f, std::nanf("")};
 	CHECK_THROWS_AS(LidarLandmarkDetector().detect(bad), spf::Error);
+}
+
+TEST_CASE("Detection scoring: one-to-one matches, absorbed references, classes per reference class", "[frontend]")
+{
+	std::vector<BevLandmark> det(4);
+	det[0].x = 1.0, det[0].y = 0.05, det[0].cls = LandmarkClass::Pole;	 // near ref 0 (a trunk): wrong class
+	det[1].x = 1.02, det[1].y = 0.0;  // also near ref 0: ref 0 is taken by the nearer det[1]
+	det[2].x = 3.0, det[2].y = 0.0;	// near the uncounted ref 2: absorbed
+	det[3].x = 5.0, det[3].y = 5.0;	// nothing near: false positive
+	const std::vector<ReferenceLandmark> ref = {{1.0, 0.0, LandmarkClass::Trunk, true},
+		{2.0, 0.0, LandmarkClass::Pole, true}, {3.0, 0.02, LandmarkClass::Trunk, false}};
+	std::vector<DetectionMatch> m;
+	const auto s = scoreDetections(det, ref, 0.3, &m);
+	REQUIRE(m.size() == 1);
+	CHECK(m[0].detection == 1);
+	CHECK(m[0].reference == 0);
+	CHECK(s.truePositives == 1);
+	CHECK(s.falsePositives == 2);  // det[0] (ref 0 taken) and det[3]
+	CHECK(s.falseNegatives == 1);  // ref 1
+	CHECK(s.meanMatchError() == Approx(0.02));
+	CHECK(s.classified == 0);
+	det[1].cls = LandmarkClass::Pole;
+	const auto c = scoreDetections(det, ref, 0.3);
+	CHECK(c.classified == 1);
+	CHECK(c.classCorrect == 0);
+	CHECK(c.classifiedByClass[classIndex(LandmarkClass::Trunk)] == 1);
+	CHECK(c.correctByClass[classIndex(LandmarkClass::Trunk)] == 0);
 }
