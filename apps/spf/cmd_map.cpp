@@ -27,7 +27,7 @@ spf::MapGeometry loadGeometry(const std::string& path) { return spf::CSemanticWa
 
 struct BuildArgs
 {
-	std::string survey, output, config, origin;
+	std::string survey, output, config, origin, where, otherGeometries;
 	bool strict = false;
 };
 
@@ -35,6 +35,13 @@ void runBuild(const BuildArgs& a)
 {
 	spf::SurveyConfig cfg = a.config.empty() ? spf::SurveyConfig{} : spf::loadSurveyConfig(a.config);
 	if (!a.origin.empty()) cfg.origin = parseOrigin(a.origin);
+	if (!a.where.empty()) cfg.read.where = a.where;
+	if (!a.otherGeometries.empty())
+	{
+		if (a.otherGeometries != "skip" && a.otherGeometries != "error")
+			throw spf::Error("--other-geometries '" + a.otherGeometries + "': expected skip or error");
+		cfg.read.skipOtherGeometries = a.otherGeometries == "skip";
+	}
 	if (a.strict) cfg.makeStrict();
 
 	std::fprintf(stderr, "reading survey %s\n", a.survey.c_str());
@@ -52,6 +59,13 @@ void runBuild(const BuildArgs& a)
 		"features: %zu points, %zu row lines (%zu posts, %zu interpolated trunks), %zu skipped, %zu duplicates dropped\n",
 		report.pointFeatures, report.lineFeatures, report.linePosts, report.interpolatedTrunks, report.skippedFeatures,
 		report.droppedDuplicates);
+	if (!report.where.empty())
+		std::printf("where: \"%s\" selected %zu of %zu features\n", report.where.c_str(), report.selectedFeatures,
+					report.layerFeatures);
+	std::string skipped;
+	for (const auto& [type, n] : report.skippedGeometries)
+		skipped += (skipped.empty() ? "" : ", ") + std::to_string(n) + " " + type;
+	if (!skipped.empty()) std::printf("skipped geometries (other_geometries: skip): %s\n", skipped.c_str());
 	std::printf("warnings: %zu\n", report.warnings.size());
 	std::fputs(spf::formatMapStats(spf::computeMapStats(g)).c_str(), stdout);
 	std::printf("wrote %s\n", a.output.c_str());
@@ -68,6 +82,10 @@ void setupMapCommands(CLI::App& app)
 	b->add_option("-o,--output", build->output, "Map file to write")->required();
 	b->add_option("--config", build->config, "Survey configuration YAML (default: the Riseholme schema, cfg/survey/riseholme.yaml)");
 	b->add_option("--origin", build->origin, "Origin of the local frame: lat,lon[,height] (default: survey centroid)");
+	b->add_option("--where", build->where,
+		"OGR attribute filter selecting the survey's features, e.g. \"type='row'\" (overrides the config's where)");
+	b->add_option("--other-geometries", build->otherGeometries,
+		"Features that are neither points nor lines (blocks, buildings): skip (counted) or error (default: the config's, error)");
 	b->add_flag("--strict", build->strict, "Treat every validation warning as an error");
 	b->callback([build] { runBuild(*build); });
 

@@ -178,7 +178,8 @@ class FeatureConverter
 	{
 	}
 
-	void convertGeometry(const OGRGeometry* g, SurveyFeature& f, const std::string& rawCoords) const
+	/** false: a geometry of another type, to be skipped (skipOthers); else it is an error. */
+	bool convertGeometry(const OGRGeometry* g, SurveyFeature& f, const std::string& rawCoords, bool skipOthers) const
 	{
 		if (!g)
 			m_survey.fail(
@@ -209,10 +210,13 @@ class FeatureConverter
 				for (const OGRLineString* l : *g->toMultiLineString()) f.parts.push_back(line(*l, f));
 				break;
 			default:
+				if (skipOthers) return false;
 				m_survey.fail(
 					f, std::string("unsupported geometry type ") + OGRGeometryTypeToName(g->getGeometryType()) +
-						   " (expected Point, MultiPoint, LineString or MultiLineString)");
+						   " (expected Point, MultiPoint, LineString or MultiLineString; select the features with "
+						   "the survey's where filter, or skip the others with other_geometries: skip)");
 		}
+		return true;
 	}
 
    private:
@@ -311,6 +315,15 @@ Survey readSurvey(const std::string& path, const SurveyReadOptions& opt)
 	const bool checkLonLat = !survey.crsDeclared && opt.assumedCrs.empty();
 	const FeatureConverter converter(survey, ct.get(), checkLonLat);
 
+	survey.layerFeatures = static_cast<std::size_t>(std::max<GIntBig>(0, layer->GetFeatureCount()));
+	if (!opt.where.empty())
+	{
+		survey.where = opt.where;
+		if (layer->SetAttributeFilter(opt.where.c_str()) != OGRERR_NONE || !gdal.failures().empty())
+			throw Error(
+				path + ": invalid where filter \"" + opt.where + "\"" +
+				(gdal.failures().empty() ? std::string() : ": " + gdal.failureText()));
+	}
 	layer->ResetReading();
 	for (;;)
 	{
@@ -322,10 +335,27 @@ Survey readSurvey(const std::string& path, const SurveyReadOptions& opt)
 		collectAttributes(*feat, f);
 		if (!opt.nameAttribute.empty())
 			if (auto n = f.attribute(opt.nameAttribute)) f.name = *n;
-		converter.convertGeometry(feat->GetGeometryRef(), f, rawCoordinateValues(f, opt));
-		survey.features.push_back(std::move(f));
+		++survey.selectedFeatures;
+		if (converter.convertGeometry(feat->GetGeometryRef(), f, rawCoordinateValues(f, opt), opt.skipOtherGeometries))
+			survey.features.push_back(std::move(f));
+		else
+			++survey.skippedGeometries[OGRGeometryTypeToName(feat->GetGeometryRef()->getGeometryType())];
 	}
-	if (survey.features.empty()) throw Error(path + ": empty survey (layer '" + survey.layerName + "' has no features)");
+	if (survey.features.empty())
+	{
+		if (survey.selectedFeatures == 0 && !opt.where.empty())
+			throw Error(
+				path + ": the where filter \"" + opt.where + "\" selects none of the " +
+				std::to_string(survey.layerFeatures) + " features of layer '" + survey.layerName + "'");
+		if (!survey.skippedGeometries.empty())
+		{
+			std::string skipped;
+			for (const auto& [type, n] : survey.skippedGeometries)
+				skipped += (skipped.empty() ? "" : ", ") + std::to_string(n) + " " + type;
+			throw Error(path + ": no Point or LineString feature (skipped: " + skipped + ")");
+		}
+		throw Error(path + ": empty survey (layer '" + survey.layerName + "' has no features)");
+	}
 	survey.warnings = gdal.warnings();
 	return survey;
 }

@@ -29,6 +29,11 @@ struct SurveyReadOptions
 	/** CRS of sources that declare none, as any OSR user input ("EPSG:32630", WKT, PROJ).
 	 * Empty: WGS84 lon/lat. Sources that declare a CRS always use their own. */
 	std::string assumedCrs;
+	/** OGR attribute filter (an SQL WHERE clause, e.g. "type = 'row'"); empty: every feature. */
+	std::string where;
+	/** Features of other geometry types than (Multi)Point / (Multi)LineString (blocks,
+	 * buildings, ...): true skips and counts them per type, false is an error. */
+	bool skipOtherGeometries = false;
 };
 
 /** One survey feature. Points and MultiPoints give `kind == Points` (one part per point);
@@ -62,6 +67,10 @@ struct Survey
 	bool crsDeclared = false;  //!< false: the source had no CRS (assumed)
 	std::vector<SurveyFeature> features;
 	std::vector<std::string> warnings;	//!< GDAL warnings met while reading
+	std::string where;	//!< the attribute filter applied ("" = none)
+	std::size_t layerFeatures = 0;	//!< features in the layer, before the filter
+	std::size_t selectedFeatures = 0;  //!< features the filter selected
+	std::map<std::string, std::size_t> skippedGeometries;  //!< OGR geometry type name -> features skipped
 
 	/** Value of a mandatory attribute; throws spf::Error "<path>: <feature>: missing
 	 * attribute '<key>'" when absent. */
@@ -70,8 +79,8 @@ struct Survey
 	[[noreturn]] void fail(const SurveyFeature& f, const std::string& reason) const;
 };
 
-/** Reads the whole survey. Throws spf::Error for: unreadable file, no/ambiguous layer, no
- * features, unknown or untransformable CRS, features without coordinates, non-finite
+/** Reads the whole survey. Throws spf::Error for: unreadable file, no/ambiguous layer, an
+ * invalid `where` filter, no features (none selected, or all of skipped geometry types), unknown or untransformable CRS, features without coordinates, non-finite
  * coordinates, unsupported geometry types, and any GDAL failure met while reading. */
 Survey readSurvey(const std::string& path, const SurveyReadOptions& options = {});
 

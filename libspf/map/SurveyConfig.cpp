@@ -117,7 +117,16 @@ class ConfigReader
 	void readAll(const YAML::Node& root, SurveyConfig& c) const
 	{
 		if (root.IsNull()) return;	// an empty file: all defaults
-		requireMap(root, "", {"layer", "id_attribute", "assumed_crs", "csv", "classes", "rows", "row_lines", "validation", "origin"});
+		requireMap(
+			root, "", {"layer", "where", "other_geometries", "id_attribute", "assumed_crs", "csv", "classes", "rows",
+					   "row_lines", "validation", "origin"});
+		if (root["where"]) c.read.where = str(root["where"], "where");
+		if (root["other_geometries"])
+		{
+			const std::string v = str(root["other_geometries"], "other_geometries");
+			if (v != "skip" && v != "error") fail("other_geometries", "expected skip or error, got '" + v + "'");
+			c.read.skipOtherGeometries = v == "skip";
+		}
 		if (root["layer"]) c.read.layer = str(root["layer"], "layer");
 		if (root["id_attribute"]) c.read.nameAttribute = str(root["id_attribute"], "id_attribute");
 		if (root["assumed_crs"]) c.read.assumedCrs = str(root["assumed_crs"], "assumed_crs");

@@ -377,6 +377,10 @@ MapGeometry buildMapFromSurvey(const Survey& survey, const SurveyConfig& config,
 	r.layerName = survey.layerName;
 	r.sourceCrs = survey.sourceCrs;
 	r.crsDeclared = survey.crsDeclared;
+	r.where = survey.where;
+	r.layerFeatures = survey.layerFeatures;
+	r.selectedFeatures = survey.selectedFeatures;
+	r.skippedGeometries = survey.skippedGeometries;
 	for (const auto& w : survey.warnings) r.warnings.push_back("GDAL: " + w);
 	return Builder(survey, config, r).run();
 }

@@ -8,6 +8,7 @@
 //  * walls join consecutive landmarks of a row: trunk-trunk -> trunk, touching a pole -> pole;
 //  * duplicates, short rows and off-row landmarks are warnings or errors per SurveyConfig.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct BuildReport
 	std::size_t pointFeatures = 0, lineFeatures = 0, skippedFeatures = 0;
 	std::size_t linePosts = 0, interpolatedTrunks = 0;	//!< landmarks made from row lines
 	std::size_t droppedDuplicates = 0;
+	std::string where;	//!< the survey's attribute filter ("" = none)
+	std::size_t layerFeatures = 0, selectedFeatures = 0;  //!< in the layer, selected by `where`
+	std::map<std::string, std::size_t> skippedGeometries;  //!< geometry type -> features skipped
 	std::vector<std::string> warnings;	//!< every check that failed under a Warn policy
 };
 
