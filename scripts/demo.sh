@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job: installs dependencies, builds, localises the bundled real traverse
 # (data/riseholme-run1: LiDAR-only semantics, degraded GPS) and prints its accuracy.
+# Builds only what it runs: the spf tool (and its library), not the test suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+SPF_TARGET=spf_cli bash scripts/build.sh
 out=out/demo
 mkdir -p "$out"
 ./build/apps/spf localize \

@@ -79,7 +79,7 @@ void renderCylinders(const mrpt::img::TCamera& K, const std::vector<SyntheticCir
 	masks.space = MaskImageSpace::Depth;
 	masks.masks.clear();
 	for (std::size_t k = 0; k < cyl.size(); ++k)
-		masks.masks.push_back({cv::Mat1b(f.depth.size(), uchar(0)), cyl[k].cls, 1.f, int(k)});
+		masks.masks.push_back({cv::Mat1b(f.depth.size(), uchar(0)), cyl[k].cls, 1.f, int(k), cv::Rect()});
 	for (int r = 0; r < f.depth.rows; ++r)
 		for (int c = 0; c < f.depth.cols; ++c)
 		{

@@ -1,6 +1,7 @@
 #include "libspf/eval/Recovery.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "libspf/core/Error.h"
 
@@ -31,20 +32,21 @@ RecoveryResult measureRecovery(const std::vector<double>& stamps, const std::vec
 	r.pathAfterStart = path[n - 1];
 
 	// The first pose from which every pose for holdS seconds (or to the end) is within tolerance.
-	std::optional<std::size_t> runStart;
+	constexpr std::size_t kNoRun = std::numeric_limits<std::size_t>::max();
+	std::size_t runStart = kNoRun;
 	for (std::size_t i = r.startIndex; i < n; ++i)
 	{
 		if (!ok(i))
 		{
-			runStart.reset();
+			runStart = kNoRun;
 			continue;
 		}
-		if (!runStart) runStart = i;
-		if (stamps[i] - stamps[*runStart] >= opts.holdS || i + 1 == n)
+		if (runStart == kNoRun) runStart = i;
+		if (stamps[i] - stamps[runStart] >= opts.holdS || i + 1 == n)
 		{
-			r.recoveredIndex = *runStart;
-			r.distance = path[*runStart];
-			r.time = stamps[*runStart] - stamps[r.startIndex];
+			r.recoveredIndex = runStart;
+			r.distance = path[runStart];
+			r.time = stamps[runStart] - stamps[r.startIndex];
 			break;
 		}
 	}

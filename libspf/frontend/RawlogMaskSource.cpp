@@ -53,7 +53,7 @@ InstanceMaskSet masksFromPixelLabels(const mrpt::obs::CObservation3DRangeScan& o
 	for (const auto& [idx, name] : info.pixelLabelNames)
 	{
 		const auto cls = classFromLabelName(name);
-		if (!cls || idx < 0 || idx >= 64) continue;
+		if (!cls || idx >= 64) continue;
 		InstanceMask m;
 		m.cls = *cls;
 		m.id = idx;
