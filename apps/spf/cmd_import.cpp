@@ -1,13 +1,15 @@
-// `spf import DATASET_DIR -o RUN.rawlog ...`: dataset folder -> rawlog + TUM files.
+// `spf import DATASET_DIR|BAG -o RUN.rawlog ...`: dataset folder or ROS bag -> rawlog + TUM files.
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "CommandRegistry.h"
 #include "MapInput.h"
 #include "libspf/core/Error.h"
+#include "libspf/io/BagConverter.h"
 #include "libspf/io/DatasetImporter.h"
 #include "libspf/map/CSemanticWallMap.h"
 
@@ -37,7 +39,10 @@ struct ImportArgs
 	double rate = 3.4;
 	bool skipBad = false;
 	double headingWindow = 1.0;
-	double odomYawOffsetDeg = 0;
+	std::string odomYawOffset = "auto";
+	spf::BagTopics topics;
+	std::string baseFrame, bagDataset;
+	double maxAge = 1.0;
 	// Overrides of the gm model's parameters (NaN = keep).
 	double white = NAN, bias = NAN, tau = NAN, outRate = NAN, outDof = NAN, outScale = NAN, stated = NAN;
 };
@@ -62,10 +67,57 @@ void applyNoiseOverrides(const ImportArgs& a, spf::GpsNoiseParams& p)
 	spf::validate(p);
 }
 
+// Removes the converted folder of a bag unless it was asked to be kept.
+struct ScratchDir
+{
+	std::filesystem::path path;
+	bool keep = false;
+	~ScratchDir()
+	{
+		std::error_code ec;
+		if (!keep && !path.empty()) std::filesystem::remove_all(path, ec);
+	}
+};
+
 void runImport(const ImportArgs& a)
 {
 	spf::ImportOptions o;
 	o.datasetDir = a.dataset;
+	std::optional<spf::BagConversion> bag;
+	ScratchDir scratch;
+	if (spf::isRosBag(a.dataset))
+	{
+		auto b = spf::defaultBagTool(SPF_SOURCE_DIR);
+		b.bag = a.dataset;
+		scratch.keep = !a.bagDataset.empty();
+		scratch.path = scratch.keep ? std::filesystem::path(a.bagDataset) : std::filesystem::path(a.output + ".bag.d");
+		if (scratch.keep && std::filesystem::exists(scratch.path))
+			throw spf::Error("--bag-dataset " + a.bagDataset + ": exists; give a new folder for the converted bag");
+		std::filesystem::remove_all(scratch.path);
+		b.outDir = scratch.path.string();
+		b.topics = a.topics;
+		b.baseFrame = a.baseFrame;
+		b.maxAge = a.maxAge;
+		std::cerr << "import: converting the bag " << a.dataset << " (rosbags)\n";
+		bag = spf::convertBag(b);
+		o.datasetDir = b.outDir;
+		if (!bag->groundTruth && !a.gt.empty())
+			throw spf::Error(a.dataset + ": --gt: the bag has no RTK fix topic (" + bag->topics.gps +
+							 " is a plain GPS fix), so there is no ground truth; name one with --rtk-topic");
+		if (bag->lidarPose && a.lidarPose.empty())
+		{
+			const auto& v = *bag->lidarPose;
+			const double d = M_PI / 180.0;
+			o.lidarPose = mrpt::poses::CPose3D(v[0], v[1], v[2], v[3] * d, v[4] * d, v[5] * d);
+		}
+		if (bag->cameraYaml && a.camera.empty()) o.camera = spf::loadCameraConfig(*bag->cameraYaml);
+	}
+	else
+	{
+		for (const auto* t : {&a.topics.lidar, &a.topics.odom, &a.topics.rtk, &a.topics.gps, &a.topics.depth,
+							  &a.topics.color, &a.topics.mask, &a.topics.depthInfo, &a.topics.colorInfo})
+			if (!t->empty()) throw spf::Error(a.dataset + ": the --*-topic options apply to ROS bags only");
+	}
 	o.rawlogPath = a.output;
 	o.gtTumPath = a.gt;
 	o.noisyGpsTumPath = a.noisyTum;
@@ -110,12 +162,21 @@ void runImport(const ImportArgs& a)
 	}
 	if (!a.camera.empty()) o.camera = spf::loadCameraConfig(a.camera);
 	o.skipBad = a.skipBad;
-	o.odomYawOffset = a.odomYawOffsetDeg * M_PI / 180.0;
+	if (a.odomYawOffset == "auto")
+		o.odomYawAuto = true;
+	else
+	{
+		const auto v = parseNumbers(a.odomYawOffset, "--odom-yaw-offset");
+		if (v.size() != 1) throw spf::Error("--odom-yaw-offset '" + a.odomYawOffset + "': expected auto or one angle [deg]");
+		o.odomYawOffset = v[0] * M_PI / 180.0;
+	}
 	o.heading.window = a.headingWindow;
 	o.progress = &std::cerr;
 
 	const auto summary = spf::importDataset(o);
-	std::cout << "wrote " << a.output << "\n" << spf::formatSummary(summary);
+	std::cout << "wrote " << a.output << "\n";
+	if (bag) std::cout << bag->describe();
+	std::cout << spf::formatSummary(summary);
 	if (!a.gt.empty()) std::cout << "wrote " << a.gt << "\n";
 	if (!a.noisyTum.empty()) std::cout << "wrote " << a.noisyTum << "\n";
 }
@@ -124,8 +185,10 @@ void setupImportCommands(CLI::App& app)
 {
 	auto args = std::make_shared<ImportArgs>();
 	auto* cmd = app.add_subcommand(
-		"import", "Convert a dataset folder (data.csv + LiDAR CSVs [+ images]) into an MRPT rawlog");
-	cmd->add_option("DATASET_DIR", args->dataset, "Folder with data.csv")->required();
+		"import",
+		"Convert a dataset folder (data.csv + LiDAR CSVs [+ images]) or a ROS 1/ROS 2 bag into an MRPT rawlog");
+	cmd->add_option("DATASET_DIR", args->dataset, "Folder with data.csv, or a bag (.bag, .db3, .mcap, ROS 2 bag folder)")
+		->required();
 	cmd->add_option("-o,--output", args->output, "Output rawlog (gzip)")->required();
 	cmd->add_option("--gt", args->gt, "Write the RTK ground truth (TUM, map frame)");
 	cmd->add_option("--map", args->map, "Semantic map whose georeference defines the local frame");
@@ -148,9 +211,27 @@ void setupImportCommands(CLI::App& app)
 	cmd->add_option("--camera", args->camera, "Camera YAML (default: built-in cfg/camera/d435i.yaml values)");
 	cmd->add_option("--heading-window", args->headingWindow, "GT heading smoothing window [m]")
 		->capture_default_str();
-	cmd->add_option("--odom-yaw-offset", args->odomYawOffsetDeg,
-		"Add to the odometry heading [deg] (180: odometry x axis points backwards)")
+	cmd->add_option("--odom-yaw-offset", args->odomYawOffset,
+		   "Add to the odometry heading [deg] (180: odometry x axis points backwards), or auto: the measured "
+		   "offset rounded to 90 deg, refused when unclear")
 		->capture_default_str();
+	const char* bagGroup = "ROS bags";
+	cmd->add_option("--lidar-topic", args->topics.lidar, "sensor_msgs/LaserScan topic (default: the only one)")
+		->group(bagGroup);
+	cmd->add_option("--odom-topic", args->topics.odom, "nav_msgs/Odometry topic")->group(bagGroup);
+	cmd->add_option("--rtk-topic", args->topics.rtk, "NavSatFix topic of the RTK ground truth")->group(bagGroup);
+	cmd->add_option("--gps-topic", args->topics.gps, "NavSatFix topic given to the filter as recorded")->group(bagGroup);
+	cmd->add_option("--depth-topic", args->topics.depth, "depth Image topic (16UC1 mm or 32FC1 m)")->group(bagGroup);
+	cmd->add_option("--color-topic", args->topics.color, "colour Image/CompressedImage topic")->group(bagGroup);
+	cmd->add_option("--mask-topic", args->topics.mask, "instance-mask Image topic (mono16 ids)")->group(bagGroup);
+	cmd->add_option("--depth-info-topic", args->topics.depthInfo, "depth CameraInfo topic")->group(bagGroup);
+	cmd->add_option("--color-info-topic", args->topics.colorInfo, "colour CameraInfo topic")->group(bagGroup);
+	cmd->add_option("--base-frame", args->baseFrame, "TF frame of the robot (default: the odometry's child frame)")
+		->group(bagGroup);
+	cmd->add_option("--max-age", args->maxAge, "Oldest odometry / fix a scan takes [s]")
+		->capture_default_str()
+		->group(bagGroup);
+	cmd->add_option("--bag-dataset", args->bagDataset, "Keep the bag's converted dataset folder here")->group(bagGroup);
 	cmd->add_flag("--skip-bad", args->skipBad, "Skip and count bad frames instead of failing");
 	cmd->callback([args] { runImport(*args); });
 }

@@ -66,7 +66,8 @@ struct BuiltFrame
 	std::size_t nonFiniteBeams = 0, invalidBeams = 0;
 };
 
-BuiltFrame buildFrame(const DatasetFrame& f, mrpt::Clock::time_point t, const ImportOptions& opts, bool& missingImages)
+BuiltFrame buildFrame(
+	const DatasetFrame& f, mrpt::Clock::time_point t, const ImportOptions& opts, double odomYawOffset, bool& missingImages)
 {
 	BuiltFrame b;
 	if (!fs::exists(f.lidarPath))
@@ -83,7 +84,7 @@ BuiltFrame buildFrame(const DatasetFrame& f, mrpt::Clock::time_point t, const Im
 	{
 		throw FrameError{SkipReason::BadLidar, e.what()};
 	}
-	b.odometry = makeOdometryObservation(f.odomX, f.odomY, f.odomYaw() + opts.odomYawOffset, t);
+	b.odometry = makeOdometryObservation(f.odomX, f.odomY, f.odomYaw() + odomYawOffset, t);
 
 	missingImages = f.depthPath.empty() || !fs::exists(f.depthPath);
 	if (!missingImages)
@@ -141,12 +142,58 @@ std::string formatOrigin(const GeoOrigin& o)
 	return buf;
 }
 
+std::string fmt1(double v)
+{
+	char buf[32];
+	std::snprintf(buf, sizeof(buf), "%.1f", v);
+	return buf;
+}
+
 void throwOrRecord(const FrameProblem& p, const ImportOptions& opts, ImportSummary& s)
 {
 	if (!opts.skipBad) throw Error(p.message);
 	s.skipped.push_back(p);
 }
 }  // namespace
+
+OdomYawEvidence odomYawCheck(const std::vector<DatasetFrame>& frames, const OdomYawCheckOptions& opts)
+{
+	std::vector<double> angles;	 // motion direction - heading [deg], in (-180, 180]
+	const DatasetFrame* anchor = nullptr;
+	for (const auto& f : frames)
+	{
+		if (!anchor)
+		{
+			anchor = &f;
+			continue;
+		}
+		const double dx = f.odomX - anchor->odomX, dy = f.odomY - anchor->odomY;
+		if (std::hypot(dx, dy) < opts.minStep) continue;
+		angles.push_back(mrpt::math::wrapToPi(std::atan2(dy, dx) - anchor->odomYaw()) * 180.0 / M_PI);
+		anchor = &f;
+	}
+	OdomYawEvidence e;
+	e.steps = angles.size();
+	if (angles.empty()) return e;
+	auto median = [](std::vector<double> v) {
+		std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+		return v[v.size() / 2];
+	};
+	auto wrapDeg = [](double d) { return mrpt::math::wrapToPi(d * M_PI / 180.0) * 180.0 / M_PI; };
+	e.spread = 1e9;
+	for (const double k : {0.0, 90.0, 180.0, -90.0})
+	{
+		std::vector<double> dev;
+		for (const double a : angles) dev.push_back(std::abs(wrapDeg(a - k)));
+		const double sp = median(dev);
+		if (sp < e.spread) e.spread = sp, e.nearest90 = k;
+	}
+	std::vector<double> rel;
+	for (const double a : angles) rel.push_back(wrapDeg(a - e.nearest90));
+	e.median = e.nearest90 + median(rel);
+	e.clear = e.steps >= opts.minSteps && e.spread <= opts.maxSpread;
+	return e;
+}
 
 ImportSummary importDataset(const ImportOptions& opts)
 {
@@ -197,13 +244,42 @@ ImportSummary importDataset(const ImportOptions& opts)
 	const TrackHeading heading = computeTrackHeading(tt, xx, yy, opts.heading);
 	s.gtReliableHeadings = heading.reliableCount;
 
+	// The odometry heading offset: given, or measured on the whole valid track.
+	double odomYawOffset = opts.odomYawOffset;
+	if (opts.odomYawAuto)
+	{
+		const OdomYawCheckOptions check;
+		const auto e = odomYawCheck(reader.frames(), check);
+		const std::string evidence = "median (motion direction - odometry heading) " + fmt1(e.median) + " deg over " +
+									 std::to_string(e.steps) + " steps of " + fmt1(check.minStep) + " m, spread " +
+									 fmt1(e.spread) + " deg";
+		if (!e.clear)
+			throw Error(reader.csvPath() + ": --odom-yaw-offset auto: the odometry's heading offset is not clear (" +
+						(e.steps ? evidence : "no step of " + fmt1(check.minStep) + " m") + "; needs " +
+						std::to_string(check.minSteps) + " steps within " + fmt1(check.maxSpread) +
+						" deg of a multiple of 90): give --odom-yaw-offset DEG (0: the odometry's x axis points forwards)");
+		odomYawOffset = e.nearest90 * M_PI / 180.0;
+		s.odomYawSource = "auto: " + evidence;
+	}
+	else
+		s.odomYawSource = "--odom-yaw-offset";
+	s.odomYawOffsetDeg = odomYawOffset * 180.0 / M_PI;
+	if (std::abs(s.odomYawOffsetDeg) < 1e-9) s.odomYawOffsetDeg = 0;
+
+	s.recordedGps = reader.hasRecordedGps();
+	if (s.recordedGps && opts.gpsNoise.kind != GpsNoiseParams::Kind::None)
+		throw Error(reader.csvPath() + ": the dataset carries recorded GPS fixes (gps_* columns), which the filter "
+									   "gets as recorded: --gps-noise degrades RTK-only recordings and does not apply");
+
 	const auto selected = selectFrames(reader, opts);
 	s.selected = selected.size();
 	if (selected.empty()) throw Error(reader.csvPath() + ": --frames/--every select no frame");
 
 	GpsNoiseModel noise(opts.gpsNoise, opts.seed);
-	s.noiseDescription = opts.gpsNoise.describe();
+	s.noiseDescription = s.recordedGps ? "recorded fixes (gps_* columns), offsets from the RTK track"
+									   : opts.gpsNoise.describe();
 	s.statedSigma = opts.gpsNoise.effectiveStatedSigma();
+	std::vector<double> statedSigmas;
 	RawlogWriter out(opts.rawlogPath);
 	std::vector<TumPose> gt, noisy;
 	std::vector<double> radii, odomAngles;
@@ -222,7 +298,7 @@ ImportSummary importDataset(const ImportOptions& opts)
 		bool missingImages = false;
 		try
 		{
-			b = buildFrame(f, t, opts, missingImages);
+			b = buildFrame(f, t, opts, odomYawOffset, missingImages);
 		}
 		catch (const FrameError& e)
 		{
@@ -237,14 +313,31 @@ ImportSummary importDataset(const ImportOptions& opts)
 
 		// The degraded fix: true ENU position + noise, back to WGS84.
 		const std::size_t ti = trackIndex.at(&f);
-		const auto n = noise.sample(tSec);
 		GpsFix fix;
 		fix.timestamp = t;
 		const double hTrue = f.hasAltitude ? f.rtk.height_m : origin.heightM();
 		const auto trueEnu = origin.toLocal({f.rtk.lat_deg, f.rtk.lon_deg, hTrue});
-		fix.position = origin.toGeodetic({trueEnu.x + n.east, trueEnu.y + n.north, trueEnu.z});
+		GpsNoiseSample n;
+		if (f.recordedGps)
+		{
+			// A recorded fix goes to the filter as it is; its offset from the RTK is the "noise".
+			const auto enu = origin.toLocal(*f.recordedGps);
+			n.east = enu.x - trueEnu.x, n.north = enu.y - trueEnu.y;
+			n.statedSigma = f.recordedGpsSigma >= 0 ? f.recordedGpsSigma : opts.gpsNoise.statedSigma;
+			if (n.statedSigma < 0)
+				throw Error(reader.csvPath() + ":" + std::to_string(f.line) +
+							": gps_sigma not stated (covariance unknown): give --gps-stated-sigma");
+			fix.position = *f.recordedGps;
+			fix.fixQuality = 1;
+		}
+		else
+		{
+			n = noise.sample(tSec);
+			fix.position = origin.toGeodetic({trueEnu.x + n.east, trueEnu.y + n.north, trueEnu.z});
+			fix.fixQuality = opts.gpsNoise.kind == GpsNoiseParams::Kind::None ? 4 : 1;
+		}
 		fix.sigma_m = n.statedSigma;
-		fix.fixQuality = opts.gpsNoise.kind == GpsNoiseParams::Kind::None ? 4 : 1;
+		statedSigmas.push_back(n.statedSigma);
 
 		out.write(*b.scan);
 		out.write(*b.odometry);
@@ -317,6 +410,11 @@ ImportSummary importDataset(const ImportOptions& opts)
 	s.noiseMaxRadius = *std::max_element(radii.begin(), radii.end());
 	std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
 	s.noiseMedianRadius = radii[radii.size() / 2];
+	if (s.recordedGps)
+	{
+		std::nth_element(statedSigmas.begin(), statedSigmas.begin() + statedSigmas.size() / 2, statedSigmas.end());
+		s.statedSigma = statedSigmas[statedSigmas.size() / 2];	// the median stated
+	}
 	s.odomMovingSteps = odomAngles.size();
 	if (!odomAngles.empty())
 	{
@@ -341,16 +439,20 @@ std::string formatSummary(const ImportSummary& s)
 	if (!s.imageNote.empty()) o << "images: " << s.imageNote << "\n";
 	o << "timestamps: " << s.timestampSource << "\n";
 	o << "origin: " << formatOrigin(s.origin) << " (" << s.originSource << ")\n";
-	o << "gps noise: " << s.noiseDescription << ", stated sigma " << s.statedSigma << " m; applied: rms east "
+	o << "gps noise: " << s.noiseDescription << (s.recordedGps ? ", median stated sigma " : ", stated sigma ")
+	  << s.statedSigma << " m; applied: rms east "
 	  << s.noiseRmsEast << " m, rms north " << s.noiseRmsNorth << " m, CEP " << s.noiseMedianRadius << " m, max "
 	  << s.noiseMaxRadius << " m, outliers " << s.noiseOutliers << "\n";
+	o << "odometry heading offset: " << std::setprecision(1) << s.odomYawOffsetDeg << " deg applied ("
+	  << s.odomYawSource << ")\n"
+	  << std::setprecision(3);
 	if (s.odomMovingSteps)
 	{
 		o << "odometry: median |motion direction - heading| " << std::setprecision(1) << s.odomMotionVsHeadingDeg
 		  << " deg over " << s.odomMovingSteps << " moving steps";
 		if (s.odomMotionVsHeadingDeg > 90)
 			o << " -- WARNING: the odometry moves backwards along its own x axis; if the robot drives "
-				 "forwards (as the LiDAR/RTK heading says), re-import with --odom-yaw-offset 180";
+				 "forwards (as the LiDAR/RTK heading says), re-import with --odom-yaw-offset auto (or 180)";
 		o << "\n" << std::setprecision(3);
 	}
 	if (s.gtPoses)

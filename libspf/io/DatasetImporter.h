@@ -43,6 +43,9 @@ struct ImportOptions
 	/** Added to the odometry heading [rad]: the odometry body frame rotated onto the robot
 	 * frame of the LiDAR (pi when the odometry's x axis points backwards). */
 	double odomYawOffset = 0;
+	/** Measure the offset instead (odomYawCheck: the nearest multiple of 90 deg when the
+	 * evidence is clear; the import is refused otherwise). */
+	bool odomYawAuto = false;
 	CameraConfig camera;
 	bool skipBad = false;
 	TrackHeadingOptions heading;
@@ -72,9 +75,31 @@ struct ImportSummary
 	 * moved > 0.2 m (after odomYawOffset): ~0 = drives forwards, ~180 = frame reversed. */
 	double odomMotionVsHeadingDeg = 0;
 	std::size_t odomMovingSteps = 0;
+	double odomYawOffsetDeg = 0;  //!< the offset applied
+	std::string odomYawSource;	//!< how it was chosen, for the summary
+	bool recordedGps = false;  //!< the fixes are the dataset's recorded ones (gps_* columns)
 	std::string noiseDescription;
 	double seconds = 0;
 };
+
+/** How the odometry's heading relates to its direction of motion, over the whole track. */
+struct OdomYawEvidence
+{
+	std::size_t steps = 0;	//!< moves of at least minStep between a frame and the next one measured
+	double nearest90 = 0;  //!< the multiple of 90 deg closest to most of the angles
+	double median = 0;	//!< median of (motion direction - heading) near nearest90 [deg]
+	double spread = 0;	//!< median |angle - nearest90| [deg]
+	bool clear = false;	 //!< steps >= minSteps and spread <= maxSpread
+};
+struct OdomYawCheckOptions
+{
+	double minStep = 0.2;  //!< [m] displacement of one measured step
+	std::size_t minSteps = 10;  // 2 m of travel
+	double maxSpread = 20;	//!< [deg]
+};
+/** Angles between the odometry's motion and its heading (frames in order, before any
+ * offset), the multiple of 90 deg that explains them, and whether the evidence is clear. */
+OdomYawEvidence odomYawCheck(const std::vector<DatasetFrame>& frames, const OdomYawCheckOptions& opts = {});
 
 /** Runs the import. Throws spf::Error (file and line) on bad input unless opts.skipBad, in
  * which case bad frames are skipped and listed in the summary; fatal problems (no folder,

@@ -88,6 +88,13 @@ DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
 	auto optCol = [&](const char* name) -> long { return col.count(name) ? long(col[name]) : -1; };
 	const long cTimestamp = optCol("timestamp"), cAlt = optCol("altitude"), cZ = optCol("odom_pos_z"),
 			   cRgb = optCol("rgb_image"), cDepth = optCol("depth_image"), cMask = optCol("mask_image");
+	const long cGpsLat = optCol("gps_latitude"), cGpsLon = optCol("gps_longitude"), cGpsAlt = optCol("gps_altitude"),
+			   cGpsSigma = optCol("gps_sigma");
+	const int gpsColumns = (cGpsLat >= 0) + (cGpsLon >= 0) + (cGpsAlt >= 0) + (cGpsSigma >= 0);
+	if (gpsColumns != 0 && gpsColumns != 4)
+		throw Error(m_csv + ":" + std::to_string(lineNo) +
+					": a recorded GPS needs all of gps_latitude, gps_longitude, gps_altitude, gps_sigma");
+	m_hasRecordedGps = gpsColumns == 4;
 	m_hasTimestamp = cTimestamp >= 0;
 	m_hasImages = cRgb >= 0 || cDepth >= 0;
 
@@ -143,6 +150,14 @@ DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
 			{
 				f.rtk.height_m = num(std::size_t(cAlt));
 				f.hasAltitude = true;
+			}
+			if (m_hasRecordedGps)
+			{
+				GeodeticPoint g{num(std::size_t(cGpsLat)), num(std::size_t(cGpsLon)), num(std::size_t(cGpsAlt))};
+				if (std::abs(g.lat_deg) > 90 || std::abs(g.lon_deg) > 180)
+					throw RowError{SkipReason::InvalidValue, where + ": gps_latitude/gps_longitude out of range"};
+				f.recordedGps = g;
+				f.recordedGpsSigma = num(std::size_t(cGpsSigma));
 			}
 			f.odomX = named("odom_pos_x");
 			f.odomY = named("odom_pos_y");

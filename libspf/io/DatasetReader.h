@@ -5,7 +5,9 @@
 // Required columns: index, lidar_csv, latitude, longitude, odom_pos_x, odom_pos_y,
 // odom_orient_x, odom_orient_y, odom_orient_z, odom_orient_w.
 // Optional columns: timestamp [s], altitude [m], odom_pos_z, rgb_image, depth_image,
-// mask_image, master_topic (and any others, ignored).
+// mask_image, master_topic (and any others, ignored); gps_latitude, gps_longitude,
+// gps_altitude, gps_sigma (all four or none): a recorded fix given to the filter as it is
+// (e.g. from a bag's GPS topic), gps_sigma < 0 = accuracy not stated.
 //
 // Problems of a single row (malformed line, non-finite or invalid value) are either fatal
 // (strict mode: spf::Error "data.csv:LINE: ...") or collected, so that the caller can skip
@@ -48,6 +50,9 @@ struct DatasetFrame
 	std::optional<double> timestamp;  //!< [s], only with a `timestamp` column
 	GeodeticPoint rtk;	//!< height = the `altitude` column, else 0
 	bool hasAltitude = false;
+	/** The recorded fix for the filter (gps_* columns), and its stated 1-sigma [m] (< 0: not stated). */
+	std::optional<GeodeticPoint> recordedGps;
+	double recordedGpsSigma = -1;
 	double odomX = 0, odomY = 0, odomZ = 0;
 	double odomQx = 0, odomQy = 0, odomQz = 0, odomQw = 1;
 	/** Absolute paths; image paths empty when their column is absent. maskPath is the
@@ -70,12 +75,13 @@ class DatasetReader
 	std::size_t rowCount() const { return m_rows; }
 	bool hasTimestampColumn() const { return m_hasTimestamp; }
 	bool hasImageColumns() const { return m_hasImages; }
+	bool hasRecordedGps() const { return m_hasRecordedGps; }
 
    private:
 	std::string m_dir, m_csv;
 	std::vector<DatasetFrame> m_frames;
 	std::vector<FrameProblem> m_problems;
 	std::size_t m_rows = 0;
-	bool m_hasTimestamp = false, m_hasImages = false;
+	bool m_hasTimestamp = false, m_hasImages = false, m_hasRecordedGps = false;
 };
 }  // namespace spf

@@ -21,9 +21,12 @@ namespace
 {
 const std::string kOrigin = "--origin 53.2681,-0.5244";
 
+// The synthetic drives are too short for --odom-yaw-offset auto (test_OdomYawAuto.cpp): their
+// odometry heading is along the motion, given as 0 unless the test sets it.
 CliResult importCli(const SyntheticDataset& d, const std::string& extra = "")
 {
-	return runCli("import " + quote(d.dir) + " -o " + quote(d.dir + "/out.rawlog") + " " + extra);
+	const std::string yaw = extra.find("--odom-yaw-offset") == std::string::npos ? " --odom-yaw-offset 0" : "";
+	return runCli("import " + quote(d.dir) + " -o " + quote(d.dir + "/out.rawlog") + yaw + " " + extra);
 }
 
 // A bad-input case: non-zero exit, "error: <file>:<line>: ..." on stderr, no rawlog left.

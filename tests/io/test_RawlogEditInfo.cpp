@@ -25,7 +25,7 @@ TEST_CASE("rawlog-edit --info lists every sensor with the expected counts", "[io
 		REQUIRE(cv::imwrite(d.dir + "/masks/mask_" + idx + ".png", mask));
 	}
 	const std::string rawlog = d.dir + "/run.rawlog";
-	const auto imp = runCli("import " + quote(d.dir) + " -o " + quote(rawlog) + " --gps-noise gm --seed 4");
+	const auto imp = runCli("import " + quote(d.dir) + " -o " + quote(rawlog) + " --gps-noise gm --seed 4 --odom-yaw-offset 0");
 	REQUIRE(imp.exitCode == 0);
 
 	const std::string lib = std::string(SPF_BINARY_DIR) + "/libspf/libspf.so";

@@ -14,6 +14,7 @@
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/map/SurveyConfig.h"
 #include "libspf/map/SurveyMapBuilder.h"
+#include "tests/support/SameObservations.h"
 #include "tests/support/TempPath.h"
 
 namespace fs = std::filesystem;
@@ -21,13 +22,6 @@ using namespace spf::sim::test;
 
 namespace
 {
-std::map<std::string, std::vector<mrpt::obs::CObservation::Ptr>> byLabel(const std::vector<mrpt::obs::CObservation::Ptr>& v)
-{
-	std::map<std::string, std::vector<mrpt::obs::CObservation::Ptr>> out;
-	for (const auto& o : v) out[o->sensorLabel].push_back(o);
-	return out;
-}
-
 std::string importCommand(const fs::path& dataset)
 {
 	// The command the simulator writes into the dataset, without its "spf " and output names.
@@ -51,58 +45,15 @@ TEST_CASE("spf simulate --dataset: the flat folder imports with spf import to th
 	INFO(readFile(log));
 	REQUIRE(rc == 0);
 
-	auto sim = byLabel(readRawlog((out / "run.rawlog").string()));
-	auto imp = byLabel(readRawlog((out / "imported.rawlog").string()));
-	REQUIRE(sim["LIDAR"].size() == imp["LIDAR"].size());
-	REQUIRE(sim["ODOMETRY"].size() == imp["ODOMETRY"].size());
-	REQUIRE(sim["CAMERA"].size() == imp["CAMERA"].size());
+	auto sim = spf::test::byLabel(readRawlog((out / "run.rawlog").string()));
+	auto imp = spf::test::byLabel(readRawlog((out / "imported.rawlog").string()));
 	REQUIRE(imp["GPS"].size() == sim["LIDAR"].size());	// the importer gives every frame a fix
 	REQUIRE(sim["CAMERA"].size() > 10);
-
-	for (std::size_t i = 0; i < sim["LIDAR"].size(); ++i)
-	{
-		const auto& a = dynamic_cast<const mrpt::obs::CObservation2DRangeScan&>(*sim["LIDAR"][i]);
-		const auto& b = dynamic_cast<const mrpt::obs::CObservation2DRangeScan&>(*imp["LIDAR"][i]);
-		CHECK(std::abs(mrpt::Clock::toDouble(a.timestamp) - mrpt::Clock::toDouble(b.timestamp)) < 1e-6);
-		REQUIRE(a.getScanSize() == b.getScanSize());
-		CHECK(a.aperture == Approx(b.aperture).margin(1e-6));
-		CHECK((a.sensorPose.asTPose() - b.sensorPose.asTPose()).norm() < 1e-6);
-		std::size_t same = 0;
-		for (std::size_t k = 0; k < a.getScanSize(); ++k)
-			same += (a.getScanRangeValidity(k) == b.getScanRangeValidity(k)) &&
-				(!a.getScanRangeValidity(k) || a.getScanRange(k) == b.getScanRange(k));
-		CHECK(same == a.getScanSize());
-	}
-	for (std::size_t i = 0; i < sim["ODOMETRY"].size(); ++i)
-	{
-		const auto& a = dynamic_cast<const mrpt::obs::CObservationOdometry&>(*sim["ODOMETRY"][i]);
-		const auto& b = dynamic_cast<const mrpt::obs::CObservationOdometry&>(*imp["ODOMETRY"][i]);
-		CHECK(std::abs(a.odometry.x() - b.odometry.x()) < 1e-6);
-		CHECK(std::abs(a.odometry.y() - b.odometry.y()) < 1e-6);
-		CHECK(std::abs(a.odometry.phi() - b.odometry.phi()) < 1e-6);
-	}
-	long labelledPixels = 0, differing = 0;
+	spf::test::checkSameSensorObservations(sim, imp);
+	// The folder keeps the instance ids too (label names "<class>/<id>").
 	for (std::size_t i = 0; i < sim["CAMERA"].size(); ++i)
-	{
-		const auto& a = dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*sim["CAMERA"][i]);
-		const auto& b = dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*imp["CAMERA"][i]);
-		CHECK(a.rangeImage == b.rangeImage);
-		CHECK((a.sensorPose.asTPose() - b.sensorPose.asTPose()).norm() < 1e-6);
-		CHECK(a.cameraParams.fx() == Approx(b.cameraParams.fx()));
-		REQUIRE(a.hasPixelLabels());
-		REQUIRE(b.hasPixelLabels());
-		CHECK(a.pixelLabels->pixelLabelNames == b.pixelLabels->pixelLabelNames);
-		for (int r = 0; r < 480; r += 3)
-			for (int c = 0; c < 848; c += 3)
-				for (const auto& [bit, name] : a.pixelLabels->pixelLabelNames)
-				{
-					const bool la = a.pixelLabels->checkLabel(r, c, bit);
-					differing += la != b.pixelLabels->checkLabel(r, c, bit);
-					labelledPixels += la;
-				}
-	}
-	CHECK(labelledPixels > 1000);
-	CHECK(differing == 0);
+		CHECK(dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*sim["CAMERA"][i]).pixelLabels->pixelLabelNames ==
+			  dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*imp["CAMERA"][i]).pixelLabels->pixelLabelNames);
 
 	// The imported RTK track (the dataset's true antenna positions) is the ground truth.
 	const auto gt = spf::readTum((out / "ground_truth.tum").string());
