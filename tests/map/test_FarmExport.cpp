@@ -67,7 +67,7 @@ TEST_CASE("farm export: unfiltered, the first non-row feature is an error naming
 	CHECK(contains(msg, "other_geometries: skip"));
 }
 
-TEST_CASE("farm export: where selects the rows; the map is that of the rows alone", "[map][survey]")
+TEST_CASE("farm export: where selects the rows, and the map is that of the rows alone", "[map][survey]")
 {
 	SurveyConfig cfg = farmConfig();
 	cfg.read.where = "type = 'row'";
