@@ -340,9 +340,8 @@ void runEvalLidar(const EvalArgs& a)
 	std::printf("precision    : %.1f %% (%d false of %d detections), mean match error %.3f m\n",
 		pct(visible.precision()), visible.falsePositives, visible.truePositives + visible.falsePositives,
 		visible.meanMatchError());
-	std::printf("with >= 2 returns: precision %.1f %% (%d false of %d detections), mean match error %.3f m\n",
-		pct(observable.precision()), observable.falsePositives, observable.truePositives + observable.falsePositives,
-		observable.meanMatchError());
+	std::printf("match error on the observable landmarks: mean %.3f m (%d matches)\n", observable.meanMatchError(),
+		observable.truePositives);
 	std::printf("on the map's walls: %.1f %% of detections within %.2f m of a semantic wall (%ld / %ld)\n",
 		detections ? 100.0 * onWall / detections : 0.0, a.wallGate, onWall, detections);
 	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d\n",
