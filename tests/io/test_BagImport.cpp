@@ -5,6 +5,9 @@
 
 #include <mrpt/obs/CObservationGPS.h>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -245,6 +248,71 @@ TEST_CASE("spf import BAG: bad bags and topics give clear errors", "[io][bag]")
 	INFO(r.output);
 	CHECK(r.exitCode == 0);
 	CHECK(has(r.output, "no RTK fix topic: no ground truth; the filter gets the recorded fixes of /fix"));
+}
+
+TEST_CASE("spf import BAG: colour images (CompressedImage) become the RGB-D observation's intensity image", "[io][bag]")
+{
+	// The recording with a colour PNG at every depth frame, as a folder and as a ROS 2 bag.
+	const Recording& rec = recording();
+	const fs::path ds = spf::test::scratchDir() / "colour-dataset";
+	fs::remove_all(ds);
+	fs::copy(rec.dataset, ds, fs::copy_options::recursive);
+	fs::create_directories(ds / "rgb");
+	std::istringstream in(readFile(ds / "data.csv"));
+	std::string csv, line;
+	std::getline(in, line);
+	csv = line + "\n";
+	int images = 0;
+	while (std::getline(in, line))
+	{
+		std::vector<std::string> f;
+		std::stringstream ss(line);
+		for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+		if (!f.at(3).empty())  // depth_image: give it a colour image (column rgb_image)
+		{
+			cv::Mat3b img(720, 1280, cv::Vec3b(0, 0, 0));
+			for (int r = 0; r < img.rows; ++r)
+				for (int c = 0; c < img.cols; ++c) img(r, c) = cv::Vec3b(uchar(r + images), uchar(c), uchar(r ^ c));
+			f[2] = "rgb/rgb_" + f[0] + ".png";
+			REQUIRE(cv::imwrite((ds / f[2]).string(), img));
+			++images;
+		}
+		std::string joined;
+		for (std::size_t i = 0; i < f.size(); ++i) joined += (i ? "," : "") + f[i];
+		csv += joined + (line.back() == ',' ? "," : "") + "\n";
+	}
+	std::ofstream(ds / "data.csv") << csv;
+	REQUIRE(images >= 5);
+	const fs::path bag = spf::test::scratchDir() / "colour-bag";
+	fs::remove_all(bag);
+	auto w = run(kPython + " " + kTool + " from-dataset " + ds.string() + " " + bag.string() + " --format ros2 --lidar-pose " +
+				 rec.lidarPose + " --camera " + (ds / "camera.yaml").string());
+	INFO(w.output);
+	REQUIRE(w.exitCode == 0);
+	const fs::path dir = spf::test::scratchDir();
+	const auto folder = cli("import " + ds.string() + " -o " + (dir / "colour-folder.rawlog").string() + " --lidar-pose " +
+							rec.lidarPose + " --camera " + (ds / "camera.yaml").string());
+	INFO(folder.output);
+	REQUIRE(folder.exitCode == 0);
+	const auto r = cli("import " + bag.string() + " -o " + (dir / "colour-bag.rawlog").string());
+	INFO(r.output);
+	REQUIRE(r.exitCode == 0);
+	CHECK(has(r.output, "colour /camera/color/image_raw/compressed"));
+	CHECK(has(r.output, "CAMERA " + std::to_string(images) + " with colour " + std::to_string(images)));
+	auto a = spf::test::byLabel(readRawlog((dir / "colour-folder.rawlog").string()));
+	auto b = spf::test::byLabel(readRawlog((dir / "colour-bag.rawlog").string()));
+	spf::test::checkSameSensorObservations(a, b);
+	REQUIRE(a["CAMERA"].size() == std::size_t(images));
+	for (std::size_t i = 0; i < a["CAMERA"].size(); ++i)
+	{
+		const auto& x = dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*a["CAMERA"][i]);
+		const auto& y = dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*b["CAMERA"][i]);
+		REQUIRE(x.hasIntensityImage);
+		REQUIRE(y.hasIntensityImage);
+		const cv::Mat ix = x.intensityImage.asCvMatRef(), iy = y.intensityImage.asCvMatRef();
+		REQUIRE(ix.size() == iy.size());
+		CHECK(cv::norm(ix, iy, cv::NORM_INF) == 0);
+	}
 }
 
 TEST_CASE("isRosBag: bag files and ROS 2 bag folders, not dataset folders", "[io][bag]")

@@ -757,6 +757,11 @@ def from_dataset(a):
                     put("/camera/color/camera_info", INFO, t, info(t, "camera_color_optical_frame", cam["color"]))
                 put("/camera/depth/image_rect_raw", IMAGE, t,
                     image(t, "camera_depth_optical_frame", read_png(ds / depth).astype("<u2"), "16UC1"))
+                rgb = g("rgb_image")
+                if rgb and (ds / rgb).exists():  # the colour PNG as it is: a CompressedImage
+                    put("/camera/color/image_raw/compressed", COMPRESSED, t, M[COMPRESSED](
+                        header=header(t, "camera_color_optical_frame"), format="bgr8; png compressed bgr8",
+                        data=np.frombuffer((ds / rgb).read_bytes(), dtype=np.uint8)))
                 mask = g("mask_image")
                 if mask and (ds / mask).exists():
                     ids = read_png(ds / mask).astype(np.uint32)
