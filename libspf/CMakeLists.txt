@@ -49,10 +49,10 @@ spf_module(obs         DEPENDS core geo)          # MRPT observation classes
 spf_module(likelihood  DEPENDS core geo geometry obs)
 spf_module(map         DEPENDS core geo geometry likelihood)
 spf_module(io          DEPENDS core geo gps obs)  # dataset folders, rawlogs, TUM files
-spf_module(frontend    DEPENDS core io obs)
+spf_module(frontend    DEPENDS core geometry io obs)
 spf_module(eval        DEPENDS core geometry io)
 spf_module(localization DEPENDS core eval frontend geometry io likelihood map obs)
-spf_module(sim         DEPENDS core geo geometry gps io map obs)
+spf_module(sim         DEPENDS core eval frontend geo geometry gps io map obs)
 spf_module(baseline    DEPENDS core eval geo io obs)
 
 # Every directory of libspf/ must be a declared module (or its sources would be left out).

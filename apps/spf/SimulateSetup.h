@@ -27,6 +27,11 @@ inline sim::Site simulationSite(
 	}
 	const std::string file = !layout.empty() ? layout : sc.layoutFile;
 	if (file.empty()) throw Error(sc.path + ": names no layout; give --layout PARAMS.yaml or --survey SURVEY");
+	if (layout.empty() && !sim::isLayoutFile(file))	 // the scenario's layout is a survey
+	{
+		from = "survey " + file;
+		return sim::siteFromSurvey(file, "");
+	}
 	from = "layout " + file;
 	return sim::siteFromLayout(sim::loadLayoutParams(file));
 }

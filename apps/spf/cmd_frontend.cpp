@@ -15,7 +15,7 @@
 
 #include "CommandRegistry.h"
 #include "libspf/core/Error.h"
-#include "libspf/frontend/DetectionEvaluation.h"
+#include "libspf/frontend/LidarDetectionEvaluation.h"
 #include "libspf/frontend/LidarLandmarkDetector.h"
 #include "libspf/geo/GeoOrigin.h"
 #include "libspf/io/DatasetReader.h"
@@ -40,90 +40,6 @@ struct EvalArgs
 	long plotFrame = -1;
 	std::string plotPath;
 };
-
-// Per-frame correction of the reference pose: the scan's returns (not the detections, so the
-// score stays independent of the detector) are aligned to the surveyed trunk/post surfaces by
-// a few robust point-to-circle ICP iterations with a shrinking gate. Returns false when too
-// few returns support it or the correction is implausibly large. On success `ref` is moved
-// into the corrected sensor frame.
-bool alignReferences(const PlanarScan& scan, double maxRange, std::vector<ReferenceLandmark>& ref,
-	mrpt::poses::CPose2D& correction)
-{
-	constexpr double kSurfaceRadius = 0.04;
-	double tx = 0, ty = 0, th = 0;	// correction: p_ref_frame = R(th) p + t
-	std::vector<std::pair<double, double>> pts;
-	for (std::size_t i = 0; i < scan.size(); ++i)
-		if (scan.valid[i] && scan.ranges[i] <= maxRange)
-			pts.emplace_back(scan.ranges[i] * std::cos(scan.angles[i]), scan.ranges[i] * std::sin(scan.angles[i]));
-	int support = 0;
-	// The track heading can be off by tens of degrees near turns: coarse search of the
-	// rotation first (score: returns within 0.1 m of a landmark surface).
-	{
-		int bestScore = -1;
-		for (int deg = -45; deg <= 45; ++deg)
-		{
-			const double a = deg * M_PI / 180, c = std::cos(a), s = std::sin(a);
-			int score = 0;
-			for (const auto& [px, py] : pts)
-			{
-				const double x = c * px - s * py, y = s * px + c * py;
-				for (const auto& r : ref)
-					if (std::abs(std::hypot(x - r.x, y - r.y) - kSurfaceRadius) < 0.1)
-					{
-						++score;
-						break;
-					}
-			}
-			if (score > bestScore || (score == bestScore && std::abs(a) < std::abs(th))) bestScore = score, th = a;
-		}
-	}
-	for (double gate : {0.40, 0.30, 0.20, 0.15, 0.12, 0.10})
-	{
-		const double c = std::cos(th), s = std::sin(th);
-		// Procrustes on the associated pairs (point -> nearest landmark surface point).
-		double mpx = 0, mpy = 0, mqx = 0, mqy = 0;
-		std::vector<std::array<double, 4>> pairs;
-		for (const auto& [px, py] : pts)
-		{
-			const double x = c * px - s * py + tx, y = s * px + c * py + ty;
-			double best = gate;
-			const ReferenceLandmark* bl = nullptr;
-			for (const auto& r : ref)
-			{
-				const double d = std::abs(std::hypot(x - r.x, y - r.y) - kSurfaceRadius);
-				if (d < best) best = d, bl = &r;
-			}
-			if (!bl) continue;
-			const double dx = x - bl->x, dy = y - bl->y, dn = std::max(1e-9, std::hypot(dx, dy));
-			pairs.push_back({px, py, bl->x + kSurfaceRadius * dx / dn, bl->y + kSurfaceRadius * dy / dn});
-		}
-		support = int(pairs.size());
-		if (support < 12) return false;
-		for (const auto& q : pairs) mpx += q[0], mpy += q[1], mqx += q[2], mqy += q[3];
-		mpx /= support, mpy /= support, mqx /= support, mqy /= support;
-		double sxx = 0, sxy = 0;
-		for (const auto& q : pairs)
-		{
-			const double ax = q[0] - mpx, ay = q[1] - mpy, bx = q[2] - mqx, by = q[3] - mqy;
-			sxx += ax * bx + ay * by;
-			sxy += ax * by - ay * bx;
-		}
-		th = std::atan2(sxy, sxx);
-		tx = mqx - (std::cos(th) * mpx - std::sin(th) * mpy);
-		ty = mqy - (std::sin(th) * mpx + std::cos(th) * mpy);
-	}
-	if (std::hypot(tx, ty) > 0.5 || std::abs(th) > 50 * M_PI / 180) return false;
-	// References into the corrected sensor frame: p = R(th)^T (q - t).
-	const double c = std::cos(th), s = std::sin(th);
-	for (auto& r : ref)
-	{
-		const double dx = r.x - tx, dy = r.y - ty;
-		r.x = c * dx + s * dy;
-		r.y = -s * dx + c * dy;
-	}
-	correction = mrpt::poses::CPose2D(tx, ty, th);
-	return true;
-}
 
 // Top view of one frame in the sensor frame (x up, y left): returns grey, reference trunks
 // green, poles blue (hollow = occluded), detections red.
@@ -258,25 +174,12 @@ void runEvalLidar(const EvalArgs& a)
 			continue;
 		}
 		refVis = ref;
-		for (std::size_t k = 0; k < ref.size(); ++k)
-			for (std::size_t m = 0; m < ref.size(); ++m)
-				if (m != k && polar[m].first < polar[k].first &&
-					std::abs(std::remainder(polar[m].second - polar[k].second, 2 * M_PI)) <
-						2 * a.occluderRadius / polar[m].first)
-					refVis[k].counted = false;
+		hideOccluded(refVis, polar, a.occluderRadius);
 		if (frames[i].index == a.plotFrame) plotFrame(a.plotPath, scan, det, refVis, maxR + 0.5);
 		// "Observable": at least 2 returns within 0.12 m of the landmark's centre — what any
 		// detector working on this scan could find.
 		auto refObs = refVis;
-		for (auto& r : refObs)
-		{
-			int nearPts = 0;
-			for (std::size_t b = 0; b < scan.size() && nearPts < 2; ++b)
-				if (scan.valid[b] && scan.ranges[b] <= maxR)
-					nearPts += std::hypot(scan.ranges[b] * std::cos(scan.angles[b]) - r.x,
-								   scan.ranges[b] * std::sin(scan.angles[b]) - r.y) < 0.12;
-			r.counted = r.counted && nearPts >= 2;
-		}
+		keepObservable(scan, maxR, refObs);
 		std::vector<DetectionMatch> obsMatches;
 		observable += scoreDetections(det, refObs, a.gate, &obsMatches);
 		// World-frame offset of each matched detection from its surveyed landmark, split by the

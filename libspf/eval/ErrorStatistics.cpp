@@ -32,4 +32,13 @@ ErrorStatistics computeStatistics(const std::vector<double>& errors)
 	s.median = sorted.size() % 2 ? sorted[mid] : 0.5 * (sorted[mid - 1] + sorted[mid]);
 	return s;
 }
+
+double autocorrelation(const std::vector<double>& x, std::size_t lag)
+{
+	if (lag >= x.size()) return 0.0;
+	double num = 0, den = 0;
+	for (std::size_t i = 0; i < x.size(); ++i) den += x[i] * x[i];
+	for (std::size_t i = 0; i + lag < x.size(); ++i) num += x[i] * x[i + lag];
+	return den > 0 ? (num / double(x.size() - lag)) / (den / double(x.size())) : 0.0;
+}
 }  // namespace spf::eval

@@ -21,6 +21,11 @@ std::vector<Circle> circlesAtHeight(const World& w, double z)
 }
 }  // namespace
 
+mrpt::poses::CPose3D LidarParams::statedMount() const
+{
+	return mountKnown ? mrpt::poses::CPose3D(x, y, z, yawDeg * M_PI / 180.0, 0, 0) : mrpt::poses::CPose3D();
+}
+
 LidarSim::LidarSim(const World& world, const LidarParams& p) : m_p(p), m_caster(circlesAtHeight(world, p.z))
 {
 	if (p.beams < 2) throw Error("lidar: at least 2 beams");
@@ -80,8 +85,7 @@ LidarScanCsv LidarSim::toCsvScan(const LidarScan& scan) const
 
 mrpt::obs::CObservation2DRangeScan::Ptr LidarSim::toObservation(const LidarScan& scan, mrpt::Clock::time_point t) const
 {
-	const mrpt::poses::CPose3D mount(m_p.x, m_p.y, m_p.z, m_p.yawDeg * M_PI / 180.0, 0, 0);
-	return makeScanObservation(toCsvScan(scan), mount, t, static_cast<float>(m_p.rangeSigma));
+	return makeScanObservation(toCsvScan(scan), m_p.statedMount(), t, static_cast<float>(m_p.rangeSigma));
 }
 
 }  // namespace spf::sim

@@ -23,6 +23,12 @@ struct LidarParams
 	double rangeSigma = 0.01;  //!< Gaussian range noise [m]
 	double dropout = 0.005;	 //!< probability that a beam with a target returns nothing
 	double x = 0, y = 0, z = 0.3, yawDeg = 0;  //!< mounting on the robot base [m, deg]
+	/** false: the recording states the scanner at the base origin (identity sensor pose), as
+	 * recordings without published extrinsics are imported: the mount offset is then an error
+	 * the localiser does not know about. */
+	bool mountKnown = true;
+	/** The sensor pose the recording states. */
+	mrpt::poses::CPose3D statedMount() const;
 };
 
 /** One simulated scan: ranges per beam (metres; no return = maxRange, valid = false). */

@@ -11,6 +11,8 @@ mrpt::poses::CPose2D OdometrySim::step(const TruthSample& s, std::mt19937_64& rn
 	std::normal_distribution<double> n01(0.0, 1.0);
 	// Always draw the same numbers per step so streams do not shift between configurations.
 	const double nLong = n01(rng), nLat = n01(rng), nHead = n01(rng);
+	// (A fourth number only when turn noise is on: scenarios without it keep their streams.)
+	const double nTurn = m_p.turnNoiseDegPerSqrtRad > 0 ? n01(rng) : 0.0;
 	if (!m_started)
 	{
 		m_started = true;
@@ -27,7 +29,8 @@ mrpt::poses::CPose2D OdometrySim::step(const TruthSample& s, std::mt19937_64& rn
 		const double dx = inc.x() * scale;
 		const double dy = inc.y() * scale + dist * m_p.lateralSlipSigma * nLat;
 		const double dphi = inc.phi() * (1.0 + m_p.headingScaleError) + dist * m_p.headingDriftDegPerM * deg +
-			std::sqrt(dist) * m_p.headingNoiseDegPerSqrtM * deg * nHead;
+			std::sqrt(dist) * m_p.headingNoiseDegPerSqrtM * deg * nHead +
+			std::sqrt(std::abs(inc.phi())) * m_p.turnNoiseDegPerSqrtRad * deg * nTurn;
 		m_odom = m_odom + mrpt::poses::CPose2D(dx, dy, mrpt::math::wrapToPi(dphi));
 	}
 	m_prev = s;

@@ -1,6 +1,7 @@
 #pragma once
 // Simulated wheel odometry: the true increments between frames, corrupted by a scale error,
-// random longitudinal/lateral slip and a heading drift, integrated into an odometry-frame pose
+// random longitudinal/lateral slip, a heading drift and a turn-dependent rotation error (scale
+// and noise: skid-steer robots over-rotate in turns), integrated into an odometry-frame pose
 // that starts at the identity (like a robot's own odom frame, unrelated to the map).
 
 #include <mrpt/poses/CPose2D.h>
@@ -18,7 +19,10 @@ struct OdometryParams
 	double lateralSlipSigma = 0.005;  //!< lateral slip per metre travelled [m/m]
 	double headingDriftDegPerM = 0.1;  //!< systematic heading drift per metre travelled
 	double headingNoiseDegPerSqrtM = 0.2;  //!< random-walk heading noise [deg/sqrt(m)]
-	double headingScaleError = 0.0;	 //!< measured turn = (1 + e) * true turn
+	double headingScaleError = 0.0;	 //!< measured turn = (1 + e) * true turn (skid-steer over-rotation: e > 0)
+	/** Random error of the measured turn, growing with the angle turned: a turn of a radians
+	 * gets a zero-mean error of std turnNoise * sqrt(a) (slip that varies from turn to turn) [deg/sqrt(rad)]. */
+	double turnNoiseDegPerSqrtRad = 0.0;
 };
 
 class OdometrySim

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlBase.h"
 #include "libspf/sim/YamlSection.h"
 
 namespace spf::sim
@@ -35,8 +36,18 @@ void readWorld(YamlSection y, WorldParams& w)
 	if (w.missingVines < 0 || w.missingVines > 1) throw Error(y.where() + ": missing_vines must be in [0, 1]");
 }
 
-void readTrajectory(YamlSection y, TrajectoryParams& t)
+// A file named in the scenario, relative to the scenario file.
+std::string besideScenario(const std::string& scenarioPath, const std::string& file)
 {
+	std::filesystem::path fp(file);
+	if (fp.is_relative()) fp = std::filesystem::path(scenarioPath).parent_path() / fp;
+	return fp.lexically_normal().string();
+}
+
+void readTrajectory(YamlSection y, TrajectoryParams& t, const std::string& scenarioPath)
+{
+	const std::string route = y.getString("route", "");
+	if (!route.empty()) t.route = besideScenario(scenarioPath, route);
 	t.corridors = y.getString("corridors", t.corridors);
 	const std::string dir = y.getString("direction", t.reverse ? "reverse" : "forward");
 	if (dir != "forward" && dir != "reverse")
@@ -97,6 +108,7 @@ void readLidar(YamlSection y, LidarParams& l)
 	l.y = y.getDouble("y", l.y);
 	l.z = y.getDouble("z", l.z);
 	l.yawDeg = y.getDouble("yaw_deg", l.yawDeg);
+	l.mountKnown = y.getBool("mount_known", l.mountKnown);
 	y.finish();
 }
 
@@ -184,8 +196,9 @@ void readOdometry(YamlSection y, OdometryParams& o)
 	o.headingDriftDegPerM = y.getDouble("heading_drift_deg_per_m", o.headingDriftDegPerM);
 	o.headingNoiseDegPerSqrtM = y.getDouble("heading_noise_deg_per_sqrt_m", o.headingNoiseDegPerSqrtM);
 	o.headingScaleError = y.getDouble("heading_scale_error", o.headingScaleError);
+	o.turnNoiseDegPerSqrtRad = y.getDouble("turn_noise_deg_per_sqrt_rad", o.turnNoiseDegPerSqrtRad);
 	y.finish();
-	if (o.slipSigma < 0 || o.lateralSlipSigma < 0 || o.headingNoiseDegPerSqrtM < 0)
+	if (o.slipSigma < 0 || o.lateralSlipSigma < 0 || o.headingNoiseDegPerSqrtM < 0 || o.turnNoiseDegPerSqrtRad < 0)
 		throw Error(y.where() + ": noise sigmas must be non-negative");
 }
 
@@ -204,22 +217,22 @@ Scenario loadScenario(const std::string& path)
 {
 	Scenario sc;
 	sc.path = path;
-	YamlSection y(loadYamlFile(path), path);
+	// `base: OTHER.yaml` derives from another scenario (its keys laid over OTHER's).
+	YAML::Node root = loadYamlFile(path);
+	if (root.IsMap() && root["base"]) root = loadYamlWithBase(path);
+	YamlSection y(root, path);
 	sc.name = y.getString("name", std::filesystem::path(path).stem().string());
 	const std::string layout = y.getString("layout", "");
-	if (!layout.empty())
-	{
-		std::filesystem::path lp(layout);
-		if (lp.is_relative()) lp = std::filesystem::path(path).parent_path() / lp;
-		sc.layoutFile = lp.lexically_normal().string();
-	}
+	if (!layout.empty()) sc.layoutFile = besideScenario(path, layout);
 	sc.frameRate = y.getDouble("frame_rate", sc.frameRate);
 	if (!(sc.frameRate > 0)) throw Error(path + ": 'frame_rate' must be positive");
 	sc.timeOrigin = y.getDouble("time_origin", sc.timeOrigin);
 	if (!(sc.timeOrigin > 0)) throw Error(path + ": 'time_origin' must be positive (0 is MRPT's invalid timestamp)");
 	readWorld(y.section("world"), sc.world);
-	readTrajectory(y.section("trajectory"), sc.trajectory);
+	readTrajectory(y.section("trajectory"), sc.trajectory, path);
 	for (auto& e : y.list("events")) sc.events.push_back(readEvent(e));
+	if (!sc.trajectory.route.empty() && !sc.events.empty())
+		throw Error(path + ": 'events' cannot be combined with trajectory.route (the route is driven as recorded)");
 	readLidar(y.section("lidar"), sc.lidar);
 	readCamera(y.section("camera"), sc.camera);
 	readGps(y.section("gps"), sc.gps);

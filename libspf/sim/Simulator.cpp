@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 
 #include "libspf/core/Error.h"
@@ -146,13 +147,21 @@ SimulationSummary runSimulation(
 	fs::create_directories(outDir, ec);
 	if (ec) throw Error(outDir + ": cannot create the output folder: " + ec.message());
 
-	const SerpentinePath path(site, sc.trajectory);
+	const bool onRoute = !sc.trajectory.route.empty();
+	std::optional<SerpentinePath> path;
+	if (!onRoute) path.emplace(site, sc.trajectory);
+	const std::vector<TruthSample> truth = onRoute
+		? routeMotion(readTum(sc.trajectory.route), sc.trajectory, sc.frameRate)
+		: simulateMotion(*path, sc.trajectory, sc.events, sc.frameRate);
 	std::mt19937_64 worldRng(streamSeed(seed, kWorld));
 	const double clearance = sc.world.pathClearance;
 	const World world = buildWorld(site, sc.world, worldRng, [&](double x, double y, double r) {
-		return path.near(x, y, clearance + r);
+		if (path) return path->near(x, y, clearance + r);
+		const double c2 = (clearance + r) * (clearance + r);
+		for (const auto& s : truth)
+			if ((s.x - x) * (s.x - x) + (s.y - y) * (s.y - y) < c2) return true;
+		return false;
 	});
-	const std::vector<TruthSample> truth = simulateMotion(path, sc.trajectory, sc.events, sc.frameRate);
 
 	const LidarSim lidar(world, sc.lidar);
 	const CameraSim camera(world, sc.camera);
@@ -188,7 +197,7 @@ SimulationSummary runSimulation(
 	if (sc.output.dataset)
 		dataset = std::make_unique<DatasetWriter>(
 			(fs::path(outDir) / "dataset").string(), camera.cameraConfig(),
-			mrpt::poses::CPose3D(sc.lidar.x, sc.lidar.y, sc.lidar.z, sc.lidar.yawDeg * M_PI / 180, 0, 0),
+			sc.lidar.statedMount(),
 			sum.groundTruthOrigin);
 
 	std::vector<TumPose> gt, noisyGps;
@@ -268,8 +277,8 @@ SimulationSummary runSimulation(
 	for (bool b : world.landmarkPresent) sum.landmarksPresent += b ? 1 : 0;
 	sum.surveyed = static_cast<int>(surveyed.size());
 	sum.clutter = static_cast<int>(world.cylinders.size()) - sum.landmarksPresent;
-	sum.corridors = path.corridorCount();
-	sum.pathLength = path.length();
+	sum.corridors = path ? path->corridorCount() : 0;
+	sum.pathLength = onRoute ? (truth.empty() ? 0 : truth.back().pathPos - truth.front().pathPos) : path->length();
 	sum.duration = truth.empty() ? 0 : truth.back().t;
 	writeSummaryJson((fs::path(outDir) / "summary.json").string(), sc, seed, sum);
 	sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 
 #include "libspf/core/Error.h"
@@ -10,6 +11,12 @@
 
 namespace spf::sim
 {
+bool isLayoutFile(const std::string& path)
+{
+	const std::string ext = std::filesystem::path(path).extension().string();
+	return ext == ".yaml" || ext == ".yml";
+}
+
 LayoutParams loadLayoutParams(const std::string& yamlPath)
 {
 	LayoutParams p;

@@ -30,6 +30,10 @@ struct LayoutParams
  * row_bearing_deg, curvature, origin: {lat, lon, height}). Unknown keys are errors. */
 LayoutParams loadLayoutParams(const std::string& yamlPath);
 
+/** True for a layout YAML (.yaml / .yml); a scenario's `layout:` may instead name a survey
+ * (GeoJSON, GeoPackage, ...), whose landmarks are then the world. */
+bool isLayoutFile(const std::string& path);
+
 /** Row-aligned coordinates (s along the rows, l across them) mapped to the local ENU frame:
  *   p(s, l) = o + s u + (l + curvature s^2 / 2) n
  * so rows and corridors are the curves l = const (parallel bows for a small curvature). */

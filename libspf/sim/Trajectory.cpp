@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "libspf/core/Error.h"
 
@@ -180,4 +181,100 @@ std::vector<TruthSample> simulateMotion(
 	}
 	return out;
 }
+
+std::vector<TruthSample> routeMotion(const std::vector<TumPose>& route, const TrajectoryParams& p, double rate)
+{
+	if (!(rate > 0)) throw Error("trajectory: the frame rate must be positive");
+	if (route.size() < 2) throw Error("trajectory: route " + p.route + ": needs at least 2 poses");
+	for (std::size_t i = 1; i < route.size(); ++i)
+		if (!(route[i].t > route[i - 1].t))
+			throw Error("trajectory: route " + p.route + ": timestamps must increase (pose " + std::to_string(i + 1) + ")");
+	const double t0 = route.front().t, duration = route.back().t - t0;
+	// Route time of simulated time t (backwards for a reverse drive).
+	const auto routeTime = [&](double t) { return p.reverse ? route.back().t - t : t0 + t; };
+	std::vector<double> ts, xs, ys;
+	std::size_t k = 0;
+	for (long i = 0;; ++i)
+	{
+		const double t = i / rate;
+		if (t > duration + 1e-9) break;
+		const double rt = routeTime(t);
+		while (k + 2 < route.size() && route[k + 1].t < rt) ++k;
+		while (k > 0 && route[k].t > rt) --k;
+		const TumPose &a = route[k], &b = route[k + 1];
+		const double w = std::clamp((rt - a.t) / (b.t - a.t), 0.0, 1.0);
+		ts.push_back(t);
+		xs.push_back(a.x + w * (b.x - a.x));
+		ys.push_back(a.y + w * (b.y - a.y));
+	}
+	// The recorded track carries its receiver's jitter (a centimetre-grade RTK fix still
+	// wobbles the heading of a 1 m chord by about a degree a frame): positions are averaged
+	// over +-kSmooth metres of path, so that the robot drives the route, not the jitter.
+	constexpr double kSmooth = 0.5;
+	{
+		std::vector<double> along(ts.size(), 0.0), cx(ts.size() + 1, 0.0), cy(ts.size() + 1, 0.0);
+		for (std::size_t i = 1; i < ts.size(); ++i) along[i] = along[i - 1] + std::hypot(xs[i] - xs[i - 1], ys[i] - ys[i - 1]);
+		for (std::size_t i = 0; i < ts.size(); ++i) cx[i + 1] = cx[i] + xs[i], cy[i + 1] = cy[i] + ys[i];
+		std::vector<double> sx(ts.size()), sy(ts.size());
+		for (std::size_t i = 0; i < ts.size(); ++i)
+		{
+			// Symmetric window, narrowed at the route's ends so that they stay where they are.
+			const double w = std::min({kSmooth, along[i], along.back() - along[i]});
+			const std::size_t lo = std::size_t(std::lower_bound(along.begin(), along.end(), along[i] - w) - along.begin());
+			const std::size_t hi = std::size_t(std::upper_bound(along.begin(), along.end(), along[i] + w) - along.begin());
+			sx[i] = (cx[hi] - cx[lo]) / double(hi - lo);
+			sy[i] = (cy[hi] - cy[lo]) / double(hi - lo);
+		}
+		xs.swap(sx);
+		ys.swap(sy);
+	}
+	// Heading: direction of the chord between the points of the smoothed track 1 m of path
+	// before and after (interpolated by arc length, so it turns continuously and holds while the
+	// robot stands still).
+	std::vector<double> arc(ts.size(), 0.0);
+	for (std::size_t i = 1; i < ts.size(); ++i) arc[i] = arc[i - 1] + std::hypot(xs[i] - xs[i - 1], ys[i] - ys[i - 1]);
+	const auto at = [&](double d, double& x, double& y) {
+		d = std::clamp(d, 0.0, arc.back());
+		const std::size_t k = std::min<std::size_t>(
+			ts.size() - 2, std::size_t(std::upper_bound(arc.begin(), arc.end(), d) - arc.begin()) - (d > 0 ? 1 : 0));
+		const double len = arc[k + 1] - arc[k], w = len > 0 ? std::clamp((d - arc[k]) / len, 0.0, 1.0) : 0.0;
+		x = xs[k] + w * (xs[k + 1] - xs[k]);
+		y = ys[k] + w * (ys[k + 1] - ys[k]);
+	};
+	std::vector<double> yaw(ts.size(), 0.0);
+	std::optional<double> held = arc.back() > 0.1 ? std::optional<double>(0.0) : std::nullopt;
+	for (std::size_t i = 0; held && i < ts.size(); ++i)
+	{
+		double x0, y0, x1, y1;
+		at(arc[i] - 1.0, x0, y0);
+		at(arc[i] + 1.0, x1, y1);
+		yaw[i] = std::atan2(y1 - y0, x1 - x0);
+	}
+	if (!held) throw Error("trajectory: route " + p.route + ": the route never moves");
+	std::vector<TruthSample> out;
+	double along = 0;
+	const double maxT = p.maxDuration > 0 ? p.maxDuration : 1e300;
+	double tStart = -1;
+	for (std::size_t i = 0; i < ts.size(); ++i)
+	{
+		if (i > 0) along += std::hypot(xs[i] - xs[i - 1], ys[i] - ys[i - 1]);
+		if (along < p.startAt) continue;
+		if (tStart < 0) tStart = ts[i];
+		if (ts[i] - tStart > maxT + 1e-9) break;
+		TruthSample s;
+		s.t = ts[i] - tStart;
+		s.x = xs[i];
+		s.y = ys[i];
+		s.yaw = yaw[i];
+		s.pathPos = along;
+		const std::size_t j = i + 1 < ts.size() ? i + 1 : i, h = i > 0 ? i - 1 : i;
+		const double turnRate =
+			j > h ? std::abs(std::remainder(yaw[j] - yaw[h], 2 * M_PI)) / (ts[j] - ts[h]) : 0.0;
+		s.inTurn = turnRate > 10 * M_PI / 180;
+		out.push_back(s);
+	}
+	if (out.empty()) throw Error("trajectory: 'start_at' beyond the end of the route " + p.route);
+	return out;
+}
+
 }  // namespace spf::sim

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "libspf/io/TumTrajectory.h"
 #include "libspf/sim/Site.h"
 
 namespace spf::sim
@@ -18,6 +19,9 @@ struct TrajectoryParams
 	double headlandExtension = 1.5;	 //!< drive this far past the row ends before turning [m]
 	double startAt = 0;	 //!< start this far along the path [m]
 	double maxDuration = 0;	 //!< stop after this long [s] (0: at the end of the path)
+	/** A recorded route to follow instead of the serpentine: a TUM file (absolute path) in the
+	 * site's frame, e.g. a real traverse's RTK ground truth. "" = the serpentine. */
+	std::string route;
 };
 
 struct MotionEvent
@@ -78,6 +82,16 @@ struct TruthSample
 	bool teleported = false;  //!< a kidnap happened since the previous sample
 	bool inTurn = false;
 };
+
+/** Motion along a recorded route: the route's positions at the frame times (linear
+ * interpolation of its timestamps, so its speed profile and stops are kept), heading = the
+ * direction of motion of that track (held while standing still),
+ * positions averaged over +-0.5 m of path first, heading from a 2 m chord (the recorded fixes' jitter is no motion).
+ * `reverse` drives it backwards in time (heading turned with the direction of motion);
+ * `startAt` [m along the route] and `maxDuration` cut an excerpt. A sample is `inTurn` when
+ * the heading changes faster than 10 deg/s. Throws spf::Error for fewer than 2 poses or times
+ * that do not increase. */
+std::vector<TruthSample> routeMotion(const std::vector<TumPose>& route, const TrajectoryParams& params, double rate);
 
 /** Samples the motion at `rate` Hz from t = 0 until the path's end (or maxDuration). */
 std::vector<TruthSample> simulateMotion(

@@ -216,3 +216,26 @@ TEST_CASE("LidarSim: with a yawed, offset mount MRPT's own projection of the sca
 	}
 	for (int n : hitsPerTrunk) CHECK(n >= 1);
 }
+
+TEST_CASE("LidarSim: an undeclared mount casts from the mount but the recording states the base origin", "[sim]")
+{
+	const World w = worldOf(test::siteWithLandmarks({{3.0, 0.0}}), 0.08);	// 3 m ahead
+	LidarParams lp;
+	lp.rangeSigma = 0;
+	lp.dropout = 0;
+	lp.x = 0.1;
+	lp.mountKnown = false;
+	const LidarSim lidar(w, lp);
+	TruthSample pose;
+	std::mt19937_64 rng(1);
+	const LidarScan scan = lidar.scan(pose, rng);
+	const int ahead = int(lidar.beamAngles().size() / 2);  // the beam along +x
+	REQUIRE(scan.valid[ahead]);
+	CHECK(scan.ranges[ahead] == Approx(3.0 - 0.1 - 0.04).margin(1e-4));	 // from the true mount
+	const auto obs = lidar.toObservation(scan, mrpt::Clock::fromDouble(1e9));
+	CHECK(obs->sensorPose.x() == 0);  // what the recording claims
+	CHECK(obs->sensorPose.y() == 0);
+	CHECK(obs->sensorPose.z() == 0);
+	lp.mountKnown = true;
+	CHECK(LidarSim(w, lp).toObservation(scan, mrpt::Clock::fromDouble(1e9))->sensorPose.x() == Approx(0.1));
+}

@@ -231,3 +231,93 @@ TEST_CASE("OdometrySim: scale error, slip and heading drift as configured", "[si
 		CHECK(after.y() == 0);
 	}
 }
+
+TEST_CASE("OdometrySim: turn noise grows as sqrt(angle turned), on top of the over-rotation", "[sim]")
+{
+	// A U-turn on the spot: 180 degrees in 90 steps, no translation.
+	std::vector<TruthSample> turn(91);
+	for (int i = 0; i < 91; ++i) turn[i].yaw = mrpt::math::wrapToPi(i * M_PI / 90), turn[i].t = i * 0.1;
+	OdometryParams p{};
+	p.scaleError = p.slipSigma = p.lateralSlipSigma = p.headingDriftDegPerM = p.headingNoiseDegPerSqrtM = 0;
+	p.headingScaleError = 0.18;
+	p.turnNoiseDegPerSqrtRad = 3.0;
+	double sum = 0, sum2 = 0;
+	const int trials = 400;
+	for (int k = 0; k < trials; ++k)
+	{
+		OdometrySim odo(p);
+		std::mt19937_64 rng(500 + k);
+		double total = 0;
+		mrpt::poses::CPose2D prev = odo.step(turn[0], rng);
+		for (std::size_t i = 1; i < turn.size(); ++i)
+		{
+			const mrpt::poses::CPose2D cur = odo.step(turn[i], rng);
+			total += mrpt::math::wrapToPi(cur.phi() - prev.phi());
+			prev = cur;
+		}
+		const double err = total - 1.18 * M_PI;	 // over-rotated by 18 %
+		sum += err;
+		sum2 += err * err;
+	}
+	const double mean = sum / trials, sd = std::sqrt(sum2 / trials - mean * mean);
+	CHECK(std::abs(mean) < 0.01);  // the noise is zero-mean: the ratio stays 1.18
+	CHECK(sd == Approx(3.0 * std::sqrt(M_PI) * M_PI / 180).epsilon(0.1));
+}
+
+TEST_CASE("Trajectory: a recorded route is driven as recorded, forwards and backwards, and cut into excerpts", "[sim]")
+{
+	// An L-shaped route at 0.5 m/s with 1 cm jitter, recorded at 2 Hz; a pause at the corner.
+	std::vector<spf::TumPose> route;
+	std::mt19937_64 rng(3);
+	std::normal_distribution<double> jitter(0.0, 0.01);
+	double t = 100;
+	for (int i = 0; i <= 40; ++i, t += 0.5) route.push_back(spf::TumPose::planar(t, 0.25 * i + jitter(rng), jitter(rng), 0));
+	for (int i = 0; i < 6; ++i, t += 0.5) route.push_back(spf::TumPose::planar(t, 10 + jitter(rng), jitter(rng), 0));
+	for (int i = 1; i <= 40; ++i, t += 0.5) route.push_back(spf::TumPose::planar(t, 10 + jitter(rng), 0.25 * i + jitter(rng), 0));
+	TrajectoryParams tp;
+	tp.route = "test route";
+	const auto fwd = routeMotion(route, tp, 4.0);  // twice the recording's rate
+	CHECK(fwd.front().t == 0);
+	CHECK(fwd.back().t == Approx(route.back().t - route.front().t).margin(0.25));
+	// Positions follow the route within the smoothing (+-0.5 m of path: no more than the
+	// jitter on the straights, the corner is cut by a few centimetres).
+	for (const auto& s : fwd)
+	{
+		const double toRoute = std::min(std::abs(s.y), std::abs(s.x - 10));
+		CHECK(toRoute < 0.12);
+	}
+	const auto headingAt = [](const std::vector<TruthSample>& v, double x, double y) {
+		const TruthSample* best = &v.front();
+		for (const auto& s : v)
+			if (std::hypot(s.x - x, s.y - y) < std::hypot(best->x - x, best->y - y)) best = &s;
+		return best->yaw;
+	};
+	CHECK(headingAt(fwd, 5, 0) == Approx(0).margin(0.03));  // along +x, jitter smoothed out
+	CHECK(headingAt(fwd, 10, 5) == Approx(M_PI / 2).margin(0.03));
+	// The pause: positions held, heading held.
+	int still = 0;
+	for (std::size_t i = 1; i < fwd.size(); ++i) still += std::hypot(fwd[i].x - fwd[i - 1].x, fwd[i].y - fwd[i - 1].y) < 0.01;
+	CHECK(still >= 8);
+
+	tp.reverse = true;
+	const auto rev = routeMotion(route, tp, 4.0);
+	REQUIRE(rev.size() == fwd.size());
+	CHECK(rev.front().x == Approx(fwd.back().x).margin(1e-9));
+	CHECK(rev.back().y == Approx(fwd.front().y).margin(1e-9));
+	CHECK(std::abs(mrpt::math::wrapToPi(headingAt(rev, 10, 5) + M_PI / 2)) < 0.03);	 // driving -y now
+
+	tp.reverse = false;
+	tp.startAt = 5;
+	tp.maxDuration = 10;
+	const auto cut = routeMotion(route, tp, 4.0);
+	CHECK(cut.front().t == 0);
+	CHECK(cut.front().pathPos >= 5);
+	CHECK(cut.front().x == Approx(5).margin(0.15));
+	CHECK(cut.back().t == Approx(10).margin(0.01));
+
+	tp.startAt = 1000;
+	CHECK_THROWS_WITH(routeMotion(route, tp, 4.0), Catch::Contains("start_at"));
+	tp.startAt = 0;
+	std::vector<spf::TumPose> bad{route[1], route[0]};
+	CHECK_THROWS_WITH(routeMotion(bad, tp, 4.0), Catch::Contains("timestamps must increase"));
+}

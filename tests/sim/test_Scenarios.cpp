@@ -4,6 +4,7 @@
 
 #include "libspf/sim/Scenario.h"
 #include "libspf/sim/Site.h"
+#include "libspf/sim/SurveySite.h"
 
 using namespace spf::sim;
 namespace fs = std::filesystem;
@@ -31,7 +32,11 @@ TEST_CASE("cfg/sim: every scenario and layout loads and names an existing layout
 		const Scenario sc = loadScenario(e.path().string());
 		REQUIRE_FALSE(sc.layoutFile.empty());
 		CHECK(fs::exists(sc.layoutFile));
-		CHECK_NOTHROW(loadLayoutParams(sc.layoutFile));
+		if (isLayoutFile(sc.layoutFile))
+			CHECK_NOTHROW(loadLayoutParams(sc.layoutFile));
+		else  // a survey as the world
+			CHECK(siteFromSurvey(sc.layoutFile, "").landmarks.size() > 0);
+		if (!sc.trajectory.route.empty()) CHECK(fs::exists(sc.trajectory.route));
 		++scenarios;
 	}
 	CHECK(scenarios >= 9);
@@ -75,4 +80,24 @@ TEST_CASE("cfg/sim: the paper-like traverses and the stress scenarios are what t
 	bool hasKidnap = false;
 	for (const auto& e : kidnap.events) hasKidnap |= e.type == MotionEvent::Type::Kidnap;
 	CHECK(hasKidnap);
+}
+
+TEST_CASE("cfg/sim: riseholme-lidar is the real traverse's vineyard and route, LiDAR-only with the gm GPS, and its twin reverses it", "[sim]")
+{
+	const Scenario fwd = scenario("riseholme-lidar"), rev = scenario("riseholme-lidar-reverse");
+	CHECK(fs::path(fwd.layoutFile).filename() == "riseholme_poles_trunk.geojson");
+	CHECK(fs::path(fwd.trajectory.route).filename() == "ground_truth.tum");
+	CHECK(fs::path(fwd.trajectory.route).parent_path().filename() == "riseholme-run1");
+	CHECK_FALSE(fwd.camera.enabled);
+	CHECK(fwd.gps.model == "gm");
+	CHECK(fwd.odometry.headingScaleError > 0.1);  // over-rotating turns
+	CHECK_FALSE(fwd.trajectory.reverse);
+	CHECK(rev.trajectory.reverse);
+	// The twin differs in the direction only.
+	CHECK(rev.layoutFile == fwd.layoutFile);
+	CHECK(rev.trajectory.route == fwd.trajectory.route);
+	CHECK(rev.odometry.headingScaleError == fwd.odometry.headingScaleError);
+	CHECK(rev.world.foliagePerM == fwd.world.foliagePerM);
+	CHECK(rev.lidar.x == fwd.lidar.x);
+	CHECK(rev.survey.noiseSigma == fwd.survey.noiseSigma);
 }

@@ -1,0 +1,234 @@
+// `spf sim stats`: the error statistics of a real recording and of simulated ones side by side
+// (libspf/sim/RecordingStats.h), to calibrate a scenario against the real traverse.
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "BenchGroup.h"
+#include "CommandRegistry.h"
+#include "SimulateSetup.h"
+#include "libspf/core/Error.h"
+#include "libspf/sim/RecordingStats.h"
+#include "libspf/sim/Simulator.h"
+
+namespace
+{
+namespace fs = std::filesystem;
+using namespace spf;
+using namespace spf::sim;
+
+struct StatsOptions
+{
+	std::string real, realGt, survey, scenario, json, markdown;
+	std::vector<std::string> sims;
+	std::string seeds = "1";
+	int stride = 5;
+	double tolerance = 0.2;
+	bool check = false;
+};
+
+// A recording given on the command line: a dataset folder (data.csv), a simulator output
+// folder (run.rawlog + ground_truth.tum, its survey.geojson unless --survey), or a rawlog file
+// with its ground truth.
+StatsRecording loadRecording(const std::string& path, const std::string& gt, const std::string& survey, int stride)
+{
+	const fs::path p(path);
+	if (fs::is_directory(p))
+	{
+		if (fs::exists(p / "data.csv"))
+		{
+			if (survey.empty()) throw Error(path + ": a dataset folder needs --survey");
+			return loadDatasetRecording(path, survey, stride);
+		}
+		if (fs::exists(p / "run.rawlog"))
+			return loadRawlogRecording((p / "run.rawlog").string(), gt.empty() ? (p / "ground_truth.tum").string() : gt,
+				survey.empty() ? (p / "survey.geojson").string() : survey, stride);
+		throw Error(path + ": neither a dataset folder (data.csv) nor a simulator output (run.rawlog)");
+	}
+	if (gt.empty()) throw Error(path + ": a rawlog needs its ground truth (--real-gt)");
+	if (survey.empty()) throw Error(path + ": a rawlog needs --survey");
+	return loadRawlogRecording(path, gt, survey, stride);
+}
+
+std::vector<unsigned long long> parseSeeds(const std::string& s)
+{
+	std::vector<unsigned long long> out;
+	try
+	{
+		std::size_t start = 0;
+		while (start <= s.size())
+		{
+			const std::size_t comma = std::min(s.find(',', start), s.size());
+			const std::string item = s.substr(start, comma - start);
+			const std::size_t dash = item.find('-');
+			if (dash == std::string::npos)
+				out.push_back(std::stoull(item));
+			else
+				for (unsigned long long k = std::stoull(item.substr(0, dash)), e = std::stoull(item.substr(dash + 1)); k <= e; ++k)
+					out.push_back(k);
+			start = comma + 1;
+		}
+	}
+	catch (const std::exception&)
+	{
+		throw Error("--seeds: expected a list like 1-10 or 1,3,5, got '" + s + "'");
+	}
+	if (out.empty() || out.size() > 1000) throw Error("--seeds: 1 to 1000 seeds");
+	return out;
+}
+
+struct Row
+{
+	std::string key, label, unit;
+	std::optional<double> real;
+	std::vector<double> sim;
+	double mean = 0, std = 0;
+	std::optional<double> relative;	 //!< (mean - real) / |real|
+};
+
+std::string fmt(double v)
+{
+	char b[32];
+	const double a = std::abs(v);
+	std::snprintf(b, sizeof b, a >= 100 ? "%.0f" : a >= 10 ? "%.1f" : a >= 1 ? "%.2f" : "%.3f", v);
+	return b;
+}
+
+nlohmann::json statsJson(const std::string& name, const RecordingStats& s)
+{
+	nlohmann::json j;
+	j["recording"] = name;
+	for (const auto& v : s.values) j["stats"][v.key] = v.value ? nlohmann::json(*v.value) : nlohmann::json(nullptr);
+	for (const auto& t : s.turns)
+		j["turns"].push_back({{"begin", t.begin}, {"end", t.end}, {"truth_deg", t.truthDeg}, {"odometry_deg", t.odomDeg},
+			{"ratio", t.ratio()}});
+	return j;
+}
+
+void runStats(const StatsOptions& o)
+{
+	if (o.sims.empty() && o.scenario.empty()) throw Error("sim stats: give --sim OUTDIR... or --scenario S.yaml");
+	const RecordingStatsOptions opts;
+	std::fprintf(stderr, "sim stats: measuring %s\n", o.real.c_str());
+	const StatsRecording realRec = loadRecording(o.real, o.realGt, o.survey, o.stride);
+	const RecordingStats real = computeRecordingStats(realRec, opts);
+	std::vector<std::pair<std::string, RecordingStats>> sims;
+	for (const auto& d : o.sims)
+	{
+		std::fprintf(stderr, "sim stats: measuring %s\n", d.c_str());
+		sims.emplace_back(d, computeRecordingStats(loadRecording(d, "", "", o.stride), opts));
+	}
+	if (!o.scenario.empty())
+	{
+		const Scenario sc = loadScenario(o.scenario);
+		std::string from;
+		const Site site = cli::simulationSite(sc, "", "", "", from);
+		const cli::ScratchFolder scratch("spf_sim_stats_");
+		for (unsigned long long seed : parseSeeds(o.seeds))
+		{
+			std::fprintf(stderr, "sim stats: simulating '%s' seed %llu\n", sc.name.c_str(), seed);
+			const std::string dir = (scratch.path / ("s" + std::to_string(seed))).string();
+			runSimulation(site, sc, seed, dir);
+			sims.emplace_back(sc.name + " seed " + std::to_string(seed), computeRecordingStats(loadRecording(dir, "", "", o.stride), opts));
+			fs::remove_all(dir);
+		}
+	}
+
+	std::vector<Row> rows;
+	for (const auto& v : real.values)
+	{
+		Row r{v.key, v.label, v.unit, v.value, {}, 0, 0, {}};
+		for (const auto& [name, s] : sims)
+			if (const StatValue* sv = s.find(v.key); sv && sv->value) r.sim.push_back(*sv->value);
+		if (!r.sim.empty())
+		{
+			for (double x : r.sim) r.mean += x;
+			r.mean /= double(r.sim.size());
+			for (double x : r.sim) r.std += (x - r.mean) * (x - r.mean);
+			r.std = std::sqrt(r.std / double(r.sim.size()));
+			if (r.real && *r.real != 0) r.relative = (r.mean - *r.real) / std::abs(*r.real);
+		}
+		rows.push_back(r);
+	}
+	// Counts (turns, frames) describe the recordings; they are not statistics to match.
+	const auto compared = [](const Row& r) { return r.key != "turns" && r.key != "lidar_frames"; };
+	int outside = 0;
+	std::printf("%-62s %12s %20s %9s\n", "statistic", "real", "simulated (mean ± std)", "sim/real");
+	for (const auto& r : rows)
+	{
+		const std::string label = r.label + (r.unit.empty() ? "" : " [" + r.unit + "]");
+		const bool bad = compared(r) && r.relative && std::abs(*r.relative) > o.tolerance;
+		outside += bad;
+		std::printf("%-62s %12s %20s %9s%s\n", label.c_str(), r.real ? fmt(*r.real).c_str() : "-",
+			r.sim.empty() ? "-" : (fmt(r.mean) + " ± " + fmt(r.std)).c_str(),
+			r.relative ? fmt(1 + *r.relative).c_str() : "-", bad ? "  outside" : "");
+	}
+	std::printf("%zu simulated recording(s); %d statistic(s) outside ±%.0f %% of the real value\n", sims.size(), outside,
+		100 * o.tolerance);
+
+	if (!o.json.empty())
+	{
+		nlohmann::json j;
+		j["tolerance"] = o.tolerance;
+		j["real"] = statsJson(o.real, real);
+		for (const auto& [name, s] : sims) j["simulated"].push_back(statsJson(name, s));
+		for (const auto& r : rows)
+		{
+			nlohmann::json jr{{"key", r.key}, {"label", r.label}, {"unit", r.unit}, {"compared", compared(r)}};
+			jr["real"] = r.real ? nlohmann::json(*r.real) : nlohmann::json(nullptr);
+			if (!r.sim.empty()) jr["sim_mean"] = r.mean, jr["sim_std"] = r.std, jr["sim_values"] = r.sim;
+			jr["relative"] = r.relative ? nlohmann::json(*r.relative) : nlohmann::json(nullptr);
+			j["rows"].push_back(jr);
+		}
+		j["outside"] = outside;
+		std::ofstream f(o.json);
+		f << j.dump(2) << "\n";
+		if (!f) throw Error(o.json + ": cannot write");
+	}
+	if (!o.markdown.empty())
+	{
+		std::ofstream f(o.markdown);
+		f << "| statistic | real | simulated (mean ± std, " << sims.size() << " runs) | sim / real |\n|---|---:|---:|---:|\n";
+		for (const auto& r : rows)
+			f << "| " << r.label << (r.unit.empty() ? "" : " [" + r.unit + "]") << " | " << (r.real ? fmt(*r.real) : "–")
+			  << " | " << (r.sim.empty() ? "–" : fmt(r.mean) + " ± " + fmt(r.std)) << " | "
+			  << (r.relative && compared(r) ? fmt(1 + *r.relative) : "") << " |\n";
+		if (!f) throw Error(o.markdown + ": cannot write");
+	}
+	if (o.check && outside > 0)
+		throw Error("sim stats: " + std::to_string(outside) + " statistic(s) outside the tolerance");
+}
+
+void setupSimCommands(CLI::App& app)
+{
+	auto* group = app.add_subcommand("sim", "Simulator tools");
+	group->require_subcommand(1);
+	auto o = std::make_shared<StatsOptions>();
+	auto* cmd = group->add_subcommand("stats",
+		"Error statistics (odometry turns and drift, LiDAR returns and detector scores, GPS error) of a real "
+		"recording and of simulated ones, side by side");
+	cmd->add_option("--real", o->real,
+		   "the real recording: a rawlog (with --real-gt and --survey), a dataset folder (data.csv, with --survey) "
+		   "or a simulator output folder")
+		->required();
+	cmd->add_option("--real-gt", o->realGt, "ground truth TUM of the real rawlog");
+	cmd->add_option("--survey", o->survey, "survey of the real recording's landmarks (GeoJSON, ...)");
+	auto* sims = cmd->add_option("--sim", o->sims, "simulator output folders (spf simulate -o DIR)");
+	cmd->add_option("--scenario", o->scenario, "simulate this scenario (seeds --seeds) and measure each run")->excludes(sims);
+	cmd->add_option("--seeds", o->seeds, "seeds for --scenario: 1-10, 1,3,5 (default 1)");
+	cmd->add_option("--stride", o->stride, "LiDAR figures on every N-th frame")->check(CLI::PositiveNumber)->capture_default_str();
+	cmd->add_option("--tolerance", o->tolerance, "relative tolerance of the comparison")->capture_default_str();
+	cmd->add_option("--json", o->json, "write everything (per run, per turn) as JSON");
+	cmd->add_option("--markdown", o->markdown, "write the side-by-side table as Markdown");
+	cmd->add_flag("--check", o->check, "fail (exit 1) when a statistic is outside the tolerance");
+	cmd->callback([o] { runStats(*o); });
+}
+}  // namespace
+
+SPF_REGISTER_COMMANDS(setupSimCommands)

@@ -1,0 +1,300 @@
+#include "libspf/sim/RecordingStats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "libspf/core/Error.h"
+#include "libspf/eval/ErrorStatistics.h"
+#include "libspf/geo/TrackHeading.h"
+#include "libspf/io/DatasetReader.h"
+#include "libspf/io/LidarCsv.h"
+#include "libspf/io/RawlogFrameReader.h"
+#include "libspf/io/TumTrajectory.h"
+#include "libspf/map/SurveyMapBuilder.h"
+#include "libspf/obs/GpsFix.h"
+
+namespace spf::sim
+{
+namespace
+{
+constexpr double kDeg = M_PI / 180.0;
+
+std::vector<double> unwrap(const std::vector<double>& a)
+{
+	std::vector<double> out;
+	out.reserve(a.size());
+	for (double v : a) out.push_back(out.empty() ? v : out.back() + std::remainder(v - out.back(), 2 * M_PI));
+	return out;
+}
+
+double median(std::vector<double> v)
+{
+	std::sort(v.begin(), v.end());
+	const std::size_t n = v.size();
+	return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+}  // namespace
+
+StatsRecording loadRawlogRecording(
+	const std::string& rawlog, const std::string& gtPath, const std::string& survey, int stride)
+{
+	if (stride < 1) throw Error("stats: the scan stride must be >= 1");
+	StatsRecording rec;
+	rec.name = rawlog;
+	rec.map = buildMapFromSurvey(survey, SurveyConfig{});
+	const std::vector<TumPose> gt = readTum(gtPath);
+	std::map<long long, std::size_t> byMs;	// ground truth by timestamp [ms]
+	for (std::size_t i = 0; i < gt.size(); ++i) byMs[std::llround(gt[i].t * 1000)] = i;
+	RawlogFrameReader reader(rawlog);
+	RawlogFrame f;
+	while (reader.next(f))
+	{
+		const auto it = byMs.find(std::llround(f.stamp() * 1000));
+		if (it == byMs.end() || !f.odometry) continue;
+		const TumPose& p = gt[it->second];
+		rec.t.push_back(p.t);
+		rec.x.push_back(p.x);
+		rec.y.push_back(p.y);
+		rec.yaw.push_back(p.yaw());
+		rec.odomX.push_back(f.odometry->odometry.x());
+		rec.odomY.push_back(f.odometry->odometry.y());
+		rec.odomYaw.push_back(f.odometry->odometry.phi());
+		std::optional<GpsFix> fix;
+		if (f.gps) fix = readGpsFix(*f.gps, 1.0);
+		rec.hasGps.push_back(fix ? 1 : 0);
+		const auto e = fix ? rec.map.origin.toLocal(fix->position) : mrpt::math::TPoint3D{};
+		rec.gpsX.push_back(e.x);
+		rec.gpsY.push_back(e.y);
+		const bool keep = f.scan && (rec.scans.size() % std::size_t(stride)) == 0;
+		rec.scans.push_back(keep ? std::optional<frontend::PlanarScan>(frontend::toPlanarScan(*f.scan)) : std::nullopt);
+	}
+	if (rec.size() < 2)
+		throw Error(rawlog + ": fewer than 2 frames with odometry match a pose of " + gtPath + " (by timestamp)");
+	return rec;
+}
+
+StatsRecording loadDatasetRecording(const std::string& dir, const std::string& survey, int stride, double frameRate)
+{
+	if (stride < 1) throw Error("stats: the scan stride must be >= 1");
+	StatsRecording rec;
+	rec.name = dir;
+	rec.map = buildMapFromSurvey(survey, SurveyConfig{});
+	const DatasetReader dataset(dir, true);
+	const auto& frames = dataset.frames();
+	for (std::size_t i = 0; i < frames.size(); ++i)
+	{
+		const auto& f = frames[i];
+		const auto p = rec.map.origin.toLocal(f.rtk);
+		rec.t.push_back(f.timestamp ? *f.timestamp : double(i) / frameRate);
+		rec.x.push_back(p.x);
+		rec.y.push_back(p.y);
+		rec.odomX.push_back(f.odomX);
+		rec.odomY.push_back(f.odomY);
+		rec.odomYaw.push_back(f.odomYaw());
+		rec.hasGps.push_back(0);
+		rec.gpsX.push_back(0);
+		rec.gpsY.push_back(0);
+		rec.scans.push_back(i % std::size_t(stride) == 0
+				? std::optional<frontend::PlanarScan>(frontend::toPlanarScan(readLidarCsv(f.lidarPath)))
+				: std::nullopt);
+	}
+	if (rec.size() < 2) throw Error(dir + ": fewer than 2 frames");
+	return rec;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> findTurns(
+	const std::vector<double>& h, std::size_t window, double minTurn)
+{
+	std::vector<std::pair<std::size_t, std::size_t>> turns;
+	const std::size_t n = h.size();
+	if (window < 2 || n <= window) return turns;
+	std::vector<char> used(n, 0);
+	std::vector<std::size_t> usedBefore(n + 1, 0);	// prefix counts of used frames
+	for (;;)
+	{
+		for (std::size_t i = 0; i < n; ++i) usedBefore[i + 1] = usedBefore[i] + used[i];
+		double best = 0;
+		std::size_t bi = 0;
+		for (std::size_t i = 0; i + window < n; ++i)
+		{
+			if (usedBefore[i + window + 1] != usedBefore[i]) continue;	// overlaps a turn found before
+			const double d = std::abs(h[i + window] - h[i]);
+			if (d > best) best = d, bi = i;
+		}
+		if (best < minTurn) break;
+		// Centre the window on the frame where half of the turn is done.
+		const double half = 0.5 * (h[bi] + h[bi + window]);
+		std::size_t c = bi;
+		while (c < bi + window && (h[c] - half) * (h[bi + window] - h[bi]) < 0) ++c;
+		const std::size_t b = c >= window / 2 ? c - window / 2 : 0, e = std::min(n - 1, b + window);
+		turns.emplace_back(b, e);
+		for (std::size_t k = b; k <= e; ++k) used[k] = 1;
+	}
+	std::sort(turns.begin(), turns.end());
+	return turns;
+}
+
+std::optional<double> correlationTime(const std::vector<std::vector<double>>& series, double dt)
+{
+	std::vector<std::vector<double>> centred;
+	std::size_t n = 0;
+	for (const auto& s : series)
+	{
+		if (s.size() < 8) continue;
+		double m = 0;
+		for (double v : s) m += v;
+		m /= double(s.size());
+		auto c = s;
+		for (double& v : c) v -= m;
+		n = n ? std::min(n, c.size()) : c.size();
+		centred.push_back(std::move(c));
+	}
+	if (centred.empty()) return std::nullopt;
+	const auto rho = [&](std::size_t lag) {
+		double r = 0;
+		for (const auto& c : centred) r += eval::autocorrelation(c, lag);
+		return r / double(centred.size());
+	};
+	const double r1 = rho(1);
+	if (!(r1 > 0)) return std::nullopt;
+	double prev = r1;
+	for (std::size_t lag = 2; lag <= n / 4; ++lag)
+	{
+		const double r = rho(lag);
+		if (r < r1 / M_E)  // interpolate the crossing between lag-1 and lag
+		{
+			const double f = (prev - r1 / M_E) / (prev - r);
+			return (double(lag - 1) + f - 1.0) * dt;	// lags counted from lag 1
+		}
+		prev = r;
+	}
+	return std::nullopt;
+}
+
+const StatValue* RecordingStats::find(const std::string& key) const
+{
+	for (const auto& v : values)
+		if (v.key == key) return &v;
+	return nullptr;
+}
+
+RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingStatsOptions& opts)
+{
+	const std::size_t n = rec.size();
+	if (n < 2) throw Error(rec.name + ": fewer than 2 frames");
+	RecordingStats out;
+	TrackHeading track = computeTrackHeading(rec.t, rec.x, rec.y);
+	if (rec.yaw.size() == n) track.yaw = rec.yaw;  // the ground truth's own heading
+	const std::vector<double> th = unwrap(track.yaw), oh = unwrap(rec.odomYaw);
+	std::vector<double> dts;
+	for (std::size_t i = 1; i < n; ++i) dts.push_back(rec.t[i] - rec.t[i - 1]);
+	const double dt = std::max(1e-6, median(dts));
+
+	// --- odometry ---
+	const auto window = std::size_t(std::lround(opts.turnWindowSeconds / dt));
+	std::vector<char> inTurn(n, 0);
+	std::vector<double> ratios;
+	for (const auto& [b, e] : findTurns(th, window, opts.minTurnDeg * kDeg))
+	{
+		TurnStat t{b, e, (th[e] - th[b]) / kDeg, (oh[e] - oh[b]) / kDeg};
+		out.turns.push_back(t);
+		ratios.push_back(t.ratio());
+		for (std::size_t k = b; k <= e; ++k) inTurn[k] = 1;
+	}
+	// Heading drift: per stretch between U-turns (at least 3 m long), the odometry's heading
+	// change minus what the turn ratio makes of the truth's (the stretches still bend by
+	// +-10 degrees), over the stretch's length; the median over the stretches (a random walk
+	// makes the mean of one traverse a matter of its last stretches).
+	const double turnRatio = ratios.empty() ? 1.0 : median(ratios);
+	double truthLen = 0, odomLen = 0, stretchLen = 0, stretchDrift = 0;
+	std::vector<double> drifts;
+	for (std::size_t i = 1; i < n; ++i)
+	{
+		const double d = std::hypot(rec.x[i] - rec.x[i - 1], rec.y[i] - rec.y[i - 1]);
+		truthLen += d;
+		odomLen += std::hypot(rec.odomX[i] - rec.odomX[i - 1], rec.odomY[i] - rec.odomY[i - 1]);
+		const bool straight = !inTurn[i] && !inTurn[i - 1];
+		if (straight)
+		{
+			stretchLen += d;
+			stretchDrift += (oh[i] - oh[i - 1]) - turnRatio * (th[i] - th[i - 1]);
+		}
+		if ((!straight || i + 1 == n) && stretchLen > 0)
+		{
+			if (stretchLen >= 3.0) drifts.push_back(stretchDrift / kDeg / stretchLen);
+			stretchLen = stretchDrift = 0;
+		}
+	}
+	auto opt = [](bool ok, double v) { return ok ? std::optional<double>(v) : std::nullopt; };
+	auto& v = out.values;
+	v.push_back({"turns", "U-turns found", "", double(out.turns.size())});
+	v.push_back({"turn_ratio_median", "odometry / true heading change per U-turn, median", "",
+		opt(!ratios.empty(), ratios.empty() ? 0 : median(ratios))});
+	v.push_back({"turn_ratio_min", "  ... smallest", "",
+		opt(!ratios.empty(), ratios.empty() ? 0 : *std::min_element(ratios.begin(), ratios.end()))});
+	v.push_back({"turn_ratio_max", "  ... largest", "",
+		opt(!ratios.empty(), ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end()))});
+	v.push_back({"heading_drift_deg_per_m", "odometry heading drift between U-turns (beyond the turn ratio), median", "deg/m",
+		opt(!drifts.empty(), drifts.empty() ? 0 : median(drifts))});
+	v.push_back({"heading_error_end_deg", "odometry heading error at the end", "deg",
+		((oh[n - 1] - oh[0]) - (th[n - 1] - th[0])) / kDeg});
+	v.push_back({"translation_scale", "odometry / true path length", "", opt(truthLen > 0, odomLen / std::max(truthLen, 1e-9))});
+
+	// --- LiDAR (frames with a reliable track heading, not turning) ---
+	const frontend::LidarLandmarkDetector detector(opts.detector);
+	const frontend::LidarDetectionEvaluator evaluator(rec.map, detector, opts.lidar);
+	frontend::LidarFrameEvaluation fe;
+	for (std::size_t i = 0; i < n; ++i)
+	{
+		if (!rec.scans[i] || !track.reliable[i]) continue;
+		std::size_t j = i, l = i;
+		while (j > 0 && std::hypot(rec.x[i] - rec.x[j], rec.y[i] - rec.y[j]) < opts.minTrackStep) --j;
+		while (l + 1 < n && std::hypot(rec.x[l] - rec.x[i], rec.y[l] - rec.y[i]) < opts.minTrackStep) ++l;
+		if (std::abs(th[l] - th[j]) > opts.maxTurnDeg * kDeg) continue;
+		const auto& scan = *rec.scans[i];
+		const double c = std::cos(track.yaw[i]), s = std::sin(track.yaw[i]);
+		const auto& m = scan.sensorPose;
+		if (!evaluator.evaluate(scan, rec.x[i] + c * m.x() - s * m.y(), rec.y[i] + s * m.x() + c * m.y(),
+				track.yaw[i] + m.yaw(), fe))
+		{
+			out.lidar.addUnaligned(fe);
+			continue;
+		}
+		out.lidar.add(fe);
+	}
+	const auto& L = out.lidar;
+	const bool haveLidar = L.frames > 0;
+	const double frames = std::max(1, L.frames);
+	v.push_back({"lidar_frames", "LiDAR frames evaluated", "", double(L.frames)});
+	v.push_back({"valid_beam_fraction", "valid LiDAR beams", "", opt(haveLidar, double(L.validBeams) / std::max(1L, L.beams))});
+	v.push_back({"observable_fraction", "in-range landmarks with >= 2 returns within 0.12 m", "",
+		opt(haveLidar, L.observableFraction())});
+	v.push_back({"recall", "detector recall, all in range", "", opt(haveLidar, L.all.recall())});
+	v.push_back({"precision", "detector precision", "", opt(haveLidar, L.unoccluded.precision())});
+	v.push_back({"match_error_m", "detector mean match error", "m", opt(haveLidar, L.unoccluded.meanMatchError())});
+	v.push_back({"on_wall_fraction", "detections within 0.30 m of a semantic wall", "",
+		opt(L.detections > 0, double(L.onWall) / std::max(1L, L.detections))});
+	v.push_back({"clusters_per_frame", "scan clusters per frame (detector segmentation)", "", opt(haveLidar, L.clusters.clusters / frames)});
+	v.push_back({"false_detections_per_frame", "clutter detections per frame (no landmark within the gate)", "",
+		opt(haveLidar, L.unoccluded.falsePositives / frames)});
+
+	// --- GPS ---
+	std::vector<double> ex, ey, err2;
+	for (std::size_t i = 0; i < n; ++i)
+		if (rec.hasGps[i])
+		{
+			ex.push_back(rec.gpsX[i] - rec.x[i]);
+			ey.push_back(rec.gpsY[i] - rec.y[i]);
+			err2.push_back(ex.back() * ex.back() + ey.back() * ey.back());
+		}
+	double ms = 0;
+	for (double e : err2) ms += e;
+	const bool haveGps = err2.size() >= 8;
+	v.push_back({"gps_rms_m", "GPS horizontal error RMS", "m", opt(haveGps, haveGps ? std::sqrt(ms / double(err2.size())) : 0)});
+	std::optional<double> tau;
+	if (haveGps) tau = correlationTime({ex, ey}, dt * double(n) / double(err2.size()));
+	v.push_back({"gps_correlation_s", "GPS error correlation time (1/e of lag-1)", "s", tau});
+	return out;
+}
+}  // namespace spf::sim

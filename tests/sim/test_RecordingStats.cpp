@@ -1,0 +1,95 @@
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <set>
+
+#include "SimTestRun.h"
+#include "libspf/sim/RecordingStats.h"
+
+using namespace spf::sim;
+
+TEST_CASE("sim stats: U-turns are found in a heading track and centred on the turn", "[sim]")
+{
+	// 3 turns of +-180 degrees over 20 frames each, 100 frames apart, small wiggle between.
+	std::vector<double> h;
+	double a = 0;
+	for (int k = 0; k < 400; ++k)
+	{
+		const int phase = k % 130;
+		if (k >= 50 && phase >= 50 && phase < 70 && k < 390) a += ((k / 130) % 2 ? -1 : 1) * M_PI / 20;
+		h.push_back(a + 0.01 * std::sin(k));
+	}
+	const auto turns = findTurns(h, 80, 150 * M_PI / 180);
+	REQUIRE(turns.size() == 3);
+	for (std::size_t i = 0; i < turns.size(); ++i)
+	{
+		const double centre = 0.5 * double(turns[i].first + turns[i].second);
+		CHECK(centre == Approx(60 + 130.0 * i).margin(3));
+		CHECK(std::abs(h[turns[i].second] - h[turns[i].first]) == Approx(M_PI).margin(0.05));
+	}
+	CHECK(findTurns(h, 80, 200 * M_PI / 180).empty());
+}
+
+TEST_CASE("sim stats: the correlation time of white noise plus a Gauss-Markov bias is the bias's", "[sim]")
+{
+	const double dt = 1 / 3.4, tau = 30;
+	std::mt19937_64 rng(5);
+	std::normal_distribution<double> n01(0, 1);
+	const double phi = std::exp(-dt / tau);
+	double b = 0;
+	std::vector<double> e;
+	for (int i = 0; i < 200000; ++i)
+	{
+		b = phi * b + std::sqrt(1 - phi * phi) * n01(rng);
+		e.push_back(b + n01(rng));	// bias 1 m + white 1 m
+	}
+	const auto t = correlationTime({e}, dt);
+	REQUIRE(t);
+	CHECK(*t == Approx(tau).epsilon(0.1));
+	std::vector<double> white;
+	for (int i = 0; i < 10000; ++i) white.push_back(n01(rng));
+	const auto tw = correlationTime({white}, dt);
+	CHECK((!tw || *tw < 2 * dt));
+}
+
+TEST_CASE("spf sim stats: riseholme-lidar seed 1 within 20 % of the real traverse, its error models as configured", "[sim]")
+{
+	namespace fs = std::filesystem;
+	const fs::path dir = spf::test::scratchDir() / "test-sim";
+	fs::create_directories(dir);
+	const std::string src = SPF_SOURCE_DIR, json = (dir / "stats.json").string(), log = (dir / "stats.log").string();
+	const int rc = test::runCli("sim stats --real " + src + "/data/riseholme-run1/run1_gps-gm_seed11.rawlog --real-gt " + src +
+			"/data/riseholme-run1/ground_truth.tum --survey " + src + "/maps/riseholme/riseholme_poles_trunk.geojson" +
+			" --scenario " + src + "/cfg/sim/riseholme-lidar.yaml --seeds 1 --json " + json,
+		log);
+	INFO(test::readFile(log));
+	REQUIRE(rc == 0);
+	std::ifstream in(json);
+	const auto j = nlohmann::json::parse(in);
+	// The two heading-drift figures are one draw of a random walk (seed-to-seed std 0.15 deg/m
+	// and 18 deg over seeds 1-10, as large as the tolerance): their 10-seed means are in
+	// docs/simulator.md; every other statistic holds for this one seed.
+	const std::set<std::string> randomWalk{"heading_drift_deg_per_m", "heading_error_end_deg"};
+	int compared = 0;
+	for (const auto& r : j["rows"])
+	{
+		if (!r["compared"].get<bool>() || randomWalk.count(r["key"].get<std::string>())) continue;
+		INFO(r["key"].get<std::string>());
+		REQUIRE(r["relative"].is_number());
+		CHECK(std::abs(r["relative"].get<double>()) <= 0.2);
+		++compared;
+	}
+	CHECK(compared == 14);
+	// The simulated output carries the configured odometry errors: U-turns over-rotated by
+	// heading_scale_error 0.18 (the drift and turn noise move single turns by a few percent),
+	// translation scaled by 1 + scale_error (-0.008).
+	const auto& s = j["simulated"][0]["stats"];
+	CHECK(s["turn_ratio_median"].get<double>() == Approx(1.18).margin(0.03));
+	CHECK(s["translation_scale"].get<double>() == Approx(0.992).margin(0.002));
+	CHECK(s["turns"].get<double>() == 10);
+	CHECK(j["real"]["stats"]["turns"].get<double>() == 10);	 // the ten U-turns of rh_run1
+}
