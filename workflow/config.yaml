@@ -29,3 +29,9 @@ sim_scenarios: [paper, paper-reverse]
 sim_seeds: [11]
 sim_config: cfg/camera.yaml
 sim_ablations: [no-gps, poles-only, trunks-only, no-background, adaptive-alpha, walls-and-points, points-only]
+
+# Simulated traverses calibrated to the real one (cfg/sim/riseholme-lidar*.yaml: the Riseholme
+# survey, rh_run1's route, LiDAR-only, gm GPS, the real error statistics; docs/simulator.md),
+# both directions, run with the real-traverse configuration, its ablations and the baselines.
+lidar_sim_scenarios: [riseholme-lidar, riseholme-lidar-reverse]
+lidar_sim_seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]

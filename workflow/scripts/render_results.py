@@ -195,8 +195,12 @@ def main():
     out = a.out
     real = sorted({r["dataset"] for r in runs if r["group"] == "real"})
     real_seeds = sorted({r["seed"] for r in runs if r["group"] == "real"})
-    sim_groups = sorted({r["group"] for r in runs if r["group"] != "real"})
-    sim_seeds = sorted({r["seed"] for r in runs if r["group"] != "real"})
+    # Simulated traverses calibrated to the real one (LiDAR-only) have their own section.
+    is_lidar = lambda g: g.startswith("sim/riseholme-lidar")
+    lidar_groups = sorted({r["group"] for r in runs if is_lidar(r["group"])})
+    lidar_seeds = sorted({r["seed"] for r in runs if is_lidar(r["group"])})
+    sim_groups = sorted({r["group"] for r in runs if r["group"] != "real" and not is_lidar(r["group"])})
+    sim_seeds = sorted({r["seed"] for r in runs if r["group"] != "real" and not is_lidar(r["group"])})
     plots = sorted(os.listdir(a.plots))
     rel_plots = os.path.basename(a.plots.rstrip("/"))
     grid_md, best = grid_table(a.grid_csv)
@@ -303,6 +307,23 @@ def main():
         w(table(aggs, g, False) + "\n")
         w(ablation_table(aggs, g) + "\n")
 
+    if lidar_groups:
+        w(f"## Simulated Riseholme traverse calibrated to rh_run1 (LiDAR-only, `{a.real_config}`, seeds "
+          f"{', '.join(map(str, lidar_seeds))})\n")
+        w("`cfg/sim/riseholme-lidar.yaml` and its reverse twin: the Riseholme survey as the world, the route of "
+          "rh_run1, paper 2's gm GPS, and the real traverse's error statistics (over-rotating odometry, LiDAR "
+          "returns, clutter; the side-by-side table is in docs/simulator.md).\n")
+        by = {(x["group"], x["method"]): x for x in aggs}
+        real_spf = by.get(("real", "spf"))
+        for g in lidar_groups:
+            w(f"### {g}\n")
+            w(table(aggs, g, False) + "\n")
+            w(ablation_table(aggs, g) + "\n")
+            sim_spf = by.get((g, "spf"))
+            if real_spf and sim_spf and real_spf["ape_raw_m"]["mean"] and sim_spf["ape_raw_m"]["mean"] is not None:
+                r_, s_ = real_spf["ape_raw_m"]["mean"], sim_spf["ape_raw_m"]["mean"]
+                w(f"Our filter here {s_:.2f} m APE raw against {r_:.2f} m on rh_run1: "
+                  f"{100 * (s_ - r_) / r_:+.0f} % (target: within ±25 %).\n")
     w("On the simulated traverses the GPS noise of a seed is the same sequence in both directions "
       "(hence identical GPS-alone numbers), and the world is the same; only one seed is run by "
       "default (no std; `--config sim_seeds=[11,22,33]` for more).\n")

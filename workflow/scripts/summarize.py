@@ -83,7 +83,8 @@ def aggregate(rows):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", required=True)
-    for k in ("real", "sim", "lambda-ds", "real-methods", "sim-methods", "lambda-methods"):
+    for k in ("real", "sim", "lambda-ds", "real-methods", "sim-methods", "lambda-methods", "lidar-sim",
+              "lidar-sim-methods"):
         ap.add_argument("--" + k, nargs="*", default=[])
     ap.add_argument("--runs-csv", required=True)
     ap.add_argument("--summary", required=True)
@@ -93,6 +94,7 @@ def main():
 
     rows = [run_row(a.out, ds, m) for ds in a.real for m in a.real_methods]
     rows += [run_row(a.out, ds, m) for ds in a.sim for m in a.sim_methods]
+    rows += [run_row(a.out, ds, m) for ds in a.lidar_sim for m in a.lidar_sim_methods]
     grid_rows = [run_row(a.out, ds, m) for ds in a.lambda_ds for m in a.lambda_methods]
 
     fields = ["dataset", "group", "seed", "method", "poses"] + METRICS
