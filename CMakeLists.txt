@@ -22,11 +22,32 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Sanitizer builds (scripts/sanitize.sh, scripts/fuzz.sh): everything with AddressSanitizer and
+# UndefinedBehaviorSanitizer; SPF_FUZZ adds libFuzzer's coverage and the harnesses of
+# tests/fuzz (clang only).
+option(SPF_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(SPF_FUZZ "Also build the libFuzzer harnesses of tests/fuzz (clang; implies SPF_SANITIZE)" OFF)
+if(SPF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SPF_FUZZ needs clang (CXX=clang++)")
+  endif()
+  set(SPF_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(SPF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(libspf)
 add_subdirectory(apps)
 
 enable_testing()
 add_subdirectory(tests)
+if(SPF_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -9,9 +9,11 @@
 #include <optional>
 #include <string>
 
+#include "CliRange.h"
 #include "CommandRegistry.h"
 #include "MapInput.h"
 #include "libspf/core/Error.h"
+#include "libspf/core/AtomicFile.h"
 #include "libspf/eval/Recovery.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
 #include "libspf/eval/VineyardMetrics.h"
@@ -91,8 +93,8 @@ void printVineyard(const VineyardMetrics& v, std::size_t rows)
 
 void writeCsv(const std::string& path, const EvaluationResult& r, const VineyardMetrics* v)
 {
-	std::ofstream out(path);
-	if (!out) throw spf::Error(path + ": cannot write CSV output");
+	spf::AtomicFile file(path);
+	std::ostream& out = file.stream();
 	out << "t,ref_x,ref_y,ref_z,est_x,est_y,est_z,ape_m";
 	if (v) out << ",gt_corridor,est_corridor,headland";
 	out << "\n";
@@ -108,7 +110,7 @@ void writeCsv(const std::string& path, const EvaluationResult& r, const Vineyard
 		if (v) out << "," << v->gtCorridor[i] << "," << v->estCorridor[i] << "," << (v->headland[i] ? 1 : 0);
 		out << "\n";
 	}
-	if (!out) throw spf::Error(path + ": write error");
+	file.commit();
 }
 
 std::string alignmentName(const EvalArgs& a)
@@ -133,6 +135,8 @@ void runEval(const EvalArgs& a)
 		opts.rpeUnit = DeltaUnit::Meters;
 	else
 		throw spf::Error("--delta-unit must be 'f' (frames) or 'm' (metres), not '" + a.deltaUnit + "'");
+	if (opts.rpeUnit == DeltaUnit::Frames && a.rpeDelta != std::floor(a.rpeDelta))
+		throw spf::Error("--rpe-delta: " + std::to_string(a.rpeDelta) + " frames is not a whole number");
 
 	const auto ref = spf::readTum(a.ref);
 	if (ref.empty()) throw spf::Error(a.ref + ": no poses");
@@ -240,10 +244,7 @@ void runEval(const EvalArgs& a)
 			j["recovery"]["distance_m"] = recovery->distance ? nlohmann::json(*recovery->distance) : nlohmann::json();
 			j["recovery"]["time_s"] = recovery->time ? nlohmann::json(*recovery->time) : nlohmann::json();
 		}
-		std::ofstream out(a.json);
-		if (!out) throw spf::Error(a.json + ": cannot write JSON output");
-		out << j.dump(2) << "\n";
-		if (!out) throw spf::Error(a.json + ": write error");
+		spf::writeFileAtomically(a.json, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 		std::printf("written: %s\n", a.json.c_str());
 	}
 }
@@ -259,9 +260,15 @@ void setupEvalCommand(CLI::App& app)
 	cmd->add_flag("--correct-scale,-s", args->correctScale, "also estimate a scale (evo -s)");
 	cmd->add_flag(
 		"--planar", args->planar, "project both onto the xy plane; alignment becomes SE(2) (Sim(2) with -s)");
-	cmd->add_option("--t-max-diff", args->tMaxDiff, "max timestamp difference for association [s]")->capture_default_str();
-	cmd->add_option("--t-offset", args->tOffset, "time offset added to the estimate's stamps [s]")->capture_default_str();
-	cmd->add_option("--rpe-delta", args->rpeDelta, "RPE delta (frames or metres, see --delta-unit)")->capture_default_str();
+	cmd->add_option("--t-max-diff", args->tMaxDiff, "max timestamp difference for association [s]")
+		->check(spf::cli::inRange(spf::NumericRange::closed(0, 3600)))
+		->capture_default_str();
+	cmd->add_option("--t-offset", args->tOffset, "time offset added to the estimate's stamps [s]")
+		->check(spf::cli::inRange(spf::NumericRange::closed(-1e6, 1e6)))
+		->capture_default_str();
+	cmd->add_option("--rpe-delta", args->rpeDelta, "RPE delta (frames or metres, see --delta-unit)")
+		->check(spf::cli::inRange(spf::NumericRange::leftOpen(0, 1e6)))
+		->capture_default_str();
 	cmd->add_option("--delta-unit,-u", args->deltaUnit, "RPE delta unit: f (frames) or m (metres)")->capture_default_str()
 		->check(CLI::IsMember({"f", "m"}));
 	cmd->add_option(
@@ -271,12 +278,18 @@ void setupEvalCommand(CLI::App& app)
 	cmd->add_option(
 		   "--headland-margin", args->headlandMargin,
 		   "GT poses farther than this beyond the row ends are headland poses [m]")
+		->check(spf::cli::inRange(spf::NumericRange::closed(0, 1000)))
 		->capture_default_str();
 	cmd->add_option("--recovery-from", args->recoveryFrom,
 		"recovery: GT path length from this instant (s after the reference's first pose) until the estimate is "
-		"within --recovery-tolerance (and, with --map, in the right corridor) for --recovery-hold s");
-	cmd->add_option("--recovery-tolerance", args->recoveryTolerance, "[m] see --recovery-from")->capture_default_str();
-	cmd->add_option("--recovery-hold", args->recoveryHold, "[s] see --recovery-from")->capture_default_str();
+		"within --recovery-tolerance (and, with --map, in the right corridor) for --recovery-hold s")
+		->check(spf::cli::inRange(spf::NumericRange::closed(-1e6, 1e6)));
+	cmd->add_option("--recovery-tolerance", args->recoveryTolerance, "[m] see --recovery-from")
+		->check(spf::cli::inRange(spf::NumericRange::leftOpen(0, 1000)))
+		->capture_default_str();
+	cmd->add_option("--recovery-hold", args->recoveryHold, "[s] see --recovery-from")
+		->check(spf::cli::inRange(spf::NumericRange::closed(0, 1e6)))
+		->capture_default_str();
 	cmd->add_option("--json", args->json, "write all results to this JSON file");
 	cmd->add_option("--csv", args->csv, "write per-pose errors (and corridors with --map) to this CSV file");
 	cmd->callback([args] { runEval(*args); });

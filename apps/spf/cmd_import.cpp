@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "CliRange.h"
 #include "CommandRegistry.h"
 #include "MapInput.h"
 #include "libspf/core/Error.h"
@@ -168,6 +169,7 @@ void runImport(const ImportArgs& a)
 	{
 		const auto v = parseNumbers(a.odomYawOffset, "--odom-yaw-offset");
 		if (v.size() != 1) throw spf::Error("--odom-yaw-offset '" + a.odomYawOffset + "': expected auto or one angle [deg]");
+		if (std::abs(v[0]) > 360) throw spf::Error("--odom-yaw-offset: " + a.odomYawOffset + " deg is outside [-360, 360]");
 		o.odomYawOffset = v[0] * M_PI / 180.0;
 	}
 	o.heading.window = a.headingWindow;
@@ -206,7 +208,9 @@ void setupImportCommands(CLI::App& app)
 	cmd->add_option("--seed", args->seed, "Seed of the GPS noise")->capture_default_str();
 	cmd->add_option("--every", args->every, "Keep every N-th frame")->capture_default_str();
 	cmd->add_option("--frames", args->frames, "Frame index range A:B (A included, B excluded; either may be empty)");
-	cmd->add_option("--rate", args->rate, "Nominal frame rate for synthesised timestamps [Hz]")->capture_default_str();
+	cmd->add_option("--rate", args->rate, "Nominal frame rate for synthesised timestamps [Hz]")
+		->check(spf::cli::inRange(spf::NumericRange::closed(0.01, 1000)))
+		->capture_default_str();
 	cmd->add_option("--lidar-pose", args->lidarPose, "LiDAR on the robot: x,y,z,yaw,pitch,roll (m, deg)");
 	cmd->add_option("--camera", args->camera, "Camera YAML (default: built-in cfg/camera/d435i.yaml values)");
 	cmd->add_option("--heading-window", args->headingWindow, "GT heading smoothing window [m]")

@@ -38,6 +38,7 @@ void setupLocalize(CLI::App& app)
 	cmd->add_option("--export-pf-ini", setup->stockAppIniPath,
 		"With --export-semantic-rawlog: an ini that runs our map and likelihood in the stock pf-localization app (a plainer filter than ours: no heading-from-motion, corridor shadows or re-seeding; docs/localization.md)");
 	cmd->add_flag("-q,--quiet", *quiet, "No progress display");
+	cmd->add_flag("--strict", setup->strict, "A truncated rawlog is an error (default: a warning, also in summary.json)");
 	cmd->callback([setup, quiet] {
 		setup->progress = !*quiet;
 		std::printf("%s", spf::formatRunSummary(spf::runLocalization(*setup)).c_str());

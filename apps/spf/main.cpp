@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "CliRange.h"
 #include "CommandRegistry.h"
 #include "libspf/Registration.h"
 
@@ -23,6 +24,11 @@ int main(int argc, char** argv)
 	app.require_subcommand(1);
 	app.set_version_flag("--version", "spf 0.1.0");
 	for (const auto& setup : spf::cli::commandSetups()) setup(app);
+	spf::cli::requireFinite(app);
+	// Command-line mistakes read like every other error.
+	app.failure_message([](const CLI::App*, const CLI::Error& e) {
+		return "error: " + std::string(e.what()) + "\nRun with --help for more information.\n";
+	});
 
 	try
 	{

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 
 namespace spf
 {
@@ -52,7 +53,11 @@ void loadOptionsFromYaml(mrpt::config::CLoadableOptions& options, const YAML::No
 	{
 		const auto key = kv.first.as<std::string>();
 		if (!kv.second.IsScalar()) throw Error(where + ": parameter '" + key + "' must be a single value");
-		cfg.write(kSection, key, kv.second.as<std::string>());
+		const auto value = kv.second.as<std::string>();
+		// MRPT's readers take "nan", "inf" or "1e999" as numbers: no option has such a value.
+		if (isNonFiniteNumber(value))
+			throw Error(where + ": parameter '" + key + "': " + value + " is not a finite number");
+		cfg.write(kSection, key, value);
 		given.push_back(key);
 	}
 	try

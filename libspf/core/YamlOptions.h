@@ -1,7 +1,8 @@
 #pragma once
 // Loads any MRPT `CLoadableOptions` (whose loadFromConfigFile reads ini keys) from a YAML
 // mapping, and rejects keys the options never read: a misspelt parameter is an error, not
-// a silently kept default.
+// a silently kept default. A value that is a number but not a finite one (nan, .inf, 1e999)
+// is refused for any key.
 
 #include <mrpt/config/CLoadableOptions.h>
 

@@ -76,12 +76,13 @@ std::vector<double> apeRotationDeg(const std::vector<Pose3>& ref, const std::vec
 
 IndexPairs rpePairs(const std::vector<Pose3>& est, double delta, DeltaUnit unit)
 {
-	if (!(delta > 0)) throw Error("RPE: delta must be positive");
+	if (!(delta > 0) || !std::isfinite(delta)) throw Error("RPE: delta must be a positive finite number");
 	std::vector<std::size_t> ids;
 	if (unit == DeltaUnit::Frames)
 	{
 		if (delta != std::floor(delta)) throw Error("RPE: delta must be an integer number of frames");
-		const auto step = static_cast<std::size_t>(delta);
+		// (a step beyond the trajectory gives no pair; the cast of a huge double is undefined)
+		const auto step = delta < static_cast<double>(est.size()) ? static_cast<std::size_t>(delta) : est.size();
 		for (std::size_t i = 0; i < est.size(); i += step) ids.push_back(i);
 	}
 	else if (!est.empty())
@@ -103,7 +104,8 @@ IndexPairs rpePairs(const std::vector<Pose3>& est, double delta, DeltaUnit unit)
 	if (pairs.empty())
 		throw Error(
 			"RPE: delta " + std::to_string(delta) + (unit == DeltaUnit::Frames ? " frames" : " m") +
-			" gives no pose pair on a trajectory of " + std::to_string(est.size()) + " poses");
+			" gives no pose pair on a trajectory of " + std::to_string(est.size()) + " poses" +
+			(est.size() < 2 ? " (the RPE needs at least 2 poses)" : ""));
 	return pairs;
 }
 

@@ -1,13 +1,16 @@
 #include "libspf/geo/SurveyReader.h"
 
+#include <cpl_vsi.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <regex>
 #include <sstream>
 #include <strings.h>
 
@@ -133,12 +136,90 @@ OGRLayer* selectLayer(GDALDataset& ds, const std::string& path, const std::strin
 	return nonEmpty.empty() ? ds.GetLayer(0) : nonEmpty.front();
 }
 
+// GDAL drops a CRS declaration it cannot read without an error (a GeoJSON "crs" member with an
+// empty name, a Shapefile's garbage .prj): the layer then has no CRS, and the data would be
+// taken as WGS84. Such a file declares a CRS all the same.
+std::string unreadCrsDeclaration(const std::string& path)
+{
+	const std::filesystem::path p(path);
+	std::string ext = p.extension().string();
+	std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+	if (ext == ".shp")
+	{
+		for (const char* prj : {".prj", ".PRJ"})
+		{
+			auto sidecar = p;
+			sidecar.replace_extension(prj);
+			VSIStatBufL st;
+			if (VSIStatL(sidecar.string().c_str(), &st) == 0) return sidecar.filename().string();
+		}
+		return {};
+	}
+	if (ext != ".geojson" && ext != ".json") return {};
+	// A top-level "crs" member comes before "features" in every writer's output.
+	VSILFILE* f = VSIFOpenL(path.c_str(), "rb");
+	if (!f) return {};
+	std::string head(1 << 16, '\0');
+	head.resize(VSIFReadL(head.data(), 1, head.size(), f));
+	VSIFCloseL(f);
+	const auto crs = head.find("\"crs\"");
+	const auto features = head.find("\"features\"");
+	return crs != std::string::npos && (features == std::string::npos || crs < features) ? "its \"crs\" member"
+																						 : std::string();
+}
+
+// The name of a GeoJSON "crs" member ({"type": "name", "properties": {"name": "..."}}), which
+// GDAL replaces by WGS84 without a word when it is empty or PROJ cannot read it.
+void checkGeoJsonCrsName(const std::string& path)
+{
+	std::string ext = std::filesystem::path(path).extension().string();
+	std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+	if (ext != ".geojson" && ext != ".json") return;
+	VSILFILE* f = VSIFOpenL(path.c_str(), "rb");
+	if (!f) return;
+	// The member is before or after the features: look at both ends of the file.
+	constexpr std::size_t kWindow = 1 << 16;
+	std::string text(kWindow, '\0');
+	text.resize(VSIFReadL(text.data(), 1, kWindow, f));
+	VSIFSeekL(f, 0, SEEK_END);
+	const vsi_l_offset size = VSIFTellL(f);
+	if (size > 2 * kWindow)
+	{
+		std::string tail(kWindow, '\0');
+		VSIFSeekL(f, size - kWindow, SEEK_SET);
+		tail.resize(VSIFReadL(tail.data(), 1, kWindow, f));
+		text += "\n" + tail;
+	}
+	else if (size > kWindow)
+	{
+		std::string rest(size - kWindow, '\0');
+		VSIFSeekL(f, kWindow, SEEK_SET);
+		rest.resize(VSIFReadL(rest.data(), 1, rest.size(), f));
+		text += rest;
+	}
+	VSIFCloseL(f);
+	// A feature property may be called "crs" too, but not hold {"type": "name", "properties": {"name": ...}}.
+	static const std::regex kName(
+		R"re("crs"\s*:\s*\{\s*"type"\s*:\s*"name"\s*,\s*"properties"\s*:\s*\{\s*"name"\s*:\s*"([^"]*)")re");
+	for (std::sregex_iterator it(text.begin(), text.end(), kName), end; it != end; ++it)
+	{
+		const std::string name = (*it)[1];
+		OGRSpatialReference srs;
+		if (name.empty() || srs.SetFromUserInput(name.c_str()) != OGRERR_NONE)
+			throw Error(path + ": unknown CRS '" + name + "' in the \"crs\" member");
+	}
+}
+
 /** Source CRS (declared, assumed or WGS84) with lon/lat (x/y) axis order. */
 OGRSpatialReference sourceCrs(OGRLayer& layer, const std::string& path, const SurveyReadOptions& opt, bool& declared)
 {
 	OGRSpatialReference srs;
 	const OGRSpatialReference* layerSrs = layer.GetSpatialRef();
 	declared = layerSrs != nullptr;
+	checkGeoJsonCrsName(path);
+	if (!layerSrs)
+		if (const auto what = unreadCrsDeclaration(path); !what.empty())
+			throw Error(path + ": the CRS declared by " + what + " cannot be read (empty or not a CRS definition)");
 	if (layerSrs)
 		srs = *layerSrs;
 	else if (!opt.assumedCrs.empty())

@@ -63,23 +63,27 @@ std::string GpsNoiseParams::describe() const
 	return s.str();
 }
 
+// A GPS error beyond a kilometre is no receiver's: such a value is a typo (1e300 would put
+// the fixes off the planet and give NaN positions).
+constexpr double kMaxSigmaM = 1000;
+
 void validate(const GpsNoiseParams& p)
 {
 	auto require = [&](bool ok, const std::string& what) {
 		if (!ok) throw Error("GPS noise '" + p.describe() + "': " + what);
 	};
-	require(std::isfinite(p.statedSigma), "stated sigma must be finite");
-	require(p.noneStatedSigma > 0 && std::isfinite(p.noneStatedSigma), "RTK stated sigma must be > 0");
+	require(std::isfinite(p.statedSigma) && p.statedSigma <= kMaxSigmaM, "stated sigma must be finite and <= 1000 m");
+	require(p.noneStatedSigma > 0 && p.noneStatedSigma <= kMaxSigmaM, "RTK stated sigma must be > 0 and <= 1000 m");
 	if (p.kind == GpsNoiseParams::Kind::Iid)
-		require(p.iidSigma >= 0 && std::isfinite(p.iidSigma), "CEP must be >= 0");
+		require(p.iidSigma >= 0 && p.iidSigma <= kMaxSigmaM, "CEP must be >= 0 and <= 1000 m");
 	if (p.kind == GpsNoiseParams::Kind::GaussMarkov)
 	{
-		require(p.whiteSigma >= 0 && std::isfinite(p.whiteSigma), "white sigma must be >= 0");
-		require(p.biasSigma >= 0 && std::isfinite(p.biasSigma), "bias sigma must be >= 0");
-		require(p.biasTau > 0 && std::isfinite(p.biasTau), "bias tau must be > 0 s");
+		require(p.whiteSigma >= 0 && p.whiteSigma <= kMaxSigmaM, "white sigma must be >= 0 and <= 1000 m");
+		require(p.biasSigma >= 0 && p.biasSigma <= kMaxSigmaM, "bias sigma must be >= 0 and <= 1000 m");
+		require(p.biasTau > 0 && p.biasTau <= 1e6, "bias tau must be > 0 s and <= 10^6 s");
 		require(p.outlierRate >= 0 && p.outlierRate <= 1, "outlier rate must be in [0, 1]");
-		require(p.outlierDof > 0 && std::isfinite(p.outlierDof), "outlier dof must be > 0");
-		require(p.outlierScale >= 0 && std::isfinite(p.outlierScale), "outlier scale must be >= 0");
+		require(p.outlierDof > 0 && p.outlierDof <= 1e6, "outlier dof must be > 0 and <= 10^6");
+		require(p.outlierScale >= 0 && p.outlierScale <= kMaxSigmaM, "outlier scale must be >= 0 and <= 1000 m");
 	}
 }
 

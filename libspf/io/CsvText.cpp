@@ -84,6 +84,9 @@ double parseDouble(const std::string& field, const std::string& context)
 	const double v = std::strtod(t.c_str(), &end);
 	if (t.empty() || end == t.c_str() || *end != '\0')
 		throw Error(context + ": not a number: '" + t + "'");
+	// strtod also reads C's hexadecimal numbers ("0x10"): no dataset file writes them.
+	if (t.find_first_of("xX") != std::string::npos && std::isfinite(v))
+		throw Error(context + ": not a decimal number: '" + t + "'");
 	if (!std::isfinite(v)) throw NonFiniteError(context + ": non-finite value '" + t + "'");
 	return v;
 }

@@ -71,6 +71,8 @@ DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
 		if (!csv::trim(line).empty()) break;
 	}
 	if (csv::trim(line).empty()) throw Error(m_csv + ": empty file (no header line)");
+	// A UTF-8 byte-order mark, as spreadsheet programs write it, is not part of the first name.
+	if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
 	csv::split(line, fields);
 	std::map<std::string, std::size_t> col;
 	std::vector<std::string> names;
@@ -133,8 +135,9 @@ DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
 			DatasetFrame f;
 			f.line = lineNo;
 			const double index = named("index");
-			if (index != std::floor(index) || index < 0)
-				throw RowError{SkipReason::InvalidValue, where + ": index must be a non-negative integer"};
+			// (an index beyond 10^12 frames overflows the synthesised timestamps)
+			if (index != std::floor(index) || index < 0 || index > 1e12)
+				throw RowError{SkipReason::InvalidValue, where + ": index must be an integer in [0, 10^12]"};
 			f.index = static_cast<long long>(index);
 			if (cTimestamp >= 0)
 			{
@@ -162,6 +165,12 @@ DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
 			f.odomX = named("odom_pos_x");
 			f.odomY = named("odom_pos_y");
 			if (cZ >= 0) f.odomZ = num(std::size_t(cZ));
+			// Dead-reckoned metres: a robot never drives 1000 km in one recording.
+			if (std::abs(f.odomX) > 1e6 || std::abs(f.odomY) > 1e6 || std::abs(f.odomZ) > 1e6)
+				throw RowError{SkipReason::InvalidValue, where + ": odometry position beyond 1000 km"};
+			if (cAlt >= 0 && (f.rtk.height_m < -1000 || f.rtk.height_m > 10000))
+				throw RowError{SkipReason::InvalidValue, where + ": altitude " + std::to_string(f.rtk.height_m) +
+															 " m out of range [-1000, 10000]"};
 			f.odomQx = named("odom_orient_x");
 			f.odomQy = named("odom_orient_y");
 			f.odomQz = named("odom_orient_z");

@@ -13,6 +13,11 @@ namespace spf
 {
 namespace
 {
+constexpr double kMaxBeams = 1e6;
+}  // namespace
+
+namespace
+{
 // Beam angles are printed to 1e-9 rad from single-precision sums: allow far less than one
 // increment (0.0058 rad on the reference scanner) but more than float round-off.
 constexpr double kAngleTolerance = 1e-4;
@@ -71,6 +76,12 @@ LidarScanCsv readLidarCsv(const std::string& path)
 			if (!(scan.rangeMin >= 0 && scan.rangeMax > scan.rangeMin))
 				throw Error(path + ": need 0 <= range_min_m < range_max_m");
 			const double beams = (scan.angleMax - scan.angleMin) / scan.angleIncrement + 1.0;
+			// A 2D LiDAR has at most tens of thousands of beams (0.001 deg steps over 360 deg
+			// would be 360 000): more is a corrupt header, refused before reserving for it.
+			if (!(beams <= kMaxBeams))
+				throw Error(path + ": angle_min_rad..angle_max_rad in steps of angle_increment_rad " +
+							std::to_string(scan.angleIncrement) + " gives " + std::to_string(beams) +
+							" beams (more than " + std::to_string(kMaxBeams) + ")");
 			scan.ranges.reserve(static_cast<std::size_t>(beams) + 1);
 			continue;
 		}

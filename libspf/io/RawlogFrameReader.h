@@ -5,9 +5,14 @@
 // action / sensory-frame pairs (actions are skipped; the odometry comes from
 // CObservationOdometry). Observations are picked up by type: the first 2D scan, odometry, GPS
 // and RGB-D observation of a frame; anything else is kept in `others`.
+//
+// Integrity: the file is read through CCheckedInputStream (corrupt gzip data and length fields
+// larger than the file are errors naming the byte offset). A file that ends inside an object
+// is a truncation: an error in strict mode, otherwise reading stops there and warnings() says
+// where. Odometry and GPS observations with non-finite or impossible values are dropped from
+// their frame, one by one, and counted (rejected()).
 
 #include <mrpt/core/Clock.h>
-#include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/obs/CObservation.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservation3DRangeScan.h>
@@ -16,8 +21,11 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "libspf/core/CCheckedInputStream.h"
 
 namespace spf
 {
@@ -38,7 +46,7 @@ class RawlogFrameReader
 {
    public:
 	/** Opens the rawlog (gz or plain). Throws spf::Error if it cannot be opened. */
-	explicit RawlogFrameReader(const std::string& path);
+	explicit RawlogFrameReader(const std::string& path, bool strict = false);
 
 	/** Reads the next frame; false at the end of the file. Throws spf::Error naming the file
 	 * and the entry for a corrupt or truncated file or an observation without a timestamp. */
@@ -46,17 +54,36 @@ class RawlogFrameReader
 
 	const std::string& path() const { return m_path; }
 	std::size_t entriesRead() const { return m_entry; }
+	std::size_t framesRead() const { return m_frames; }
+
+	struct Rejected
+	{
+		std::size_t odometry = 0, gps = 0;
+		std::string first;	//!< file, entry and reason of the first one
+	};
+	const Rejected& rejected() const { return m_rejected; }
+	/** Set when the file ended inside an object (non-strict mode): where, after how many frames. */
+	const std::optional<std::string>& truncation() const { return m_truncation; }
+	/** Truncation and rejected observations, one line each (empty if none). */
+	std::vector<std::string> warnings() const;
 
    private:
 	bool readObservation(mrpt::obs::CObservation::Ptr& obs);
+	void reject(std::size_t& count, const std::string& problem);
 
 	std::string m_path;
-	std::unique_ptr<mrpt::io::CFileGZInputStream> m_in;
-	std::deque<mrpt::obs::CObservation::Ptr> m_pending;	 //!< from a sensory frame, or read ahead
-	std::size_t m_entry = 0;
+	bool m_strict = false;
+	std::unique_ptr<CCheckedInputStream> m_in;
+	//!< from a sensory frame, or read ahead; with the index of the entry that held it
+	std::deque<std::pair<mrpt::obs::CObservation::Ptr, std::size_t>> m_pending;
+	std::size_t m_entry = 0, m_frames = 0, m_obsEntry = 0;
 	bool m_eof = false;
+	std::string m_truncatedAt;	//!< where the file ended inside an object
+	std::optional<std::string> m_truncation;
+	Rejected m_rejected;
 };
 
-/** Reads a whole rawlog into frames (convenience for tools that need random access). */
-std::vector<RawlogFrame> readRawlogFrames(const std::string& path);
+/** Reads a whole rawlog into frames (convenience for tools that need random access); the
+ * reader's warnings go to stderr. */
+std::vector<RawlogFrame> readRawlogFrames(const std::string& path, bool strict = false);
 }  // namespace spf

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/AtomicFile.h"
 
 namespace spf
 {
@@ -47,6 +48,8 @@ std::vector<TumPose> readTum(const std::string& path)
 				throw Error(path + ":" + std::to_string(lineNo) + ": not a number: '" + tok + "'");
 			if (!std::isfinite(d))
 				throw Error(path + ":" + std::to_string(lineNo) + ": non-finite value '" + tok + "'");
+			if (tok.find_first_of("xX") != std::string::npos)
+				throw Error(path + ":" + std::to_string(lineNo) + ": not a decimal number: '" + tok + "'");
 			v.push_back(d);
 		}
 		if (v.size() != 8)
@@ -54,6 +57,15 @@ std::vector<TumPose> readTum(const std::string& path)
 				path + ":" + std::to_string(lineNo) + ": expected 8 columns (t tx ty tz qx qy qz qw), found " +
 				std::to_string(v.size()));
 		TumPose p{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+		// Map-frame metres: beyond 10 000 km is no position on Earth (and squares overflow).
+		for (double c : {p.x, p.y, p.z})
+			if (std::abs(c) > 1e7)
+				throw Error(path + ":" + std::to_string(lineNo) + ": position " + std::to_string(c) +
+							" m out of range [-1e7, 1e7]");
+		if (!poses.empty() && p.t < poses.back().t)
+			throw Error(path + ":" + std::to_string(lineNo) + ": timestamp " + std::to_string(p.t) +
+						" is earlier than the previous pose's (" + std::to_string(poses.back().t) +
+						"): the poses must be in time order");
 		if (p.qx * p.qx + p.qy * p.qy + p.qz * p.qz + p.qw * p.qw < 1e-12)
 			throw Error(path + ":" + std::to_string(lineNo) + ": zero quaternion");
 		poses.push_back(p);
@@ -63,12 +75,15 @@ std::vector<TumPose> readTum(const std::string& path)
 
 void writeTum(const std::string& path, const std::vector<TumPose>& poses, const std::vector<std::string>& comments)
 {
-	std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
-	if (!f) throw Error(path + ": cannot write TUM trajectory file");
-	for (const auto& c : comments) std::fprintf(f.get(), "# %s\n", c.c_str());
+	AtomicFile f(path);
+	for (const auto& c : comments) f.stream() << "# " << c << "\n";
+	char line[256];
 	for (const auto& p : poses)
-		std::fprintf(
-			f.get(), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t, p.x, p.y, p.z, p.qx, p.qy, p.qz, p.qw);
-	if (std::ferror(f.get())) throw Error(path + ": write error");
+	{
+		std::snprintf(
+			line, sizeof line, "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t, p.x, p.y, p.z, p.qx, p.qy, p.qz, p.qw);
+		f.stream() << line;
+	}
+	f.commit();
 }
 }  // namespace spf

@@ -20,11 +20,12 @@ struct TumPose
 };
 
 /** Reads a TUM file. Throws spf::Error naming the file and line for anything malformed:
- * not exactly 8 columns, a non-numeric or non-finite value, a zero quaternion. */
+ * not exactly 8 columns, a non-numeric, hexadecimal or non-finite value, a position beyond
+ * 1e7 m, a zero quaternion, a timestamp earlier than the previous line's (shuffled lines). */
 std::vector<TumPose> readTum(const std::string& path);
 
-/** Writes a TUM file (optionally with `#` comment lines first). Throws spf::Error if the
- * file cannot be written. */
+/** Writes a TUM file (optionally with `#` comment lines first), atomically (AtomicFile).
+ * Throws spf::Error if the file cannot be written completely. */
 void writeTum(
 	const std::string& path, const std::vector<TumPose>& poses,
 	const std::vector<std::string>& comments = {});

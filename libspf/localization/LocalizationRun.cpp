@@ -22,6 +22,7 @@
 #include "libspf/eval/TrajectoryEvaluation.h"
 #include "libspf/geometry/VineyardLayout.h"
 #include "libspf/eval/VineyardMetrics.h"
+#include "libspf/core/AtomicFile.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/RawlogWriter.h"
 #include "libspf/localization/OdometryTracker.h"
@@ -54,8 +55,22 @@ TimingStats statsOf(std::vector<double> v)
 	return s;
 }
 
-// A configuration may derive from another (`base:`, libspf/core/YamlBase.h).
-YAML::Node loadYaml(const std::string& path) { return loadYamlWithBase(path); }
+// A configuration may derive from another (`base:`, libspf/core/YamlBase.h). Its top level
+// holds only these sections: a misspelt or stray key is an error, as inside the sections.
+YAML::Node loadYaml(const std::string& path)
+{
+	const YAML::Node root = loadYamlWithBase(path);
+	static const char* const kSections[] = {"filter", "motion", "init", "aliasing", "recovery", "likelihood", "frontend"};
+	for (const auto& kv : root)
+	{
+		const auto key = kv.first.as<std::string>();
+		if (std::find(std::begin(kSections), std::end(kSections), key) == std::end(kSections))
+			throw Error(
+				path + ": unknown top-level key '" + key +
+				"' (sections: filter, motion, init, aliasing, recovery, likelihood, frontend)");
+	}
+	return root;
+}
 
 // The `likelihood` section overrides the map's likelihood options, through the options'
 // own ini loader, so the keys are exactly those of the [MetricMap] _likelihoodOpts section
@@ -83,9 +98,8 @@ std::string fmt(const char* f, double v)
 class StepsCsv
 {
    public:
-	explicit StepsCsv(const std::string& path) : m_out(path)
+	explicit StepsCsv(const std::string& path) : m_file(path), m_out(m_file.stream())
 	{
-		if (!m_out) throw Error(path + ": cannot write");
 		m_out << "t,x,y,yaw,std_x,std_y,std_yaw_deg,particles,ess,beams_pole,beams_trunk,beams_background,"
 				 "correct_hits,wrong_hits,misses,background_hits,background_misses,n_sem,alpha,gps_residual,"
 				 "reseeded,frontend_ms,likelihood_ms,prediction_resampling_ms,corridor_switch\n";
@@ -107,8 +121,11 @@ class StepsCsv
 		m_out << line;
 	}
 
+	void commit() { m_file.commit(); }
+
    private:
-	std::ofstream m_out;
+	AtomicFile m_file;
+	std::ostream& m_out;
 };
 void evaluateAgainstGroundTruth(LocalizationRunResult& result, const std::string& gtPath, const MapGeometry& map)
 {
@@ -171,7 +188,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	std::unique_ptr<StepsCsv> csv;
 	if (!setup.outDir.empty())
 	{
-		std::filesystem::create_directories(setup.outDir);
+		requireWritableDirectory(setup.outDir);
 		csv = std::make_unique<StepsCsv>(setup.outDir + "/steps.csv");
 	}
 
@@ -181,7 +198,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 
 	LocalizationRunResult result;
 	result.frontEnd = frontEnd->name();
-	RawlogFrameReader reader(setup.rawlogPath);
+	RawlogFrameReader reader(setup.rawlogPath, setup.strict);
 	OdometryTracker odometry(options.odometryScale);
 	std::optional<mrpt::math::TPose2D> prior;
 	std::vector<double> tFront, tFilter, tLik, tPred;
@@ -255,6 +272,11 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		}
 	}
 	if (setup.progress) std::fprintf(stderr, "\n");
+	result.truncation = reader.truncation();
+	result.rejectedOdometry = reader.rejected().odometry;
+	result.rejectedGps = reader.rejected().gps;
+	result.warnings = reader.warnings();
+	for (const auto& w : result.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 	if (result.frames == 0) throw Error(setup.rawlogPath + ": rawlog has no observations");
 	if (result.steps == 0)
 		throw Error(setup.rawlogPath + ": no GPS fix in the rawlog: the filter cannot be initialised");
@@ -299,7 +321,12 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 			{"prediction_resampling", timing(result.predictionResamplingTime)}, {"wall_s", result.wallTimeS}};
 		if (result.apeRmse) j["ape_rmse_m"] = *result.apeRmse;
 		if (result.corridorCorrect) j["corridor_correct"] = *result.corridorCorrect;
-		std::ofstream(setup.outDir + "/summary.json") << j.dump(2) << "\n";
+		j["rawlog_integrity"] = {{"frames_read", reader.framesRead()}, {"truncated", result.truncation.has_value()},
+			{"rejected_odometry", result.rejectedOdometry}, {"rejected_gps", result.rejectedGps},
+			{"warnings", result.warnings}};
+		writeFileAtomically(
+			setup.outDir + "/summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+		if (csv) csv->commit();
 	}
 	return result;
 }

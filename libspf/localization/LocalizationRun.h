@@ -19,6 +19,7 @@ struct LocalizationRunSetup
 	std::uint64_t seed = 1;
 	std::size_t maxFrames = 0;	//!< 0: all
 	bool progress = false;	//!< progress line on stderr
+	bool strict = false;  //!< a truncated rawlog is an error (otherwise a warning)
 	/** Optional: also write the semantic scans (with their GPS fixes) and the odometry
 	 * increments as an action/sensory-frame rawlog, the input of the stock pf-localization. */
 	std::string semanticRawlogPath;
@@ -45,6 +46,9 @@ struct LocalizationRunResult
 	std::size_t semanticBeams = 0, backgroundBeams = 0;
 	std::optional<double> apeRmse;	//!< translation RMSE vs --gt, evo's definition (no alignment)
 	std::optional<double> corridorCorrect;	//!< share of in-row poses in the right corridor (needs --gt)
+	std::optional<std::string> truncation;	//!< where a truncated rawlog stopped
+	std::size_t rejectedOdometry = 0, rejectedGps = 0;	//!< observations dropped for invalid values
+	std::vector<std::string> warnings;	//!< also printed to stderr
 };
 
 /** Runs the localiser. Throws spf::Error for unreadable/malformed inputs or configs. */

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 
 namespace spf
 {
@@ -35,18 +36,42 @@ void applySection(
 		{
 			throw Error(where + ": bad value for '" + name + "." + key + "': " + e.what());
 		}
+		catch (const Error& e)
+		{
+			throw Error(where + ": " + name + "." + key + e.what());
+		}
 	}
+}
+
+// A number read with its stated range (NaN and inf are outside every range); the error
+// message is completed with the key by applySection.
+template <typename T>
+T inRange(const YAML::Node& n, const NumericRange& r)
+{
+	// Read as a double first: "-1" read as unsigned wraps, "1e8" is no integer for yaml-cpp.
+	const double v = n.as<double>();
+	checkRange(v, r, "");
+	if constexpr (std::is_integral_v<T>)
+		if (v != static_cast<double>(static_cast<long long>(v))) throw Error(": " + n.Scalar() + " is not an integer");
+	return static_cast<T>(v);
 }
 
 template <typename T>
 std::function<void(const YAML::Node&)> set(T& target)
 {
+	static_assert(!std::is_arithmetic_v<T> || std::is_same_v<T, bool>, "numbers need a range");
 	return [&target](const YAML::Node& n) { target = n.as<T>(); };
 }
 
-std::function<void(const YAML::Node&)> setDeg(double& targetRad)
+template <typename T>
+std::function<void(const YAML::Node&)> set(T& target, const NumericRange& r)
 {
-	return [&targetRad](const YAML::Node& n) { targetRad = mrpt::DEG2RAD(n.as<double>()); };
+	return [&target, r](const YAML::Node& n) { target = inRange<T>(n, r); };
+}
+
+std::function<void(const YAML::Node&)> setDeg(double& targetRad, const NumericRange& r)
+{
+	return [&targetRad, r](const YAML::Node& n) { targetRad = mrpt::DEG2RAD(inRange<double>(n, r)); };
 }
 }  // namespace
 
@@ -69,18 +94,26 @@ TLocalizerOptions::TLocalizerOptions()
 
 void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& where)
 {
+	// The stated ranges of the numeric options (docs/localization.md lists them).
+	const auto kParticles = NumericRange::closed(1, 1e6);
+	const auto kShare = NumericRange::closed(0, 1);
+	const auto kHalf = NumericRange::closed(0, 0.5);
+	const auto kPositive = NumericRange::leftOpen(0, 1e9);
+	const auto kDuration = NumericRange::leftOpen(0, 1e6);	// [s]
+	const auto kNoise = NumericRange::closed(0, 100);  // motion-model noise coefficients
+	const auto kLogWeight = NumericRange::closed(-1e3, 0);
 	using mrpt::bayes::CParticleFilter;
 	applySection(
 		root, "filter", where,
 		{{"adaptive_sample_size", set(adaptiveSampleSize)},
-		 {"particles_min", [&](const YAML::Node& n) { kld.KLD_minSampleSize = n.as<unsigned>(); }},
-		 {"particles_max", [&](const YAML::Node& n) { kld.KLD_maxSampleSize = n.as<unsigned>(); }},
-		 {"particles_fixed", set(fixedSampleSize)},
-		 {"kld_bin_xy", set(kld.KLD_binSize_XY)},
-		 {"kld_bin_phi_deg", setDeg(kld.KLD_binSize_PHI)},
-		 {"kld_delta", set(kld.KLD_delta)},
-		 {"kld_epsilon", set(kld.KLD_epsilon)},
-		 {"kld_min_samples_per_bin", set(kld.KLD_minSamplesPerBin)},
+		 {"particles_min", set(kld.KLD_minSampleSize, kParticles)},
+		 {"particles_max", set(kld.KLD_maxSampleSize, kParticles)},
+		 {"particles_fixed", set(fixedSampleSize, kParticles)},
+		 {"kld_bin_xy", set(kld.KLD_binSize_XY, NumericRange::leftOpen(0, 100))},
+		 {"kld_bin_phi_deg", setDeg(kld.KLD_binSize_PHI, NumericRange::leftOpen(0, 180))},
+		 {"kld_delta", set(kld.KLD_delta, NumericRange::open(0, 1))},
+		 {"kld_epsilon", set(kld.KLD_epsilon, NumericRange::open(0, 1))},
+		 {"kld_min_samples_per_bin", set(kld.KLD_minSamplesPerBin, NumericRange::closed(0, 1e6))},
 		 {"algorithm",
 		  [&](const YAML::Node& n) {
 			  const auto s = n.as<std::string>();
@@ -98,54 +131,54 @@ void TLocalizerOptions::loadFromYaml(const YAML::Node& root, const std::string& 
 			  else if (s == "prSystematic") pf.resamplingMethod = CParticleFilter::prSystematic;
 			  else throw Error(where + ": unknown filter.resampling '" + s + "'");
 		  }},
-		 {"beta", set(pf.BETA)},
-		 {"pow_factor", set(pf.powFactor)},
-		 {"max_loglikelihood_dyn_range", set(pf.max_loglikelihood_dyn_range)}});
+		 {"beta", set(pf.BETA, kShare)},
+		 {"pow_factor", set(pf.powFactor, NumericRange::leftOpen(0, 1))},
+		 {"max_loglikelihood_dyn_range", set(pf.max_loglikelihood_dyn_range, kPositive)}});
 
 	auto& g = motion.gaussianModel;
 	applySection(
 		root, "motion", where,
-		{{"a1", set(g.a1)},
-		 {"a2", set(g.a2)},
-		 {"a3", set(g.a3)},
-		 {"a4", set(g.a4)},
-		 {"min_std_xy", set(g.minStdXY)},
-		 {"min_std_phi_deg", setDeg(g.minStdPHI)},
-		 {"odometry_scale", set(odometryScale)}});
+		{{"a1", set(g.a1, kNoise)},
+		 {"a2", set(g.a2, kNoise)},
+		 {"a3", set(g.a3, kNoise)},
+		 {"a4", set(g.a4, kNoise)},
+		 {"min_std_xy", set(g.minStdXY, NumericRange::closed(0, 100))},
+		 {"min_std_phi_deg", setDeg(g.minStdPHI, NumericRange::closed(0, 180))},
+		 {"odometry_scale", set(odometryScale, NumericRange::open(0.5, 2))}});
 
 	applySection(
 		root, "init", where,
-		{{"particles", set(initParticles)},
-		 {"sigma_scale", set(initSigmaScale)},
-		 {"gps_uere_m", set(gpsUereIfNoSigma)},
-		 {"heading_align_travel_m", set(headingAlignTravelM)},
-		 {"heading_align_sigma_deg", set(headingAlignSigmaDeg)},
+		{{"particles", set(initParticles, kParticles)},
+		 {"sigma_scale", set(initSigmaScale, NumericRange::leftOpen(0, 100))},
+		 {"gps_uere_m", set(gpsUereIfNoSigma, NumericRange::leftOpen(0, 1000))},
+		 {"heading_align_travel_m", set(headingAlignTravelM, NumericRange::closed(-1e6, 1e6))},
+		 {"heading_align_sigma_deg", set(headingAlignSigmaDeg, NumericRange::leftOpen(0, 180))},
 		 {"landmarks_after_heading", set(landmarksAfterHeading)}});
 
 	applySection(
 		root, "aliasing", where,
-		{{"fraction", set(aliasingFraction)},
-		 {"max_corridors", set(aliasingMaxCorridors)},
+		{{"fraction", set(aliasingFraction, kHalf)},
+		 {"max_corridors", set(aliasingMaxCorridors, NumericRange::closed(1, 100))},
 		 {"along_rows", set(aliasingAlong)},
-		 {"log_weight", set(aliasingLogWeight)},
-		 {"along_log_weight", set(aliasingAlongLogWeight)},
+		 {"log_weight", set(aliasingLogWeight, kLogWeight)},
+		 {"along_log_weight", set(aliasingAlongLogWeight, kLogWeight)},
 		 {"across_rows", set(aliasingAcross)},
 		 {"corridor_switch", set(corridorSwitch)},
-		 {"switch_memory_s", set(corridorSwitchMemoryS)},
-		 {"switch_threshold", set(corridorSwitchThreshold)},
-		 {"switch_semantic_margin", set(corridorSwitchSemanticMargin)}});
+		 {"switch_memory_s", set(corridorSwitchMemoryS, kDuration)},
+		 {"switch_threshold", set(corridorSwitchThreshold, kPositive)},
+		 {"switch_semantic_margin", set(corridorSwitchSemanticMargin, NumericRange::closed(0, 1e6))}});
 
 	applySection(
 		root, "recovery", where,
 		{{"enabled", set(recoveryEnabled)},
-		 {"window_s", set(recoveryWindowS)},
-		 {"threshold", set(recoveryThreshold)},
-		 {"fraction", set(recoveryFraction)},
-		 {"corridor_share", set(recoveryCorridorShare)},
+		 {"window_s", set(recoveryWindowS, kDuration)},
+		 {"threshold", set(recoveryThreshold, kPositive)},
+		 {"fraction", set(recoveryFraction, kHalf)},
+		 {"corridor_share", set(recoveryCorridorShare, kShare)},
 		 {"median", set(recoveryMedian)},
-		 {"cooldown_s", set(recoveryCooldownS)},
-		 {"heading_sigma_deg", set(recoveryHeadingSigmaDeg)},
-		 {"reverse_fraction", set(recoveryReverseFraction)}});
+		 {"cooldown_s", set(recoveryCooldownS, NumericRange::closed(0, 1e6))},
+		 {"heading_sigma_deg", set(recoveryHeadingSigmaDeg, NumericRange::closed(0, 180))},
+		 {"reverse_fraction", set(recoveryReverseFraction, kShare)}});
 
 	if (kld.KLD_minSampleSize < 1 || kld.KLD_maxSampleSize < kld.KLD_minSampleSize)
 		throw Error(where + ": filter.particles_min must be >= 1 and <= filter.particles_max");

@@ -6,14 +6,23 @@
 #include <mrpt/opengl/CPointCloud.h>
 #include <mrpt/opengl/CSetOfLines.h>
 #include <mrpt/opengl/CSetOfObjects.h>
+#include <mrpt/io/CMemoryStream.h>
 #include <mrpt/serialization/CArchive.h>
+#include <zlib.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <set>
+#include <tuple>
+#include <cmath>
+#include <algorithm>
 #include <sstream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/ExceptionText.h"
+#include "libspf/core/AtomicFile.h"
+#include "libspf/core/CCheckedInputStream.h"
 #include "libspf/map/SurveyMapBuilder.h"
 
 IMPLEMENTS_SERIALIZABLE(CSemanticWallMap, mrpt::maps::CMetricMap, spf)
@@ -33,6 +42,63 @@ std::uint32_t readCount(mrpt::serialization::CArchive& in, const char* what)
 	if (n > kMaxRecords)
 		throw Error(std::string("semantic wall map: corrupt ") + what + " count " + std::to_string(n));
 	return n;
+}
+
+// Row names and landmark ids are short: a longer length is a corrupt file, refused before
+// anything is allocated for it.
+constexpr std::uint32_t kMaxStringLength = 4096;
+
+std::string readString(mrpt::serialization::CArchive& in, const char* what, std::size_t i)
+{
+	const auto n = in.ReadAs<std::uint32_t>();
+	if (n > kMaxStringLength)
+		throw Error(std::string("semantic wall map: ") + what + " " + std::to_string(i) + " has a corrupt length (" +
+					std::to_string(n) + " bytes)");
+	std::string str(n, '\0');
+	if (n && in.ReadBuffer(str.data(), n) != n) throw Error(std::string("semantic wall map: truncated ") + what);
+	return str;
+}
+
+// Plausibility of what a map holds: a vineyard's local frame spans a few kilometres.
+constexpr double kMaxCoordinateM = 1e5;
+constexpr double kMinHeightM = -1000, kMaxHeightM = 10000;
+
+void checkCoordinate(double v, const char* what, std::size_t i)
+{
+	if (!std::isfinite(v) || std::abs(v) > kMaxCoordinateM)
+		throw Error(std::string("semantic wall map: ") + what + " " + std::to_string(i) + " has coordinate " +
+					std::to_string(v) + " m (not finite or beyond 100 km of the origin)");
+}
+
+// Values a well-formed map has: finite coordinates near the origin, a plausible origin
+// height, and walls that join landmarks of their own row (the builder's rule).
+void validateGeometry(const MapGeometry& g)
+{
+	if (!(g.origin.heightM() >= kMinHeightM && g.origin.heightM() <= kMaxHeightM))
+		throw Error("semantic wall map: origin height " + std::to_string(g.origin.heightM()) + " m is implausible");
+	for (std::size_t i = 0; i < g.landmarks.size(); ++i)
+	{
+		checkCoordinate(g.landmarks[i].x, "landmark", i);
+		checkCoordinate(g.landmarks[i].y, "landmark", i);
+	}
+	for (std::size_t i = 0; i < g.walls.size(); ++i)
+	{
+		const Wall& w = g.walls[i];
+		for (double v : {w.x0, w.y0, w.x1, w.y1}) checkCoordinate(v, "wall", i);
+	}
+	if (g.landmarks.empty()) return;
+	// The builder copies the landmarks' coordinates into the walls: they match exactly.
+	std::set<std::tuple<int, double, double>> points;
+	for (const Landmark& m : g.landmarks) points.emplace(m.row, m.x, m.y);
+	auto isLandmarkOfRow = [&](double x, double y, int row) { return points.count({row, x, y}) > 0; };
+	for (std::size_t i = 0; i < g.walls.size(); ++i)
+	{
+		const Wall& w = g.walls[i];
+		if (!isLandmarkOfRow(w.x0, w.y0, w.row) || !isLandmarkOfRow(w.x1, w.y1, w.row))
+			throw Error(
+				"semantic wall map: wall " + std::to_string(i) + " does not join two landmarks of its row '" +
+				g.rowNames[std::size_t(w.row)] + "'");
+	}
 }
 
 LandmarkClass readClass(mrpt::serialization::CArchive& in, const char* what, std::size_t i)
@@ -184,12 +250,17 @@ std::string CSemanticWallMap::asString() const
 
 // ---------------------------------------------------------------- serialization
 
-uint8_t CSemanticWallMap::serializeGetVersion() const { return 4; }
+uint8_t CSemanticWallMap::serializeGetVersion() const { return 5; }
 
-void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
+namespace
 {
-	const MapGeometry& g = m_geometry;
-	out << genericMapParams;
+// The fields of versions 0 to 4; version 5 stores the version-4 fields as one block followed
+// by its CRC-32.
+void writePayload(
+	mrpt::serialization::CArchive& out, const mrpt::maps::TMapGenericParams& params, const MapGeometry& g,
+	const TSemanticLikelihoodOptions& options)
+{
+	out << params;
 	out << g.origin.latDeg() << g.origin.lonDeg() << g.origin.heightM();
 	out.WriteAs<std::uint32_t>(g.rowNames.size());
 	for (const std::string& r : g.rowNames) out << r;
@@ -208,97 +279,181 @@ void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
 		out.WriteAs<std::uint8_t>(classIndex(w.cls));
 		out.WriteAs<std::int32_t>(w.row);
 	}
-	writeOptions(out, likelihoodOptions);
+	writeOptions(out, options);
+}
+
+void readPayload(
+	mrpt::serialization::CArchive& in, uint8_t version, mrpt::maps::TMapGenericParams& params, MapGeometry& g,
+	TSemanticLikelihoodOptions& options)
+{
+	in >> params;
+	double lat = 0, lon = 0, h = 0;
+	in >> lat >> lon >> h;
+	g.origin = GeoOrigin(lat, lon, h);
+	g.rowNames.resize(readCount(in, "row"));
+	for (std::size_t i = 0; i < g.rowNames.size(); ++i) g.rowNames[i] = readString(in, "row name", i);
+	auto checkRow = [&](int row, const char* what, std::size_t i) {
+		if (row < 0 || std::size_t(row) >= g.rowNames.size())
+			throw Error(std::string("semantic wall map: ") + what + " " + std::to_string(i) + " has row " +
+						std::to_string(row) + " of " + std::to_string(g.rowNames.size()));
+	};
+	g.landmarks.resize(readCount(in, "landmark"));
+	for (std::size_t i = 0; i < g.landmarks.size(); ++i)
+	{
+		Landmark& m = g.landmarks[i];
+		in >> m.x >> m.y;
+		m.cls = readClass(in, "landmark", i);
+		m.row = in.ReadAs<std::int32_t>();
+		checkRow(m.row, "landmark", i);
+		m.id = readString(in, "landmark id", i);
+	}
+	g.walls.resize(readCount(in, "wall"));
+	for (std::size_t i = 0; i < g.walls.size(); ++i)
+	{
+		Wall& w = g.walls[i];
+		in >> w.x0 >> w.y0 >> w.x1 >> w.y1;
+		w.cls = readClass(in, "wall", i);
+		w.row = in.ReadAs<std::int32_t>();
+		checkRow(w.row, "wall", i);
+	}
+	readOptions(in, options, version);
+}
+
+// A payload larger than this is a corrupt length (the Riseholme map's is 13 kB).
+constexpr std::uint64_t kMaxPayloadBytes = 1ull << 31;
+
+std::uint32_t crcOf(const std::uint8_t* data, std::size_t n)
+{
+	uLong crc = crc32(0L, Z_NULL, 0);
+	while (n > 0)
+	{
+		const auto chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+		crc = crc32(crc, data, chunk);
+		data += chunk;
+		n -= chunk;
+	}
+	return static_cast<std::uint32_t>(crc);
+}
+}  // namespace
+
+void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
+{
+	mrpt::io::CMemoryStream block;
+	{
+		auto arch = mrpt::serialization::archiveFrom(block);
+		writePayload(arch, genericMapParams, m_geometry, likelihoodOptions);
+	}
+	const auto n = block.getTotalBytesCount();
+	const auto* data = static_cast<const std::uint8_t*>(block.getRawBufferData());
+	out.WriteAs<std::uint64_t>(n);
+	out.WriteBuffer(data, n);
+	out.WriteAs<std::uint32_t>(crcOf(data, n));
 }
 
 void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t version)
 {
+	mrpt::maps::TMapGenericParams params;
+	MapGeometry g;
+	TSemanticLikelihoodOptions options;
 	switch (version)
 	{
 		case 0:
 		case 1:
 		case 2:
 		case 3:
-		case 4:
+		case 4: readPayload(in, version, params, g, options); break;
+		case 5:
 		{
-			MapGeometry g;
-			in >> genericMapParams;
-			double lat = 0, lon = 0, h = 0;
-			in >> lat >> lon >> h;
-			g.origin = GeoOrigin(lat, lon, h);
-			g.rowNames.resize(readCount(in, "row"));
-			for (std::string& r : g.rowNames) in >> r;
-			auto checkRow = [&](int row, const char* what, std::size_t i) {
-				if (row < 0 || std::size_t(row) >= g.rowNames.size())
-					throw Error(std::string("semantic wall map: ") + what + " " + std::to_string(i) +
-								" has row " + std::to_string(row) + " of " +
-								std::to_string(g.rowNames.size()));
-			};
-			g.landmarks.resize(readCount(in, "landmark"));
-			for (std::size_t i = 0; i < g.landmarks.size(); ++i)
+			const auto n = in.ReadAs<std::uint64_t>();
+			if (n > kMaxPayloadBytes)
+				throw Error("semantic wall map: corrupt payload length " + std::to_string(n));
+			// Read in chunks: memory grows only with bytes that are really there.
+			std::vector<std::uint8_t> data;
+			while (data.size() < n)
 			{
-				Landmark& m = g.landmarks[i];
-				in >> m.x >> m.y;
-				m.cls = readClass(in, "landmark", i);
-				m.row = in.ReadAs<std::int32_t>();
-				checkRow(m.row, "landmark", i);
-				in >> m.id;
+				const std::size_t chunk = std::min<std::uint64_t>(n - data.size(), 1u << 20);
+				const std::size_t at = data.size();
+				data.resize(at + chunk);
+				if (in.ReadBuffer(data.data() + at, chunk) != chunk)
+					throw Error("semantic wall map: truncated payload");
 			}
-			g.walls.resize(readCount(in, "wall"));
-			for (std::size_t i = 0; i < g.walls.size(); ++i)
-			{
-				Wall& w = g.walls[i];
-				in >> w.x0 >> w.y0 >> w.x1 >> w.y1;
-				w.cls = readClass(in, "wall", i);
-				w.row = in.ReadAs<std::int32_t>();
-				checkRow(w.row, "wall", i);
-			}
-			TSemanticLikelihoodOptions opts;
-			readOptions(in, opts, version);
-			setGeometry(std::move(g));
-			likelihoodOptions = opts;
+			const auto stored = in.ReadAs<std::uint32_t>();
+			const auto actual = crcOf(data.data(), data.size());
+			if (stored != actual)
+				throw Error("semantic wall map: checksum mismatch (the file is corrupt): stored CRC-32 " +
+							std::to_string(stored) + ", payload has " + std::to_string(actual));
+			mrpt::io::CMemoryStream block;
+			block.assignMemoryNotOwn(data.data(), data.size());
+			auto arch = mrpt::serialization::archiveFrom(block);
+			readPayload(arch, 4, params, g, options);
+			if (block.getPosition() != data.size())
+				throw Error("semantic wall map: " + std::to_string(data.size() - block.getPosition()) +
+							" unexpected bytes after the payload");
 			break;
 		}
 		default: MRPT_THROW_UNKNOWN_SERIALIZATION_VERSION(version);
 	}
+	validateGeometry(g);
+	setGeometry(std::move(g));
+	genericMapParams = params;
+	likelihoodOptions = options;
 }
 
 void CSemanticWallMap::saveToFile(const std::string& path) const
 {
-	mrpt::io::CFileGZOutputStream f;
-	if (!f.open(path)) throw Error(path + ": cannot open for writing");
+	mrpt::io::CMemoryStream buf;
 	try
 	{
-		auto arch = mrpt::serialization::archiveFrom(f);
+		auto arch = mrpt::serialization::archiveFrom(buf);
 		arch << *this;
 	}
 	catch (const std::exception& e)
 	{
-		throw Error(path + ": writing the map failed: " + e.what());
+		throw Error(path + ": writing the map failed: " + exceptionText(e));
 	}
-	f.close();
+	// Written whole or not at all (temporary name, then renamed), every write checked.
+	writeGzipFileAtomically(path, buf.getRawBufferData(), buf.getTotalBytesCount());
 }
 
 CSemanticWallMap::Ptr CSemanticWallMap::loadFromFile(const std::string& path)
 {
-	mrpt::io::CFileGZInputStream f;
-	if (!std::filesystem::is_regular_file(path) || !f.open(path))
-		throw Error(path + ": cannot open the map file");
-	mrpt::serialization::CSerializable::Ptr obj;
+	if (!std::filesystem::is_regular_file(path)) throw Error(path + ": cannot open the map file");
+	// The checked stream verifies the gzip trailer and never reads past the data. The object
+	// header is read here (MRPT's layout: 0x80 | name length, class name, version; the data;
+	// end flag 0x88) and the data read by serializeFrom directly, so that its errors reach the
+	// user as they are, not wrapped by MRPT's ReadObject.
 	try
 	{
+		CCheckedInputStream f(path);
 		auto arch = mrpt::serialization::archiveFrom(f);
-		obj = arch.ReadObject();
+		const auto nameLength = arch.ReadAs<std::uint8_t>();
+		if (!(nameLength & 0x80)) throw Error("not a readable semantic wall map (no MRPT object header)");
+		std::string name(nameLength & 0x7F, '\0');
+		if (arch.ReadBuffer(name.data(), name.size()) != name.size()) throw Error("not a readable semantic wall map (truncated)");
+		if (name != "spf::CSemanticWallMap")
+			throw Error("not a semantic wall map (the file holds a " + name + ")");
+		const auto version = arch.ReadAs<std::uint8_t>();
+		auto map = std::make_shared<CSemanticWallMap>();
+		map->serializeFrom(arch, version);
+		if (arch.ReadAs<std::uint8_t>() != 0x88)
+			throw Error("semantic wall map: corrupt file (no end-of-object flag after the data)");
+		if (f.getPosition() != f.getTotalBytesCount())
+			throw Error(std::to_string(f.getTotalBytesCount() - f.getPosition()) + " unexpected bytes after the map");
+		return map;
+	}
+	catch (const mrpt::serialization::CExceptionEOF&)
+	{
+		throw Error(path + ": truncated map file");
 	}
 	catch (const std::exception& e)
 	{
-		throw Error(path + ": not a readable semantic wall map: " + e.what());
+		const std::string what = exceptionText(e);
+		if (what.rfind(path, 0) == 0) throw Error(what);  // from the checked stream
+		if (what.rfind("semantic wall map", 0) == 0 || what.rfind("not a", 0) == 0 ||
+			dynamic_cast<const Error*>(&e))
+			throw Error(path + ": " + what);
+		throw Error(path + ": not a readable semantic wall map: " + what);
 	}
-	auto map = std::dynamic_pointer_cast<CSemanticWallMap>(obj);
-	if (!map)
-		throw Error(path + ": not a semantic wall map (the file holds a " +
-					(obj ? std::string(obj->GetRuntimeClass()->className) : "null object") + ")");
-	return map;
 }
 
 // ---------------------------------------------------------------- ini map definition

@@ -100,7 +100,8 @@ std::string formatMapStatsJson(const MapStats& s)
 		{"extent_wgs84_deg", {{"min_lat", s.minLat}, {"max_lat", s.maxLat}, {"min_lon", s.minLon}, {"max_lon", s.maxLon}}},
 		{"origin", {{"lat", s.origin.latDeg()}, {"lon", s.origin.lonDeg()}, {"height", s.origin.heightM()}}},
 		{"row_list", rows}};
-	return j.dump(2) + "\n";
+	// Row names come from the survey as bytes: invalid UTF-8 is shown as U+FFFD, not an exception.
+	return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace spf

@@ -1,5 +1,6 @@
 #include "libspf/map/SurveyMapBuilder.h"
 
+#include <limits>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -56,6 +57,12 @@ struct PendingLine
 };
 
 /** A landmark in the local frame, before ordering. `seq` is the source order. */
+// Consecutive landmarks of a row are a few metres apart (vines about 1 m, posts about 5 m,
+// gaps of missing vines some metres more): farther than this is a wrong coordinate.
+constexpr double kMaxNeighbourGapM = 50.0;
+
+double distance(const P2& a, const P2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
 struct Candidate
 {
 	P2 p;
@@ -335,6 +342,19 @@ class Builder
 				m_cfg.shortRowPolicy, "row '" + id + "' has " + std::to_string(ordered.size()) + " landmark(s), fewer than " +
 										  std::to_string(m_cfg.minLandmarksPerRow) +
 										  (ordered.empty() ? std::string() : " (first: " + m_cands[ordered.front()].label + ")"));
+		// A landmark far from both its neighbours along the row: a typo in its coordinates puts
+		// it kilometres away, on the row's own line, where the distance to the line is small.
+		for (std::size_t k = 0; k < ordered.size() && ordered.size() >= 2; ++k)
+		{
+			double gap = std::numeric_limits<double>::infinity();
+			if (k > 0) gap = std::min(gap, distance(m_cands[ordered[k]].p, m_cands[ordered[k - 1]].p));
+			if (k + 1 < ordered.size()) gap = std::min(gap, distance(m_cands[ordered[k]].p, m_cands[ordered[k + 1]].p));
+			if (gap > kMaxNeighbourGapM)
+				problem(
+					m_cfg.offRow.policy, m_cands[ordered[k]].label + " is " + metres(gap) +
+											 " from its nearest neighbour along row '" + id + "' (threshold " +
+											 metres(kMaxNeighbourGapM) + ")");
+		}
 		const double maxOff = m_cfg.offRow.distance;
 		if (maxOff <= 0) return;
 		if (row.lines.size() == 1)

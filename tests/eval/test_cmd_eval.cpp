@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <cmath>
 #include <string>
@@ -148,4 +149,48 @@ TEST_CASE("spf eval --map: corridor metrics from a survey", "[eval][cli]")
 		"eval --ref " + tempPath("vref.tum") + " --est " + tempPath("vest.tum") + " --map " + tempPath("nomap.geojson"));
 	CHECK(bad.exitCode == 1);
 	CHECK(bad.output.find("nomap.geojson") != std::string::npos);
+}
+
+TEST_CASE("spf eval: NaN, inf and unbounded values are refused before any work", "[eval][cli]")
+{
+	std::vector<spf::TumPose> poses;
+	for (int i = 0; i < 5; ++i) poses.push_back(spf::TumPose::planar(10 + i, i, 0, 0));
+	spf::writeTum(tempPath("values_ref.tum"), poses);
+	const std::string base = "eval --ref " + tempPath("values_ref.tum") + " --est " + tempPath("values_ref.tum") + " ";
+	for (const std::string option :
+		 {"--rpe-delta inf", "--rpe-delta 1e30", "--rpe-delta nan", "--recovery-from nan", "--headland-margin nan",
+		  "--t-max-diff inf", "--t-offset nan", "--recovery-tolerance -1", "--rpe-delta 1.5"})
+	{
+		CAPTURE(option);
+		const auto r = runCli(base + option);
+		CHECK(r.exitCode != 0);
+		CHECK(r.output.find(option.substr(0, option.find(' '))) != std::string::npos);
+	}
+	// A huge but valid delta (in metres) gives no pose pair: an error, not unbounded memory.
+	const auto far = runCli(base + "--rpe-delta 1000 -u m");
+	CHECK(far.exitCode == 1);
+	CHECK(far.output.find("gives no pose pair") != std::string::npos);
+}
+
+TEST_CASE("spf eval: a one-pose estimate says why there is no RPE", "[eval][cli]")
+{
+	spf::writeTum(tempPath("one_ref.tum"), {spf::TumPose::planar(1, 0, 0, 0), spf::TumPose::planar(2, 1, 0, 0)});
+	spf::writeTum(tempPath("one_est.tum"), {spf::TumPose::planar(1, 0, 0, 0)});
+	const auto r = runCli("eval --ref " + tempPath("one_ref.tum") + " --est " + tempPath("one_est.tum"));
+	CHECK(r.exitCode == 1);
+	CHECK(r.output.find("at least 2 poses") != std::string::npos);
+}
+
+TEST_CASE("spf eval: outputs on a full disk are errors", "[eval][cli]")
+{
+	if (!std::filesystem::exists("/dev/full")) return;
+	spf::writeTum(tempPath("full_ref.tum"), {spf::TumPose::planar(1, 0, 0, 0), spf::TumPose::planar(2, 1, 0, 0)});
+	const std::string base = "eval --ref " + tempPath("full_ref.tum") + " --est " + tempPath("full_ref.tum") + " ";
+	for (const std::string option : {"--csv /dev/full", "--json /dev/full"})
+	{
+		CAPTURE(option);
+		const auto r = runCli(base + option);
+		CHECK(r.exitCode == 1);
+		CHECK(r.output.find("/dev/full: write error") != std::string::npos);
+	}
 }

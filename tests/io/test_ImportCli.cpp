@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <regex>
 
@@ -319,4 +321,59 @@ TEST_CASE("spf bench import: times a whole import against a target", "[io]")
 	// A target no import can meet fails the benchmark.
 	requireError(runCli("bench import " + quote(d.dir) + " --repeats 1 --max-seconds 1e-9"), "exceeds the target");
 	requireError(runCli("bench import " + quote(d.dir + "/nope")), "not a dataset folder");
+}
+
+TEST_CASE("dataset values: odometry 1e300, hex numbers and huge indices are refused", "[io]")
+{
+	SECTION("odometry at 1e300")
+	{
+		auto d = freshDataset("odom_huge");
+		d.setCsvField(5, 6, "1e300");  // odom_pos_x
+		requireError(importCli(d, kOrigin), "data.csv:5: odometry position beyond 1000 km");
+	}
+	SECTION("hexadecimal number")
+	{
+		auto d = freshDataset("hex");
+		d.setCsvField(5, 6, "0x10");
+		requireError(importCli(d, kOrigin), "data.csv:5: column 'odom_pos_x': not a decimal number: '0x10'");
+	}
+	SECTION("index of 10^20")
+	{
+		auto d = freshDataset("index_huge");
+		d.setCsvField(5, 0, "100000000000000000000");
+		requireError(importCli(d, kOrigin), "data.csv:5: index must be an integer in [0, 10^12]");
+	}
+}
+
+TEST_CASE("dataset values: a data.csv with a UTF-8 byte-order mark imports", "[io]")
+{
+	auto d = freshDataset("bom");
+	d.replaceCsvLine(1, "\xEF\xBB\xBF" + d.csvLine(1));
+	const auto r = importCli(d, kOrigin);
+	INFO(r.err);
+	CHECK(r.exitCode == 0);
+}
+
+TEST_CASE("dataset values: a LiDAR header asking for 10^11 beams is an error, not std::bad_alloc", "[io]")
+{
+	auto d = freshDataset("lidar_increment");
+	const std::string lidar = d.dir + "/lidar/lidar_00102.csv";
+	std::string text = slurp(lidar);
+	text = std::regex_replace(text, std::regex("angle_increment_rad,[^\n]*"), "angle_increment_rad,1e-12");
+	std::ofstream(lidar) << text;
+	const auto r = importCli(d, kOrigin);
+	requireError(r, "lidar_00102.csv: angle_min_rad..angle_max_rad in steps of angle_increment_rad");
+	CHECK(r.err.find("bad_alloc") == std::string::npos);
+}
+
+TEST_CASE("command-line values: NaN, inf and absurd numbers are refused before any work", "[io]")
+{
+	auto d = freshDataset("cli_values");
+	requireError(importCli(d, kOrigin + " --odom-yaw-offset nan"), "--odom-yaw-offset");
+	requireError(importCli(d, kOrigin + " --rate 1e-300"), "--rate");
+	requireError(importCli(d, kOrigin + " --rate inf"), "--rate");
+	requireError(importCli(d, kOrigin + " --heading-window nan"), "not a finite number");
+	requireError(importCli(d, kOrigin + " --gps-noise iid:1e300"), "CEP must be >= 0 and <= 1000 m");
+	requireError(importCli(d, kOrigin + " --gps-noise gm --gps-bias-sigma 1e300"), "bias sigma must be >= 0 and <= 1000 m");
+	CHECK_FALSE(std::filesystem::exists(d.dir + "/out.rawlog"));
 }

@@ -5,11 +5,17 @@
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <mrpt/io/CFileOutputStream.h>
+
+#include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include "libspf/core/Error.h"
 #include "libspf/io/RawlogFrameReader.h"
+#include "libspf/obs/GpsFix.h"
 #include "tests/support/TempPath.h"
 
 namespace
@@ -18,15 +24,15 @@ std::string tempPath(const std::string& name) { return spf::test::scratchPath("r
 
 mrpt::Clock::time_point at(double t) { return mrpt::Clock::fromDouble(t); }
 
-mrpt::obs::CObservation2DRangeScan::Ptr scanAt(double t)
+mrpt::obs::CObservation2DRangeScan::Ptr scanAt(double t, std::size_t beams = 3)
 {
 	auto s = mrpt::obs::CObservation2DRangeScan::Create();
 	s->sensorLabel = "LIDAR";
 	s->timestamp = at(t);
-	s->resizeScan(3);
-	for (int i = 0; i < 3; ++i)
+	s->resizeScan(beams);
+	for (std::size_t i = 0; i < beams; ++i)
 	{
-		s->setScanRange(i, 1.0f + i);
+		s->setScanRange(i, 1.0f + 0.01f * i);
 		s->setScanRangeValidity(i, true);
 	}
 	return s;
@@ -40,6 +46,72 @@ mrpt::obs::CObservationOdometry::Ptr odoAt(double t, double x)
 	o->odometry = mrpt::poses::CPose2D(x, 0, 0);
 	return o;
 }
+mrpt::obs::CObservationGPS::Ptr gpsAt(double t, double lat)
+{
+	spf::GpsFix fix;
+	fix.timestamp = at(t);
+	fix.position = {53.27, -0.52, 20.0};
+	auto g = spf::makeGpsObservation(fix);
+	// makeGpsObservation refuses invalid fixes: set the latitude the way a corrupt file has it.
+	auto gga = g->getMsgByClass<mrpt::obs::gnss::Message_NMEA_GGA>();
+	gga.fields.latitude_degrees = lat;
+	g->setMsg(gga);
+	return g;
+}
+
+std::string readBytes(const std::string& path)
+{
+	std::ifstream in(path, std::ios::binary);
+	return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeBytes(const std::string& path, const std::string& bytes)
+{
+	std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// A plain (uncompressed) rawlog of `frames` frames: scan, odometry, GPS.
+std::string plainRawlog(const std::string& name, int frames, bool sensoryFrames = false)
+{
+	const auto path = tempPath(name);
+	mrpt::io::CFileOutputStream out(path);
+	auto arch = mrpt::serialization::archiveFrom(out);
+	for (int k = 0; k < frames; ++k)
+	{
+		const double t = 1e9 + 0.1 * k;
+		if (sensoryFrames)
+		{
+			mrpt::obs::CSensoryFrame sf;
+			sf.insert(scanAt(t, 360));
+			sf.insert(odoAt(t, 0.1 * k));
+			arch << sf;
+		}
+		else
+			arch << *scanAt(t, 360) << *odoAt(t, 0.1 * k) << *gpsAt(t, 53.27);
+	}
+	return path;
+}
+
+std::string errorOf(const std::string& path, bool strict = false)
+{
+	try
+	{
+		spf::RawlogFrameReader reader(path, strict);
+		spf::RawlogFrame f;
+		while (reader.next(f))
+		{
+		}
+	}
+	catch (const spf::Error& e)
+	{
+		return e.what();
+	}
+	return {};
+}
+
+void setU32(std::string& bytes, std::size_t at, std::uint32_t v) { std::memcpy(&bytes[at], &v, 4); }
+
+const std::string kScanHeader = "\xA2mrpt::obs::CObservation2DRangeScan";
 }  // namespace
 
 TEST_CASE("rawlog frames: observations grouped by timestamp", "[io]")
@@ -130,4 +202,145 @@ TEST_CASE("rawlog frames: missing, truncated and timestamp-less files are errors
 		arch << *s;
 	}
 	CHECK_THROWS_AS(spf::readRawlogFrames(noStamp), spf::Error);
+}
+
+TEST_CASE("rawlog integrity: a beam count larger than the file is an error before any allocation", "[io]")
+{
+	const auto good = plainRawlog("beams_good.rawlog", 4);
+	const auto bytes = readBytes(good);
+	const auto scan = bytes.find(kScanHeader);
+	REQUIRE(scan != std::string::npos);
+	for (const std::uint32_t n : {0x40000000u, 0x7FFFFFFFu, 0xFFFFFFFFu})
+	{
+		auto bad = bytes;
+		setU32(bad, scan + 164, n);
+		const auto path = tempPath("beams_bad.rawlog");
+		writeBytes(path, bad);
+		const auto msg = errorOf(path);
+		CAPTURE(n, msg);
+		CHECK(msg.find("beams_bad.rawlog: entry 0") != std::string::npos);
+		CHECK(msg.find("beam count " + std::to_string(n)) != std::string::npos);
+	}
+	// Nested in a sensory frame too, and the gzip version of the same.
+	const auto sfGood = readBytes(plainRawlog("beams_sf.rawlog", 3, true));
+	auto sfBad = sfGood;
+	const auto nested = sfBad.find(kScanHeader, sfBad.find(kScanHeader) + 1);
+	REQUIRE(nested != std::string::npos);
+	setU32(sfBad, nested + 164, 0xFFFFFFFFu);
+	const auto sfPath = tempPath("beams_sf_bad.rawlog");
+	writeBytes(sfPath, sfBad);
+	CHECK(errorOf(sfPath).find("entry 1") != std::string::npos);
+	CHECK(errorOf(good).empty());
+}
+
+TEST_CASE("rawlog integrity: corrupt label and frame-count lengths name the entry", "[io]")
+{
+	const auto bytes = readBytes(plainRawlog("label_good.rawlog", 3));
+	{
+		auto bad = bytes;  // the odometry label of the first frame
+		const auto odo = bad.find("\x9Fmrpt::obs::CObservationOdometry");
+		REQUIRE(odo != std::string::npos);
+		setU32(bad, odo + 80, 0xFFFFFFF0u);
+		const auto path = tempPath("label_bad.rawlog");
+		writeBytes(path, bad);
+		const auto msg = errorOf(path);
+		CHECK(msg.find("entry 1") != std::string::npos);
+		CHECK(msg.find("label length") != std::string::npos);
+	}
+	{
+		auto bad = readBytes(plainRawlog("count_good.rawlog", 3, true));
+		const auto sf = bad.find("\x98mrpt::obs::CSensoryFrame");
+		REQUIRE(sf != std::string::npos);
+		setU32(bad, sf + 26, 0x7FFFFFFFu);
+		const auto path = tempPath("count_bad.rawlog");
+		writeBytes(path, bad);
+		CHECK(errorOf(path).find("observation count") != std::string::npos);
+	}
+}
+
+TEST_CASE("rawlog integrity: a cut plain rawlog is a truncation, reported; an error in strict mode", "[io]")
+{
+	const auto bytes = readBytes(plainRawlog("cut_good.rawlog", 10));
+	// Cut at many places inside the last frames: never silently a shorter recording.
+	// (frames are all the same size: the shares avoid frame boundaries, where a plain rawlog
+	// cut is indistinguishable from a shorter recording)
+	for (const double share : {0.35, 0.55, 0.77, 0.93, 0.999})
+	{
+		const auto path = tempPath("cut.rawlog");
+		const auto cut = static_cast<std::size_t>(share * bytes.size());
+		writeBytes(path, bytes.substr(0, cut));
+		CAPTURE(share);
+		spf::RawlogFrameReader reader(path);
+		spf::RawlogFrame f;
+		std::size_t frames = 0;
+		while (reader.next(f)) ++frames;
+		REQUIRE(reader.truncation());
+		CHECK(reader.truncation()->find("of " + std::to_string(cut)) != std::string::npos);
+		CHECK(reader.truncation()->find("after " + std::to_string(reader.framesRead())) != std::string::npos);
+		CHECK(frames <= 10);  // the frame the file ended in is returned with what it has
+		CHECK(reader.warnings().size() == 1);
+		CHECK(errorOf(path, true).find("rawlog truncated") != std::string::npos);
+		CHECK(errorOf(path, true).find("complete frames") != std::string::npos);
+	}
+	// The whole file: no truncation.
+	const auto whole = tempPath("whole.rawlog");
+	writeBytes(whole, bytes);
+	spf::RawlogFrameReader reader(whole, true);
+	spf::RawlogFrame f;
+	std::size_t frames = 0;
+	while (reader.next(f)) ++frames;
+	CHECK(frames == 10);
+	CHECK_FALSE(reader.truncation());
+}
+
+TEST_CASE("rawlog integrity: a gzip rawlog missing its trailer is an error", "[io]")
+{
+	const auto path = tempPath("trailer.rawlog");
+	{
+		mrpt::io::CFileGZOutputStream out(path);
+		auto arch = mrpt::serialization::archiveFrom(out);
+		for (int k = 0; k < 10; ++k) arch << *scanAt(1e9 + k) << *odoAt(1e9 + k, k);
+	}
+	const auto bytes = readBytes(path);
+	for (const std::size_t missing : {1, 4, 8})
+	{
+		const auto cut = tempPath("trailer_cut.rawlog");
+		writeBytes(cut, bytes.substr(0, bytes.size() - missing));
+		CAPTURE(missing);
+		CHECK(errorOf(cut).find("corrupt or truncated gzip data") != std::string::npos);
+	}
+	CHECK(errorOf(path).empty());
+}
+
+TEST_CASE("rawlog integrity: non-finite odometry and GPS are rejected per observation and counted", "[io]")
+{
+	const auto path = tempPath("nonfinite.rawlog");
+	{
+		mrpt::io::CFileOutputStream out(path);
+		auto arch = mrpt::serialization::archiveFrom(out);
+		const double nan = std::numeric_limits<double>::quiet_NaN();
+		const double inf = std::numeric_limits<double>::infinity();
+		const double xs[] = {0.0, nan, 0.2, inf, 1e300, 0.5};
+		const double lats[] = {53.27, 53.27, nan, inf, 53.27, 91.0};
+		for (int k = 0; k < 6; ++k)
+			arch << *scanAt(1e9 + k) << *odoAt(1e9 + k, xs[k]) << *gpsAt(1e9 + k, lats[k]);
+	}
+	spf::RawlogFrameReader reader(path);
+	spf::RawlogFrame f;
+	std::size_t odometry = 0, gps = 0, frames = 0;
+	while (reader.next(f))
+	{
+		++frames;
+		odometry += f.odometry ? 1 : 0;
+		gps += f.gps ? 1 : 0;
+		if (f.odometry) CHECK(std::isfinite(f.odometry->odometry.x()));
+	}
+	CHECK(frames == 6);
+	CHECK(odometry == 3);
+	CHECK(gps == 3);
+	CHECK(reader.rejected().odometry == 3);
+	CHECK(reader.rejected().gps == 3);
+	CHECK(reader.rejected().first.find("entry 4: non-finite odometry") != std::string::npos);
+	REQUIRE(reader.warnings().size() == 1);
+	CHECK(reader.warnings()[0].find("rejected 3 odometry and 3 GPS") != std::string::npos);
 }

@@ -7,15 +7,21 @@
 #include <mrpt/io/CFileOutputStream.h>
 #include <mrpt/obs/CObservationGPS.h>
 #include <mrpt/serialization/CArchive.h>
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <limits>
+#include <tuple>
 #include <fstream>
 
 #include "../support/Errors.h"
 #include "../support/RunCli.h"
 #include "SimulatedScenario.h"
 #include "libspf/io/RawlogFrameReader.h"
+#include "libspf/io/TumTrajectory.h"
 #include "libspf/localization/LocalizationRun.h"
 #include "libspf/obs/CObservationSemanticScan.h"
 
@@ -230,9 +236,21 @@ TEST_CASE("localize: missing, truncated and empty rawlogs", "[localization]")
 		REQUIRE(all.size() > 1000);
 		const std::string path = scratchDir("rawlog-cut") + "/cut.rawlog";
 		writeFile(path, all.substr(0, all.size() / 2 + 7));
-		auto r = runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + path + " --config " + cfg + " -o " +
-			scratchDir("cut-out"));
-		requireCleanError(r, {path, "truncated"});
+		// --strict: an error naming the file and where it stopped.
+		auto r = runCli("localize -q --strict --map " + smallScenario(1).map + " --rawlog " + path + " --config " + cfg +
+			" -o " + scratchDir("cut-out"));
+		requireCleanError(r, {path, "rawlog truncated", "complete frames"});
+		// Otherwise the frames before the cut are localised, with a warning on stderr and in
+		// summary.json.
+		const std::string out = scratchDir("cut-out-warn");
+		r = runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + path + " --config " + cfg + " -o " + out);
+		INFO(r.output);
+		CHECK(r.exitCode == 0);
+		CHECK(contains(r.output, "warning: " + path + ": rawlog truncated"));
+		const auto summary = nlohmann::json::parse(readFile(out + "/summary.json"));
+		CHECK(summary["rawlog_integrity"]["truncated"] == true);
+		CHECK(summary["rawlog_integrity"]["frames_read"].get<int>() > 0);
+		CHECK(contains(summary["rawlog_integrity"]["warnings"][0].get<std::string>(), "rawlog truncated"));
 	}
 	SECTION("gzip file cut in the middle")
 	{
@@ -291,4 +309,125 @@ TEST_CASE("runLocalization throws spf::Error for a missing config (library call)
 	setup.configPath = scratchDir("lib-missing") + "/none.yaml";
 	const std::string msg = errorOf([&] { spf::runLocalization(setup); });
 	CHECK(contains(msg, setup.configPath));
+}
+
+TEST_CASE("localize: every numeric option refuses NaN, inf and values outside its range", "[localization]")
+{
+	// (section, key, a value outside the stated range): NaN for every one, and the out-of-range
+	// value that was accepted before.
+	const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+		{"filter", "particles_min", "0"}, {"filter", "particles_max", "100000000"}, {"filter", "particles_fixed", "0"},
+		{"filter", "kld_bin_xy", "0"}, {"filter", "kld_bin_phi_deg", "0"}, {"filter", "kld_delta", "0"},
+		{"filter", "kld_epsilon", "1"}, {"filter", "kld_min_samples_per_bin", "-1"}, {"filter", "beta", "2"},
+		{"filter", "pow_factor", "0"}, {"filter", "max_loglikelihood_dyn_range", "-1"},
+		{"motion", "a1", "-1"}, {"motion", "a2", "-1"}, {"motion", "a3", "-1"}, {"motion", "a4", "-1"},
+		{"motion", "min_std_xy", "-1"}, {"motion", "min_std_phi_deg", "-1"}, {"motion", "odometry_scale", "3"},
+		{"init", "particles", "0"}, {"init", "sigma_scale", "0"}, {"init", "gps_uere_m", "-1"},
+		{"init", "heading_align_travel_m", "1e300"}, {"init", "heading_align_sigma_deg", "0"},
+		{"aliasing", "fraction", "-0.1"}, {"aliasing", "max_corridors", "0"}, {"aliasing", "log_weight", "5"},
+		{"aliasing", "along_log_weight", "5"}, {"aliasing", "switch_memory_s", "0"},
+		{"aliasing", "switch_threshold", "0"}, {"aliasing", "switch_semantic_margin", "-1"},
+		{"recovery", "window_s", "-1"}, {"recovery", "threshold", "0"}, {"recovery", "fraction", "0.9"},
+		{"recovery", "corridor_share", "2"}, {"recovery", "cooldown_s", "-1"},
+		{"recovery", "heading_sigma_deg", "-1"}, {"recovery", "reverse_fraction", "2"},
+		{"likelihood", "gps_sigma", "nan"}, {"likelihood", "sigma_obs", "inf"},
+	};
+	for (const auto& [section, key, bad] : cases)
+		for (const std::string value : {std::string(".nan"), bad})
+		{
+			const std::string name = section + "-" + key + "-" + value;
+			DYNAMIC_SECTION(name)
+			{
+				const auto path = editedConfig(name, [&, &section = section, &key = key](YAML::Node& cfg) {
+					cfg[section][key] = YAML::Load(value);
+				});
+				requireCleanError(localize(path), {path, key});
+			}
+		}
+}
+
+TEST_CASE("localize: an unknown top-level key is an error naming it", "[localization]")
+{
+	const auto path = editedConfig("toplevel-foo", [](YAML::Node& cfg) { cfg["foo"] = 1; });
+	requireCleanError(localize(path), {path, "unknown top-level key 'foo'"});
+}
+
+TEST_CASE("localize: non-finite odometry and GPS are dropped per observation and counted", "[localization]")
+{
+	// The small scenario with every 5th odometry set to NaN and every 7th fix to an infinite
+	// latitude (as a corrupt or badly converted recording has them).
+	const std::string path = scratchDir("rawlog-nonfinite") + "/nonfinite.rawlog";
+	std::size_t odometry = 0, gps = 0;
+	{
+		mrpt::io::CFileGZOutputStream out(path);
+		auto arch = mrpt::serialization::archiveFrom(out);
+		spf::RawlogFrameReader reader(smallScenario(1).rawlog);
+		spf::RawlogFrame f;
+		for (std::size_t k = 0; reader.next(f); ++k)
+		{
+			if (f.scan) arch << *f.scan;
+			if (f.odometry)
+			{
+				auto o = *f.odometry;
+				if (k % 5 == 4)
+				{
+					o.odometry.x(std::numeric_limits<double>::quiet_NaN());
+					++odometry;
+				}
+				arch << o;
+			}
+			if (f.gps)
+			{
+				auto g = *f.gps;
+				if (k % 7 == 6 && g.hasMsgClass<mrpt::obs::gnss::Message_NMEA_GGA>())
+				{
+					auto gga = g.getMsgByClass<mrpt::obs::gnss::Message_NMEA_GGA>();
+					gga.fields.latitude_degrees = std::numeric_limits<double>::infinity();
+					g.setMsg(gga);
+					++gps;
+				}
+				arch << g;
+			}
+			if (f.camera) arch << *f.camera;
+		}
+	}
+	REQUIRE(odometry > 0);
+	REQUIRE(gps > 0);
+	const std::string out = scratchDir("nonfinite-out");
+	const auto r = runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + path + " --config " +
+		sourcePath("cfg/camera.yaml") + " -o " + out);
+	INFO(r.output);
+	REQUIRE(r.exitCode == 0);
+	CHECK(contains(r.output, "warning: " + path + ": rejected"));
+	const auto summary = nlohmann::json::parse(readFile(out + "/summary.json"));
+	CHECK(summary["rawlog_integrity"]["rejected_odometry"] == odometry);
+	CHECK(summary["rawlog_integrity"]["rejected_gps"] == gps);
+	// Nothing non-finite reaches the trajectory.
+	for (const auto& p : spf::readTum(out + "/trajectory.tum")) CHECK(std::isfinite(p.x + p.y));
+}
+
+TEST_CASE("localize: a beam count far beyond the file is an error, not a crash or 24 GB", "[localization]")
+{
+	// The first scan's beam count set to 0x40000000 in a plain copy of the small scenario.
+	mrpt::io::CFileGZInputStream in(smallScenario(1).rawlog);
+	std::string all;
+	char buf[65536];
+	for (std::size_t n; (n = in.Read(buf, sizeof(buf))) > 0;) all.append(buf, n);
+	const auto scan = all.find("\xA2mrpt::obs::CObservation2DRangeScan\x07");
+	REQUIRE(scan != std::string::npos);
+	const std::uint32_t n = 0x40000000u;
+	std::memcpy(&all[scan + 164], &n, 4);
+	const std::string path = scratchDir("rawlog-beams") + "/beams.rawlog";
+	writeFile(path, all);
+	requireCleanError(localize(sourcePath("cfg/camera.yaml"), "", path), {path, "beam count 1073741824"});
+}
+
+TEST_CASE("localize: an output directory that cannot be created is an error before any work", "[localization]")
+{
+	const std::string file = scratchDir("out-blocked") + "/a-file";
+	writeFile(file, "x");
+	const auto& s = smallScenario(1);
+	const auto r = runCli("localize -q --map " + s.map + " --rawlog " + s.rawlog + " --config " +
+		sourcePath("cfg/camera.yaml") + " -o " + file + "/out");
+	requireCleanError(r, {file + "/out", "output directory"});
 }

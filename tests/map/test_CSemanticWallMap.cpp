@@ -84,6 +84,17 @@ mrpt::serialization::CSerializable::Ptr deserialize(std::vector<unsigned char> b
 /** Where the version byte sits: after the length byte and the class name. */
 constexpr std::size_t kVersionByte = 1 + sizeof("spf::CSemanticWallMap") - 1;
 
+// A version-5 stream is the version-4 fields as one block (after its uint64 length) followed by
+// their CRC-32: the version-4 stream is that block alone.
+std::vector<unsigned char> asVersion4(std::vector<unsigned char> v5)
+{
+	REQUIRE(v5[kVersionByte] == 5);
+	v5.erase(v5.end() - 1 - 4, v5.end() - 1);  // the CRC, before the end-of-object byte
+	v5.erase(v5.begin() + kVersionByte + 1, v5.begin() + kVersionByte + 1 + 8);  // the block length
+	v5[kVersionByte] = 4;
+	return v5;
+}
+
 void requireSameGeometry(const MapGeometry& a, const MapGeometry& b)
 {
 	CHECK(a.origin == b.origin);
@@ -230,8 +241,8 @@ TEST_CASE("CSemanticWallMap: unknown serialization version", "[map]")
 	const std::string name = "spf::CSemanticWallMap";
 	REQUIRE(bytes[0] == (name.size() | 0x80));
 	REQUIRE(std::string(reinterpret_cast<const char*>(bytes.data() + 1), name.size()) == name);
-	REQUIRE(bytes[kVersionByte] == 4);	// the current version
-	bytes[kVersionByte] = 5;
+	REQUIRE(bytes[kVersionByte] == 5);	// the current version
+	bytes[kVersionByte] = 6;
 	CHECK_THROWS_WITH(deserialize(bytes), Catch::Contains("unknown serialization version"));
 }
 
@@ -250,7 +261,7 @@ TEST_CASE("CSemanticWallMap: version-1, -2 and -3 streams still load", "[map]")
 		{std::pair<int, std::size_t>{3, 8}, {2, 8 + 8}, {1, 8 + 8 + 3 * 8 + 1}})
 	{
 		INFO("version " << version);
-		auto old = serializedBytes(map);
+		auto old = asVersion4(serializedBytes(map));
 		REQUIRE(old[kVersionByte] == 4);
 		old[kVersionByte] = static_cast<unsigned char>(version);
 		old.erase(old.end() - 1 - dropped, old.end() - 1);	// keep the end-of-object byte

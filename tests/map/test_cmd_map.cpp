@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "libspf/geo/SurveyReader.h"
@@ -158,4 +159,31 @@ TEST_CASE("The committed Riseholme map is the one the survey builds", "[map]")
 	}
 	REQUIRE(a.walls.size() == b.walls.size());
 	for (std::size_t i = 0; i < a.walls.size(); ++i) CHECK(a.walls[i].cls == b.walls[i].cls);
+}
+
+TEST_CASE("spf map build: a full disk is an error, and no partial map is left", "[map][cli][errors]")
+{
+	if (!std::filesystem::exists("/dev/full")) return;
+	const auto r = runCli("map build " + kRiseholme + " -o /dev/full");
+	CHECK(r.exitCode == 1);
+	CHECK(contains(r.output, "/dev/full: write error"));
+	// A regular output: written under a temporary name and renamed once complete.
+	const std::string out = tmp("atomic.spfmap");
+	std::filesystem::remove(out);
+	REQUIRE(runCli("map build " + kRiseholme + " -o " + out).exitCode == 0);
+	CHECK(std::filesystem::exists(out));
+	CHECK_FALSE(std::filesystem::exists(out + ".partial"));
+}
+
+TEST_CASE("spf map info --json: a row name that is not UTF-8 is printed, not an exception", "[map][cli][errors]")
+{
+	MapGeometry g = buildMapFromSurvey(kRiseholme, SurveyConfig{});
+	g.rowNames[0] = "row\xff\xfe";
+	const std::string path = tmp("latin1.spfmap");
+	CSemanticWallMap(g).saveToFile(path);
+	const auto r = runCli("map info --json " + path);
+	INFO(r.output);
+	REQUIRE(r.exitCode == 0);
+	const auto j = nlohmann::json::parse(r.output);
+	CHECK(j["row_list"].size() == g.rowNames.size());
 }
