@@ -1,0 +1,2 @@
+motion: {a1: .nan}
+likelihood: {gps_sigma: nan}

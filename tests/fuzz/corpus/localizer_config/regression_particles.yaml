@@ -1,0 +1,1 @@
+filter: {particles_max: 100000000}
