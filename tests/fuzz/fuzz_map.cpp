@@ -1,6 +1,6 @@
 // Semantic wall map files (spf map info, localize --map): MRPT deserialisation of the map.
 #include "FuzzSupport.h"
-#include "libspf/core/Registration.h"
+#include "libspf/Registration.h"
 #include "libspf/map/CSemanticWallMap.h"
 
 SPF_FUZZ_TARGET(map)

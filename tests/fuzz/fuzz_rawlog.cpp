@@ -1,6 +1,6 @@
 // Rawlog frame reading (spf localize, gridmap, baselines): gzip or plain MRPT streams.
 #include "FuzzSupport.h"
-#include "libspf/core/Registration.h"
+#include "libspf/Registration.h"
 #include "libspf/io/RawlogFrameReader.h"
 
 SPF_FUZZ_TARGET(rawlog)
