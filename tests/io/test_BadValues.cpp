@@ -22,7 +22,8 @@ TEST_CASE("outputs: a full device is an error, never a silently lost file", "[io
 	auto d = lShapedDataset("devfull", 4, 2, 4);
 	d.write();
 	const auto r = runCli("import " + quote(d.dir) + " -o " + quote(d.dir + "/out.rawlog") +
-		" --origin 53.2681,-0.5244 --gt /dev/full");
+		" --origin 53.2681,-0.5244 --odom-yaw-offset 0 --gt /dev/full");
+	INFO(r.err);
 	CHECK(r.exitCode == 1);
 	CHECK(r.err.find("error: /dev/full: write error") != std::string::npos);
 	CHECK(spf::test::errorOf([] { spf::writeTum("/dev/full", {spf::TumPose::planar(1, 0, 0, 0)}); })
