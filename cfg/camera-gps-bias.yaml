@@ -1,8 +1,6 @@
-# cfg/camera.yaml for a GPS whose error is biased over tens of seconds (paper 2's gm model,
-# cfg/sim/stress-gps-bias.yaml): consecutive fixes are not independent evidence of the
-# corridor, so the corridor switch needs far more of it, and the scan keeps the paper's weight.
+# cfg/camera.yaml for recordings whose GPS has a bias correlated over tens of seconds (paper
+# 2's model: white 1 m + Gauss-Markov 1 m, tau 30 s), e.g. cfg/sim/stress-gps-bias.yaml.
 base: camera.yaml
-likelihood:
-  obs_scale: 1
-aliasing:
-  switch_threshold: 60  # [nats], as if independent: >= 14 s of a one-corridor disagreement
+gps:
+  bias_sigma: 1.0
+  bias_tau_s: 30

@@ -21,11 +21,9 @@ likelihood:             # eqs. (3)-(7); the paper's values
   alpha_K: 4
   alpha_min: 0.05
   alpha_max: 0.95
-
-filter:
-  particles_min: 80     # the paper: KLD between 80 and 500 particles
-  particles_max: 500
-
+filter: {}
 motion: {}
-init: {}
-recovery: {}
+gps:
+  bias_sigma: 0         # the paper's GPS: independent fixes
+hypotheses:
+  fraction: 0           # the paper has no aliasing hypotheses

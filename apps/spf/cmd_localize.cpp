@@ -33,10 +33,12 @@ void setupLocalize(CLI::App& app)
 	cmd->add_option("--seed", setup->seed, "Random seed (identical output for identical seed)");
 	cmd->add_option("--gt", setup->gtPath, "Ground truth TUM: prints the APE at the end");
 	cmd->add_option("--max-frames", setup->maxFrames, "Stop after this many frames (0: all)");
+	cmd->add_flag("--smooth", setup->smooth,
+		"Recorded data: also run the filter backwards and fuse both passes (trajectory_smoothed.tum)");
 	cmd->add_option("--export-semantic-rawlog", setup->semanticRawlogPath,
 		"Also write the semantic scans + odometry as a rawlog for the stock pf-localization app");
 	cmd->add_option("--export-pf-ini", setup->stockAppIniPath,
-		"With --export-semantic-rawlog: an ini that runs our map and likelihood in the stock pf-localization app (a plainer filter than ours: no heading-from-motion, corridor shadows or re-seeding; docs/localization.md)");
+		"With --export-semantic-rawlog: an ini for the stock pf-localization app (MRPT's pose-only filter on the same map and likelihood)");
 	cmd->add_flag("-q,--quiet", *quiet, "No progress display");
 	cmd->add_flag("--strict", setup->strict, "A truncated rawlog is an error (default: a warning, also in summary.json)");
 	cmd->callback([setup, quiet] {

@@ -185,6 +185,12 @@ struct ScanCache
 thread_local ScanCache t_cache;
 }  // namespace
 
+double gpsAlpha(const TSemanticLikelihoodOptions& opt, int nSem)
+{
+	return opt.adaptive_alpha ? std::clamp(1.0 / (1.0 + nSem / opt.alpha_K), opt.alpha_min, opt.alpha_max)
+							  : opt.static_alpha;
+}
+
 double semanticLogLikelihood(
 	const WallIndex& index, const TSemanticLikelihoodOptions& opt, const GeoOrigin& origin,
 	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
@@ -299,9 +305,7 @@ double semanticLogLikelihood(
 		const double z2 = (ex * ex + ey * ey) / (gpsSigma * gpsSigma);
 		const double k2 = opt.gps_outlier_k * opt.gps_outlier_k;
 		b.logPGps = -0.5 * (opt.gps_outlier_k > 0 && z2 > k2 ? k2 : z2);
-		b.alpha = opt.adaptive_alpha
-					  ? std::clamp(1.0 / (1.0 + b.nSem / opt.alpha_K), opt.alpha_min, opt.alpha_max)
-					  : opt.static_alpha;
+		b.alpha = gpsAlpha(opt, b.nSem);
 		b.gpsUsed = true;
 		b.total = (1.0 - b.alpha) * b.logPObs + b.alpha * b.logPGps;
 	}

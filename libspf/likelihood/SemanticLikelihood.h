@@ -92,6 +92,9 @@ struct LikelihoodBreakdown
 	double logPObs = 0, logPGps = 0, total = 0;
 };
 
+/** alpha of eq. (6) for a particle with `nSem` of eq. (7): adaptive (eq. 7) or static. */
+double gpsAlpha(const TSemanticLikelihoodOptions& options, int nSem);
+
 /** log L of eq. (6) for a robot at `robotPose` (map frame); beams are cast from
  * robotPose (+) the 2D part of obs.sensorPose. Always finite. No allocation once warm. */
 double semanticLogLikelihood(

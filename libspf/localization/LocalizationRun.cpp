@@ -1,10 +1,8 @@
 #include "libspf/localization/LocalizationRun.h"
 
-#include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CSensoryFrame.h>
-#include <mrpt/serialization/CArchive.h>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -14,23 +12,19 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
 
+#include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlBase.h"
-#include "libspf/core/YamlOptions.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
-#include "libspf/geometry/VineyardLayout.h"
+#include "libspf/eval/VineyardLayout.h"
 #include "libspf/eval/VineyardMetrics.h"
-#include "libspf/core/AtomicFile.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/RawlogWriter.h"
-#include "libspf/localization/OdometryTracker.h"
-#include "libspf/localization/SemanticFrontEnd.h"
-#include "libspf/localization/SemanticLocalizer.h"
+#include "libspf/localization/Localizer.h"
 #include "libspf/localization/StockAppConfig.h"
+#include "libspf/localization/TwoFilterSmoother.h"
 #include "libspf/map/CSemanticWallMap.h"
-#include "libspf/obs/GpsFix.h"
 
 namespace spf
 {
@@ -55,39 +49,6 @@ TimingStats statsOf(std::vector<double> v)
 	return s;
 }
 
-// A configuration may derive from another (`base:`, libspf/core/YamlBase.h). Its top level
-// holds only these sections: a misspelt or stray key is an error, as inside the sections.
-YAML::Node loadYaml(const std::string& path)
-{
-	const YAML::Node root = loadYamlWithBase(path);
-	static const char* const kSections[] = {"filter", "motion", "init", "aliasing", "recovery", "likelihood", "frontend"};
-	for (const auto& kv : root)
-	{
-		const auto key = kv.first.as<std::string>();
-		if (std::find(std::begin(kSections), std::end(kSections), key) == std::end(kSections))
-			throw Error(
-				path + ": unknown top-level key '" + key +
-				"' (sections: filter, motion, init, aliasing, recovery, likelihood, frontend)");
-	}
-	return root;
-}
-
-// The `likelihood` section overrides the map's likelihood options, through the options'
-// own ini loader, so the keys are exactly those of the [MetricMap] _likelihoodOpts section
-// of the stock app.
-void applyLikelihoodSection(const YAML::Node& root, TSemanticLikelihoodOptions& opts, const std::string& where)
-{
-	loadOptionsFromYaml(opts, root["likelihood"], where + ": likelihood");
-	try
-	{
-		opts.validate();
-	}
-	catch (const std::exception& e)
-	{
-		throw Error(where + ": likelihood: " + e.what());
-	}
-}
-
 std::string fmt(const char* f, double v)
 {
 	char buf[64];
@@ -95,180 +56,220 @@ std::string fmt(const char* f, double v)
 	return buf;
 }
 
-class StepsCsv
+/** Receives every initialised step of the forward pass. */
+class IStepSink
 {
    public:
-	explicit StepsCsv(const std::string& path) : m_file(path), m_out(m_file.stream())
+	virtual ~IStepSink() = default;
+	virtual void onStep(double t, const LocalizerStep& step) = 0;
+	virtual void finish() {}
+};
+
+class StepsCsvSink : public IStepSink
+{
+   public:
+	explicit StepsCsvSink(const std::string& path) : m_file(path), m_out(m_file.stream())
 	{
-		m_out << "t,x,y,yaw,std_x,std_y,std_yaw_deg,particles,ess,beams_pole,beams_trunk,beams_background,"
-				 "correct_hits,wrong_hits,misses,background_hits,background_misses,n_sem,alpha,gps_residual,"
-				 "reseeded,frontend_ms,likelihood_ms,prediction_resampling_ms,corridor_switch\n";
+		m_out << "t,x,y,yaw,std_x,std_y,std_yaw_deg,particles,ess,resampled,rotation_scale,rotation_scale_std,"
+				 "gps_bias_x,gps_bias_y,gps_used,gps_outlier,beams_pole,beams_trunk,beams_background,"
+				 "correct_hits,wrong_hits,misses,background_hits,background_misses,landmarks,gps_residual,"
+				 "frontend_ms,likelihood_ms,prediction_resampling_ms\n";
 	}
-	void write(double t, const LocalizerStep& s, const CObservationSemanticScan& scan, double frontEndMs)
+	void onStep(double t, const LocalizerStep& s) override
 	{
 		std::size_t byClass[kNumClasses] = {0, 0, 0};
-		for (const auto& b : scan.beams) ++byClass[classIndex(b.cls)];
+		for (const auto& b : s.scan->beams) ++byClass[classIndex(b.cls)];
+		const auto& e = s.estimate;
 		const auto& b = s.atEstimate;
-		char line[512];
+		char line[640];
 		std::snprintf(line, sizeof(line),
-			"%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.3f,%zu,%.4f,%zu,%zu,%zu,%d,%d,%d,%d,%d,%d,%.4f,%s,%zu,%.3f,%.3f,%.3f,%d\n", t,
-			s.pose.x, s.pose.y, s.pose.phi, std::sqrt(s.cov(0, 0)), std::sqrt(s.cov(1, 1)),
-			mrpt::RAD2DEG(std::sqrt(s.cov(2, 2))), s.particles, s.essBeforeResample,
+			"%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.3f,%zu,%.4f,%d,%.4f,%.4f,%.3f,%.3f,%d,%d,%zu,%zu,%zu,%d,%d,%d,%d,%d,%d,%s,%.3f,"
+			"%.3f,%.3f\n",
+			t, e.pose.x, e.pose.y, e.pose.phi, std::sqrt(e.cov(0, 0)), std::sqrt(e.cov(1, 1)),
+			mrpt::RAD2DEG(std::sqrt(e.cov(2, 2))), e.particles, s.ess, s.resampled ? 1 : 0, e.rotationScale,
+			e.rotationScaleStd, e.gpsBias.x, e.gpsBias.y, s.gpsUsed ? 1 : 0, s.gpsOutlier ? 1 : 0,
 			byClass[classIndex(LandmarkClass::Pole)], byClass[classIndex(LandmarkClass::Trunk)],
 			byClass[classIndex(LandmarkClass::Background)], b.correctHits, b.wrongHits, b.misses, b.backgroundHits,
-			b.backgroundMisses, b.nSem, b.alpha, s.gpsResidual ? fmt("%.4f", *s.gpsResidual).c_str() : "", s.reseeded,
-			frontEndMs, s.timeLikelihoodMs, s.timeFilterMs - s.timeLikelihoodMs, s.corridorSwitch);
+			b.backgroundMisses, b.landmarksUsed, s.gpsResidual ? fmt("%.4f", *s.gpsResidual).c_str() : "",
+			s.timeFrontEndMs, s.timeLikelihoodMs, s.timeFilterMs - s.timeLikelihoodMs);
 		m_out << line;
 	}
-
-	void commit() { m_file.commit(); }
+	void finish() override { m_file.commit(); }
 
    private:
-	AtomicFile m_file;
+	AtomicFile m_file;	// a failed run never leaves a truncated steps.csv under its name
 	std::ostream& m_out;
 };
-void evaluateAgainstGroundTruth(LocalizationRunResult& result, const std::string& gtPath, const MapGeometry& map)
+
+// The semantic rawlog in the classic action/sensory-frame layout, which every MRPT tool
+// (pf-localization included) reads. The action is the odometry increment with its heading
+// change corrected by the filter's rotation scale at that instant (a causal estimate): what
+// of the calibration MRPT's pose-only particles can use. The GPS fix rides in the scan.
+class SemanticRawlogSink : public IStepSink
+{
+   public:
+	SemanticRawlogSink(const std::string& path, const TOdometryMotionOptions& motion)
+		: m_motion(stockMotionModel(motion)), m_out(path)
+	{
+	}
+	void onStep(double, const LocalizerStep& s) override
+	{
+		const auto inc = s.odometryIncrement.value_or(mrpt::poses::CPose2D());
+		const mrpt::poses::CPose2D corrected(inc.x(), inc.y(), s.estimate.rotationScale * inc.phi());
+		mrpt::obs::CActionCollection actions;
+		mrpt::obs::CActionRobotMovement2D move;
+		move.computeFromOdometry(corrected, m_motion);
+		move.timestamp = s.scan->timestamp;
+		actions.insert(move);
+		auto scan = CObservationSemanticScan::Create(*s.scan);
+		if (s.fix && s.geodeticFix)
+		{
+			scan->hasGps = true;
+			scan->gps = *s.geodeticFix;
+			scan->gpsSigma = s.fix->sigma;
+		}
+		mrpt::obs::CSensoryFrame sf;
+		sf.insert(scan);
+		m_out.write(actions);
+		m_out.write(sf);
+	}
+	void finish() override { m_out.close(); }
+
+   private:
+	mrpt::obs::CActionRobotMovement2D::TMotionModelOptions m_motion;
+	RawlogWriter m_out;  // atomic: a partial file never carries the final name
+};
+
+PoseGaussian gaussianOf(double t, const FilterEstimate& e) { return {t, e.pose, e.cov}; }
+
+void evaluate(const std::string& gtPath, const std::vector<TumPose>& est, const MapGeometry& map,
+	std::optional<double>& ape, std::optional<double>& corridor)
 {
 	// evo's defaults: association within 0.01 s, no alignment, translation part.
-	const auto evaluation = eval::evaluateTrajectories(readTum(gtPath), result.trajectory, eval::EvaluationOptions{});
-	result.apeRmse = evaluation.apeTranslation.rmse;
-	// Corridor correctness over the in-row poses, as `spf eval --map` reports it.
+	const auto evaluation = eval::evaluateTrajectories(readTum(gtPath), est, eval::EvaluationOptions{});
+	ape = evaluation.apeTranslation.rmse;
 	try
 	{
-		const VineyardLayout layout(map);
+		const eval::VineyardLayout layout(map);
 		const auto v = eval::computeVineyardMetrics(
 			layout, eval::planarPositions(evaluation.ref), eval::planarPositions(evaluation.est));
-		if (v.inRowPoses > 0) result.corridorCorrect = v.corridorCorrectFraction;
+		if (v.inRowPoses > 0) corridor = v.corridorCorrectFraction;
 	}
 	catch (const Error&)
 	{
 		// a map without two rows has no corridors
 	}
 }
-// The semantic rawlog in the classic action/sensory-frame layout, which every MRPT tool
-// (pf-localization included) reads; the odometry increment becomes the frame's action.
-class SemanticRawlogWriter
-{
-   public:
-	SemanticRawlogWriter(const std::string& path, const TLocalizerOptions& options) : m_out(path), m_options(options) {}
-	void write(const std::optional<mrpt::poses::CPose2D>& increment, const CObservationSemanticScan::Ptr& scan)
-	{
-		mrpt::obs::CActionCollection actions;
-		mrpt::obs::CActionRobotMovement2D move;
-		move.computeFromOdometry(increment.value_or(mrpt::poses::CPose2D()), m_options.motion);
-		move.timestamp = scan->timestamp;
-		actions.insert(move);
-		mrpt::obs::CSensoryFrame sf;
-		sf.insert(scan);
-		m_out.write(actions);
-		m_out.write(sf);
-	}
-	void close() { m_out.close(); }
 
-   private:
-	RawlogWriter m_out;
-	TLocalizerOptions m_options;
-};
+/** The backward pass: the same filter over the frames in reverse order, with its own engine. */
+std::vector<std::optional<PoseGaussian>> backwardPass(const std::vector<RawlogFrame>& frames,
+	std::shared_ptr<const CSemanticWallMap> map, const TLocalizerConfig& config, const std::string& where,
+	std::uint64_t seed)
+{
+	Localizer backward(map, config, where);
+	mrpt::random::CRandomGenerator rng(static_cast<uint32_t>(seed ^ 0xb5ad4eceu));
+	std::vector<std::optional<PoseGaussian>> out(frames.size());
+	for (std::size_t k = frames.size(); k-- > 0;)
+	{
+		const auto step = backward.step(frames[k], rng);
+		if (step.initialised) out[k] = gaussianOf(frames[k].stamp(), step.estimate);
+	}
+	return out;
+}
+
+std::vector<TumPose> toTum(const std::vector<PoseGaussian>& poses)
+{
+	std::vector<TumPose> out;
+	out.reserve(poses.size());
+	for (const auto& p : poses) out.push_back(TumPose::planar(p.t, p.pose.x, p.pose.y, p.pose.phi));
+	return out;
+}
 }  // namespace
 
 LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 {
 	const auto wall0 = SteadyClock::now();
-	const YAML::Node config = loadYaml(setup.configPath);
+	// A configuration may derive from another (`base:`, libspf/core/YamlBase.h).
+	const YAML::Node yaml = loadYamlWithBase(setup.configPath);
+	TLocalizerConfig config;
+	config.loadFromYaml(yaml, setup.configPath);
 
 	auto map = CSemanticWallMap::loadFromFile(setup.mapPath);
-	applyLikelihoodSection(config, map->likelihoodOptions, setup.configPath);
+	map->likelihoodOptions = config.likelihoodOver(map->likelihoodOptions, setup.configPath);
+	// The filter scores the GPS itself, with its bias; the map's own GPS term is the stock app's.
+	const TSemanticLikelihoodOptions stockLikelihood = map->likelihoodOptions;
 	std::shared_ptr<const CSemanticWallMap> constMap = map;
 
-	TLocalizerOptions options;
-	options.loadFromYaml(config, setup.configPath);
-	auto frontEnd = makeSemanticFrontEnd(config["frontend"], constMap, setup.configPath);
-	SemanticLocalizer localizer(constMap, options, setup.seed);
+	Localizer localizer(constMap, config, setup.configPath);
+	mrpt::random::CRandomGenerator rng(static_cast<uint32_t>(setup.seed));
 
-	std::unique_ptr<StepsCsv> csv;
+	std::vector<std::unique_ptr<IStepSink>> sinks;
 	if (!setup.outDir.empty())
 	{
 		requireWritableDirectory(setup.outDir);
-		csv = std::make_unique<StepsCsv>(setup.outDir + "/steps.csv");
+		sinks.push_back(std::make_unique<StepsCsvSink>(setup.outDir + "/steps.csv"));
 	}
-
-	std::unique_ptr<SemanticRawlogWriter> semanticOut;
 	if (!setup.semanticRawlogPath.empty())
-		semanticOut = std::make_unique<SemanticRawlogWriter>(setup.semanticRawlogPath, options);
+		sinks.push_back(std::make_unique<SemanticRawlogSink>(setup.semanticRawlogPath, config.motion));
+	if (!setup.stockAppIniPath.empty() && setup.semanticRawlogPath.empty())
+		throw Error("the stock-app ini needs the semantic rawlog (--export-semantic-rawlog)");
 
 	LocalizationRunResult result;
-	result.frontEnd = frontEnd->name();
+	result.frontEnd = localizer.frontEndName();
 	RawlogFrameReader reader(setup.rawlogPath, setup.strict);
-	OdometryTracker odometry(options.odometryScale);
-	std::optional<mrpt::math::TPose2D> prior;
 	std::vector<double> tFront, tFilter, tLik, tPred;
 	double sumParticles = 0;
 	std::size_t framesWithOdometry = 0, lastProgress = 0;
+	std::vector<RawlogFrame> kept;	// for the backward pass
+	std::vector<std::optional<PoseGaussian>> forward;
 
-	RawlogFrame frameData;
-	while (reader.next(frameData))
+	RawlogFrame frame;
+	while (reader.next(frame))
 	{
-		const RawlogFrame* frame = &frameData;
 		if (setup.maxFrames && result.frames >= setup.maxFrames) break;
 		++result.frames;
-		const double t = mrpt::Clock::toDouble(frame->timestamp);
-
-		std::optional<mrpt::poses::CPose2D> increment;
-		if (frame->odometry)
+		const double t = frame.stamp();
+		if (frame.odometry) ++framesWithOdometry;
+		const LocalizerStep step = localizer.step(frame, rng);
+		if (setup.smooth)
 		{
-			++framesWithOdometry;
-			increment = odometry.update(frame->odometry->odometry);
+			kept.push_back(frame);
+			forward.push_back(step.initialised ? std::optional<PoseGaussian>(gaussianOf(t, step.estimate)) : std::nullopt);
 		}
-
-		const auto tf0 = SteadyClock::now();
-		CObservationSemanticScan::Ptr scan = frontEnd->process(*frame, prior);
-		const double frontMs = msSince(tf0);
-		scan->timestamp = frame->timestamp;
-		if (frame->gps)
-			if (const auto fix = readGpsFix(*frame->gps, options.gpsUereIfNoSigma))
-			{
-				scan->hasGps = true;
-				scan->gps = fix->position;
-				scan->gpsSigma = fix->sigma_m;
-			}
-
-		if (semanticOut) semanticOut->write(increment, scan);
-		const LocalizerStep step = localizer.step(t, increment, scan);
 		if (!step.initialised) continue;
 		if (result.steps == 0 && !setup.stockAppIniPath.empty())
 		{
-			if (setup.semanticRawlogPath.empty())
-				throw Error("the stock-app ini needs the semantic rawlog (--export-semantic-rawlog)");
-			const auto fix = map->geometry().origin.toLocal(scan->gps);
 			namespace fs = std::filesystem;
 			StockAppIniSetup ini;
 			ini.mapPath = fs::absolute(setup.mapPath).string();
 			ini.semanticRawlogPath = fs::absolute(setup.semanticRawlogPath).string();
 			ini.logOutputDir = fs::absolute(setup.stockAppIniPath).parent_path().string() + "/pf-localization-out";
-			ini.firstFix = {fix.x, fix.y};
-			ini.firstFixSigma = options.fixSigma(scan->gpsSigma);
-			writeStockAppIni(setup.stockAppIniPath, ini, options, map->likelihoodOptions);
+			ini.firstFix = step.fix->position;
+			ini.firstFixSigma = step.fix->sigma;
+			writeStockAppIni(setup.stockAppIniPath, ini, config, stockLikelihood);
 		}
-		prior = step.pose;
 		++result.steps;
-		result.trajectory.push_back(TumPose::planar(t, step.pose.x, step.pose.y, step.pose.phi));
-		for (const auto& b : scan->beams)
+		const auto& e = step.estimate;
+		result.trajectory.push_back(TumPose::planar(t, e.pose.x, e.pose.y, e.pose.phi));
+		for (const auto& b : step.scan->beams)
 			(b.cls == LandmarkClass::Background ? result.backgroundBeams : result.semanticBeams)++;
-		tFront.push_back(frontMs);
+		tFront.push_back(step.timeFrontEndMs);
 		tFilter.push_back(step.timeFilterMs);
 		tLik.push_back(step.timeLikelihoodMs);
 		tPred.push_back(step.timeFilterMs - step.timeLikelihoodMs);
-		sumParticles += static_cast<double>(step.particles);
-		result.maxParticles = std::max(result.maxParticles, step.particles);
-		result.reseedings += step.reseeded ? 1 : 0;
-		result.corridorSwitches += step.corridorSwitch ? 1 : 0;
-		if (csv) csv->write(t, step, *scan, frontMs);
+		sumParticles += static_cast<double>(e.particles);
+		result.maxParticles = std::max(result.maxParticles, e.particles);
+		result.resamplings += step.resampled ? 1 : 0;
+		result.gpsOutliers += step.gpsOutlier ? 1 : 0;
+		result.finalRotationScale = e.rotationScale;
+		result.finalRotationScaleStd = e.rotationScaleStd;
+		for (auto& sink : sinks) sink->onStep(t, step);
 
 		if (setup.progress && result.frames - lastProgress >= 50)
 		{
 			lastProgress = result.frames;
-			std::fprintf(stderr, "\rlocalize: frame %zu  t %.1f s  particles %zu  ", result.frames,
-				t - result.trajectory.front().t, step.particles);
+			std::fprintf(stderr, "\rlocalize: frame %zu  t %.1f s  rotation scale %.3f  ", result.frames,
+				t - result.trajectory.front().t, e.rotationScale);
 		}
 	}
 	if (setup.progress) std::fprintf(stderr, "\n");
@@ -280,7 +281,6 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	if (result.frames == 0) throw Error(setup.rawlogPath + ": rawlog has no observations");
 	if (result.steps == 0)
 		throw Error(setup.rawlogPath + ": no GPS fix in the rawlog: the filter cannot be initialised");
-	if (semanticOut) semanticOut->close();
 	if (framesWithOdometry == 0)
 		std::fprintf(stderr, "warning: %s has no odometry: motion is noise only\n", setup.rawlogPath.c_str());
 
@@ -291,13 +291,44 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	result.meanParticles = sumParticles / static_cast<double>(result.steps);
 	result.wallTimeS = msSince(wall0) / 1000.0;
 
-	if (!setup.gtPath.empty()) evaluateAgainstGroundTruth(result, setup.gtPath, map->geometry());
+	if (setup.smooth)
+	{
+		const auto s0 = SteadyClock::now();
+		if (setup.progress) std::fprintf(stderr, "localize: backward pass for smoothing\n");
+		const auto backward = backwardPass(kept, constMap, config, setup.configPath, setup.seed);
+		std::vector<PoseGaussian> f, b;
+		for (std::size_t k = 0; k < kept.size(); ++k)
+			if (forward[k])
+			{
+				f.push_back(*forward[k]);
+				b.push_back(backward[k] ? *backward[k] : *forward[k]);  // after the last fix: forward only
+			}
+		result.smoothedTrajectory = toTum(fuseTwoFilter(f, b, TSmootherOptions{}));
+		result.backwardTrajectory = toTum(b);
+		result.smoothWallTimeS = msSince(s0) / 1000.0;
+	}
+
+	if (!setup.gtPath.empty())
+	{
+		evaluate(setup.gtPath, result.trajectory, map->geometry(), result.apeRmse, result.corridorCorrect);
+		if (setup.smooth)
+			evaluate(setup.gtPath, result.smoothedTrajectory, map->geometry(), result.smoothedApeRmse,
+				result.smoothedCorridorCorrect);
+	}
 
 	if (!setup.outDir.empty())
 	{
-		writeTum(setup.outDir + "/trajectory.tum", result.trajectory,
-			{"spf localize: map " + setup.mapPath + ", rawlog " + setup.rawlogPath + ", config " + setup.configPath +
-			 ", seed " + std::to_string(setup.seed)});
+		const std::vector<std::string> header = {"spf localize: map " + setup.mapPath + ", rawlog " +
+			setup.rawlogPath + ", config " + setup.configPath + ", seed " + std::to_string(setup.seed)};
+		writeTum(setup.outDir + "/trajectory.tum", result.trajectory, header);
+		if (setup.smooth)
+		{
+			auto h = header;
+			h.push_back("smoothed: forward and backward passes fused (two-filter smoother)");
+			writeTum(setup.outDir + "/trajectory_smoothed.tum", result.smoothedTrajectory, h);
+			h.back() = "backward pass: the filter run over the recording in reverse";
+			writeTum(setup.outDir + "/trajectory_backward.tum", result.backwardTrajectory, h);
+		}
 		nlohmann::ordered_json j;
 		j["map"] = setup.mapPath;
 		j["rawlog"] = setup.rawlogPath;
@@ -310,8 +341,10 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		j["background_beams"] = result.backgroundBeams;
 		j["mean_particles"] = result.meanParticles;
 		j["max_particles"] = result.maxParticles;
-		j["reseedings"] = result.reseedings;
-		j["corridor_switches"] = result.corridorSwitches;
+		j["resamplings"] = result.resamplings;
+		j["gps_outliers"] = result.gpsOutliers;
+		j["final_rotation_scale"] = result.finalRotationScale;
+		j["final_rotation_scale_std"] = result.finalRotationScaleStd;
 		auto timing = [](const TimingStats& s) {
 			return nlohmann::ordered_json{{"mean_ms", s.meanMs}, {"p95_ms", s.p95Ms}, {"max_ms", s.maxMs},
 				{"total_ms", s.totalMs}};
@@ -319,15 +352,19 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		j["timing"] = {{"frontend", timing(result.frontEndTime)}, {"filter", timing(result.filterTime)},
 			{"likelihood", timing(result.likelihoodTime)},
 			{"prediction_resampling", timing(result.predictionResamplingTime)}, {"wall_s", result.wallTimeS}};
+		if (setup.smooth) j["timing"]["smoother_wall_s"] = result.smoothWallTimeS;
 		if (result.apeRmse) j["ape_rmse_m"] = *result.apeRmse;
 		if (result.corridorCorrect) j["corridor_correct"] = *result.corridorCorrect;
+		if (result.smoothedApeRmse) j["smoothed_ape_rmse_m"] = *result.smoothedApeRmse;
+		if (result.smoothedCorridorCorrect) j["smoothed_corridor_correct"] = *result.smoothedCorridorCorrect;
 		j["rawlog_integrity"] = {{"frames_read", reader.framesRead()}, {"truncated", result.truncation.has_value()},
 			{"rejected_odometry", result.rejectedOdometry}, {"rejected_gps", result.rejectedGps},
 			{"warnings", result.warnings}};
 		writeFileAtomically(
 			setup.outDir + "/summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-		if (csv) csv->commit();
 	}
+	// The outputs get their final names only once everything is written.
+	for (auto& sink : sinks) sink->finish();
 	return result;
 }
 
@@ -337,14 +374,20 @@ std::string formatRunSummary(const LocalizationRunResult& r)
 	std::string s;
 	std::snprintf(buf, sizeof(buf),
 		"frames %zu, filter steps %zu, front-end %s, semantic beams %zu, background beams %zu\n"
-		"particles: mean %.0f, max %zu; re-seedings %zu, corridor switches %zu\n"
+		"particles: mean %.0f, max %zu; resamplings %zu, GPS outliers %zu; rotation scale %.3f +- %.3f\n"
 		"time per step [ms]: front-end %.3f (p95 %.3f), likelihood %.3f (p95 %.3f), prediction+resampling %.3f "
 		"(p95 %.3f)\n"
 		"wall time %.2f s\n",
 		r.frames, r.steps, r.frontEnd.c_str(), r.semanticBeams, r.backgroundBeams, r.meanParticles, r.maxParticles,
-		r.reseedings, r.corridorSwitches, r.frontEndTime.meanMs, r.frontEndTime.p95Ms, r.likelihoodTime.meanMs, r.likelihoodTime.p95Ms,
-		r.predictionResamplingTime.meanMs, r.predictionResamplingTime.p95Ms, r.wallTimeS);
+		r.resamplings, r.gpsOutliers, r.finalRotationScale, r.finalRotationScaleStd, r.frontEndTime.meanMs,
+		r.frontEndTime.p95Ms, r.likelihoodTime.meanMs, r.likelihoodTime.p95Ms, r.predictionResamplingTime.meanMs,
+		r.predictionResamplingTime.p95Ms, r.wallTimeS);
 	s += buf;
+	if (!r.smoothedTrajectory.empty())
+	{
+		std::snprintf(buf, sizeof(buf), "smoother: backward pass and fusion %.2f s\n", r.smoothWallTimeS);
+		s += buf;
+	}
 	if (r.apeRmse)
 	{
 		std::snprintf(buf, sizeof(buf), "APE (translation RMSE, no alignment): %.3f m\n", *r.apeRmse);
@@ -353,6 +396,16 @@ std::string formatRunSummary(const LocalizationRunResult& r)
 	if (r.corridorCorrect)
 	{
 		std::snprintf(buf, sizeof(buf), "corridor correct: %.1f %%\n", 100.0 * *r.corridorCorrect);
+		s += buf;
+	}
+	if (r.smoothedApeRmse)
+	{
+		std::snprintf(buf, sizeof(buf), "smoothed APE (translation RMSE, no alignment): %.3f m\n", *r.smoothedApeRmse);
+		s += buf;
+	}
+	if (r.smoothedCorridorCorrect)
+	{
+		std::snprintf(buf, sizeof(buf), "smoothed corridor correct: %.1f %%\n", 100.0 * *r.smoothedCorridorCorrect);
 		s += buf;
 	}
 	return s;

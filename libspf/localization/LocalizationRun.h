@@ -1,6 +1,8 @@
 #pragma once
 // One localisation run from files to files: what `spf localize` does, as a library call so
-// that tests and benchmarks run exactly the same code.
+// that tests and benchmarks run exactly the same code. The Localizer steps frame by frame;
+// the outputs (trajectory, steps.csv, semantic rawlog for the stock app, summary) are sinks
+// fed by the loop, and `--smooth` adds a backward pass fused with the forward one.
 
 #include <cstdint>
 #include <optional>
@@ -20,8 +22,12 @@ struct LocalizationRunSetup
 	std::size_t maxFrames = 0;	//!< 0: all
 	bool progress = false;	//!< progress line on stderr
 	bool strict = false;  //!< a truncated rawlog is an error (otherwise a warning)
+	/** Also run the filter backwards over the recording and fuse both passes
+	 * (trajectory_smoothed.tum); recorded data only. */
+	bool smooth = false;
 	/** Optional: also write the semantic scans (with their GPS fixes) and the odometry
-	 * increments as an action/sensory-frame rawlog, the input of the stock pf-localization. */
+	 * increments (corrected by the filter's rotation scale) as an action/sensory-frame
+	 * rawlog, the input of the stock pf-localization. */
 	std::string semanticRawlogPath;
 	/** Optional, with semanticRawlogPath: the ini for the stock pf-localization app. */
 	std::string stockAppIniPath;
@@ -36,16 +42,19 @@ struct LocalizationRunResult
 {
 	std::size_t frames = 0, steps = 0;
 	std::vector<TumPose> trajectory;
+	std::vector<TumPose> smoothedTrajectory;  //!< empty without setup.smooth
+	std::vector<TumPose> backwardTrajectory;  //!< the backward pass alone (with setup.smooth)
 	std::string frontEnd;
-	double wallTimeS = 0;
+	double wallTimeS = 0, smoothWallTimeS = 0;
 	TimingStats frontEndTime, filterTime, likelihoodTime, predictionResamplingTime;
 	double meanParticles = 0;
 	std::size_t maxParticles = 0;
-	std::size_t reseedings = 0;
-	std::size_t corridorSwitches = 0;  //!< steps that moved the set one row spacing
+	std::size_t resamplings = 0, gpsOutliers = 0;
+	double finalRotationScale = 1, finalRotationScaleStd = 0;
 	std::size_t semanticBeams = 0, backgroundBeams = 0;
 	std::optional<double> apeRmse;	//!< translation RMSE vs --gt, evo's definition (no alignment)
 	std::optional<double> corridorCorrect;	//!< share of in-row poses in the right corridor (needs --gt)
+	std::optional<double> smoothedApeRmse, smoothedCorridorCorrect;
 	std::optional<std::string> truncation;	//!< where a truncated rawlog stopped
 	std::size_t rejectedOdometry = 0, rejectedGps = 0;	//!< observations dropped for invalid values
 	std::vector<std::string> warnings;	//!< also printed to stderr

@@ -2,6 +2,8 @@
 
 #include <mrpt/config/CConfigFileMemory.h>
 
+#include <mrpt/core/bits_math.h>
+
 #include <fstream>
 
 #include "libspf/core/Error.h"
@@ -10,45 +12,37 @@ namespace spf
 {
 namespace
 {
-const char* algorithmName(mrpt::bayes::CParticleFilter::TParticleFilterAlgorithm a)
-{
-	using P = mrpt::bayes::CParticleFilter;
-	switch (a)
-	{
-		case P::pfStandardProposal: return "pfStandardProposal";
-		case P::pfAuxiliaryPFStandard: return "pfAuxiliaryPFStandard";
-		case P::pfAuxiliaryPFOptimal: return "pfAuxiliaryPFOptimal";
-		default: return "pfOptimalProposal";
-	}
-}
-
-const char* resamplingName(mrpt::bayes::CParticleFilter::TParticleResamplingAlgorithm r)
-{
-	using P = mrpt::bayes::CParticleFilter;
-	switch (r)
-	{
-		case P::prMultinomial: return "prMultinomial";
-		case P::prResidual: return "prResidual";
-		case P::prStratified: return "prStratified";
-		default: return "prSystematic";
-	}
-}
+// MRPT's KLD filter as the paper ran it (80-500 particles).
+constexpr int kStockMinParticles = 80, kStockMaxParticles = 500;
 }  // namespace
 
+mrpt::obs::CActionRobotMovement2D::TMotionModelOptions stockMotionModel(const TOdometryMotionOptions& m)
+{
+	mrpt::obs::CActionRobotMovement2D::TMotionModelOptions o;
+	o.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
+	o.gaussianModel.a1 = static_cast<float>(m.translation_sigma_per_m);
+	o.gaussianModel.a2 = 0;
+	o.gaussianModel.a3 = static_cast<float>(mrpt::DEG2RAD(m.rotation_sigma_per_sqrt_m_deg));
+	o.gaussianModel.a4 = static_cast<float>(m.rotation_sigma_per_rad);
+	o.gaussianModel.minStdXY = static_cast<float>(m.translation_sigma_min);
+	o.gaussianModel.minStdPHI = static_cast<float>(mrpt::DEG2RAD(m.rotation_sigma_min_deg));
+	return o;
+}
+
 void writeStockAppIni(
-	const std::string& iniPath, const StockAppIniSetup& s, const TLocalizerOptions& o,
+	const std::string& iniPath, const StockAppIniSetup& s, const TLocalizerConfig& config,
 	const TSemanticLikelihoodOptions& likelihood)
 {
 	std::ofstream out(iniPath);
 	if (!out) throw Error(iniPath + ": cannot write");
-	const double half = o.initSigmaScale * s.firstFixSigma * 2.0;  // the box holds +-2 spreads
+	const double half = config.filter.init_sigma_scale * s.firstFixSigma * 2.0;  // the box holds +-2 spreads
 	out.precision(10);
 	out << "# MRPT pf-localization configuration written by `spf localize --export-pf-ini`.\n"
 		   "# Run: LD_PRELOAD=/abs/path/libspf.so pf-localization THIS.ini </dev/null\n\n"
 		<< "[LocalizationExperiment]\n"
 		<< "rawlog_file=" << s.semanticRawlogPath << "\n"
 		<< "logOutput_dir=" << s.logOutputDir << "\n"
-		<< "particles_count=" << o.initParticles << "\n"
+		<< "particles_count=" << config.filter.init_particles << "\n"
 		<< "# uniform box around the first GPS fix (mode 0 needs an occupancy grid)\n"
 		<< "init_PDF_mode=1\n"
 		<< "init_PDF_min_x=" << s.firstFix.x - half << "\ninit_PDF_max_x=" << s.firstFix.x + half << "\n"
@@ -58,21 +52,21 @@ void writeStockAppIni(
 		<< "SHOW_PROGRESS_3D_REAL_TIME=0\nGENERATE_LOG_INFO=1\nGENERATE_LOG_JOINT_H=0\n"
 		<< "SAVE_LOG_FREQUENCY=1\n\n"
 		<< "[PF_options]\n"
-		<< "PF_algorithm=" << algorithmName(o.pf.PF_algorithm) << "\n"
-		<< "resamplingMethod=" << resamplingName(o.pf.resamplingMethod) << "\n"
-		<< "adaptiveSampleSize=" << (o.adaptiveSampleSize ? 1 : 0) << "\n"
-		<< "BETA=" << o.pf.BETA << "\n"
+		<< "PF_algorithm=pfStandardProposal\n"
+		<< "resamplingMethod=prMultinomial\n"
+		<< "adaptiveSampleSize=1\n"
+		<< "BETA=0.5\n"
 		<< "sampleSize=1\n"
-		<< "powFactor=" << o.pf.powFactor << "\n"
-		<< "max_loglikelihood_dyn_range=" << o.pf.max_loglikelihood_dyn_range << "\n\n"
+		<< "powFactor=1\n"
+		<< "max_loglikelihood_dyn_range=15\n\n"
 		<< "[KLD_options]\n"
-		<< "KLD_binSize_XY=" << o.kld.KLD_binSize_XY << "\n"
-		<< "KLD_binSize_PHI_deg=" << o.kld.KLD_binSize_PHI * 180.0 / M_PI << "\n"
-		<< "KLD_delta=" << o.kld.KLD_delta << "\n"
-		<< "KLD_epsilon=" << o.kld.KLD_epsilon << "\n"
-		<< "KLD_minSampleSize=" << o.kld.KLD_minSampleSize << "\n"
-		<< "KLD_maxSampleSize=" << o.kld.KLD_maxSampleSize << "\n"
-		<< "KLD_minSamplesPerBin=" << o.kld.KLD_minSamplesPerBin << "\n\n"
+		<< "KLD_binSize_XY=0.2\n"
+		<< "KLD_binSize_PHI_deg=5\n"
+		<< "KLD_delta=0.02\n"
+		<< "KLD_epsilon=0.02\n"
+		<< "KLD_minSampleSize=" << kStockMinParticles << "\n"
+		<< "KLD_maxSampleSize=" << kStockMaxParticles << "\n"
+		<< "KLD_minSamplesPerBin=0\n\n"
 		<< "# The motion model is in the rawlog's actions (written with the same options).\n\n"
 		<< "[MetricMap]\n"
 		<< "semanticWalls_count=1\n\n"

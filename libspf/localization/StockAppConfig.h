@@ -1,18 +1,19 @@
 #pragma once
-// Writes the ini with which MRPT's stock `pf-localization` app runs our map and likelihood on
-// the semantic rawlog of `spf localize`: the same map and likelihood options, the same PF/KLD
-// options, and an initial box around the first GPS fix (the stock app cannot initialise from a
-// fix itself). It is not the same filter: the stock app starts from that box with a uniform
-// heading, has no heading-from-motion, no corridor shadows and no re-seeding, steps on every
-// frame, and seeds its generator from the clock (docs/localization.md, "The stock MRPT
-// pf-localization app").
+// Writes the ini with which MRPT's stock `pf-localization` app localises the semantic rawlog
+// exported by `spf localize`: the same map and likelihood options (the GPS term inside the
+// map's likelihood, with the fix's stated sigma), MRPT's own KLD particle filter, and an
+// initial box around the first GPS fix (the stock app cannot initialise from a fix itself).
+// It is not the same filter: MRPT's particles carry only a pose, so the odometry calibration
+// reaches it only through the exported actions (corrected by spf's causal estimate of the
+// rotation scale) and the GPS bias not at all (docs/localization.md, "The stock app").
 
 #include <mrpt/math/TPoint2D.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
 
 #include <string>
 
 #include "libspf/likelihood/SemanticLikelihood.h"
-#include "libspf/localization/TLocalizerOptions.h"
+#include "libspf/localization/Localizer.h"
 
 namespace spf
 {
@@ -25,8 +26,11 @@ struct StockAppIniSetup
 	double firstFixSigma = 1.0;	 //!< its stated sigma [m]
 };
 
+/** The motion model of the exported actions: MRPT's Gaussian model with the noise of ours. */
+mrpt::obs::CActionRobotMovement2D::TMotionModelOptions stockMotionModel(const TOdometryMotionOptions& motion);
+
 /** Throws spf::Error if the file cannot be written. */
 void writeStockAppIni(
-	const std::string& iniPath, const StockAppIniSetup& setup, const TLocalizerOptions& options,
+	const std::string& iniPath, const StockAppIniSetup& setup, const TLocalizerConfig& config,
 	const TSemanticLikelihoodOptions& likelihood);
 }  // namespace spf

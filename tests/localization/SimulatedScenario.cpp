@@ -39,15 +39,19 @@ void writeFile(const std::string& path, const std::string& text)
 	std::ofstream(path, std::ios::binary) << text;
 }
 
-const SimulatedScenario& smallScenario(int seed)
+const SimulatedScenario& smallScenario(int seed) { return simulatedScenario(sourcePath("cfg/sim/small.yaml"), seed); }
+
+const SimulatedScenario& simulatedScenario(const std::string& scenarioPath, int seed)
 {
-	static std::map<int, SimulatedScenario> cache;
-	if (const auto it = cache.find(seed); it != cache.end()) return it->second;
+	static std::map<std::pair<std::string, int>, SimulatedScenario> cache;
+	const auto key = std::make_pair(scenarioPath, seed);
+	if (const auto it = cache.find(key); it != cache.end()) return it->second;
 
 	SimulatedScenario s;
-	s.dir = scratchDir("sim-small-seed" + std::to_string(seed));
+	s.dir = scratchDir("sim-" + fs::path(scenarioPath).stem().string() + "-" +
+		std::to_string(std::hash<std::string>{}(scenarioPath) % 100000) + "-seed" + std::to_string(seed));
 	const auto sim = runCli("simulate --layout " + sourcePath("cfg/sim/layout-small.yaml") + " --scenario " +
-		sourcePath("cfg/sim/small.yaml") + " -o " + s.dir + " --seed " + std::to_string(seed));
+		scenarioPath + " -o " + s.dir + " --seed " + std::to_string(seed));
 	INFO(sim.output);
 	REQUIRE(sim.exitCode == 0);
 	s.rawlog = s.dir + "/run.rawlog";
@@ -59,6 +63,6 @@ const SimulatedScenario& smallScenario(int seed)
 	REQUIRE(fs::is_regular_file(s.rawlog));
 	REQUIRE(fs::is_regular_file(s.groundTruth));
 	REQUIRE(fs::is_regular_file(s.map));
-	return cache.emplace(seed, s).first->second;
+	return cache.emplace(key, s).first->second;
 }
 }  // namespace spf::test

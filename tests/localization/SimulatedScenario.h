@@ -18,6 +18,8 @@ struct SimulatedScenario
 
 /** Generated once per seed and test process (about 1-2 s). Fails the test if the CLI fails. */
 const SimulatedScenario& smallScenario(int seed);
+/** The same for any scenario file on the small layout (e.g. a variant written by a test). */
+const SimulatedScenario& simulatedScenario(const std::string& scenarioPath, int seed);
 
 /** A fresh scratch directory for one test (under the build tree, unique per process). */
 std::string scratchDir(const std::string& name);

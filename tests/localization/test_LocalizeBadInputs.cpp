@@ -119,11 +119,10 @@ TEST_CASE("localize: an unknown key in any section is an error naming it", "[loc
 {
 	// (section path, misspelt key) for every section of the config.
 	const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-		{{"filter"}, "particles_maxx"},
+		{{"filter"}, "particless"},
 		{{"motion"}, "a5"},
-		{{"init"}, "sigma"},
-		{{"aliasing"}, "fractionn"},
-		{{"recovery"}, "treshold"},
+		{{"gps"}, "bias_sigmaa"},
+		{{"hypotheses"}, "fractionn"},
 		{{"likelihood"}, "sigma_ob"},
 		{{"frontend"}, "holds"},
 		{{"frontend", "labelling"}, "semanticRadious"},
@@ -168,16 +167,19 @@ TEST_CASE("localize: bad values are errors naming the key", "[localization]")
 		std::string name, section, key, value, mustContain;
 	};
 	const std::vector<Case> cases = {
-		{"particles-not-a-number", "filter", "particles_max", "many", "particles_max"},
-		{"particles-min-above-max", "filter", "particles_min", "900", "particles_min"},
-		{"unknown-algorithm", "filter", "algorithm", "pfMagic", "pfMagic"},
-		{"unknown-resampling", "filter", "resampling", "prMagic", "prMagic"},
-		{"motion-not-a-number", "motion", "a1", "x", "a1"},
-		{"odometry-scale-zero", "motion", "odometry_scale", "0", "motion.odometry_scale"},
-		{"init-particles-zero", "init", "particles", "0", "init.particles"},
-		{"aliasing-fraction", "aliasing", "fraction", "0.9", "aliasing.fraction"},
-		{"recovery-fraction", "recovery", "fraction", "2", "recovery.fraction"},
-		{"recovery-enabled-not-bool", "recovery", "enabled", "perhaps", "recovery.enabled"},
+		{"particles-not-a-number", "filter", "particles", "many", "particles"},
+		{"particles-negative", "filter", "particles", "-5", "particles"},
+		{"particles-huge", "filter", "particles", "1e8", "particles"},
+		{"init-particles-fractional", "filter", "init_particles", "100.5", "init_particles"},
+		{"resample-ess-nan", "filter", "resample_ess", ".nan", "resample_ess"},
+		{"motion-not-a-number", "motion", "translation_sigma_per_m", "x", "translation_sigma_per_m"},
+		{"motion-negative", "motion", "rotation_sigma_per_rad", "-1", "rotation_sigma_per_rad"},
+		{"scale-prior-outside", "motion", "rotation_scale_prior", "3", "rotation_scale_prior"},
+		{"gps-tau-zero", "gps", "bias_tau_s", "0", "bias_tau_s"},
+		{"gps-bias-nan", "gps", "bias_sigma", ".nan", "bias_sigma"},
+		{"hypotheses-fraction", "hypotheses", "fraction", "0.9", "fraction"},
+		{"hypotheses-fraction-nan", "hypotheses", "fraction", ".nan", "fraction"},
+		{"hypotheses-not-bool", "hypotheses", "along_rows", "perhaps", "along_rows"},
 		{"sigma-negative", "likelihood", "sigma_obs", "-1", "sigma_obs"},
 		{"alpha-clamp-inverted", "likelihood", "alpha_min", "0.99", "alpha"},
 	};
@@ -194,6 +196,14 @@ TEST_CASE("localize: bad values are errors naming the key", "[localization]")
 	{
 		const auto path = editedConfig("frontend-type", [](YAML::Node& cfg) { cfg["frontend"]["type"] = "sonar"; });
 		requireCleanError(localize(path), {path, "sonar"});
+	}
+	SECTION("a section that no longer exists (the old filter's keys)")
+	{
+		for (const std::string old : {"init", "aliasing", "recovery"})
+		{
+			const auto path = editedConfig("old-" + old, [&](YAML::Node& cfg) { cfg[old]["fraction"] = 0.1; });
+			requireCleanError(localize(path), {path, old});
+		}
 	}
 	SECTION("a section that is not a mapping")
 	{

@@ -141,8 +141,8 @@ TEST_CASE("localize with the LiDAR-only front-end (cfg/riseholme.yaml) on the sm
 	for (std::size_t i = 1; i < rows.size(); ++i)
 	{
 		const auto c = split(rows[i]);
-		correct += std::stol(c[12]);
-		wrong += std::stol(c[13]);
+		correct += std::stol(c[19]);
+		wrong += std::stol(c[20]);
 	}
 	INFO("correct hits " << correct << ", wrong hits " << wrong);
 	CHECK(correct > wrong);
@@ -221,9 +221,10 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	const auto rows = lines(readFile(out + "/steps.csv"));
 	REQUIRE(rows.size() == r.steps + 1);
 	const std::vector<std::string> expected = {"t", "x", "y", "yaw", "std_x", "std_y", "std_yaw_deg", "particles",
-		"ess", "beams_pole", "beams_trunk", "beams_background", "correct_hits", "wrong_hits", "misses",
-		"background_hits", "background_misses", "n_sem", "alpha", "gps_residual", "reseeded", "frontend_ms",
-		"likelihood_ms", "prediction_resampling_ms", "corridor_switch"};
+		"ess", "resampled", "rotation_scale", "rotation_scale_std", "gps_bias_x", "gps_bias_y", "gps_used",
+		"gps_outlier", "beams_pole", "beams_trunk", "beams_background", "correct_hits", "wrong_hits", "misses",
+		"background_hits", "background_misses", "landmarks", "gps_residual", "frontend_ms", "likelihood_ms",
+		"prediction_resampling_ms"};
 	CHECK(split(rows[0]) == expected);
 	std::size_t withGps = 0, semanticRows = 0;
 	for (std::size_t i = 1; i < rows.size(); ++i)
@@ -234,16 +235,16 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 		CHECK(std::stod(c[0]) == Approx(traj[i - 1].t).margin(1e-5));
 		CHECK(std::stod(c[1]) == Approx(traj[i - 1].x).margin(1e-3));
 		const auto particles = std::stoul(c[7]);
-		CHECK(particles >= 80);
-		CHECK(particles <= 2000);  // init.particles at the first step, then KLD within 80..500
+		// filter.init_particles until the first resampling, then filter.particles
+		CHECK((particles == 500 || particles == 2000));
 		const double ess = std::stod(c[8]);
 		CHECK(ess >= 0);
 		CHECK(ess <= 1.0 + 1e-9);
-		if (!c[19].empty()) ++withGps;
-		if (std::stoul(c[9]) + std::stoul(c[10]) > 0) ++semanticRows;
-		const double alpha = std::stod(c[18]);
-		CHECK(alpha >= 0);
-		CHECK(alpha <= 0.95 + 1e-9);
+		const double scale = std::stod(c[10]);
+		CHECK(scale >= 0.5);  // motion.rotation_scale_min / _max
+		CHECK(scale <= 1.5);
+		if (!c[25].empty()) ++withGps;
+		if (std::stoul(c[16]) + std::stoul(c[17]) > 0) ++semanticRows;
 	}
 	CHECK(withGps > 0);
 	CHECK(semanticRows > 0);
@@ -251,7 +252,8 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	// summary.json: the documented keys, consistent with the run.
 	nlohmann::json j = nlohmann::json::parse(readFile(out + "/summary.json"));
 	for (const char* key : {"map", "rawlog", "config", "seed", "frontend", "frames", "steps", "semantic_beams",
-			 "background_beams", "mean_particles", "max_particles", "reseedings", "timing", "ape_rmse_m"})
+			 "background_beams", "mean_particles", "max_particles", "resamplings", "gps_outliers", "final_rotation_scale",
+			 "timing", "ape_rmse_m"})
 		CHECK(j.contains(key));
 	for (const char* key : {"frontend", "filter", "likelihood", "prediction_resampling"})
 		for (const char* stat : {"mean_ms", "p95_ms", "max_ms", "total_ms"}) CHECK(j["timing"][key].contains(stat));

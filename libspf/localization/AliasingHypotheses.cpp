@@ -1,0 +1,140 @@
+#include "libspf/localization/AliasingHypotheses.h"
+
+#include <mrpt/config/CConfigFileBase.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "libspf/core/Error.h"
+#include "libspf/core/StrictConfigRead.h"
+#include "libspf/eval/VineyardLayout.h"
+
+namespace spf
+{
+namespace
+{
+double medianOf(std::vector<double> v)
+{
+	std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+	return v[v.size() / 2];
+}
+
+// What VineyardLayout needs: at least two rows, each with two distinct landmarks.
+bool hasRowStructure(const MapGeometry& map)
+{
+	std::map<int, std::set<std::pair<double, double>>> points;
+	for (const auto& l : map.landmarks) points[l.row].insert({l.x, l.y});
+	if (points.size() < 2) return false;
+	for (const auto& [row, pts] : points)
+		if (pts.size() < 2) return false;
+	return true;
+}
+}  // namespace
+
+void THypothesisOptions::validate() const
+{
+	if (!(std::isfinite(fraction) && fraction >= 0 && fraction <= 0.5))
+		throw Error("hypotheses: fraction must be in [0, 0.5]");
+}
+
+void THypothesisOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)
+{
+	fraction = readNumber(source, section, "fraction", fraction);
+	along_rows = readBoolean(source, section, "along_rows", along_rows);
+	validate();
+}
+
+void THypothesisOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
+{
+	MRPT_SAVE_CONFIG_VAR_COMMENT(fraction, "share of the particles replaced by shifted copies per step");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(along_rows, "also shift by one vine spacing along the rows");
+}
+
+AliasingShifts aliasingShiftsOf(const MapGeometry& map)
+{
+	AliasingShifts s;
+	if (!hasRowStructure(map)) return s;
+	const eval::VineyardLayout layout(map);
+	const auto& rows = layout.rows();
+	std::vector<double> spacing;
+	Eigen::Vector2d normal = Eigen::Vector2d::Zero();
+	for (std::size_t k = 0; k + 1 < rows.size(); ++k)
+	{
+		spacing.push_back((rows[k + 1].centre - rows[k].centre).dot(rows[k].normal));
+		normal += rows[k].normal;
+	}
+	normal.normalize();
+	const double across = medianOf(spacing);
+	s.acrossRows = mrpt::math::TPoint2D(across * normal.x(), across * normal.y());
+	std::vector<double> gaps;
+	const auto& lms = map.landmarks;
+	for (std::size_t i = 0; i + 1 < lms.size(); ++i)
+		if (lms[i].row == lms[i + 1].row) gaps.push_back(std::hypot(lms[i + 1].x - lms[i].x, lms[i + 1].y - lms[i].y));
+	if (!gaps.empty())
+	{
+		const double along = medianOf(gaps);
+		s.alongRows = mrpt::math::TPoint2D(-along * normal.y(), along * normal.x());
+	}
+	return s;
+}
+
+AliasingHypotheses::AliasingHypotheses(const THypothesisOptions& options, const AliasingShifts& shifts) : m_opt(options)
+{
+	m_opt.validate();
+	auto add = [&](const std::optional<mrpt::math::TPoint2D>& s) {
+		if (!s) return;
+		m_shifts.push_back(*s);
+		m_shifts.push_back({-s->x, -s->y});
+	};
+	add(shifts.acrossRows);
+	if (m_opt.along_rows) add(shifts.alongRows);
+}
+
+std::size_t AliasingHypotheses::inject(std::vector<VineyardParticle>& parts, std::vector<double>& logW,
+	double biasMeanVariance, mrpt::random::CRandomGenerator& rng)
+{
+	if (m_shifts.empty() || m_opt.fraction <= 0) return 0;
+	const std::size_t n = parts.size();
+	const std::size_t k = static_cast<std::size_t>(std::floor(m_opt.fraction * static_cast<double>(n)));
+	if (k == 0 || k >= n) return 0;
+	// The k least likely particles are replaced...
+	m_order.resize(n);
+	std::iota(m_order.begin(), m_order.end(), 0);
+	std::nth_element(m_order.begin(), m_order.begin() + k, m_order.end(),
+		[&](std::size_t a, std::size_t b) { return logW[a] < logW[b]; });
+	m_replaced.assign(n, 0);
+	for (std::size_t j = 0; j < k; ++j) m_replaced[m_order[j]] = 1;
+	// ... by copies of the others, drawn by weight.
+	const double maxW = *std::max_element(logW.begin(), logW.end());
+	m_cdf.resize(n);
+	double acc = 0;
+	for (std::size_t i = 0; i < n; ++i) m_cdf[i] = (acc += m_replaced[i] ? 0.0 : std::exp(logW[i] - maxW));
+	const bool priced = biasMeanVariance > 0;
+	for (std::size_t j = 0; j < k; ++j)
+	{
+		const std::size_t dst = m_order[j];
+		const std::size_t src = std::min(n - 1,
+			static_cast<std::size_t>(std::upper_bound(m_cdf.begin(), m_cdf.end(), rng.drawUniform(0.0, acc)) - m_cdf.begin()));
+		const auto& shift = m_shifts[rng.drawUniform32bit() % m_shifts.size()];
+		VineyardParticle p = parts[src];
+		p.x += shift.x;
+		p.y += shift.y;
+		double lw = logW[src];
+		if (priced)
+		{
+			// The copy explains the same fixes: its bias moves the other way.
+			const double b2 = p.biasX * p.biasX + p.biasY * p.biasY;
+			p.biasX -= shift.x;
+			p.biasY -= shift.y;
+			const double c2 = p.biasX * p.biasX + p.biasY * p.biasY;
+			lw += 0.5 * (b2 - c2) / biasMeanVariance;
+		}
+		parts[dst] = p;
+		logW[dst] = lw;
+	}
+	return k;
+}
+}  // namespace spf

@@ -1,0 +1,112 @@
+#include "libspf/localization/OdometryMotionModel.h"
+
+#include <mrpt/config/CConfigFileBase.h>
+#include <mrpt/core/bits_math.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "libspf/core/Error.h"
+#include "libspf/core/StrictConfigRead.h"
+
+namespace spf
+{
+namespace
+{
+void require(bool ok, const char* what)
+{
+	if (!ok) throw Error(std::string("motion: ") + what);
+}
+bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0; }
+}  // namespace
+
+void TOdometryMotionOptions::validate() const
+{
+	require(finiteNonNegative(translation_sigma_per_m) && translation_sigma_per_m < 1,
+		"translation_sigma_per_m must be in [0, 1)");
+	require(finiteNonNegative(lateral_sigma_per_m) && lateral_sigma_per_m < 1, "lateral_sigma_per_m must be in [0, 1)");
+	require(std::isfinite(translation_sigma_min) && translation_sigma_min > 0 && translation_sigma_min < 1,
+		"translation_sigma_min must be in (0, 1) m");
+	require(finiteNonNegative(rotation_sigma_per_rad) && rotation_sigma_per_rad < 1,
+		"rotation_sigma_per_rad must be in [0, 1)");
+	require(finiteNonNegative(rotation_sigma_per_sqrt_m_deg) && rotation_sigma_per_sqrt_m_deg < 45,
+		"rotation_sigma_per_sqrt_m_deg must be in [0, 45)");
+	require(std::isfinite(rotation_sigma_min_deg) && rotation_sigma_min_deg > 0 && rotation_sigma_min_deg < 45,
+		"rotation_sigma_min_deg must be in (0, 45)");
+	require(std::isfinite(rotation_scale_min) && std::isfinite(rotation_scale_max) && rotation_scale_min > 0 &&
+				rotation_scale_min <= rotation_scale_max && rotation_scale_max <= 10,
+		"need 0 < rotation_scale_min <= rotation_scale_max <= 10");
+	require(std::isfinite(rotation_scale_prior) && rotation_scale_prior >= rotation_scale_min &&
+				rotation_scale_prior <= rotation_scale_max,
+		"rotation_scale_prior must lie in [rotation_scale_min, rotation_scale_max]");
+	require(finiteNonNegative(rotation_scale_prior_sigma) && rotation_scale_prior_sigma <= 1,
+		"rotation_scale_prior_sigma must be in [0, 1]");
+	require(finiteNonNegative(rotation_scale_walk) && rotation_scale_walk <= 1, "rotation_scale_walk must be in [0, 1]");
+}
+
+void TOdometryMotionOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)
+{
+	translation_sigma_per_m = readNumber(source, section, "translation_sigma_per_m", translation_sigma_per_m);
+	lateral_sigma_per_m = readNumber(source, section, "lateral_sigma_per_m", lateral_sigma_per_m);
+	translation_sigma_min = readNumber(source, section, "translation_sigma_min", translation_sigma_min);
+	rotation_sigma_per_rad = readNumber(source, section, "rotation_sigma_per_rad", rotation_sigma_per_rad);
+	rotation_sigma_per_sqrt_m_deg = readNumber(source, section, "rotation_sigma_per_sqrt_m_deg", rotation_sigma_per_sqrt_m_deg);
+	rotation_sigma_min_deg = readNumber(source, section, "rotation_sigma_min_deg", rotation_sigma_min_deg);
+	rotation_scale_prior = readNumber(source, section, "rotation_scale_prior", rotation_scale_prior);
+	rotation_scale_prior_sigma = readNumber(source, section, "rotation_scale_prior_sigma", rotation_scale_prior_sigma);
+	rotation_scale_walk = readNumber(source, section, "rotation_scale_walk", rotation_scale_walk);
+	rotation_scale_min = readNumber(source, section, "rotation_scale_min", rotation_scale_min);
+	rotation_scale_max = readNumber(source, section, "rotation_scale_max", rotation_scale_max);
+	validate();
+}
+
+void TOdometryMotionOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
+{
+	MRPT_SAVE_CONFIG_VAR_COMMENT(translation_sigma_per_m, "std. dev. of the distance, fraction of it");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(lateral_sigma_per_m, "std. dev. of sideways slip, fraction of the distance");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(translation_sigma_min, "[m] per step");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_sigma_per_rad, "std. dev. of the heading change, fraction of it");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_sigma_per_sqrt_m_deg, "[deg] heading random walk per sqrt(m)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_sigma_min_deg, "[deg] per step");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_prior, "prior mean of true/odometry heading change");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_prior_sigma, "its prior std. dev.");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_walk, "random walk of the scale per sqrt(m + rad)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_min, "lower bound of the scale");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_max, "upper bound of the scale");
+}
+
+void OdometryMotionModel::drawCalibration(VineyardParticle& p, mrpt::random::CRandomGenerator& rng) const
+{
+	p.rotationScale = std::clamp(rng.drawGaussian1D(m_opt.rotation_scale_prior, m_opt.rotation_scale_prior_sigma),
+		m_opt.rotation_scale_min, m_opt.rotation_scale_max);
+}
+
+void OdometryMotionModel::propagate(
+	VineyardParticle& p, const mrpt::poses::CPose2D& increment, mrpt::random::CRandomGenerator& rng) const
+{
+	const double dx = increment.x(), dy = increment.y();
+	const double dist = std::hypot(dx, dy);
+	const double turned = std::abs(increment.phi());
+	const double sigmaAlong = std::max(m_opt.translation_sigma_min, m_opt.translation_sigma_per_m * dist);
+	const double sigmaSide = std::max(m_opt.translation_sigma_min, m_opt.lateral_sigma_per_m * dist);
+	const double sigmaRot = std::max(mrpt::DEG2RAD(m_opt.rotation_sigma_min_deg),
+		std::hypot(m_opt.rotation_sigma_per_rad * p.rotationScale * turned,
+			mrpt::DEG2RAD(m_opt.rotation_sigma_per_sqrt_m_deg) * std::sqrt(dist)));
+
+	const double dphi = p.rotationScale * increment.phi() + rng.drawGaussian1D(0, sigmaRot);
+	// Along and across the direction of the increment (reversing keeps its sign in dx).
+	const double ux = dist > 1e-9 ? dx / dist : 1.0, uy = dist > 1e-9 ? dy / dist : 0.0;
+	const double along = rng.drawGaussian1D(0, sigmaAlong), side = rng.drawGaussian1D(0, sigmaSide);
+	const double mx = dx + ux * along - uy * side, my = dy + uy * along + ux * side;
+	// The translation happened while turning: apply it at the mid-increment heading.
+	const double h = p.phi + 0.5 * (dphi - increment.phi());
+	const double c = std::cos(h), s = std::sin(h);
+	p.x += c * mx - s * my;
+	p.y += s * mx + c * my;
+	p.phi = std::atan2(std::sin(p.phi + dphi), std::cos(p.phi + dphi));
+	if (m_opt.rotation_scale_walk > 0 && dist + turned > 0)
+		p.rotationScale = std::clamp(
+			p.rotationScale + rng.drawGaussian1D(0, m_opt.rotation_scale_walk * std::sqrt(dist + turned)),
+			m_opt.rotation_scale_min, m_opt.rotation_scale_max);
+}
+}  // namespace spf

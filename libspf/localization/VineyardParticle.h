@@ -1,0 +1,17 @@
+#pragma once
+// The state one particle carries: the robot's pose plus the two slowly varying errors the
+// sensors really have, so that the filter estimates them instead of fighting them:
+// - the odometry's rotation scale (skid-steer robots over- or under-report heading change
+//   in turns; a 1.2x over-rotation is a bias that no zero-mean noise absorbs);
+// - the mean of the GPS bias (a Gauss-Markov process, Rao-Blackwellised: its covariance is
+//   the same for every particle and lives in GpsBiasModel, only the mean is per particle).
+
+namespace spf
+{
+struct VineyardParticle
+{
+	double x = 0, y = 0, phi = 0;  //!< robot pose in the map frame [m, m, rad]
+	double rotationScale = 1;  //!< true heading change / odometry heading change
+	double biasX = 0, biasY = 0;  //!< mean of the GPS bias given this particle's past [m]
+};
+}  // namespace spf

@@ -1,0 +1,276 @@
+#include "libspf/localization/VineyardParticleFilter.h"
+
+#include <mrpt/config/CConfigFileBase.h>
+#include <mrpt/core/bits_math.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "libspf/core/Error.h"
+#include "libspf/core/StrictConfigRead.h"
+#include "libspf/map/CSemanticWallMap.h"
+
+namespace spf
+{
+namespace
+{
+double wrapPi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+}  // namespace
+
+void TVineyardFilterOptions::validate() const
+{
+	auto require = [](bool ok, const char* what) {
+		if (!ok) throw Error(std::string("filter: ") + what);
+	};
+	require(particles >= 10 && particles <= 100000, "particles must be in [10, 100000]");
+	require(init_particles >= 10 && init_particles <= 1000000, "init_particles must be in [10, 1000000]");
+	require(std::isfinite(init_sigma_scale) && init_sigma_scale > 0 && init_sigma_scale <= 100,
+		"init_sigma_scale must be in (0, 100]");
+	require(std::isfinite(resample_ess) && resample_ess > 0 && resample_ess <= 1, "resample_ess must be in (0, 1]");
+	require(std::isfinite(max_loglikelihood_dyn_range) && max_loglikelihood_dyn_range > 0,
+		"max_loglikelihood_dyn_range must be > 0");
+	require(std::isfinite(update_min_d) && update_min_d >= 0 && update_min_d < 100, "update_min_d must be in [0, 100) m");
+	require(std::isfinite(update_min_a_deg) && update_min_a_deg >= 0 && update_min_a_deg <= 360,
+		"update_min_a_deg must be in [0, 360]");
+}
+
+void TVineyardFilterOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)
+{
+	// Read as doubles first: a negative or fractional count must be refused, not wrapped.
+	const double n = readNumber(source, section, "particles", static_cast<double>(particles));
+	const double n0 = readNumber(source, section, "init_particles", static_cast<double>(init_particles));
+	if (!(n >= 10 && n <= 100000 && n == std::floor(n))) throw Error("filter: particles must be an integer in [10, 100000]");
+	if (!(n0 >= 10 && n0 <= 1000000 && n0 == std::floor(n0)))
+		throw Error("filter: init_particles must be an integer in [10, 1000000]");
+	particles = static_cast<std::size_t>(n);
+	init_particles = static_cast<std::size_t>(n0);
+	init_sigma_scale = readNumber(source, section, "init_sigma_scale", init_sigma_scale);
+	resample_ess = readNumber(source, section, "resample_ess", resample_ess);
+	max_loglikelihood_dyn_range = readNumber(source, section, "max_loglikelihood_dyn_range", max_loglikelihood_dyn_range);
+	update_min_d = readNumber(source, section, "update_min_d", update_min_d);
+	update_min_a_deg = readNumber(source, section, "update_min_a_deg", update_min_a_deg);
+	validate();
+}
+
+void TVineyardFilterOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
+{
+	c.write(s, "particles", static_cast<uint64_t>(particles), 30, 30, "sample size after the first resampling");
+	c.write(s, "init_particles", static_cast<uint64_t>(init_particles), 30, 30, "particles drawn around the first fix");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(init_sigma_scale, "initial spread = this x the first fix's sigma");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(resample_ess, "resample below this normalised ESS");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(max_loglikelihood_dyn_range, "[nats] span of one step's likelihoods");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(update_min_d, "[m] travel before the next scan is scored");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(update_min_a_deg, "[deg] or turn before the next scan is scored");
+}
+
+VineyardParticleFilter::VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map,
+	const TVineyardFilterOptions& filter, const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps,
+	const THypothesisOptions& hypotheses)
+	: m_map(map),
+	  m_opt(filter),
+	  m_motion(motion),
+	  m_gps(gps),
+	  m_hypotheses(hypotheses, map ? aliasingShiftsOf(map->geometry()) : AliasingShifts{})
+{
+	if (!m_map) throw Error("filter: no map");
+	m_opt.validate();
+	motion.validate();
+}
+
+void VineyardParticleFilter::initialise(const LocalFix& fix, mrpt::random::CRandomGenerator& rng)
+{
+	const double sigma = m_opt.init_sigma_scale * fix.sigma;
+	m_particles.resize(m_opt.init_particles);
+	m_logW.assign(m_particles.size(), 0.0);
+	for (auto& p : m_particles)
+	{
+		p.x = fix.position.x + rng.drawGaussian1D(0, sigma);
+		p.y = fix.position.y + rng.drawGaussian1D(0, sigma);
+		// Rows are parallel and look alike both ways: motion against the GPS and the walls
+		// resolve the heading.
+		p.phi = rng.drawUniform(-M_PI, M_PI);
+		m_motion.drawCalibration(p, rng);
+		p.biasX = p.biasY = 0;
+	}
+	m_gps.reset();
+	m_odometryTurn = 0;
+}
+
+void VineyardParticleFilter::predict(const mrpt::poses::CPose2D& increment, mrpt::random::CRandomGenerator& rng)
+{
+	m_odometryTurn += std::abs(increment.phi());
+	for (auto& p : m_particles) m_motion.propagate(p, increment, rng);
+}
+
+VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
+	double timeS, const CObservationSemanticScan* scan, const std::optional<LocalFix>& fix)
+{
+	UpdateStats stats;
+	if (scan && scan->hasGps) throw Error("filter: the semantic scan must not carry the GPS fix (it is scored with its bias)");
+	const auto t0 = std::chrono::steady_clock::now();
+	const std::size_t n = m_particles.size();
+	m_logObs.resize(n);
+	m_nSem.resize(n);
+	LikelihoodBreakdown b;
+	for (std::size_t i = 0; i < n; ++i)
+	{
+		const auto& p = m_particles[i];
+		if (scan)
+		{
+			m_logObs[i] = m_map->evaluate(*scan, mrpt::poses::CPose2D(p.x, p.y, p.phi), &b);
+			m_nSem[i] = b.nSem;
+		}
+		else
+		{
+			m_logObs[i] = 0;
+			m_nSem[i] = 0;
+		}
+	}
+	stats.likelihoodMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+	const auto& opt = m_map->likelihoodOptions;
+	bool gpsTerm = false;
+	double S = 0;
+	if (fix && opt.use_gps)
+	{
+		const double decay = m_gps.predict(timeS);
+		S = m_gps.innovationVariance(fix->sigma);
+		for (auto& p : m_particles)
+		{
+			p.biasX *= decay;
+			p.biasY *= decay;
+		}
+		gpsTerm = true;
+	}
+	// Heavy tails (multipath): beyond outlier_sigmas a fix does not move a particle's bias
+	// estimate, and its weight follows a Student-t, which keeps pulling a set that is far off.
+	const double k2 = m_gps.options().outlier_sigmas * m_gps.options().outlier_sigmas;
+	std::size_t outliers = 0;
+	double maxInc = -std::numeric_limits<double>::infinity();
+	for (std::size_t i = 0; i < n; ++i)
+	{
+		double inc = m_logObs[i];
+		if (gpsTerm)
+		{
+			// Without a scan this step the GPS term stands alone, as in eq. (6) without beams.
+			const double alpha = scan ? gpsAlpha(opt, m_nSem[i]) : 1.0;
+			const double z2 = -2 * GpsBiasModel::logLikelihood(m_particles[i], fix->position, S);
+			inc = (1 - alpha) * m_logObs[i] + alpha * GpsBiasModel::robustLogLikelihood(z2);
+			if (z2 > k2) ++outliers;
+			else m_gps.updateMean(m_particles[i], fix->position, S);
+		}
+		m_logObs[i] = inc;
+		maxInc = std::max(maxInc, inc);
+	}
+	// As MRPT's filter (max_loglikelihood_dyn_range): one step's likelihoods span at most this
+	// many nats, so that a single scan cannot wipe out all but a few particles.
+	const double floorInc = maxInc - m_opt.max_loglikelihood_dyn_range;
+	for (std::size_t i = 0; i < n; ++i) m_logW[i] += std::max(m_logObs[i], floorInc);
+	stats.gpsOutlier = gpsTerm && 2 * outliers > n;
+	if (gpsTerm)
+	{
+		m_gps.updateCovariance(S);
+		stats.gpsUsed = true;
+	}
+	stats.ess = normalisedEss();
+	return stats;
+}
+
+bool VineyardParticleFilter::scanDue(const mrpt::poses::CPose2D& inc)
+{
+	m_movedSinceScan += std::hypot(inc.x(), inc.y());
+	m_turnedSinceScan += std::abs(inc.phi());
+	if (m_movedSinceScan < m_opt.update_min_d && m_turnedSinceScan < mrpt::DEG2RAD(m_opt.update_min_a_deg)) return false;
+	m_movedSinceScan = m_turnedSinceScan = 0;
+	return true;
+}
+
+double VineyardParticleFilter::normalisedEss() const
+{
+	double maxW = -std::numeric_limits<double>::infinity();
+	for (double w : m_logW) maxW = std::max(maxW, w);
+	double s = 0, s2 = 0;
+	for (double lw : m_logW)
+	{
+		const double w = std::exp(lw - maxW);
+		s += w;
+		s2 += w * w;
+	}
+	return s * s / (s2 * static_cast<double>(m_logW.size()));
+}
+
+bool VineyardParticleFilter::resampleIfNeeded(mrpt::random::CRandomGenerator& rng)
+{
+	// The larger initial set shrinks to `particles` at its first resampling.
+	if (normalisedEss() >= m_opt.resample_ess) return false;
+	const std::size_t n = m_particles.size(), out = m_opt.particles;
+	double maxW = -std::numeric_limits<double>::infinity();
+	for (double w : m_logW) maxW = std::max(maxW, w);
+	m_scratchW.resize(n);
+	double total = 0;
+	for (std::size_t i = 0; i < n; ++i) total += (m_scratchW[i] = std::exp(m_logW[i] - maxW));
+	// Systematic resampling: one uniform draw, `out` evenly spaced pointers into the CDF.
+	const double step = total / static_cast<double>(out);
+	double u = rng.drawUniform(0.0, step), cum = m_scratchW[0];
+	m_scratchParticles.clear();
+	m_scratchParticles.reserve(out);
+	std::size_t i = 0;
+	for (std::size_t k = 0; k < out; ++k, u += step)
+	{
+		while (u > cum && i + 1 < n) cum += m_scratchW[++i];
+		m_scratchParticles.push_back(m_particles[i]);
+	}
+	m_particles.swap(m_scratchParticles);
+	m_logW.assign(out, 0.0);
+	if (m_odometryTurn < kUninformedTurnRad)
+		for (auto& p : m_particles) m_motion.drawCalibration(p, rng);
+	return true;
+}
+
+std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenerator& rng)
+{
+	const double sb2 = m_gps.options().bias_sigma * m_gps.options().bias_sigma;
+	const double meanVariance = m_map->likelihoodOptions.use_gps ? std::max(0.0, sb2 - m_gps.biasVariance()) : 0.0;
+	return m_hypotheses.inject(m_particles, m_logW, meanVariance, rng);
+}
+
+FilterEstimate VineyardParticleFilter::estimate() const
+{
+	FilterEstimate e;
+	const std::size_t n = m_particles.size();
+	e.particles = n;
+	if (n == 0) return e;
+	double maxW = -std::numeric_limits<double>::infinity();
+	for (double w : m_logW) maxW = std::max(maxW, w);
+	double sw = 0, sx = 0, sy = 0, ss = 0, sc = 0, sk = 0, sk2 = 0, sbx = 0, sby = 0;
+	for (std::size_t i = 0; i < n; ++i)
+	{
+		const auto& p = m_particles[i];
+		const double w = std::exp(m_logW[i] - maxW);
+		sw += w;
+		sx += w * p.x;
+		sy += w * p.y;
+		ss += w * std::sin(p.phi);
+		sc += w * std::cos(p.phi);
+		sk += w * p.rotationScale;
+		sk2 += w * p.rotationScale * p.rotationScale;
+		sbx += w * p.biasX;
+		sby += w * p.biasY;
+	}
+	e.pose = {sx / sw, sy / sw, std::atan2(ss, sc)};
+	e.rotationScale = sk / sw;
+	e.rotationScaleStd = std::sqrt(std::max(0.0, sk2 / sw - e.rotationScale * e.rotationScale));
+	e.gpsBias = {sbx / sw, sby / sw};
+	e.cov.setZero();
+	for (std::size_t i = 0; i < n; ++i)
+	{
+		const auto& p = m_particles[i];
+		const double w = std::exp(m_logW[i] - maxW) / sw;
+		const double d[3] = {p.x - e.pose.x, p.y - e.pose.y, wrapPi(p.phi - e.pose.phi)};
+		for (int r = 0; r < 3; ++r)
+			for (int c = 0; c < 3; ++c) e.cov(r, c) += w * d[r] * d[c];
+	}
+	return e;
+}
+}  // namespace spf

@@ -1,0 +1,120 @@
+#pragma once
+// The particle filter: particles carry pose, odometry rotation scale and GPS bias mean
+// (VineyardParticle); prediction by the odometry motion model, weighting by the map's
+// semantic likelihood times the bias-aware GPS likelihood, systematic resampling when the
+// effective sample size falls. Every draw comes from the random engine passed in.
+
+#include <mrpt/config/CLoadableOptions.h>
+#include <mrpt/math/CMatrixFixed.h>
+#include <mrpt/math/TPose2D.h>
+#include <mrpt/random/RandomGenerators.h>
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "libspf/likelihood/SemanticLikelihood.h"
+#include "libspf/localization/AliasingHypotheses.h"
+#include "libspf/localization/GpsBiasModel.h"
+#include "libspf/localization/OdometryMotionModel.h"
+#include "libspf/localization/VineyardParticle.h"
+
+namespace spf
+{
+class CSemanticWallMap;
+
+struct TVineyardFilterOptions : public mrpt::config::CLoadableOptions
+{
+	std::size_t particles = 500;  //!< sample size after the first resampling
+	std::size_t init_particles = 2000;	//!< drawn around the first fix (heading unknown)
+	double init_sigma_scale = 2.0;	//!< initial position spread = this x the first fix's sigma
+	double resample_ess = 0.5;	//!< resample when the normalised ESS falls below this
+	/** [nats] one step's log-likelihoods are floored at their maximum minus this (MRPT's
+	 * max_loglikelihood_dyn_range, same default). */
+	double max_loglikelihood_dyn_range = 15;
+	/** Scans are scored only once the robot has moved this far [m] or turned this much [deg]
+	 * since the last scored scan (amcl's update_min_d / update_min_a): scans of a standing
+	 * robot repeat the same evidence, and counting them as independent collapses the set.
+	 * GPS fixes are scored at every frame: their correlation is in the bias model. */
+	double update_min_d = 0.2, update_min_a_deg = 10;
+
+	void validate() const;
+	void loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section) override;
+	void saveToConfigFile(mrpt::config::CConfigFileBase& target, const std::string& section) const override;
+};
+
+/** A GPS fix in the map frame with the sigma [m] it is used with. */
+struct LocalFix
+{
+	mrpt::math::TPoint2D position;
+	double sigma = 1;
+};
+
+struct FilterEstimate
+{
+	mrpt::math::TPose2D pose;  //!< weighted mean, circular mean heading
+	mrpt::math::CMatrixDouble33 cov;  //!< weighted covariance (x, y, phi), heading wrapped about the mean
+	double rotationScale = 1, rotationScaleStd = 0;
+	mrpt::math::TPoint2D gpsBias;  //!< weighted mean of the bias means
+	std::size_t particles = 0;
+};
+
+class VineyardParticleFilter
+{
+   public:
+	VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map, const TVineyardFilterOptions& filter,
+		const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps, const THypothesisOptions& hypotheses);
+
+	bool initialised() const { return !m_particles.empty(); }
+	/** Position from the fix, heading uniform, calibration from its prior. */
+	void initialise(const LocalFix& fix, mrpt::random::CRandomGenerator& rng);
+
+	void predict(const mrpt::poses::CPose2D& odometryIncrement, mrpt::random::CRandomGenerator& rng);
+
+	struct UpdateStats
+	{
+		double ess = 1;	 //!< normalised ESS of the updated weights
+		bool gpsUsed = false, gpsOutlier = false;
+		double likelihoodMs = 0;
+	};
+	/** Weights the particles by eq. (6) of the paper, (1 - alpha) log p_obs + alpha log p_gps,
+	 * with the map's likelihood options, where p_gps is the bias-aware GPS likelihood of the
+	 * fix of this instant (if any; without one: log p_obs alone). The scan must carry no GPS
+	 * fix: the map's own GPS term (the stock app's) would count it twice. */
+	UpdateStats update(
+		double timeS, const CObservationSemanticScan* scan, const std::optional<LocalFix>& fix);
+
+	/** Whether the motion since the last scored scan calls for scoring this one (and, if so,
+	 * starts counting again). */
+	bool scanDue(const mrpt::poses::CPose2D& odometryIncrement);
+
+	/** Systematic resampling to options.particles when the ESS is low; true if it resampled. */
+	bool resampleIfNeeded(mrpt::random::CRandomGenerator& rng);
+
+	/** Replaces the least likely particles by copies moved by the map's aliasing shifts
+	 * (AliasingHypotheses); returns how many. */
+	std::size_t injectHypotheses(mrpt::random::CRandomGenerator& rng);
+
+	FilterEstimate estimate() const;
+	const std::vector<VineyardParticle>& particles() const { return m_particles; }
+	const std::vector<double>& logWeights() const { return m_logW; }
+	const CSemanticWallMap& map() const { return *m_map; }
+
+   private:
+	double normalisedEss() const;
+
+	std::shared_ptr<const CSemanticWallMap> m_map;
+	TVineyardFilterOptions m_opt;
+	OdometryMotionModel m_motion;
+	GpsBiasModel m_gps;
+	AliasingHypotheses m_hypotheses;
+	double m_odometryTurn = 0;	//!< total |heading change| of the odometry since initialisation [rad]
+	double m_movedSinceScan = 1e9, m_turnedSinceScan = 1e9;	 //!< the first scan is always scored
+	std::vector<VineyardParticle> m_particles;
+	std::vector<double> m_logW;
+	// scratch, kept to avoid allocation per step
+	std::vector<double> m_scratchW, m_logObs;
+	std::vector<int> m_nSem;
+	std::vector<VineyardParticle> m_scratchParticles;
+};
+}  // namespace spf
