@@ -25,7 +25,7 @@ likelihood:
   adaptive_alpha: false
   static_alpha: 0.5
   landmark_weight: 6.0  # detected trunk/post centres against the surveyed points
-  obs_scale: 0.5
+  obs_scale: 0.25      # chosen on the first half of rh_run1 (docs/localization.md, "Parameters")
 
 filter: {}
 motion: {}

@@ -10,7 +10,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/core/StrictConfigRead.h"
-#include "libspf/eval/VineyardLayout.h"
+#include "libspf/geometry/VineyardLayout.h"
 
 namespace spf
 {
@@ -57,7 +57,7 @@ AliasingShifts aliasingShiftsOf(const MapGeometry& map)
 {
 	AliasingShifts s;
 	if (!hasRowStructure(map)) return s;
-	const eval::VineyardLayout layout(map);
+	const VineyardLayout layout(map);
 	const auto& rows = layout.rows();
 	std::vector<double> spacing;
 	Eigen::Vector2d normal = Eigen::Vector2d::Zero();

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "libspf/localization/VineyardParticle.h"
-#include "libspf/map/MapGeometry.h"
+#include "libspf/geometry/MapGeometry.h"
 
 namespace spf
 {

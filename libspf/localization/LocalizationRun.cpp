@@ -17,7 +17,7 @@
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlBase.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
-#include "libspf/eval/VineyardLayout.h"
+#include "libspf/geometry/VineyardLayout.h"
 #include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/RawlogWriter.h"
@@ -150,7 +150,7 @@ void evaluate(const std::string& gtPath, const std::vector<TumPose>& est, const 
 	ape = evaluation.apeTranslation.rmse;
 	try
 	{
-		const eval::VineyardLayout layout(map);
+		const VineyardLayout layout(map);
 		const auto v = eval::computeVineyardMetrics(
 			layout, eval::planarPositions(evaluation.ref), eval::planarPositions(evaluation.est));
 		if (v.inRowPoses > 0) corridor = v.corridorCorrectFraction;

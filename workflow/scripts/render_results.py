@@ -29,6 +29,10 @@ PUBLISHED_ABLATION = {
 }
 NAMES = {
     "spf": "our filter",
+    "smoother": "our filter + smoother (--smooth)",
+    "abl-no-hypotheses": "ablation: no aliasing hypotheses",
+    "abl-no-calibration": "ablation: no odometry calibration (rotation scale 1)",
+    "abl-white-gps": "ablation: GPS as white noise (no bias model)",
     "gps": "GPS alone (`spf baseline gps`)",
     "amcl": "AMCL, GPS start (`spf baseline amcl`)",
     "amcl-known": "AMCL, known start (`--init-pose`: first GT pose)",
