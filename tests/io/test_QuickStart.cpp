@@ -123,6 +123,9 @@ TEST_CASE("README quick start: survey -> map -> bag -> localise -> eval on a sim
 	const double bagApe = apeRmse(work / "bag-eval.json"), simApe = apeRmse(work / "sim-eval.json"),
 				 gpsApe = apeRmse(work / "gps-eval.json");
 	INFO("APE rmse: bag " << bagApe << " m, simulator's rawlog " << simApe << " m, its GPS alone " << gpsApe << " m");
-	CHECK(bagApe == Approx(simApe).margin(0.005));
+	// The observations are the same (tests/io/test_BagImport.cpp); the GPS reaches the bag through
+	// noisy_gps.tum at 1 um, and a particle filter turns such differences into different
+	// resampling draws over a run: the same APE within 10 %, not to the millimetre.
+	CHECK(bagApe == Approx(simApe).epsilon(0.1));
 	CHECK(bagApe < 0.6 * gpsApe);  // the filter does better than its GPS
 }
