@@ -39,8 +39,8 @@ void TLocalizerConfig::loadFromYaml(const YAML::Node& root, const std::string& w
 	static const std::set<std::string> sections = {"frontend", "likelihood", "filter", "motion", "gps", "hypotheses"};
 	for (const auto& kv : root)
 		if (!sections.count(kv.first.as<std::string>()))
-			throw Error(where + ": unknown section '" + kv.first.as<std::string>() +
-				"' (expected frontend, likelihood, filter, motion, gps, hypotheses)");
+			throw Error(where + ": unknown top-level key '" + kv.first.as<std::string>() +
+				"' (sections: frontend, likelihood, filter, motion, gps, hypotheses)");
 	if (!root["frontend"]) throw Error(where + ": no 'frontend' section (type: lidar or camera, docs/frontend.md)");
 	frontend = root["frontend"];
 	likelihood = root["likelihood"];

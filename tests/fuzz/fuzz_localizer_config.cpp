@@ -4,7 +4,7 @@
 #include "FuzzSupport.h"
 #include "libspf/core/YamlOptions.h"
 #include "libspf/likelihood/SemanticLikelihood.h"
-#include "libspf/localization/TLocalizerOptions.h"
+#include "libspf/localization/Localizer.h"
 
 SPF_FUZZ_TARGET(localizer_config)
 {
@@ -20,8 +20,8 @@ SPF_FUZZ_TARGET(localizer_config)
 	}
 	return spf::fuzz::expectOnlySpfErrors([&] {
 		if (!root.IsMap()) return;
-		spf::TLocalizerOptions options;
-		options.loadFromYaml(root, "fuzz.yaml");
+		spf::TLocalizerConfig config;
+		config.loadFromYaml(root, "fuzz.yaml");
 		spf::TSemanticLikelihoodOptions likelihood;
 		spf::loadOptionsFromYaml(likelihood, root["likelihood"], "fuzz.yaml: likelihood");
 	});
