@@ -9,12 +9,12 @@ frontend:
   masks:
     source: rawlog      # masks in the rawlog (CObservation3DRangeScan::pixelLabels); png | yolo
   projection:           # pinhole bearing of the mask centroid (docs/frontend.md)
-    depthPercentile: 50 # median depth under the mask: the minimum is the front surface minus noise
-    surfaceToCentre: 0.03 # [m] median depth of a cylinder ~0.87 r in front of its centre (r ~ 0.035 m)
+    depth_percentile: 50 # median depth under the mask: the minimum is the front surface minus noise
+    surface_to_centre: 0.03 # [m] median depth of a cylinder ~0.87 r in front of its centre (r ~ 0.035 m)
   labelling:
-    maxRange: 5.0       # [m] the paper's 5 m
-    semanticRadius: 0.5 # R_sem [m]
-    maxBackgroundBeams: 120
+    max_range: 5.0       # [m] the paper's 5 m
+    semantic_radius: 0.5 # R_sem [m]
+    max_background_beams: 120
   hold_s: 0.5           # [s] camera landmarks carried forward by odometry between camera frames
 
 likelihood:             # eqs. (3)-(7)

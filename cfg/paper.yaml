@@ -8,9 +8,9 @@ frontend:
     source: rawlog      # masks in the rawlog (CObservation3DRangeScan::pixelLabels); png | yolo
   projection: {}        # min depth under the mask, pinhole bearing (docs/frontend.md)
   labelling:
-    maxRange: 5.0       # [m] the paper's 5 m
-    semanticRadius: 0.5 # R_sem [m]
-    maxBackgroundBeams: 120
+    max_range: 5.0       # [m] the paper's 5 m
+    semantic_radius: 0.5 # R_sem [m]
+    max_background_beams: 120
   hold_s: 0.5           # [s] camera landmarks carried forward by odometry between camera frames
 
 likelihood:             # eqs. (3)-(7); the paper's values

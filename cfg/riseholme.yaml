@@ -8,10 +8,10 @@ frontend:
   type: lidar
   detector: {}          # TLidarLandmarkDetectorOptions (docs/frontend.md)
   labelling:
-    maxRange: 4.0       # [m] returns used (the reference code's 4 m)
-    semanticRadius: 0.5 # R_sem [m]
-    maxBackgroundBeams: 120
-    unknownClass: drop
+    max_range: 4.0       # [m] returns used (the reference code's 4 m)
+    semantic_radius: 0.5 # R_sem [m]
+    max_background_beams: 120
+    unknown_class: drop
   map_classifier:
     enabled: true
     gate: 0.5

@@ -5,7 +5,6 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <mrpt/config/CConfigFile.h>
 #include <mrpt/poses/CPose2D.h>
 
 #include <cmath>
@@ -15,6 +14,7 @@
 
 #include "CommandRegistry.h"
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlSection.h"
 #include "libspf/frontend/LidarDetectionEvaluation.h"
 #include "libspf/frontend/LidarLandmarkDetector.h"
 #include "libspf/geo/GeoOrigin.h"
@@ -29,7 +29,7 @@ using namespace spf::frontend;
 
 struct EvalArgs
 {
-	std::string dataset, survey, surveyConfig, config, section = "LidarLandmarkDetector", csv;
+	std::string dataset, survey, surveyConfig, config, csv;
 	int stride = 1;
 	double gate = 0.3, minTrackStep = 1.0, lidarForward = 0, lidarLeft = 0, lidarYawDeg = 0, maxTurnDeg = 10;
 	double rtkDelayFrames = 0;	// the scan of frame i was taken at the RTK time of frame i + delay
@@ -69,12 +69,10 @@ void plotFrame(const std::string& path, const PlanarScan& scan, const std::vecto
 
 void runEvalLidar(const EvalArgs& a)
 {
+	// The detector options of a localiser configuration (`frontend.detector`, as spf localize
+	// reads them); the configuration's other sections are spf localize's and are not read here.
 	TLidarLandmarkDetectorOptions opts;
-	if (!a.config.empty())
-	{
-		mrpt::config::CConfigFile cfg(a.config);
-		opts.loadFromConfigFile(cfg, a.section);
-	}
+	if (!a.config.empty()) YamlSection::fromFile(a.config).section("frontend").options("detector", opts);
 	const LidarLandmarkDetector detector(opts);
 	const MapGeometry map =
 		buildMapFromSurvey(a.survey, a.surveyConfig.empty() ? SurveyConfig{} : loadSurveyConfig(a.surveyConfig));
@@ -295,8 +293,8 @@ void setupFrontendCommands(CLI::App& app)
 	ev->add_option("--survey", args->survey, "Landmark survey (GeoJSON, ...; see docs/survey.md)")->required();
 	ev->add_option("--survey-config", args->surveyConfig,
 		"Survey interpretation (YAML, docs/survey.md); default: the built-in (Riseholme) schema");
-	ev->add_option("--config", args->config, "ini file with detector options");
-	ev->add_option("--section", args->section, "ini section of the detector options");
+	ev->add_option("--config", args->config,
+		"Localiser configuration (YAML, as spf localize --config): its frontend.detector options; default: the built-in ones");
 	ev->add_option("--stride", args->stride, "Use every N-th frame")->check(CLI::PositiveNumber);
 	ev->add_option("--gate", args->gate, "Match distance [m]")->check(CLI::PositiveNumber);
 	ev->add_option("--lidar-forward", args->lidarForward, "LiDAR ahead of the GPS antenna [m]");

@@ -40,6 +40,7 @@ YAML::Node loadChain(const std::filesystem::path& path, std::vector<std::filesys
 	{
 		throw Error(name + ": invalid YAML: " + e.what());
 	}
+	if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);  // an empty file: all defaults
 	if (!node.IsMap()) throw Error(name + ": configuration must be a YAML mapping");
 	const YAML::Node baseKey = node["base"];
 	if (!baseKey) return node;

@@ -27,16 +27,16 @@ std::optional<LandmarkClass> classFromLabelName(const std::string& name)
 
 void TCameraProjectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s)
 {
-	MRPT_LOAD_CONFIG_VAR(depthPercentile, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(minDepth, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(maxDepth, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(minValidPixels, int, c, s);
-	MRPT_LOAD_CONFIG_VAR(minScore, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(surfaceToCentre, double, c, s);
-	const std::string b = c.read_string(s, "bearingPixel", "");
+	MRPT_LOAD_HERE_CONFIG_VAR(depth_percentile, double, depthPercentile, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(min_depth, double, minDepth, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(max_depth, double, maxDepth, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(min_valid_pixels, int, minValidPixels, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(min_score, double, minScore, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(surface_to_centre, double, surfaceToCentre, c, s);
+	const std::string b = c.read_string(s, "bearing_pixel", "");
 	if (b == "centroid") bearingPixel = BearingPixel::MaskCentroid;
 	else if (b == "depth") bearingPixel = BearingPixel::DepthPixel;
-	else if (!b.empty()) throw Error("[" + s + "] bearingPixel must be centroid or depth (got '" + b + "')");
+	else if (!b.empty()) throw Error("[" + s + "] bearing_pixel must be centroid or depth (got '" + b + "')");
 	validate();
 }
 
@@ -51,10 +51,10 @@ void TCameraProjectorOptions::dumpToTextStream(std::ostream& o) const
 void TCameraProjectorOptions::validate() const
 {
 	if (!(depthPercentile >= 0 && depthPercentile < 100))
-		throw Error("camera projector: depthPercentile must be in [0, 100) (0 = minimum)");
-	if (!(minDepth >= 0 && maxDepth > minDepth)) throw Error("camera projector: need 0 <= minDepth < maxDepth");
-	if (minValidPixels < 1) throw Error("camera projector: minValidPixels must be >= 1");
-	if (!std::isfinite(surfaceToCentre) || surfaceToCentre < 0) throw Error("camera projector: surfaceToCentre must be >= 0");
+		throw Error("camera projector: depth_percentile must be in [0, 100) (0 = minimum)");
+	if (!(minDepth >= 0 && maxDepth > minDepth)) throw Error("camera projector: need 0 <= min_depth < max_depth");
+	if (minValidPixels < 1) throw Error("camera projector: min_valid_pixels must be >= 1");
+	if (!std::isfinite(surfaceToCentre) || surfaceToCentre < 0) throw Error("camera projector: surface_to_centre must be >= 0");
 }
 
 namespace

@@ -14,21 +14,21 @@ namespace spf::frontend
 void TLidarLandmarkDetectorOptions::loadFromConfigFile(
 	const mrpt::config::CConfigFileBase& c, const std::string& s)
 {
-	MRPT_LOAD_CONFIG_VAR(minRange, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(maxRange, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(breakpointLambdaDeg, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(breakpointSigma, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(maxGapBeams, int, c, s);
-	MRPT_LOAD_CONFIG_VAR(minPoints, int, c, s);
-	MRPT_LOAD_CONFIG_VAR(maxDiameter, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(pointCountSlack, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(isolationMargin, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(isolationWidth, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(isolationMinBeams, int, c, s);
-	MRPT_LOAD_CONFIG_VAR(mergeDistance, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(defaultRadius, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(classifyByDiameter, bool, c, s);
-	MRPT_LOAD_CONFIG_VAR(poleMinDiameter, double, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(min_range, double, minRange, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(max_range, double, maxRange, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(breakpoint_lambda_deg, double, breakpointLambdaDeg, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(breakpoint_sigma, double, breakpointSigma, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(max_gap_beams, int, maxGapBeams, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(min_points, int, minPoints, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(max_diameter, double, maxDiameter, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(point_count_slack, double, pointCountSlack, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(isolation_margin, double, isolationMargin, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(isolation_width, double, isolationWidth, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(isolation_min_beams, int, isolationMinBeams, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(merge_distance, double, mergeDistance, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(default_radius, double, defaultRadius, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(classify_by_diameter, bool, classifyByDiameter, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(pole_min_diameter, double, poleMinDiameter, c, s);
 	validate();
 }
 
@@ -48,18 +48,18 @@ void TLidarLandmarkDetectorOptions::validate() const
 	auto need = [](bool ok, const char* what) {
 		if (!ok) throw Error(std::string("LiDAR landmark detector options: ") + what);
 	};
-	need(minRange >= 0 && maxRange > minRange, "need 0 <= minRange < maxRange");
-	need(breakpointLambdaDeg > 0 && breakpointLambdaDeg < 90, "breakpointLambdaDeg must be in (0, 90)");
-	need(breakpointSigma >= 0, "breakpointSigma must be >= 0");
-	need(maxGapBeams >= 0, "maxGapBeams must be >= 0");
-	need(minPoints >= 1, "minPoints must be >= 1");
-	need(maxDiameter > 0, "maxDiameter must be > 0");
-	need(pointCountSlack >= 0, "pointCountSlack must be >= 0");
+	need(minRange >= 0 && maxRange > minRange, "need 0 <= min_range < max_range");
+	need(breakpointLambdaDeg > 0 && breakpointLambdaDeg < 90, "breakpoint_lambda_deg must be in (0, 90)");
+	need(breakpointSigma >= 0, "breakpoint_sigma must be >= 0");
+	need(maxGapBeams >= 0, "max_gap_beams must be >= 0");
+	need(minPoints >= 1, "min_points must be >= 1");
+	need(maxDiameter > 0, "max_diameter must be > 0");
+	need(pointCountSlack >= 0, "point_count_slack must be >= 0");
 	need(isolationMargin >= 0 && isolationWidth >= 0 && isolationMinBeams >= 0,
 		"isolation parameters must be >= 0");
-	need(mergeDistance >= 0, "mergeDistance must be >= 0");
-	need(defaultRadius > 0, "defaultRadius must be > 0");
-	need(poleMinDiameter > 0, "poleMinDiameter must be > 0");
+	need(mergeDistance >= 0, "merge_distance must be >= 0");
+	need(defaultRadius > 0, "default_radius must be > 0");
+	need(poleMinDiameter > 0, "pole_min_diameter must be > 0");
 }
 
 LidarLandmarkDetector::LidarLandmarkDetector(TLidarLandmarkDetectorOptions opts) : m_opts(std::move(opts))

@@ -16,16 +16,16 @@ void TMaskSourceOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase&
 	MRPT_LOAD_CONFIG_VAR(source, string, c, s);
 	MRPT_LOAD_CONFIG_VAR(space, string, c, s);
 	MRPT_LOAD_CONFIG_VAR(directory, string, c, s);
-	MRPT_LOAD_CONFIG_VAR(indexDigits, int, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(index_digits, int, indexDigits, c, s);
 	MRPT_LOAD_CONFIG_VAR(model, string, c, s);
-	MRPT_LOAD_CONFIG_VAR(inputWidth, int, c, s);
-	MRPT_LOAD_CONFIG_VAR(inputHeight, int, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(input_width, int, inputWidth, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(input_height, int, inputHeight, c, s);
 	MRPT_LOAD_CONFIG_VAR(confidence, double, c, s);
 	MRPT_LOAD_CONFIG_VAR(nms, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(maskThreshold, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(agnosticNms, bool, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(mask_threshold, double, maskThreshold, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(agnostic_nms, bool, agnosticNms, c, s);
 	MRPT_LOAD_CONFIG_VAR(classes, string, c, s);
-	MRPT_LOAD_CONFIG_VAR(maxDetections, int, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(max_detections, int, maxDetections, c, s);
 	validate();
 }
 
@@ -46,8 +46,8 @@ void TMaskSourceOptions::validate() const
 	if (source == "png" && directory.empty()) throw Error("mask source png: 'directory' is required");
 	if (source == "yolo" && model.empty()) throw Error("mask source yolo: 'model' (an ONNX file) is required");
 	if (!(confidence >= 0 && confidence <= 1) || !(nms > 0 && nms <= 1) || !(maskThreshold > 0 && maskThreshold < 1))
-		throw Error("mask source yolo: confidence in [0,1], nms in (0,1], maskThreshold in (0,1)");
-	if (maxDetections < 1) throw Error("mask source yolo: maxDetections must be >= 1");
+		throw Error("mask source yolo: confidence in [0,1], nms in (0,1], mask_threshold in (0,1)");
+	if (maxDetections < 1) throw Error("mask source yolo: max_detections must be >= 1");
 	parseYoloClassMap(classes);
 }
 

@@ -15,18 +15,18 @@ UnknownClassPolicy parseUnknownClassPolicy(const std::string& s)
 	if (s == "drop") return UnknownClassPolicy::Drop;
 	if (s == "trunk") return UnknownClassPolicy::Trunk;
 	if (s == "pole") return UnknownClassPolicy::Pole;
-	throw Error("unknownClass must be drop, trunk or pole (got '" + s + "')");
+	throw Error("unknown_class must be drop, trunk or pole (got '" + s + "')");
 }
 
 void TSemanticScanBuilderOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s)
 {
-	MRPT_LOAD_CONFIG_VAR(maxRange, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(minRange, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(semanticRadius, double, c, s);
-	const int cap = c.read_int(s, "maxBackgroundBeams", int(maxBackgroundBeams));
-	if (cap < 0) throw Error("[" + s + "] maxBackgroundBeams must be >= 0 (0 = no cap)");
+	MRPT_LOAD_HERE_CONFIG_VAR(max_range, double, maxRange, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(min_range, double, minRange, c, s);
+	MRPT_LOAD_HERE_CONFIG_VAR(semantic_radius, double, semanticRadius, c, s);
+	const int cap = c.read_int(s, "max_background_beams", int(maxBackgroundBeams));
+	if (cap < 0) throw Error("[" + s + "] max_background_beams must be >= 0 (0 = no cap)");
 	maxBackgroundBeams = unsigned(cap);
-	const std::string u = c.read_string(s, "unknownClass", "");
+	const std::string u = c.read_string(s, "unknown_class", "");
 	if (!u.empty()) unknownClass = parseUnknownClassPolicy(u);
 	const std::string k = c.read_string(s, "classes", "");
 	if (k == "all") onlyClass.reset();
@@ -47,8 +47,8 @@ void TSemanticScanBuilderOptions::dumpToTextStream(std::ostream& o) const
 void TSemanticScanBuilderOptions::validate() const
 {
 	if (!(maxRange > 0) || !(minRange >= 0) || !(minRange < maxRange))
-		throw Error("semantic scan builder: need 0 <= minRange < maxRange");
-	if (!(semanticRadius > 0)) throw Error("semantic scan builder: semanticRadius must be > 0");
+		throw Error("semantic scan builder: need 0 <= min_range < max_range");
+	if (!(semanticRadius > 0)) throw Error("semantic scan builder: semantic_radius must be > 0");
 	if (onlyClass == LandmarkClass::Background) throw Error("semantic scan builder: classes must be all, pole or trunk");
 }
 

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "libspf/core/Error.h"
-#include "libspf/core/YamlOptions.h"
+#include "libspf/core/YamlSection.h"
 #include "libspf/map/CSemanticWallMap.h"
 #include "libspf/obs/GpsFix.h"
 

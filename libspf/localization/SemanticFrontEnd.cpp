@@ -3,10 +3,8 @@
 #include <mrpt/poses/CPoint2D.h>
 #include <yaml-cpp/yaml.h>
 
-#include <set>
-
 #include "libspf/core/Error.h"
-#include "libspf/core/YamlOptions.h"
+#include "libspf/core/YamlSection.h"
 #include "libspf/frontend/CameraLandmarkProjector.h"
 #include "libspf/frontend/LidarLandmarkDetector.h"
 #include "libspf/frontend/MaskSourceFactory.h"
@@ -34,36 +32,19 @@ CObservationSemanticScan::Ptr makeObservation(
 
 // A front-end options struct from its sub-section of the config, validated.
 template <typename TOptions>
-TOptions loadValidated(const YAML::Node& cfg, const char* key, const std::string& where)
+TOptions loadValidated(YamlSection& cfg, const char* key)
 {
 	TOptions opts;
-	loadOptionsFromYaml(opts, cfg[key], where + ": frontend." + key);
-	opts.validate();
-	return opts;
-}
-
-// A scalar of the config, or the default when absent; a value of the wrong type is an
-// error (yaml-cpp's as<T>(fallback) would silently return the fallback).
-template <typename T>
-T valueOr(const YAML::Node& node, const char* key, T fallback, const std::string& where)
-{
-	const YAML::Node v = node[key];
-	if (!v) return fallback;
+	cfg.options(key, opts);
 	try
 	{
-		return v.as<T>();
+		opts.validate();
 	}
-	catch (const YAML::Exception&)
+	catch (const std::exception& e)
 	{
-		throw Error(where + ": bad value for '" + key + "'");
+		cfg.fail(std::string(key) + ": " + e.what());
 	}
-}
-
-void rejectUnknownKeys(const YAML::Node& section, const std::set<std::string>& known, const std::string& where)
-{
-	for (const auto& kv : section)
-		if (!known.count(kv.first.as<std::string>()))
-			throw Error(where + ": unknown key '" + kv.first.as<std::string>() + "'");
+	return opts;
 }
 
 // LiDAR-only semantics: trunks and posts detected in the scan, their classes resolved
@@ -71,26 +52,18 @@ void rejectUnknownKeys(const YAML::Node& section, const std::set<std::string>& k
 class LidarFrontEnd : public ISemanticFrontEnd
 {
    public:
-	LidarFrontEnd(const YAML::Node& cfg, const CSemanticWallMap& map, const std::string& where)
+	LidarFrontEnd(YamlSection& cfg, const CSemanticWallMap& map)
 	{
-		rejectUnknownKeys(cfg, {"type", "detector", "labelling", "map_classifier"}, where + ": frontend");
-		m_detector = frontend::LidarLandmarkDetector(
-			loadValidated<frontend::TLidarLandmarkDetectorOptions>(cfg, "detector", where));
-		m_builder =
-			frontend::SemanticScanBuilder(loadValidated<frontend::TSemanticScanBuilderOptions>(cfg, "labelling", where));
+		m_detector = frontend::LidarLandmarkDetector(loadValidated<frontend::TLidarLandmarkDetectorOptions>(cfg, "detector"));
+		m_builder = frontend::SemanticScanBuilder(loadValidated<frontend::TSemanticScanBuilderOptions>(cfg, "labelling"));
 
 		frontend::MapClassifierOptions mc;
-		bool useMap = true;
-		if (const auto m = cfg["map_classifier"])
-		{
-			rejectUnknownKeys(m, {"enabled", "gate", "override_detector_class", "drop_unmatched"},
-				where + ": frontend.map_classifier");
-			const std::string w = where + ": frontend.map_classifier";
-			useMap = valueOr(m, "enabled", useMap, w);
-			mc.gate = valueOr(m, "gate", mc.gate, w);
-			mc.overrideDetectorClass = valueOr(m, "override_detector_class", mc.overrideDetectorClass, w);
-			mc.dropUnmatched = valueOr(m, "drop_unmatched", mc.dropUnmatched, w);
-		}
+		YamlSection m = cfg.section("map_classifier");
+		const bool useMap = m.getBool("enabled", true);
+		mc.gate = m.getDouble("gate", mc.gate);
+		mc.overrideDetectorClass = m.getBool("override_detector_class", mc.overrideDetectorClass);
+		mc.dropUnmatched = m.getBool("drop_unmatched", mc.dropUnmatched);
+		m.finish();
 		if (useMap) m_classifier.emplace(map.geometry().landmarks, mc);
 	}
 
@@ -120,16 +93,13 @@ class LidarFrontEnd : public ISemanticFrontEnd
 class CameraFrontEnd : public ISemanticFrontEnd
 {
    public:
-	CameraFrontEnd(const YAML::Node& cfg, const std::string& where)
+	explicit CameraFrontEnd(YamlSection& cfg)
 	{
-		rejectUnknownKeys(cfg, {"type", "masks", "projection", "labelling", "hold_s"}, where + ": frontend");
-		m_masks = frontend::makeMaskSource(loadValidated<frontend::TMaskSourceOptions>(cfg, "masks", where));
-		m_projector = frontend::CameraLandmarkProjector(
-			loadValidated<frontend::TCameraProjectorOptions>(cfg, "projection", where));
-		m_builder =
-			frontend::SemanticScanBuilder(loadValidated<frontend::TSemanticScanBuilderOptions>(cfg, "labelling", where));
-		m_holdS = valueOr(cfg, "hold_s", m_holdS, where + ": frontend");
-		if (!(m_holdS >= 0)) throw Error(where + ": frontend.hold_s must be >= 0");
+		m_masks = frontend::makeMaskSource(loadValidated<frontend::TMaskSourceOptions>(cfg, "masks"));
+		m_projector = frontend::CameraLandmarkProjector(loadValidated<frontend::TCameraProjectorOptions>(cfg, "projection"));
+		m_builder = frontend::SemanticScanBuilder(loadValidated<frontend::TSemanticScanBuilderOptions>(cfg, "labelling"));
+		m_holdS = cfg.getDouble("hold_s", m_holdS);
+		if (!(m_holdS >= 0)) cfg.fail("hold_s must be >= 0");
 	}
 
 	CObservationSemanticScan::Ptr process(const RawlogFrame& frame, const std::optional<mrpt::math::TPose2D>&) override
@@ -184,9 +154,15 @@ std::unique_ptr<ISemanticFrontEnd> makeSemanticFrontEnd(
 	const YAML::Node& cfg, std::shared_ptr<const CSemanticWallMap> map, const std::string& where)
 {
 	if (!cfg || !cfg.IsMap()) throw Error(where + ": missing section 'frontend' (with 'type: lidar' or 'type: camera')");
-	const auto type = cfg["type"].as<std::string>("");
-	if (type == "lidar") return std::make_unique<LidarFrontEnd>(cfg, *map, where);
-	if (type == "camera") return std::make_unique<CameraFrontEnd>(cfg, where);
-	throw Error(where + ": frontend.type must be 'lidar' or 'camera', not '" + type + "'");
+	YamlSection section(cfg, where + ": frontend");
+	const auto type = section.getString("type", "");
+	std::unique_ptr<ISemanticFrontEnd> frontEnd;
+	if (type == "lidar") frontEnd = std::make_unique<LidarFrontEnd>(section, *map);
+	else if (type == "camera")
+		frontEnd = std::make_unique<CameraFrontEnd>(section);
+	else
+		section.fail("type must be 'lidar' or 'camera', not '" + type + "'");
+	section.finish();
+	return frontEnd;
 }
 }  // namespace spf

@@ -3,8 +3,7 @@
 #include <filesystem>
 
 #include "libspf/core/Error.h"
-#include "libspf/core/YamlBase.h"
-#include "libspf/sim/YamlSection.h"
+#include "libspf/core/YamlSection.h"
 
 namespace spf::sim
 {
@@ -217,10 +216,7 @@ Scenario loadScenario(const std::string& path)
 {
 	Scenario sc;
 	sc.path = path;
-	// `base: OTHER.yaml` derives from another scenario (its keys laid over OTHER's).
-	YAML::Node root = loadYamlFile(path);
-	if (root.IsMap() && root["base"]) root = loadYamlWithBase(path);
-	YamlSection y(root, path);
+	YamlSection y = YamlSection::fromFile(path);
 	sc.name = y.getString("name", std::filesystem::path(path).stem().string());
 	const std::string layout = y.getString("layout", "");
 	if (!layout.empty()) sc.layoutFile = besideScenario(path, layout);

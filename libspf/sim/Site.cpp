@@ -7,7 +7,7 @@
 #include <map>
 
 #include "libspf/core/Error.h"
-#include "libspf/sim/YamlSection.h"
+#include "libspf/core/YamlSection.h"
 
 namespace spf::sim
 {
@@ -20,7 +20,7 @@ bool isLayoutFile(const std::string& path)
 LayoutParams loadLayoutParams(const std::string& yamlPath)
 {
 	LayoutParams p;
-	YamlSection y(loadYamlFile(yamlPath), yamlPath);
+	YamlSection y = YamlSection::fromFile(yamlPath);
 	p.rows = y.getInt("rows", p.rows);
 	p.rowLength = y.getDouble("row_length", p.rowLength);
 	p.rowSpacing = y.getDouble("row_spacing", p.rowSpacing);

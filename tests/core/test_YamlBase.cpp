@@ -21,7 +21,7 @@ std::string writeFile(const std::string& name, const std::string& text)
 TEST_CASE("base: the derived file's keys are laid over its base, mapping by mapping", "[core]")
 {
 	writeFile("cfg/base.yaml",
-		"frontend:\n  type: lidar\n  labelling: {maxRange: 4.0, unknownClass: drop}\n"
+		"frontend:\n  type: lidar\n  labelling: {max_range: 4.0, unknown_class: drop}\n"
 		"likelihood: {sigma_obs: 0.05, lambda_h: 0.5}\nrecovery: {}\nlist: [1, 2, 3]\n");
 	const std::string derived = writeFile("cfg/ablation/x.yaml",
 		"base: ../base.yaml\nfrontend:\n  labelling:\n    classes: pole\n"
@@ -29,8 +29,8 @@ TEST_CASE("base: the derived file's keys are laid over its base, mapping by mapp
 	const YAML::Node n = spf::loadYamlWithBase(derived);
 	CHECK_FALSE(n["base"]);
 	CHECK(n["frontend"]["type"].as<std::string>() == "lidar");
-	CHECK(n["frontend"]["labelling"]["maxRange"].as<double>() == 4.0);
-	CHECK(n["frontend"]["labelling"]["unknownClass"].as<std::string>() == "drop");
+	CHECK(n["frontend"]["labelling"]["max_range"].as<double>() == 4.0);
+	CHECK(n["frontend"]["labelling"]["unknown_class"].as<std::string>() == "drop");
 	CHECK(n["frontend"]["labelling"]["classes"].as<std::string>() == "pole");
 	CHECK(n["likelihood"]["sigma_obs"].as<double>() == 0.05);
 	CHECK(n["likelihood"]["lambda_h"].as<double>() == 2);

@@ -174,13 +174,13 @@ TEST_CASE("Map-matching classifier takes the nearest map landmark's class", "[fr
 TEST_CASE("Detector options: ini loading and bad values", "[frontend]")
 {
 	mrpt::config::CConfigFileMemory cfg;
-	cfg.write("det", "maxRange", 5.0);
-	cfg.write("det", "minPoints", 3);
+	cfg.write("det", "max_range", 5.0);
+	cfg.write("det", "min_points", 3);
 	TLidarLandmarkDetectorOptions o;
 	o.loadFromConfigFile(cfg, "det");
 	CHECK(o.maxRange == 5.0);
 	CHECK(o.minPoints == 3);
-	cfg.write("det", "maxRange", 0.1);
+	cfg.write("det", "max_range", 0.1);
 	CHECK_THROWS_AS(o.loadFromConfigFile(cfg, "det"), spf::Error);
 	PlanarScan bad;
 	bad.angles = {0.f, 0.1f};

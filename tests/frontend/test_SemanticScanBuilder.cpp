@@ -136,10 +136,10 @@ TEST_CASE("Scan builder rejects bad input", "[frontend]")
 	o.semanticRadius = 0;
 	CHECK_THROWS_AS(SemanticScanBuilder(o), spf::Error);
 	mrpt::config::CConfigFileMemory cfg;
-	cfg.write("s", "unknownClass", "tree");
+	cfg.write("s", "unknown_class", "tree");
 	CHECK_THROWS_AS(o.loadFromConfigFile(cfg, "s"), spf::Error);
-	cfg.write("s", "unknownClass", "pole");
-	cfg.write("s", "maxBackgroundBeams", -1);
+	cfg.write("s", "unknown_class", "pole");
+	cfg.write("s", "max_background_beams", -1);
 	CHECK_THROWS_AS(o.loadFromConfigFile(cfg, "s"), spf::Error);
 }
 

@@ -40,11 +40,15 @@ TEST_CASE("Camera config: overrides and errors", "[io]")
 	CHECK(c.sensorPose3D().pitch() == Approx(10 * M_PI / 180));
 
 	std::ofstream(path) << "depth:\n  fx: abc\n";
-	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("depth.fx: not a number"));
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("[depth]: 'fx' must be a number"));
 	std::ofstream(path) << "sensor_pose: [1, 2]\n";
-	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("sensor_pose: expected a list of 6"));
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("'sensor_pose' must be a list of 6 numbers"));
 	std::ofstream(path) << "depth: [unclosed\n";
 	CHECK_THROWS_AS(spf::loadCameraConfig(path), spf::Error);
 	CHECK_THROWS_WITH(
-		spf::loadCameraConfig(spf::test::scratchPath("no_such_camera.yaml")), Catch::Contains("cannot open"));
+		spf::loadCameraConfig(spf::test::scratchPath("no_such_camera.yaml")), Catch::Contains("not found"));
+	std::ofstream(path) << "depth:\n  fx: 400\n  focal: 3\n";  // unknown keys are errors, not ignored
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("[depth]: unknown key 'focal'"));
+	std::ofstream(path) << "depthUnitsM: 0.001\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("unknown key 'depthUnitsM' (keys are snake_case: 'depth_units_m')"));
 }

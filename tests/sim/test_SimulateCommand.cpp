@@ -164,7 +164,7 @@ TEST_CASE("spf simulate: bad scenarios are clear errors", "[sim]")
 	expectError("events: [{type: teleport, at: 3}]\n", "unknown event type 'teleport'");
 	expectError("gps: {model: 'iid:abc'}\n", "gps");
 	expectError("frame_rate: [1, 2]\n", "'frame_rate' must be a number");
-	expectError("world: {foliage_per_m: 5\n", "malformed YAML");
+	expectError("world: {foliage_per_m: 5\n", "invalid YAML");
 }
 
 TEST_CASE("spf simulate: the rawlog's odometry and GPS carry the configured errors against the ground truth", "[sim]")
@@ -235,5 +235,5 @@ TEST_CASE("spf bench simulate: times a whole generation against a target", "[sim
 	CHECK(slow.output.find("exceeds the target") != std::string::npos);
 	const auto bad = spf::test::runCli("bench simulate --scenario " + scenario + "-nope");
 	CHECK(bad.exitCode != 0);
-	CHECK(bad.output.find("cannot read the file") != std::string::npos);
+	CHECK(bad.output.find("configuration file not found") != std::string::npos);
 }
