@@ -2,7 +2,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "FuzzSupport.h"
-#include "libspf/core/YamlOptions.h"
+#include "libspf/core/YamlSection.h"
 #include "libspf/likelihood/SemanticLikelihood.h"
 #include "libspf/localization/Localizer.h"
 
