@@ -62,7 +62,7 @@ def fmt(stat, digits=2):
 
 
 def method_order(methods):
-    head = [m for m in ("spf",) if m in methods]
+    head = [m for m in ("spf", "smoother") if m in methods]
     abl = [m for m in methods if m.startswith("abl-")]
     tail = [m for m in BASELINES if m in methods]
     return head + abl + tail
@@ -238,10 +238,11 @@ def main():
       "release of the traverse has no images. Our real-traverse filter (`cfg/riseholme.yaml`) "
       "detects trunks and posts in the 2D LiDAR scan and resolves their classes against the map "
       "around its own estimate; it also scores the detected centres against the surveyed points "
-      "(`landmark_weight`, an extension). Its parameters "
-      f"(λ_h = {lam[0]}, λ_m = {lam[1]} m, K = {lik.get('alpha_K', 4)}, point-landmark weight "
-      f"{lik.get('landmark_weight', 0)}, ...) were tuned on this same traverse — there is no second "
-      "real traverse to test on.\n"
+      "(`landmark_weight`, an extension). Its particles also carry the odometry's rotation scale "
+      "and the GPS bias (docs/localization.md). The likelihood's penalties "
+      f"(λ_h = {lam[0]}, λ_m = {lam[1]} m, point-landmark weight {lik.get('landmark_weight', 0)}) "
+      "come from earlier tuning on this traverse; the scan weight `obs_scale` was chosen on its first "
+      "half only (docs/localization.md, \"Parameters\") — there is no second real traverse here.\n"
       "- **Camera semantics only in simulation.** The paper-like scenarios (`cfg/sim/paper.yaml`, "
       "`cfg/sim/paper-reverse.yaml`: Riseholme-like 10-row layout, serpentine, both directions) "
       "are simulated by `spf simulate` with a synthetic camera (instance masks, misses, false "
