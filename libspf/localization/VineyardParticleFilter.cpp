@@ -28,8 +28,6 @@ void TVineyardFilterOptions::validate() const
 	require(std::isfinite(init_sigma_scale) && init_sigma_scale > 0 && init_sigma_scale <= 100,
 		"init_sigma_scale must be in (0, 100]");
 	require(std::isfinite(resample_ess) && resample_ess > 0 && resample_ess <= 1, "resample_ess must be in (0, 1]");
-	require(std::isfinite(max_loglikelihood_dyn_range) && max_loglikelihood_dyn_range > 0,
-		"max_loglikelihood_dyn_range must be > 0");
 	require(std::isfinite(update_min_d) && update_min_d >= 0 && update_min_d < 100, "update_min_d must be in [0, 100) m");
 	require(std::isfinite(update_min_a_deg) && update_min_a_deg >= 0 && update_min_a_deg <= 360,
 		"update_min_a_deg must be in [0, 360]");
@@ -47,7 +45,6 @@ void TVineyardFilterOptions::loadFromConfigFile(const mrpt::config::CConfigFileB
 	init_particles = static_cast<std::size_t>(n0);
 	init_sigma_scale = readNumber(source, section, "init_sigma_scale", init_sigma_scale);
 	resample_ess = readNumber(source, section, "resample_ess", resample_ess);
-	max_loglikelihood_dyn_range = readNumber(source, section, "max_loglikelihood_dyn_range", max_loglikelihood_dyn_range);
 	update_min_d = readNumber(source, section, "update_min_d", update_min_d);
 	update_min_a_deg = readNumber(source, section, "update_min_a_deg", update_min_a_deg);
 	validate();
@@ -59,7 +56,6 @@ void TVineyardFilterOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, 
 	c.write(s, "init_particles", static_cast<uint64_t>(init_particles), 30, 30, "particles drawn around the first fix");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(init_sigma_scale, "initial spread = this x the first fix's sigma");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(resample_ess, "resample below this normalised ESS");
-	MRPT_SAVE_CONFIG_VAR_COMMENT(max_loglikelihood_dyn_range, "[nats] span of one step's likelihoods");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(update_min_d, "[m] travel before the next scan is scored");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(update_min_a_deg, "[deg] or turn before the next scan is scored");
 }
@@ -147,7 +143,6 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	// estimate, and its weight follows a Student-t, which keeps pulling a set that is far off.
 	const double k2 = m_gps.options().outlier_sigmas * m_gps.options().outlier_sigmas;
 	std::size_t outliers = 0;
-	double maxInc = -std::numeric_limits<double>::infinity();
 	for (std::size_t i = 0; i < n; ++i)
 	{
 		double inc = m_logObs[i];
@@ -160,13 +155,8 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 			if (z2 > k2) ++outliers;
 			else m_gps.updateMean(m_particles[i], fix->position, S);
 		}
-		m_logObs[i] = inc;
-		maxInc = std::max(maxInc, inc);
+		m_logW[i] += inc;
 	}
-	// As MRPT's filter (max_loglikelihood_dyn_range): one step's likelihoods span at most this
-	// many nats, so that a single scan cannot wipe out all but a few particles.
-	const double floorInc = maxInc - m_opt.max_loglikelihood_dyn_range;
-	for (std::size_t i = 0; i < n; ++i) m_logW[i] += std::max(m_logObs[i], floorInc);
 	stats.gpsOutlier = gpsTerm && 2 * outliers > n;
 	if (gpsTerm)
 	{

@@ -29,9 +29,6 @@ struct TVineyardFilterOptions : public mrpt::config::CLoadableOptions
 	std::size_t init_particles = 2000;	//!< drawn around the first fix (heading unknown)
 	double init_sigma_scale = 2.0;	//!< initial position spread = this x the first fix's sigma
 	double resample_ess = 0.5;	//!< resample when the normalised ESS falls below this
-	/** [nats] one step's log-likelihoods are floored at their maximum minus this (MRPT's
-	 * max_loglikelihood_dyn_range, same default). */
-	double max_loglikelihood_dyn_range = 15;
 	/** Scans are scored only once the robot has moved this far [m] or turned this much [deg]
 	 * since the last scored scan (amcl's update_min_d / update_min_a): scans of a standing
 	 * robot repeat the same evidence, and counting them as independent collapses the set.
