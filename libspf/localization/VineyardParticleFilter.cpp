@@ -176,10 +176,14 @@ bool VineyardParticleFilter::scanDue(const mrpt::poses::CPose2D& inc)
 	return true;
 }
 
+double VineyardParticleFilter::maxLogWeight() const
+{
+	return m_logW.empty() ? 0.0 : *std::max_element(m_logW.begin(), m_logW.end());
+}
+
 double VineyardParticleFilter::normalisedEss() const
 {
-	double maxW = -std::numeric_limits<double>::infinity();
-	for (double w : m_logW) maxW = std::max(maxW, w);
+	const double maxW = maxLogWeight();
 	double s = 0, s2 = 0;
 	for (double lw : m_logW)
 	{
@@ -195,8 +199,7 @@ bool VineyardParticleFilter::resampleIfNeeded(mrpt::random::CRandomGenerator& rn
 	// The larger initial set shrinks to `particles` at its first resampling.
 	if (normalisedEss() >= m_opt.resample_ess) return false;
 	const std::size_t n = m_particles.size(), out = m_opt.particles;
-	double maxW = -std::numeric_limits<double>::infinity();
-	for (double w : m_logW) maxW = std::max(maxW, w);
+	const double maxW = maxLogWeight();
 	m_scratchW.resize(n);
 	double total = 0;
 	for (std::size_t i = 0; i < n; ++i) total += (m_scratchW[i] = std::exp(m_logW[i] - maxW));
@@ -231,8 +234,7 @@ FilterEstimate VineyardParticleFilter::estimate() const
 	const std::size_t n = m_particles.size();
 	e.particles = n;
 	if (n == 0) return e;
-	double maxW = -std::numeric_limits<double>::infinity();
-	for (double w : m_logW) maxW = std::max(maxW, w);
+	const double maxW = maxLogWeight();
 	double sw = 0, sx = 0, sy = 0, ss = 0, sc = 0, sk = 0, sk2 = 0, sbx = 0, sby = 0;
 	for (std::size_t i = 0; i < n; ++i)
 	{

@@ -99,6 +99,7 @@ class VineyardParticleFilter
 
    private:
 	double normalisedEss() const;
+	double maxLogWeight() const;  //!< the reference the linear weights are taken against
 
 	std::shared_ptr<const CSemanticWallMap> m_map;
 	TVineyardFilterOptions m_opt;
