@@ -5,6 +5,7 @@
 # build-fuzz/findings/<harness>/crash-* and ends the script non-zero: copy it into
 # tests/fuzz/corpus/<harness>/ as a regression input once fixed.
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]     SECONDS=0: replay the corpus only
+#   SPF_FUZZ_RUNS=N stops a harness after N executions (or SECONDS, whichever comes first).
 # Prints per harness the executions, the corpus size and the coverage reached.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,15 +50,19 @@ for h in "${harnesses[@]}"; do
     fi
     continue
   fi
-  if nice -n 19 "build-fuzz/tests/fuzz/fuzz_$h" "$work" "$seeds" -max_total_time="$seconds" -rss_limit_mb=4096 \
+  runs=()
+  [ -n "${SPF_FUZZ_RUNS:-}" ] && runs=(-runs="$SPF_FUZZ_RUNS")
+  start=$(date +%s)
+  if nice -n 19 "build-fuzz/tests/fuzz/fuzz_$h" "$work" "$seeds" -max_total_time="$seconds" "${runs[@]}" -rss_limit_mb=4096 \
       -malloc_limit_mb=4096 -timeout=30 -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1; then
     result="no finding"
   else
     result="FINDING (see $log and $findings/)"; status=1
   fi
+  elapsed=$(( $(date +%s) - start ))
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1)
-  echo "fuzz $h: ${execs:-?} executions in ${seconds} s, $(ls "$work" | wc -l) corpus inputs, ${cov:-cov: ?}: $result"
+  echo "fuzz $h: ${execs:-?} executions in ${elapsed} s, $(ls "$work" | wc -l) corpus inputs, ${cov:-cov: ?}: $result"
   [ "$result" = "no finding" ] || tail -40 "$log"
 done
 exit $status

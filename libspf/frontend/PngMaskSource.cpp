@@ -2,16 +2,61 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <vector>
 
 #include "libspf/core/Error.h"
 
 namespace spf::frontend
 {
 namespace fs = std::filesystem;
+
+namespace
+{
+constexpr int kMaxMaskSide = 16384;	 //!< pixels per side of a mask PNG
+constexpr std::size_t kMaxMaskBytes = std::size_t(256) << 20;	 //!< all masks of one frame
+
+std::uint32_t bigEndian32(const unsigned char* p)
+{
+	return std::uint32_t(p[0]) << 24 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[2]) << 8 | std::uint32_t(p[3]);
+}
+
+/** Decodes a mask file, which must be a PNG whose header gives at most kMaxMaskSide pixels
+ * per side: checked before the decoder allocates the image (a few bytes can declare
+ * gigapixels). */
+cv::Mat decodeMaskPng(const std::string& png)
+{
+	std::ifstream in(png, std::ios::binary);
+	if (!in) throw Error(png + ": cannot open");
+	const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+	static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+	// Signature, then the IHDR chunk: length, "IHDR", width, height.
+	if (bytes.size() < 24 || !std::equal(kSignature, kSignature + 8, bytes.begin()) ||
+		std::string(bytes.begin() + 12, bytes.begin() + 16) != "IHDR")
+		throw Error(png + ": not a PNG file (no PNG signature and header)");
+	const std::uint32_t width = bigEndian32(&bytes[16]), height = bigEndian32(&bytes[20]);
+	if (width == 0 || height == 0 || width > std::uint32_t(kMaxMaskSide) || height > std::uint32_t(kMaxMaskSide))
+		throw Error(png + ": the PNG header gives " + std::to_string(width) + "x" + std::to_string(height) +
+					" pixels; a mask must have 1 to " + std::to_string(kMaxMaskSide) + " per side");
+	cv::Mat img;
+	try
+	{
+		img = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+	}
+	catch (const cv::Exception& e)
+	{
+		throw Error(png + ": cannot decode the image (" + e.msg + ")");
+	}
+	if (img.empty()) throw Error(png + ": cannot decode the image");
+	return img;
+}
+}  // namespace
 
 PngMaskSource::PngMaskSource(std::string directory, PngMaskSourceOptions opts)
 	: m_dir(std::move(directory)), m_opts(opts)
@@ -97,8 +142,7 @@ InstanceMaskSet PngMaskSource::masksFor(const MaskRequest& req)
 		++m_missing;
 		return set;
 	}
-	const cv::Mat img = cv::imread(png, cv::IMREAD_UNCHANGED);
-	if (img.empty()) throw Error(png + ": cannot decode the image");
+	const cv::Mat img = decodeMaskPng(png);
 	if (img.channels() != 1 || (img.depth() != CV_16U && img.depth() != CV_8U))
 		throw Error(png + ": an instance-id mask must be a single-channel 8- or 16-bit image");
 	cv::Mat1w ids;
@@ -114,7 +158,17 @@ InstanceMaskSet PngMaskSource::masksFor(const MaskRequest& req)
 			if (id == 0) continue;
 			auto it = masks.find(id);
 			if (it == masks.end())
+			{
+				// Refused before a mask of the image's size is allocated for it.
+				if (table.find(id) == table.end())
+					throw Error(png + ": instance id " + std::to_string(id) + " has no entry in the class table");
+				const std::size_t pixels = std::size_t(ids.rows) * std::size_t(ids.cols);
+				if ((masks.size() + 1) * pixels > kMaxMaskBytes)
+					throw Error(png + ": more than " + std::to_string(masks.size()) + " instances of " +
+								std::to_string(ids.cols) + "x" + std::to_string(ids.rows) +
+								" pixels (one full-size mask each would exceed 256 MiB)");
 				it = masks.emplace(id, std::make_pair(cv::Mat1b(ids.rows, ids.cols, uchar(0)), cv::Rect(c, r, 1, 1))).first;
+			}
 			it->second.first(r, c) = 255;
 			it->second.second |= cv::Rect(c, r, 1, 1);
 		}

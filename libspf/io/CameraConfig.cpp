@@ -12,6 +12,7 @@ namespace spf
 namespace
 {
 constexpr double kDeg = M_PI / 180.0;
+constexpr int kMaxSide = 16384;	 //!< pixels per image side
 
 mrpt::poses::CPose3D poseFromArray(const double p[6])
 {
@@ -34,7 +35,21 @@ void readIntrinsics(YamlSection y, CameraIntrinsics& c)
 	c.cy = y.getDouble("cy", c.cy);
 	readArray(y, "dist", c.dist, 5);
 	y.finish();
-	if (c.width <= 0 || c.height <= 0 || !(c.fx > 0) || !(c.fy > 0)) y.fail("width, height, fx, fy must be > 0");
+	if (c.width <= 0 || c.height <= 0 || c.width > kMaxSide || c.height > kMaxSide)
+		y.fail("width and height must be in [1, " + std::to_string(kMaxSide) + "] pixels");
+	if (!(c.fx > 0 && c.fx < 1e6) || !(c.fy > 0 && c.fy < 1e6)) y.fail("fx and fy must be in (0, 10^6) pixels");
+	if (!(c.cx >= 0 && c.cx <= c.width) || !(c.cy >= 0 && c.cy <= c.height))
+		y.fail("the principal point (cx, cy) must lie in the image: cx in [0, width], cy in [0, height]");
+	for (const double d : c.dist)
+		if (!(std::abs(d) <= 1e3)) y.fail("dist coefficients must be in [-1000, 1000]");
+}
+
+void checkPose(const YamlSection& y, const std::string& key, const double p[6])
+{
+	for (int i = 0; i < 3; ++i)
+		if (!(std::abs(p[i]) <= 100)) y.fail("'" + key + "': x, y, z must be in [-100, 100] m");
+	for (int i = 3; i < 6; ++i)
+		if (!(std::abs(p[i]) <= 360)) y.fail("'" + key + "': yaw, pitch, roll must be in [-360, 360] deg");
 }
 }  // namespace
 
@@ -69,7 +84,10 @@ CameraConfig loadCameraConfig(const std::string& path)
 	c.depthUnits = y.getDouble("depth_units_m", c.depthUnits);
 	c.maxDepth = y.getDouble("max_depth_m", c.maxDepth);
 	y.finish();
-	if (!(c.depthUnits > 0) || !(c.maxDepth > 0)) y.fail("depth_units_m and max_depth_m must be > 0");
+	checkPose(y, "color_from_depth", c.colorFromDepth);
+	checkPose(y, "sensor_pose", c.sensorPose);
+	if (!(c.depthUnits > 0 && c.depthUnits <= 1)) y.fail("depth_units_m must be in (0, 1] m");
+	if (!(c.maxDepth > 0 && c.maxDepth <= 1000)) y.fail("max_depth_m must be in (0, 1000] m");
 	return c;
 }
 }  // namespace spf

@@ -207,3 +207,39 @@ TEST_CASE("Mask PNG source rejects malformed inputs", "[frontend]")
 	req.frameKey = "d";
 	CHECK_THROWS_WITH(src.masksFor(req), Catch::Contains("no class table"));
 }
+
+TEST_CASE("Mask PNG source refuses what would allocate gigabytes, before allocating", "[frontend]")
+{
+	const fs::path dir = spf::test::scratchDir() / "test_mask_png_huge";
+	fs::remove_all(dir);
+	fs::create_directories(dir);
+	MaskRequest req;
+	// A 68-byte PNG whose header declares 30000 x 30000 16-bit pixels (1.8 GB to decode).
+	const fs::path corpus = fs::path(SPF_SOURCE_DIR) / "tests/fuzz/corpus/mask_png";
+	fs::copy_file(corpus / "regression_huge_header.png", dir / "a.png");
+	std::ofstream(dir / "classes.csv") << "id,class\n1,trunk\n";
+	PngMaskSource src(dir.string());
+	req.frameKey = "a";
+	CHECK_THROWS_WITH(src.masksFor(req), Catch::Contains("a.png: the PNG header gives 30000x30000 pixels"));
+	// Not a PNG at all (a JPEG or TIFF would be decoded by content otherwise).
+	cv::imwrite((dir / "b.tiff").string(), cv::Mat1b(4, 4, uchar(1)));
+	fs::rename(dir / "b.tiff", dir / "b.png");
+	req.frameKey = "b";
+	CHECK_THROWS_WITH(src.masksFor(req), Catch::Contains("b.png: not a PNG file"));
+	// 17 instances of 4096 x 4096 pixels: a full-size mask each would be 272 MiB.
+	cv::Mat1w ids(4096, 4096, ushort(0));
+	std::ofstream table(dir / "c.csv");
+	table << "id,class\n";
+	for (int i = 1; i <= 17; ++i)
+	{
+		ids(i, i) = ushort(i);
+		table << i << ",trunk\n";
+	}
+	table.close();
+	REQUIRE(cv::imwrite((dir / "c.png").string(), ids));
+	req.frameKey = "c";
+	CHECK_THROWS_WITH(src.masksFor(req), Catch::Contains("c.png: more than 16 instances of 4096x4096 pixels"));
+	// An id missing from the table is refused at its first pixel, whatever follows.
+	std::ofstream(dir / "c.csv") << "id,class\n1,trunk\n";
+	CHECK_THROWS_WITH(src.masksFor(req), Catch::Contains("c.png: instance id 2 has no entry"));
+}

@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 TEST_CASE("fuzz corpus: every harness has seeds, and every seed and regression input is handled", "[fuzz]")
 {
 	const fs::path corpus = fs::path(SPF_SOURCE_DIR) / "tests/fuzz/corpus";
-	REQUIRE(spf::fuzz::targets().size() >= 7);
+	REQUIRE(spf::fuzz::targets().size() >= 9);
 	for (const auto& [name, target] : spf::fuzz::targets())
 	{
 		DYNAMIC_SECTION(name)

@@ -51,4 +51,20 @@ TEST_CASE("Camera config: overrides and errors", "[io]")
 	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("[depth]: unknown key 'focal'"));
 	std::ofstream(path) << "depthUnitsM: 0.001\n";
 	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("unknown key 'depthUnitsM' (keys are snake_case: 'depth_units_m')"));
+	// Values outside their stated ranges (before: accepted, a 2^31-pixel image or a NaN pose
+	// reached the importer).
+	std::ofstream(path) << "depth:\n  width: 2147483647\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("[depth]: width and height must be in [1, 16384]"));
+	std::ofstream(path) << "color:\n  cx: 5000\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("[color]: the principal point"));
+	std::ofstream(path) << "depth:\n  fx: 1e300\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("fx and fy must be in (0, 10^6)"));
+	std::ofstream(path) << "sensor_pose: [1e300, 0, 0, 0, 0, 0]\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("'sensor_pose': x, y, z must be in [-100, 100] m"));
+	std::ofstream(path) << "color_from_depth: [0, 0, 0, 720.5, 0, 0]\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("'color_from_depth': yaw, pitch, roll"));
+	std::ofstream(path) << "max_depth_m: 1e9\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("max_depth_m must be in (0, 1000] m"));
+	std::ofstream(path) << "depth_units_m: 2\n";
+	CHECK_THROWS_WITH(spf::loadCameraConfig(path), Catch::Contains("depth_units_m must be in (0, 1] m"));
 }
