@@ -3,6 +3,8 @@
 # Fails, listing every violation as file:line, if
 #   - a directory of SPF_LIB_DIR is not a declared module,
 #   - the declared graph has a cycle or names an unknown module,
+#   - a module reaches (directly or through its dependencies) a module it is forbidden to use
+#     (graph lines "!module: forbidden ...", from spf_forbid() in libspf/CMakeLists.txt),
 #   - a file of module M includes "libspf/X/..." where X is neither M nor declared in M's
 #     dependencies, or includes a top-level "libspf/*.h" (the library's own entry points).
 cmake_minimum_required(VERSION 3.16)
@@ -19,8 +21,9 @@ macro(violation text)
   list(APPEND errors "${text}")
 endmacro()
 
-# The graph: lines "module: dep dep ...".
+# The graph: lines "module: dep dep ..."; "!module: forbidden ..." lines are the rules.
 file(STRINGS ${SPF_MODULE_GRAPH} graph_lines REGEX "^[A-Za-z_]+:")
+file(STRINGS ${SPF_MODULE_GRAPH} rule_lines REGEX "^![A-Za-z_]+:")
 set(modules "")
 foreach(line IN LISTS graph_lines)
   string(REGEX MATCH "^([A-Za-z_]+):(.*)$" _ "${line}")
@@ -60,6 +63,29 @@ if(left)
   string(REPLACE ";" ", " left_text "${left}")
   violation("the module graph has a cycle through: ${left_text}")
 endif()
+
+# The rules: what a module reaches through its dependencies (breadth-first) must not include
+# a module it is forbidden to use.
+foreach(line IN LISTS rule_lines)
+  string(REGEX MATCH "^!([A-Za-z_]+):(.*)$" _ "${line}")
+  set(m ${CMAKE_MATCH_1})
+  string(STRIP "${CMAKE_MATCH_2}" forbidden)
+  separate_arguments(forbidden)
+  set(reached "")
+  set(queue ${deps_${m}})
+  while(queue)
+    list(POP_FRONT queue d)
+    if(NOT d IN_LIST reached)
+      list(APPEND reached ${d})
+      list(APPEND queue ${deps_${d}})
+    endif()
+  endwhile()
+  foreach(f IN LISTS forbidden)
+    if(f IN_LIST reached)
+      violation("module ${m} must not depend on ${f}, but its dependencies reach it")
+    endif()
+  endforeach()
+endforeach()
 
 # Every directory is a module.
 file(GLOB dirs LIST_DIRECTORIES true ${SPF_LIB_DIR}/*)

@@ -51,9 +51,21 @@ spf_module(map         DEPENDS core geo geometry likelihood)
 spf_module(io          DEPENDS core geo gps obs)  # dataset folders, rawlogs, TUM files
 spf_module(frontend    DEPENDS core geometry io obs)
 spf_module(eval        DEPENDS core geometry io)
-spf_module(localization DEPENDS core eval frontend geometry io likelihood map obs)
+spf_module(localization DEPENDS core frontend geometry io likelihood map obs)  # the online localiser
+spf_module(run         DEPENDS core eval frontend geometry io likelihood localization map obs)  # spf localize: files in, files out
 spf_module(sim         DEPENDS core eval frontend geo geometry gps io map obs)
 spf_module(baseline    DEPENDS core eval geo io obs)
+
+# spf_forbid(NAME module...): NAME must not depend on these modules, not even through its
+# dependencies (checked by the layering test).
+function(spf_forbid name)
+  string(REPLACE ";" " " forbidden "${ARGN}")
+  file(APPEND ${SPF_MODULE_GRAPH_FILE} "!${name}: ${forbidden}\n")
+endfunction()
+# The localiser runs online, without ground truth: it never uses the evaluation. Geometry
+# both need (rows, corridors, alignment) lives below both, in geometry.
+spf_forbid(localization eval)
+spf_forbid(likelihood eval)
 
 # Every directory of libspf/ must be a declared module (or its sources would be left out).
 get_property(spf_modules GLOBAL PROPERTY SPF_MODULES)

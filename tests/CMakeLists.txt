@@ -47,3 +47,8 @@ add_test(NAME "layering: a cyclic module graph fails the check"
           -DSPF_LIB_DIR=${SPF_LAYERING_FIXTURE}/libspf -P ${SPF_LAYERING_CHECK})
 set_tests_properties("layering: a cyclic module graph fails the check" PROPERTIES
   PASS_REGULAR_EXPRESSION "the module graph has a cycle through: low, high")
+add_test(NAME "layering: a dependency a rule forbids fails the check"
+  COMMAND ${CMAKE_COMMAND} -DSPF_MODULE_GRAPH=${SPF_LAYERING_FIXTURE}/graph-forbidden.txt
+          -DSPF_LIB_DIR=${SPF_LAYERING_FIXTURE}/libspf -P ${SPF_LAYERING_CHECK})
+set_tests_properties("layering: a dependency a rule forbids fails the check" PROPERTIES
+  PASS_REGULAR_EXPRESSION "module low must not depend on high, but its dependencies reach it")

@@ -18,7 +18,7 @@
 #include "libspf/baseline/AmclBaseline.h"
 #include "libspf/baseline/OccupancyGridBuilder.h"
 #include "libspf/core/Error.h"
-#include "libspf/localization/LocalizationRun.h"
+#include "libspf/run/LocalizationRun.h"
 
 namespace
 {

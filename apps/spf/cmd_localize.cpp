@@ -16,7 +16,7 @@
 #include "libspf/core/Error.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/TumTrajectory.h"
-#include "libspf/localization/LocalizationRun.h"
+#include "libspf/run/LocalizationRun.h"
 
 namespace
 {

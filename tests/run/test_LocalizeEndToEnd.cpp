@@ -14,7 +14,7 @@
 #include "SimulatedScenario.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
 #include "libspf/io/RawlogFrameReader.h"
-#include "libspf/localization/LocalizationRun.h"
+#include "libspf/run/LocalizationRun.h"
 
 using namespace spf::test;
 

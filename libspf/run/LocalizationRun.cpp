@@ -1,4 +1,4 @@
-#include "libspf/localization/LocalizationRun.h"
+#include "libspf/run/LocalizationRun.h"
 
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
@@ -22,7 +22,7 @@
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/RawlogWriter.h"
 #include "libspf/localization/Localizer.h"
-#include "libspf/localization/StockAppConfig.h"
+#include "libspf/run/StockAppConfig.h"
 #include "libspf/localization/TwoFilterSmoother.h"
 #include "libspf/map/CSemanticWallMap.h"
 

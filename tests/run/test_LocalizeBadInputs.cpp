@@ -22,7 +22,7 @@
 #include "SimulatedScenario.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/TumTrajectory.h"
-#include "libspf/localization/LocalizationRun.h"
+#include "libspf/run/LocalizationRun.h"
 #include "libspf/obs/CObservationSemanticScan.h"
 
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "libspf/localization/StockAppConfig.h"
+#include "libspf/run/StockAppConfig.h"
 
 #include <mrpt/config/CConfigFileMemory.h>
 

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "SimulatedScenario.h"
-#include "libspf/localization/LocalizationRun.h"
+#include "libspf/run/LocalizationRun.h"
 
 using namespace spf::test;
 
