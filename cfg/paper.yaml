@@ -27,3 +27,4 @@ gps:
   bias_sigma: 0         # the paper's GPS: independent fixes
 hypotheses:
   fraction: 0           # the paper has no aliasing hypotheses
+  across_rows: false

@@ -1,4 +1,6 @@
-# Ablation of the real-traverse configuration: no aliasing hypotheses (no shifted copies).
+# Ablation of the real-traverse configuration: no aliasing hypotheses (no copies along the rows,
+# no moves across them on GPS evidence).
 base: ../riseholme.yaml
 hypotheses:
   fraction: 0
+  across_rows: false

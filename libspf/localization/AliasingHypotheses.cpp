@@ -11,6 +11,7 @@
 #include "libspf/core/Error.h"
 #include "libspf/core/StrictConfigRead.h"
 #include "libspf/geometry/VineyardLayout.h"
+#include "libspf/localization/GpsBiasModel.h"
 
 namespace spf
 {
@@ -43,14 +44,14 @@ void THypothesisOptions::validate() const
 void THypothesisOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)
 {
 	fraction = readNumber(source, section, "fraction", fraction);
-	along_rows = readBoolean(source, section, "along_rows", along_rows);
+	across_rows = readBoolean(source, section, "across_rows", across_rows);
 	validate();
 }
 
 void THypothesisOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, const std::string& s) const
 {
-	MRPT_SAVE_CONFIG_VAR_COMMENT(fraction, "share of the particles replaced by shifted copies per step");
-	MRPT_SAVE_CONFIG_VAR_COMMENT(along_rows, "also shift by one vine spacing along the rows");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(fraction, "share of the particles replaced by copies one vine along per step");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(across_rows, "move the set one row over on decisive GPS evidence");
 }
 
 AliasingShifts aliasingShiftsOf(const MapGeometry& map)
@@ -89,8 +90,7 @@ AliasingHypotheses::AliasingHypotheses(const THypothesisOptions& options, const 
 		m_shifts.push_back(*s);
 		m_shifts.push_back({-s->x, -s->y});
 	};
-	add(shifts.acrossRows);
-	if (m_opt.along_rows) add(shifts.alongRows);
+	add(shifts.alongRows);
 }
 
 std::size_t AliasingHypotheses::inject(std::vector<VineyardParticle>& parts, std::vector<double>& logW,
@@ -136,5 +136,56 @@ std::size_t AliasingHypotheses::inject(std::vector<VineyardParticle>& parts, std
 		logW[dst] = lw;
 	}
 	return k;
+}
+
+AcrossRowEvidence::AcrossRowEvidence(const THypothesisOptions& options, const AliasingShifts& shifts)
+	: m_enabled(options.across_rows && shifts.acrossRows.has_value())
+{
+	if (m_enabled) m_step = *shifts.acrossRows;
+	reset();
+}
+
+void AcrossRowEvidence::reset()
+{
+	m_bias.fill({0, 0});
+	m_logEvidence.fill(0);
+}
+
+void AcrossRowEvidence::scoreFix(const mrpt::math::TPoint2D& e, const mrpt::math::TPoint2D& fix, double S,
+	double decay, double P, double weight, double outlierSigmas)
+{
+	if (!m_enabled) return;
+	const double sign[3] = {0, -1, 1};
+	for (std::size_t k = 0; k < 3; ++k)
+	{
+		auto& b = m_bias[k];
+		b.x *= decay, b.y *= decay;
+		const double rx = fix.x - e.x - sign[k] * m_step.x - b.x, ry = fix.y - e.y - sign[k] * m_step.y - b.y;
+		const double z2 = (rx * rx + ry * ry) / S;
+		m_logEvidence[k] += weight * GpsBiasModel::robustLogLikelihood(z2);
+		if (z2 <= outlierSigmas * outlierSigmas) b.x += P / S * rx, b.y += P / S * ry;
+	}
+}
+
+std::optional<AcrossRowEvidence::Move> AcrossRowEvidence::decisiveMove()
+{
+	if (!m_enabled) return std::nullopt;
+	const std::size_t best = m_logEvidence[1] > m_logEvidence[2] ? 1 : 2;
+	if (m_logEvidence[best] - m_logEvidence[0] < kDecisiveLogOdds) return std::nullopt;
+	const double sign = best == 1 ? -1 : 1;
+	const Move move{{sign * m_step.x, sign * m_step.y}, {m_bias[best].x - m_bias[0].x, m_bias[best].y - m_bias[0].y}};
+	// Re-centre: the winner is the track; the old track is the shift back; the shift further
+	// on is unexplored and starts where the old track stood, with its bias moved by the shift.
+	const std::size_t back = best == 1 ? 2 : 1;
+	const double ref = m_logEvidence[best];
+	const std::array<mrpt::math::TPoint2D, 3> oldBias = m_bias;
+	const std::array<double, 3> oldEv = m_logEvidence;
+	m_bias[0] = oldBias[best];
+	m_logEvidence[0] = 0;
+	m_bias[back] = oldBias[0];
+	m_logEvidence[back] = oldEv[0] - ref;
+	m_bias[best] = {oldBias[best].x - move.shift.x, oldBias[best].y - move.shift.y};
+	m_logEvidence[best] = oldEv[0] - ref;
+	return move;
 }
 }  // namespace spf

@@ -1,22 +1,26 @@
 #pragma once
-// The one hypothesis mechanism. A vineyard is (nearly) symmetric under a shift by one row
-// spacing across the rows and by one vine spacing along them: a particle set that locked onto
-// the wrong corridor or vine sees the same semantics as in the right one, and only evidence
-// accumulated over time (GPS, row ends, gaps, posts) can tell. So that the right hypothesis is
-// never lost for lack of particles, every step replaces the least likely share of the set by
-// copies of particles (drawn by weight) moved by one of these shifts.
+// The hypothesis mechanism. A vineyard is (nearly) symmetric under a shift by one row spacing
+// across the rows and by one vine spacing along them, and the two are told apart by different
+// evidence:
 //
-// A copy keeps what its source has learnt: its odometry calibration, and a GPS bias mean
-// shifted by the opposite amount, so that it explains the past fixes exactly as its source
-// does. What it cannot keep for free is the bias's prior: a copy whose bias must be 2.5 m to
-// explain the fixes is less likely than its source with a bias near zero. Its log-weight is
-// its source's plus the log-ratio of the two bias means under their marginal prior
-// N(0, sigma_b^2 - P) (GpsBiasModel). No tuned weights: the GPS model prices the shift.
+// - Along the rows, the scan itself tells (row ends, posts, gaps), but only for particles that
+//   are there. So every step replaces the least likely share of the set by copies of particles
+//   (drawn by weight) moved by one vine spacing either way; the particle weights judge them.
+//   A copy keeps its source's odometry calibration, and a GPS bias mean shifted by the opposite
+//   amount, so that it explains the past fixes as its source does; its log-weight is its
+//   source's plus the log-ratio of the two bias means under their marginal prior
+//   N(0, sigma_b^2 - P) (GpsBiasModel). No tuned weights: the GPS model prices the shift.
+// - Across the rows, every corridor looks the same to the scan, and only the GPS over time can
+//   tell: a copy one row over explains the fixes of the moment as well as its source (its bias
+//   absorbs the shift) and so was too cheap. AcrossRowEvidence therefore keeps, for the
+//   estimated track shifted by one row spacing either way, the GPS evidence accumulated through
+//   the same Gauss-Markov bias model, and moves the set when a shift is decisively better.
 
 #include <mrpt/config/CLoadableOptions.h>
 #include <mrpt/math/TPoint2D.h>
 #include <mrpt/random/RandomGenerators.h>
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -27,9 +31,12 @@ namespace spf
 {
 struct THypothesisOptions : public mrpt::config::CLoadableOptions
 {
-	/** Share of the particles replaced by shifted copies each step, in [0, 0.5]. 0: off. */
+	/** Share of the particles replaced by copies one vine spacing along the rows each step,
+	 * in [0, 0.5]. 0: off. */
 	double fraction = 0.05;
-	bool along_rows = true;	 //!< also shift by one vine spacing along the rows
+	/** Weigh the track one row spacing either way by the GPS evidence, and move the set when a
+	 * shift is decisively better (AcrossRowEvidence). */
+	bool across_rows = true;
 
 	void validate() const;
 	void loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section) override;
@@ -49,7 +56,7 @@ class AliasingHypotheses
    public:
 	AliasingHypotheses(const THypothesisOptions& options, const AliasingShifts& shifts);
 
-	/** Replaces the least likely share of `particles` by shifted copies. `biasMeanVariance`:
+	/** Replaces the least likely share of `particles` by copies shifted along the rows. `biasMeanVariance`:
 	 * the variance of a bias mean under its marginal prior (sigma_b^2 - P; 0: no bias model,
 	 * copies keep their source's bias and weight). Returns the number of copies made. */
 	std::size_t inject(std::vector<VineyardParticle>& particles, std::vector<double>& logW, double biasMeanVariance,
@@ -62,5 +69,47 @@ class AliasingHypotheses
 	std::vector<std::size_t> m_order;
 	std::vector<double> m_cdf;
 	std::vector<char> m_replaced;
+};
+
+/** The GPS evidence for the estimated track shifted by one row spacing either way against the
+ * track itself: one Kalman filter of the bias per shift (the particles' Gauss-Markov model, their
+ * shared covariance, the same Student-t weights), the log-likelihoods of its innovations summed.
+ * It remembers what the particles forget: a set that drifted or jumped one corridor over keeps
+ * explaining each new fix through its bias, but its whole history of fixes does not fit. */
+class AcrossRowEvidence
+{
+   public:
+	/** Log Bayes factor beyond which a shift is taken: "strong" evidence (odds 20 : 1) on the
+	 * conventional scale, so that near-ties never move the set. */
+	static constexpr double kDecisiveLogOdds = 3.0;
+
+	/** Off (never moves the set) without an across-row shift or when options.across_rows is false. */
+	AcrossRowEvidence(const THypothesisOptions& options, const AliasingShifts& shifts);
+	bool enabled() const { return m_enabled; }
+	void reset();
+
+	/** A fix: `decay` and `P` (per-axis bias variance before this fix) as the particles got
+	 * them, `weight` the fix's weight in the particles' update (eq. 6's alpha). */
+	void scoreFix(const mrpt::math::TPoint2D& estimate, const mrpt::math::TPoint2D& fix, double S, double decay,
+		double P, double weight, double outlierSigmas);
+
+	struct Move
+	{
+		mrpt::math::TPoint2D shift;	 //!< to add to every particle's position
+		mrpt::math::TPoint2D bias;	//!< to add to every particle's bias mean
+	};
+	/** The move to make when a shift beats the track by kDecisiveLogOdds; the evidence is then
+	 * re-centred on the new track (the old one becomes the shift back). */
+	std::optional<Move> decisiveMove();
+
+	/** Log Bayes factors of the shifts (-1 row, +1 row) against the track. */
+	std::pair<double, double> logOdds() const { return {m_logEvidence[1] - m_logEvidence[0], m_logEvidence[2] - m_logEvidence[0]}; }
+
+   private:
+	bool m_enabled = false;
+	mrpt::math::TPoint2D m_step{0, 0};	//!< one row spacing
+	// index 0: the track, 1: one row back (-m_step), 2: one row on (+m_step)
+	std::array<mrpt::math::TPoint2D, 3> m_bias;
+	std::array<double, 3> m_logEvidence{};
 };
 }  // namespace spf

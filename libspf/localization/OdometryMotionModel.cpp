@@ -70,7 +70,7 @@ void TOdometryMotionOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, 
 	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_sigma_min_deg, "[deg] per step");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_prior, "prior mean of true/odometry heading change");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_prior_sigma, "its prior std. dev.");
-	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_walk, "random walk of the scale per sqrt(m + rad)");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_walk, "random walk of the scale per sqrt(rad turned)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_min, "lower bound of the scale");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_max, "upper bound of the scale");
 }
@@ -104,9 +104,10 @@ void OdometryMotionModel::propagate(
 	p.x += c * mx - s * my;
 	p.y += s * mx + c * my;
 	p.phi = std::atan2(std::sin(p.phi + dphi), std::cos(p.phi + dphi));
-	if (m_opt.rotation_scale_walk > 0 && dist + turned > 0)
-		p.rotationScale = std::clamp(
-			p.rotationScale + rng.drawGaussian1D(0, m_opt.rotation_scale_walk * std::sqrt(dist + turned)),
+	// The scale is skid-steer slip in turns: it can only change (and only be observed) while
+	// turning. A walk per metre would let it drift unobserved along every straight row.
+	if (m_opt.rotation_scale_walk > 0 && turned > 0)
+		p.rotationScale = std::clamp(p.rotationScale + rng.drawGaussian1D(0, m_opt.rotation_scale_walk * std::sqrt(turned)),
 			m_opt.rotation_scale_min, m_opt.rotation_scale_max);
 }
 }  // namespace spf

@@ -26,10 +26,11 @@ struct TOdometryMotionOptions : public mrpt::config::CLoadableOptions
 	double rotation_sigma_min_deg = 0.1;  //!< [deg] per step
 	/** Prior of the rotation scale (true / odometry heading change): mean and std. dev. */
 	double rotation_scale_prior = 1.0, rotation_scale_prior_sigma = 0.2;
-	/** Random walk of the rotation scale, std. dev. per sqrt(m travelled + rad turned): the
-	 * scale drifts with ground and load, and a set that resampled its way down to a few
-	 * ancestors (e.g. before the first turn, when nothing tells scales apart) must regain the
-	 * spread for the next turn to choose from. */
+	/** Random walk of the rotation scale, std. dev. per sqrt(rad turned): the scale is the
+	 * slip of a skid-steer turn, so it drifts (with ground and load) only while turning, and a
+	 * set that resampled its way down to a few ancestors regains the spread in the next turn.
+	 * Straight driving neither changes nor reveals it: a walk per metre let the estimate drift
+	 * unobserved along each row (0.62 before a U-turn on rh_run1) and miss the turn by 25 deg. */
 	double rotation_scale_walk = 0.02;
 	double rotation_scale_min = 0.5, rotation_scale_max = 1.5;	//!< physically plausible range
 

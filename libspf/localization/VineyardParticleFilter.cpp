@@ -67,7 +67,8 @@ VineyardParticleFilter::VineyardParticleFilter(std::shared_ptr<const CSemanticWa
 	  m_opt(filter),
 	  m_motion(motion),
 	  m_gps(gps),
-	  m_hypotheses(hypotheses, map ? aliasingShiftsOf(map->geometry()) : AliasingShifts{})
+	  m_hypotheses(hypotheses, map ? aliasingShiftsOf(map->geometry()) : AliasingShifts{}),
+	  m_acrossRows(hypotheses, map ? aliasingShiftsOf(map->geometry()) : AliasingShifts{})
 {
 	if (!m_map) throw Error("filter: no map");
 	m_opt.validate();
@@ -90,6 +91,7 @@ void VineyardParticleFilter::initialise(const LocalFix& fix, mrpt::random::CRand
 		p.biasX = p.biasY = 0;
 	}
 	m_gps.reset();
+	m_acrossRows.reset();
 	m_odometryTurn = 0;
 }
 
@@ -127,10 +129,10 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 
 	const auto& opt = m_map->likelihoodOptions;
 	bool gpsTerm = false;
-	double S = 0;
+	double S = 0, decay = 1;
 	if (fix && opt.use_gps)
 	{
-		const double decay = m_gps.predict(timeS);
+		decay = m_gps.predict(timeS);
 		S = m_gps.innovationVariance(fix->sigma);
 		for (auto& p : m_particles)
 		{
@@ -158,6 +160,16 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 		m_logW[i] += inc;
 	}
 	stats.gpsOutlier = gpsTerm && 2 * outliers > n;
+	if (gpsTerm && m_acrossRows.enabled())
+	{
+		const auto e = estimate().pose;
+		// The fix weighs in the evidence as in the particles' update (eq. 6, at the estimate).
+		LikelihoodBreakdown atEstimate;
+		if (scan) m_map->evaluate(*scan, mrpt::poses::CPose2D(e), &atEstimate);
+		const double alpha = scan ? gpsAlpha(opt, static_cast<int>(atEstimate.nSem)) : 1.0;
+		m_acrossRows.scoreFix({e.x, e.y}, fix->position, S, decay, m_gps.biasVariance(), alpha,
+			m_gps.options().outlier_sigmas);
+	}
 	if (gpsTerm)
 	{
 		m_gps.updateCovariance(S);
@@ -223,6 +235,15 @@ bool VineyardParticleFilter::resampleIfNeeded(mrpt::random::CRandomGenerator& rn
 
 std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenerator& rng)
 {
+	if (const auto move = m_acrossRows.decisiveMove())
+	{
+		for (auto& p : m_particles)
+		{
+			p.x += move->shift.x, p.y += move->shift.y;
+			p.biasX += move->bias.x, p.biasY += move->bias.y;
+		}
+		return m_particles.size();
+	}
 	const double sb2 = m_gps.options().bias_sigma * m_gps.options().bias_sigma;
 	const double meanVariance = m_map->likelihoodOptions.use_gps ? std::max(0.0, sb2 - m_gps.biasVariance()) : 0.0;
 	return m_hypotheses.inject(m_particles, m_logW, meanVariance, rng);

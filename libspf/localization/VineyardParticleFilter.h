@@ -88,8 +88,9 @@ class VineyardParticleFilter
 	/** Systematic resampling to options.particles when the ESS is low; true if it resampled. */
 	bool resampleIfNeeded(mrpt::random::CRandomGenerator& rng);
 
-	/** Replaces the least likely particles by copies moved by the map's aliasing shifts
-	 * (AliasingHypotheses); returns how many. */
+	/** Moves the whole set one row over when the GPS evidence for it is decisive
+	 * (AcrossRowEvidence), else replaces the least likely particles by copies one vine spacing
+	 * along the rows (AliasingHypotheses); returns how many particles moved or were replaced. */
 	std::size_t injectHypotheses(mrpt::random::CRandomGenerator& rng);
 
 	FilterEstimate estimate() const;
@@ -106,6 +107,7 @@ class VineyardParticleFilter
 	OdometryMotionModel m_motion;
 	GpsBiasModel m_gps;
 	AliasingHypotheses m_hypotheses;
+	AcrossRowEvidence m_acrossRows;
 	double m_odometryTurn = 0;	//!< total |heading change| of the odometry since initialisation [rad]
 	double m_movedSinceScan = 1e9, m_turnedSinceScan = 1e9;	 //!< the first scan is always scored
 	std::vector<VineyardParticle> m_particles;

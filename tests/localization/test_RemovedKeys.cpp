@@ -15,7 +15,7 @@ TEST_CASE("Removed localiser keys appear in no config, doc or source", "[localiz
 	const std::vector<std::string> removed = {"switch_threshold", "switch_memory_s", "switch_semantic_margin",
 		"corridor_share", "reverse_fraction", "heading_align_travel_m", "heading_align_sigma_deg",
 		"landmarks_after_heading", "along_log_weight", "max_corridors", "particles_min", "particles_max",
-		"kld_bin_xy", "odometry_scale", "recoveryCorridorShare", "aliasingFraction", "SemanticLocalizer",
+		"kld_bin_xy", "odometry_scale", "recoveryCorridorShare", "aliasingFraction", "along_rows", "SemanticLocalizer",
 		"TLocalizerOptions"};
 	std::size_t scanned = 0;
 	for (const char* dir : {"cfg", "docs", "libspf", "apps"})

@@ -179,7 +179,7 @@ TEST_CASE("localize: bad values are errors naming the key", "[localization]")
 		{"gps-bias-nan", "gps", "bias_sigma", ".nan", "bias_sigma"},
 		{"hypotheses-fraction", "hypotheses", "fraction", "0.9", "fraction"},
 		{"hypotheses-fraction-nan", "hypotheses", "fraction", ".nan", "fraction"},
-		{"hypotheses-not-bool", "hypotheses", "along_rows", "perhaps", "along_rows"},
+		{"hypotheses-not-bool", "hypotheses", "across_rows", "perhaps", "across_rows"},
 		{"sigma-negative", "likelihood", "sigma_obs", "-1", "sigma_obs"},
 		{"alpha-clamp-inverted", "likelihood", "alpha_min", "0.99", "alpha"},
 	};

@@ -1,0 +1,100 @@
+// The hypothesis mechanism against simulated Gauss-Markov GPS fixes (the importer's noise
+// model): the across-row evidence moves a track that is one row off back, within the time the
+// bias needs to decorrelate, and never moves a right track; the copies move along the rows only.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "libspf/gps/GpsNoise.h"
+#include "libspf/localization/AliasingHypotheses.h"
+#include "libspf/localization/GpsBiasModel.h"
+
+namespace
+{
+const spf::AliasingShifts kShifts{mrpt::math::TPoint2D(2.7, 0), mrpt::math::TPoint2D(0, 1.1)};
+
+/** Feeds `seconds` of 3.4 Hz fixes of a robot driving along y at 0.5 m/s; the estimated track is
+ * the true one plus `offset`. Returns the time of the first move (or -1) and the move. */
+std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(double offset, unsigned seed, double seconds)
+{
+	spf::GpsNoiseParams params;
+	params.kind = spf::GpsNoiseParams::Kind::GaussMarkov;
+	params.outlierRate = 0;
+	spf::GpsNoiseModel noise(params, seed);
+	spf::TGpsErrorOptions opt;
+	spf::GpsBiasModel model(opt);
+	spf::THypothesisOptions hyp;
+	spf::AcrossRowEvidence evidence(hyp, kShifts);
+	const double dt = 1 / 3.4;
+	for (int k = 0; k * dt < seconds; ++k)
+	{
+		const double t = k * dt;
+		const auto s = noise.sample(t);
+		const mrpt::math::TPoint2D truth(0, 0.5 * t), fix(truth.x + s.east, truth.y + s.north);
+		const double decay = model.predict(t);
+		const double S = model.innovationVariance(s.statedSigma);
+		evidence.scoreFix({truth.x + offset, truth.y}, fix, S, decay, model.biasVariance(), 0.5, opt.outlier_sigmas);
+		model.updateCovariance(S);
+		if (const auto move = evidence.decisiveMove()) return {t, move};
+	}
+	return {-1, std::nullopt};
+}
+}  // namespace
+
+TEST_CASE("Across-row evidence: a track one row off is moved back, a right one is not", "[localization]")
+{
+	int movedBack = 0, movedWrong = 0;
+	double latest = 0;
+	for (unsigned seed = 1; seed <= 20; ++seed)
+	{
+		const auto [t, move] = firstMove(2.7, seed, 300);
+		if (move && move->shift.x == Approx(-2.7) && move->shift.y == Approx(0))
+		{
+			++movedBack;
+			latest = std::max(latest, t);
+			// The set's bias mean had absorbed part of the offset (never more): it gives it back.
+			CHECK(move->bias.x >= -0.5);
+			CHECK(move->bias.x <= 2.7 + 0.5);
+		}
+		const auto [t0, wrong] = firstMove(0.0, seed, 300);
+		if (wrong) ++movedWrong;
+	}
+	CHECK(movedBack == 20);
+	CHECK(latest < 180);  // a few bias correlation times (30 s)
+	CHECK(movedWrong == 0);
+}
+
+TEST_CASE("Across-row evidence: off when the options say so or the map has no rows", "[localization]")
+{
+	spf::THypothesisOptions off;
+	off.across_rows = false;
+	CHECK_FALSE(spf::AcrossRowEvidence(off, kShifts).enabled());
+	CHECK_FALSE(spf::AcrossRowEvidence(spf::THypothesisOptions{}, spf::AliasingShifts{}).enabled());
+	CHECK(spf::AcrossRowEvidence(spf::THypothesisOptions{}, kShifts).enabled());
+}
+
+TEST_CASE("Aliasing copies: the least likely share is replaced by copies one vine along the rows", "[localization]")
+{
+	spf::THypothesisOptions opt;
+	opt.fraction = 0.1;
+	spf::AliasingHypotheses hyp(opt, kShifts);
+	std::vector<spf::VineyardParticle> parts(100);
+	std::vector<double> logW(100, 0.0);
+	for (std::size_t i = 0; i < parts.size(); ++i) logW[i] = i < 10 ? -50.0 : 0.0;	 // the 10 to replace
+	mrpt::random::CRandomGenerator rng(7);
+	REQUIRE(hyp.inject(parts, logW, 1.0, rng) == 10);
+	for (std::size_t i = 0; i < parts.size(); ++i)
+	{
+		if (i >= 10)
+		{
+			CHECK(parts[i].x == 0);
+			CHECK(parts[i].y == 0);
+			continue;
+		}
+		CHECK(parts[i].x == 0);	 // never across the rows
+		CHECK(std::abs(parts[i].y) == Approx(1.1));
+		CHECK(parts[i].biasY == Approx(-parts[i].y));
+		CHECK(logW[i] == Approx(-0.5 * 1.1 * 1.1 / 1.0));	// priced by the bias prior
+	}
+}
