@@ -43,27 +43,11 @@ void TLocalizerConfig::loadFromYaml(const YAML::Node& root, const std::string& w
 				"' (sections: frontend, likelihood, filter, motion, gps, hypotheses)");
 	if (!root["frontend"]) throw Error(where + ": no 'frontend' section (type: lidar or camera, docs/frontend.md)");
 	frontend = root["frontend"];
-	likelihood = root["likelihood"];
+	loadSection(likelihood, root, "likelihood", where);
 	loadSection(filter, root, "filter", where);
 	loadSection(motion, root, "motion", where);
 	loadSection(gps, root, "gps", where);
 	loadSection(hypotheses, root, "hypotheses", where);
-}
-
-TSemanticLikelihoodOptions TLocalizerConfig::likelihoodOver(
-	const TSemanticLikelihoodOptions& mapOptions, const std::string& where) const
-{
-	TSemanticLikelihoodOptions o = mapOptions;
-	loadOptionsFromYaml(o, likelihood, where + ": likelihood");
-	try
-	{
-		o.validate();
-	}
-	catch (const std::exception& e)
-	{
-		throw Error(where + ": likelihood: " + e.what());
-	}
-	return o;
 }
 
 Localizer::Localizer(std::shared_ptr<const CSemanticWallMap> map, const TLocalizerConfig& config, const std::string& where)

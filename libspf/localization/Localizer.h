@@ -19,12 +19,12 @@
 namespace spf
 {
 /** Every option of the localiser, one struct per component, from one YAML file: the sections
- * `frontend`, `likelihood` (the map's likelihood options, laid over the map file's),
+ * `frontend`, `likelihood` (the map's likelihood options: the map file holds none),
  * `filter`, `motion`, `gps`, `hypotheses`. Unknown sections or keys are errors. */
 struct TLocalizerConfig
 {
 	YAML::Node frontend;  //!< given to makeSemanticFrontEnd
-	YAML::Node likelihood;	//!< applied to the map's TSemanticLikelihoodOptions
+	TSemanticLikelihoodOptions likelihood;	//!< set on the map the localiser runs on
 	TVineyardFilterOptions filter;
 	TOdometryMotionOptions motion;
 	TGpsErrorOptions gps;
@@ -32,8 +32,6 @@ struct TLocalizerConfig
 
 	/** Reads a (resolved, `base:`-free) config; `where` names the file in errors. */
 	void loadFromYaml(const YAML::Node& root, const std::string& where);
-	/** The map's likelihood options with this config's `likelihood` section laid over them. */
-	TSemanticLikelihoodOptions likelihoodOver(const TSemanticLikelihoodOptions& mapOptions, const std::string& where) const;
 };
 
 struct LocalizerStep
@@ -57,7 +55,7 @@ struct LocalizerStep
 class Localizer
 {
    public:
-	/** `map` already carries the likelihood options to use. */
+	/** `map` already carries the likelihood options to use (`config.likelihood`). */
 	Localizer(std::shared_ptr<const CSemanticWallMap> map, const TLocalizerConfig& config, const std::string& where);
 
 	/** One frame; the random engine is the caller's (one per run, seeded by it). */

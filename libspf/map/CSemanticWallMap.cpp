@@ -110,26 +110,22 @@ LandmarkClass readClass(mrpt::serialization::CArchive& in, const char* what, std
 	return static_cast<LandmarkClass>(c);
 }
 
-void writeOptions(mrpt::serialization::CArchive& out, const TSemanticLikelihoodOptions& o)
+// Versions 0 to 5 stored likelihood options after the walls; they are read past and ignored
+// (the options come from the configuration). Each version appended fields: v1
+// alpha_per_particle (bool) and range_error_cap (double); v2 landmark_weight, landmark_sigma,
+// landmark_gate (double), landmark_match_class (bool); v3 gps_outlier_k; v4 obs_scale (double).
+void skipStoredOptions(mrpt::serialization::CArchive& in, uint8_t version)
 {
-	out << o.sigma_obs << o.lambda_h << o.lambda_m << o.max_range << o.weight_pole
-		<< o.weight_trunk << o.weight_background << o.use_background << o.use_gps << o.gps_sigma
-		<< o.alpha_K << o.alpha_min << o.alpha_max << o.adaptive_alpha << o.static_alpha
-		<< o.alpha_per_particle << o.range_error_cap << o.landmark_weight << o.landmark_sigma << o.landmark_gate
-		<< o.landmark_match_class << o.gps_outlier_k << o.obs_scale;
-}
-
-void readOptions(mrpt::serialization::CArchive& in, TSemanticLikelihoodOptions& o, uint8_t version)
-{
-	in >> o.sigma_obs >> o.lambda_h >> o.lambda_m >> o.max_range >> o.weight_pole >>
-		o.weight_trunk >> o.weight_background >> o.use_background >> o.use_gps >> o.gps_sigma >>
-		o.alpha_K >> o.alpha_min >> o.alpha_max >> o.adaptive_alpha >> o.static_alpha;
-	if (version >= 1) in >> o.alpha_per_particle >> o.range_error_cap;	 // v0: the paper's behaviour
-	if (version >= 2)  // v1: no point-landmark term
-		in >> o.landmark_weight >> o.landmark_sigma >> o.landmark_gate >> o.landmark_match_class;
-	if (version >= 3) in >> o.gps_outlier_k;  // v2: plain Gaussian GPS term
-	if (version >= 4) in >> o.obs_scale;  // v3: eq. (4) unscaled
-	o.validate();
+	double d = 0;
+	bool b = false;
+	for (int i = 0; i < 7; ++i) in >> d;  // sigma_obs lambda_h lambda_m max_range weight_pole/_trunk/_background
+	in >> b >> b;  // use_background use_gps
+	for (int i = 0; i < 4; ++i) in >> d;  // gps_sigma alpha_K alpha_min alpha_max
+	in >> b >> d;  // adaptive_alpha static_alpha
+	if (version >= 1) in >> b >> d;
+	if (version >= 2) in >> d >> d >> d >> b;
+	if (version >= 3) in >> d;
+	if (version >= 4) in >> d;
 }
 
 std::string resolve(const std::string& path, const std::string& baseDir)
@@ -250,15 +246,14 @@ std::string CSemanticWallMap::asString() const
 
 // ---------------------------------------------------------------- serialization
 
-uint8_t CSemanticWallMap::serializeGetVersion() const { return 5; }
+uint8_t CSemanticWallMap::serializeGetVersion() const { return 6; }
 
 namespace
 {
-// The fields of versions 0 to 4; version 5 stores the version-4 fields as one block followed
-// by its CRC-32.
-void writePayload(
-	mrpt::serialization::CArchive& out, const mrpt::maps::TMapGenericParams& params, const MapGeometry& g,
-	const TSemanticLikelihoodOptions& options)
+// The geometry fields, as every version has them. Versions 0 to 4 are these fields followed by
+// likelihood options; version 5 stores the version-4 fields as one block followed by its
+// CRC-32; version 6 is version 5 without the options (the map file holds geometry only).
+void writePayload(mrpt::serialization::CArchive& out, const mrpt::maps::TMapGenericParams& params, const MapGeometry& g)
 {
 	out << params;
 	out << g.origin.latDeg() << g.origin.lonDeg() << g.origin.heightM();
@@ -279,12 +274,9 @@ void writePayload(
 		out.WriteAs<std::uint8_t>(classIndex(w.cls));
 		out.WriteAs<std::int32_t>(w.row);
 	}
-	writeOptions(out, options);
 }
 
-void readPayload(
-	mrpt::serialization::CArchive& in, uint8_t version, mrpt::maps::TMapGenericParams& params, MapGeometry& g,
-	TSemanticLikelihoodOptions& options)
+void readPayload(mrpt::serialization::CArchive& in, mrpt::maps::TMapGenericParams& params, MapGeometry& g)
 {
 	in >> params;
 	double lat = 0, lon = 0, h = 0;
@@ -316,7 +308,6 @@ void readPayload(
 		w.row = in.ReadAs<std::int32_t>();
 		checkRow(w.row, "wall", i);
 	}
-	readOptions(in, options, version);
 }
 
 // A payload larger than this is a corrupt length (the Riseholme map's is 13 kB).
@@ -341,7 +332,7 @@ void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
 	mrpt::io::CMemoryStream block;
 	{
 		auto arch = mrpt::serialization::archiveFrom(block);
-		writePayload(arch, genericMapParams, m_geometry, likelihoodOptions);
+		writePayload(arch, genericMapParams, m_geometry);
 	}
 	const auto n = block.getTotalBytesCount();
 	const auto* data = static_cast<const std::uint8_t*>(block.getRawBufferData());
@@ -350,42 +341,54 @@ void CSemanticWallMap::serializeTo(mrpt::serialization::CArchive& out) const
 	out.WriteAs<std::uint32_t>(crcOf(data, n));
 }
 
+namespace
+{
+/** A checksummed block (versions 5 and 6): uint64 length, the bytes, their CRC-32. */
+std::vector<std::uint8_t> readChecksummedBlock(mrpt::serialization::CArchive& in)
+{
+	const auto n = in.ReadAs<std::uint64_t>();
+	if (n > kMaxPayloadBytes) throw Error("semantic wall map: corrupt payload length " + std::to_string(n));
+	// Read in chunks: memory grows only with bytes that are really there.
+	std::vector<std::uint8_t> data;
+	while (data.size() < n)
+	{
+		const std::size_t chunk = std::min<std::uint64_t>(n - data.size(), 1u << 20);
+		const std::size_t at = data.size();
+		data.resize(at + chunk);
+		if (in.ReadBuffer(data.data() + at, chunk) != chunk) throw Error("semantic wall map: truncated payload");
+	}
+	const auto stored = in.ReadAs<std::uint32_t>();
+	const auto actual = crcOf(data.data(), data.size());
+	if (stored != actual)
+		throw Error("semantic wall map: checksum mismatch (the file is corrupt): stored CRC-32 " +
+					std::to_string(stored) + ", payload has " + std::to_string(actual));
+	return data;
+}
+}  // namespace
+
 void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t version)
 {
 	mrpt::maps::TMapGenericParams params;
 	MapGeometry g;
-	TSemanticLikelihoodOptions options;
 	switch (version)
 	{
 		case 0:
 		case 1:
 		case 2:
 		case 3:
-		case 4: readPayload(in, version, params, g, options); break;
+		case 4:
+			readPayload(in, params, g);
+			skipStoredOptions(in, version);
+			break;
 		case 5:
+		case 6:
 		{
-			const auto n = in.ReadAs<std::uint64_t>();
-			if (n > kMaxPayloadBytes)
-				throw Error("semantic wall map: corrupt payload length " + std::to_string(n));
-			// Read in chunks: memory grows only with bytes that are really there.
-			std::vector<std::uint8_t> data;
-			while (data.size() < n)
-			{
-				const std::size_t chunk = std::min<std::uint64_t>(n - data.size(), 1u << 20);
-				const std::size_t at = data.size();
-				data.resize(at + chunk);
-				if (in.ReadBuffer(data.data() + at, chunk) != chunk)
-					throw Error("semantic wall map: truncated payload");
-			}
-			const auto stored = in.ReadAs<std::uint32_t>();
-			const auto actual = crcOf(data.data(), data.size());
-			if (stored != actual)
-				throw Error("semantic wall map: checksum mismatch (the file is corrupt): stored CRC-32 " +
-							std::to_string(stored) + ", payload has " + std::to_string(actual));
+			auto data = readChecksummedBlock(in);
 			mrpt::io::CMemoryStream block;
 			block.assignMemoryNotOwn(data.data(), data.size());
 			auto arch = mrpt::serialization::archiveFrom(block);
-			readPayload(arch, 4, params, g, options);
+			readPayload(arch, params, g);
+			if (version == 5) skipStoredOptions(arch, 4);
 			if (block.getPosition() != data.size())
 				throw Error("semantic wall map: " + std::to_string(data.size() - block.getPosition()) +
 							" unexpected bytes after the payload");
@@ -396,7 +399,6 @@ void CSemanticWallMap::serializeFrom(mrpt::serialization::CArchive& in, uint8_t 
 	validateGeometry(g);
 	setGeometry(std::move(g));
 	genericMapParams = params;
-	likelihoodOptions = options;
 }
 
 void CSemanticWallMap::saveToFile(const std::string& path) const

@@ -28,7 +28,10 @@ class CSemanticWallMap : public mrpt::maps::CMetricMap
 	const MapGeometry& geometry() const { return m_geometry; }
 	const WallIndex& index() const { return m_index; }
 
-	/** Used by computeObservationLikelihood(); part of the map file. */
+	/** Used by computeObservationLikelihood(). Not part of the map file (MRPT's convention:
+	 * the file holds geometry, the options come from the configuration): `spf localize` sets
+	 * them from its config's `likelihood` section, an ini map definition from its
+	 * `_likelihoodOpts` section; the defaults until then (docs/likelihood.md). */
 	TSemanticLikelihoodOptions likelihoodOptions;
 
 	/** The likelihood of a semantic scan at a robot pose, with its breakdown. */
@@ -36,10 +39,11 @@ class CSemanticWallMap : public mrpt::maps::CMetricMap
 		const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
 		LikelihoodBreakdown* breakdown = nullptr) const;
 
-	/** Writes the map (geometry, origin, likelihood options) as a gz-compressed MRPT
-	 * serialization. Throws spf::Error naming the file. */
+	/** Writes the map (geometry and origin) as a gz-compressed MRPT serialization. Throws
+	 * spf::Error naming the file. */
 	void saveToFile(const std::string& path) const;
-	/** Reads a file written by saveToFile(). Throws spf::Error naming the file. */
+	/** Reads a file written by saveToFile(), of any version; the likelihood options older
+	 * versions stored are ignored. Throws spf::Error naming the file. */
 	static Ptr loadFromFile(const std::string& path);
 
 	// CMetricMap

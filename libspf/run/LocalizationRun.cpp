@@ -194,10 +194,9 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	TLocalizerConfig config;
 	config.loadFromYaml(yaml, setup.configPath);
 
+	// The map file holds the geometry; the likelihood options are the config's.
 	auto map = CSemanticWallMap::loadFromFile(setup.mapPath);
-	map->likelihoodOptions = config.likelihoodOver(map->likelihoodOptions, setup.configPath);
-	// The filter scores the GPS itself, with its bias; the map's own GPS term is the stock app's.
-	const TSemanticLikelihoodOptions stockLikelihood = map->likelihoodOptions;
+	map->likelihoodOptions = config.likelihood;
 	std::shared_ptr<const CSemanticWallMap> constMap = map;
 
 	Localizer localizer(constMap, config, setup.configPath);
@@ -246,7 +245,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 			ini.logOutputDir = fs::absolute(setup.stockAppIniPath).parent_path().string() + "/pf-localization-out";
 			ini.firstFix = step.fix->position;
 			ini.firstFixSigma = step.fix->sigma;
-			writeStockAppIni(setup.stockAppIniPath, ini, config, stockLikelihood);
+			writeStockAppIni(setup.stockAppIniPath, ini, config);
 		}
 		++result.steps;
 		const auto& e = step.estimate;

@@ -4,8 +4,9 @@
 
 #include <mrpt/core/bits_math.h>
 
-#include <fstream>
+#include <sstream>
 
+#include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
 
 namespace spf
@@ -29,12 +30,9 @@ mrpt::obs::CActionRobotMovement2D::TMotionModelOptions stockMotionModel(const TO
 	return o;
 }
 
-void writeStockAppIni(
-	const std::string& iniPath, const StockAppIniSetup& s, const TLocalizerConfig& config,
-	const TSemanticLikelihoodOptions& likelihood)
+void writeStockAppIni(const std::string& iniPath, const StockAppIniSetup& s, const TLocalizerConfig& config)
 {
-	std::ofstream out(iniPath);
-	if (!out) throw Error(iniPath + ": cannot write");
+	std::ostringstream out;
 	const double half = config.filter.init_sigma_scale * s.firstFixSigma * 2.0;  // the box holds +-2 spreads
 	out.precision(10);
 	out << "# MRPT pf-localization configuration written by `spf localize --export-pf-ini`.\n"
@@ -73,10 +71,10 @@ void writeStockAppIni(
 		<< "[MetricMap_semanticWalls_00_creationOpts]\n"
 		<< "map_file=" << s.mapPath << "\n\n";
 	mrpt::config::CConfigFileMemory lik;
-	likelihood.saveToConfigFile(lik, "MetricMap_semanticWalls_00_likelihoodOpts");
+	config.likelihood.saveToConfigFile(lik, "MetricMap_semanticWalls_00_likelihoodOpts");
 	std::string text;
 	lik.getContent(text);
 	out << text << "\n";
-	if (!out) throw Error(iniPath + ": write error");
+	writeFileAtomically(iniPath, out.str());
 }
 }  // namespace spf

@@ -29,8 +29,7 @@ struct StockAppIniSetup
 /** The motion model of the exported actions: MRPT's Gaussian model with the noise of ours. */
 mrpt::obs::CActionRobotMovement2D::TMotionModelOptions stockMotionModel(const TOdometryMotionOptions& motion);
 
-/** Throws spf::Error if the file cannot be written. */
-void writeStockAppIni(
-	const std::string& iniPath, const StockAppIniSetup& setup, const TLocalizerConfig& config,
-	const TSemanticLikelihoodOptions& likelihood);
+/** The ini, with the config's likelihood options in [MetricMap]'s `_likelihoodOpts` section
+ * (the map file holds none). Written whole or not at all; throws spf::Error if it cannot be. */
+void writeStockAppIni(const std::string& iniPath, const StockAppIniSetup& setup, const TLocalizerConfig& config);
 }  // namespace spf

@@ -2,8 +2,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include "FuzzSupport.h"
-#include "libspf/core/YamlSection.h"
-#include "libspf/likelihood/SemanticLikelihood.h"
 #include "libspf/localization/Localizer.h"
 
 SPF_FUZZ_TARGET(localizer_config)
@@ -21,8 +19,6 @@ SPF_FUZZ_TARGET(localizer_config)
 	return spf::fuzz::expectOnlySpfErrors([&] {
 		if (!root.IsMap()) return;
 		spf::TLocalizerConfig config;
-		config.loadFromYaml(root, "fuzz.yaml");
-		spf::TSemanticLikelihoodOptions likelihood;
-		spf::loadOptionsFromYaml(likelihood, root["likelihood"], "fuzz.yaml: likelihood");
+		config.loadFromYaml(root, "fuzz.yaml");	// the likelihood section too
 	});
 }

@@ -20,6 +20,7 @@
 #include "libspf/map/SyntheticVineyard.h"
 #include "../support/Errors.h"
 #include "tests/support/TempPath.h"
+#include "LegacyMapFormat.h"
 
 using spf::CObservationSemanticScan;
 using spf::CSemanticWallMap;
@@ -81,19 +82,7 @@ mrpt::serialization::CSerializable::Ptr deserialize(std::vector<unsigned char> b
 	return in.ReadObject();
 }
 
-/** Where the version byte sits: after the length byte and the class name. */
-constexpr std::size_t kVersionByte = 1 + sizeof("spf::CSemanticWallMap") - 1;
-
-// A version-5 stream is the version-4 fields as one block (after its uint64 length) followed by
-// their CRC-32: the version-4 stream is that block alone.
-std::vector<unsigned char> asVersion4(std::vector<unsigned char> v5)
-{
-	REQUIRE(v5[kVersionByte] == 5);
-	v5.erase(v5.end() - 1 - 4, v5.end() - 1);  // the CRC, before the end-of-object byte
-	v5.erase(v5.begin() + kVersionByte + 1, v5.begin() + kVersionByte + 1 + 8);  // the block length
-	v5[kVersionByte] = 4;
-	return v5;
-}
+using spf::test::kMapVersionByte;
 
 void requireSameGeometry(const MapGeometry& a, const MapGeometry& b)
 {
@@ -179,7 +168,8 @@ TEST_CASE("CSemanticWallMap: serialization round trip", "[map]")
 	const auto back = std::dynamic_pointer_cast<CSemanticWallMap>(deserialize(serializedBytes(map)));
 	REQUIRE(back);
 	requireSameGeometry(back->geometry(), map.geometry());
-	CHECK(back->likelihoodOptions == map.likelihoodOptions);
+	// The file holds the geometry; the likelihood options are the configuration's.
+	CHECK(back->likelihoodOptions == spf::TSemanticLikelihoodOptions{});
 	CHECK(back->index().wallCount() == map.index().wallCount());	 // rebuilt on load
 	CHECK(back->index().entryCount() == map.index().entryCount());
 
@@ -188,7 +178,8 @@ TEST_CASE("CSemanticWallMap: serialization round trip", "[map]")
 	map.saveToFile(path);
 	const auto loaded = CSemanticWallMap::loadFromFile(path);
 	requireSameGeometry(loaded->geometry(), map.geometry());
-	CHECK(loaded->likelihoodOptions == map.likelihoodOptions);
+	CHECK(loaded->likelihoodOptions == spf::TSemanticLikelihoodOptions{});
+	loaded->likelihoodOptions = map.likelihoodOptions;
 	const auto scan = sampleScan(map.geometry().origin);
 	for (const CPose2D& p : {CPose2D(6, 1.25, 0.1), CPose2D(3, 1.0, -2.0), CPose2D(20, 7, 1)})
 		CHECK(loaded->evaluate(scan, p) == map.evaluate(scan, p));
@@ -241,46 +232,42 @@ TEST_CASE("CSemanticWallMap: unknown serialization version", "[map]")
 	const std::string name = "spf::CSemanticWallMap";
 	REQUIRE(bytes[0] == (name.size() | 0x80));
 	REQUIRE(std::string(reinterpret_cast<const char*>(bytes.data() + 1), name.size()) == name);
-	REQUIRE(bytes[kVersionByte] == 5);	// the current version
-	bytes[kVersionByte] = 6;
+	REQUIRE(bytes[kMapVersionByte] == 6);	// the current version
+	bytes[kMapVersionByte] = 7;
 	CHECK_THROWS_WITH(deserialize(bytes), Catch::Contains("unknown serialization version"));
 }
 
-TEST_CASE("CSemanticWallMap: version-1, -2 and -3 streams still load", "[map]")
+TEST_CASE("CSemanticWallMap: streams of versions 0 to 5 still load, their stored options ignored", "[map]")
 {
-	// Each version appended options just before MRPT's end-of-object byte: v4 obs_scale and v3
-	// gps_outlier_k (doubles), v2 landmark_weight, landmark_sigma, landmark_gate (doubles) and
-	// landmark_match_class (a bool). An older stream is the current one without them, with
-	// its version byte.
+	// Versions 0 to 5 stored likelihood options after the geometry (each version a few more);
+	// a loaded map has the defaults, whatever the file stored: the options are the config's.
 	CSemanticWallMap map(sampleGeometry());
-	map.likelihoodOptions = sampleOptions();
-	map.likelihoodOptions.landmark_match_class = true;
-	map.likelihoodOptions.landmark_weight = 2.5;
-	map.likelihoodOptions.range_error_cap = 0.4;
-	for (const auto& [version, dropped] :
-		{std::pair<int, std::size_t>{3, 8}, {2, 8 + 8}, {1, 8 + 8 + 3 * 8 + 1}})
+	auto stored = sampleOptions();
+	stored.landmark_match_class = true;
+	stored.landmark_weight = 2.5;
+	stored.range_error_cap = 0.4;
+	for (int version = 0; version <= 5; ++version)
 	{
 		INFO("version " << version);
-		auto old = asVersion4(serializedBytes(map));
-		REQUIRE(old[kVersionByte] == 4);
-		old[kVersionByte] = static_cast<unsigned char>(version);
-		old.erase(old.end() - 1 - dropped, old.end() - 1);	// keep the end-of-object byte
-		const auto back = std::dynamic_pointer_cast<CSemanticWallMap>(deserialize(old));
+		const auto old = spf::test::legacyMapBytes(map, stored, version);
+		const auto back =
+			std::dynamic_pointer_cast<CSemanticWallMap>(deserialize(std::vector<unsigned char>(old.begin(), old.end())));
 		REQUIRE(back);
 		requireSameGeometry(back->geometry(), map.geometry());
-		CHECK(back->likelihoodOptions.obs_scale == 1.0);  // eq. (4) as it was
-		CHECK(back->likelihoodOptions.gps_outlier_k == (version >= 3 ? 3.5 : 0.0));  // v2: plain Gaussian
-		CHECK(back->likelihoodOptions.landmark_match_class == (version >= 2));
-		CHECK(back->likelihoodOptions.landmark_weight == (version >= 2 ? 2.5 : 0.0));  // v1: no point term
-		CHECK(back->likelihoodOptions.range_error_cap == map.likelihoodOptions.range_error_cap);
-		CHECK(back->likelihoodOptions.static_alpha == map.likelihoodOptions.static_alpha);
+		CHECK(back->likelihoodOptions == spf::TSemanticLikelihoodOptions{});
+		// Through a file, and the loaded map saves as the current version.
+		const std::string path = tempPath("version" + std::to_string(version) + ".smap");
+		std::ofstream(path, std::ios::binary) << old;
+		const auto loaded = CSemanticWallMap::loadFromFile(path);
+		requireSameGeometry(loaded->geometry(), map.geometry());
+		CHECK(serializedBytes(*loaded) == serializedBytes(map));
 	}
 }
 
 TEST_CASE("CSemanticWallMap: created from an ini [MetricMap] section with map_file", "[map]")
 {
 	CSemanticWallMap saved(sampleGeometry());
-	saved.likelihoodOptions = sampleOptions();	// the ini's options apply, not the file's
+	saved.likelihoodOptions = sampleOptions();	// not in the file: the ini's options apply
 	const std::string path = tempPath("from-ini.smap.gz");
 	saved.saveToFile(path);
 

@@ -16,6 +16,7 @@
 #include "libspf/map/CSemanticWallMap.h"
 #include "libspf/map/SyntheticVineyard.h"
 #include "tests/support/TempPath.h"
+#include "LegacyMapFormat.h"
 
 using spf::CSemanticWallMap;
 using spf::MapGeometry;
@@ -61,16 +62,10 @@ std::string loadError(const std::string& path)
 	return {};
 }
 
-constexpr std::size_t kVersionByte = 1 + sizeof("spf::CSemanticWallMap") - 1;
-
 // The version-4 stream of a map (no checksum), as older spf versions wrote it.
 std::string version4(const CSemanticWallMap& map)
 {
-	auto v5 = plainBytes(map);
-	v5.erase(v5.size() - 1 - 4, 4);
-	v5.erase(kVersionByte + 1, 8);
-	v5[kVersionByte] = 4;
-	return v5;
+	return spf::test::legacyMapBytes(map, spf::TSemanticLikelihoodOptions{}, 4);
 }
 }  // namespace
 

@@ -3,6 +3,7 @@
 // no trajectory: convergence is checked from its last particle dump against the ground truth.
 
 #include <catch2/catch.hpp>
+#include <mrpt/config/CConfigFile.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -17,7 +18,9 @@
 #include "../support/Errors.h"
 #include "../support/RunCli.h"
 #include "SimulatedScenario.h"
+#include "libspf/core/YamlBase.h"
 #include "libspf/io/TumTrajectory.h"
+#include "libspf/localization/Localizer.h"
 
 namespace fs = std::filesystem;
 using namespace spf::test;
@@ -161,6 +164,13 @@ TEST_CASE("the stock pf-localization app runs our map and likelihood (LD_PRELOAD
 	const std::string iniText = readFile(ini);
 	CHECK(contains(iniText, "[MetricMap_semanticWalls_00_creationOpts]"));
 	CHECK(contains(iniText, "map_file=" + fs::absolute(smallScenario(1).map).string()));
+	// The likelihood options are the config's (the map file holds none).
+	spf::TLocalizerConfig config;
+	config.loadFromYaml(spf::loadYamlWithBase(sourcePath("cfg/camera.yaml")), "cfg/camera.yaml");
+	spf::TSemanticLikelihoodOptions fromIni;
+	fromIni.loadFromConfigFile(mrpt::config::CConfigFile(ini), "MetricMap_semanticWalls_00_likelihoodOpts");
+	CHECK(fromIni == config.likelihood);
+	CHECK(fromIni.sigma_obs == 0.1);  // cfg/camera.yaml's value, not the default 0.05
 
 	int converged = 0;
 	for (int run = 0; run < 3; ++run)
