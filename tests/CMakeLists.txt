@@ -9,6 +9,13 @@ target_compile_definitions(spf_test_main PUBLIC
   SPF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SPF_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# Preloaded by the writer kill tests: SIGKILLs an spf process in the middle of writing an
+# output (tests/support/KillAtOutput.cpp). Without sanitizers: it is loaded before their runtime.
+add_library(spf_kill_at_output SHARED ${CMAKE_CURRENT_SOURCE_DIR}/support/KillAtOutput.cpp)
+target_compile_options(spf_kill_at_output PRIVATE -fno-sanitize=all)
+target_link_options(spf_kill_at_output PRIVATE -fno-sanitize=all)
+target_link_libraries(spf_kill_at_output PRIVATE ${CMAKE_DL_LIBS})
+
 file(GLOB SPF_TEST_MODULES LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(module_dir ${SPF_TEST_MODULES})
   if(IS_DIRECTORY ${module_dir})
@@ -20,7 +27,9 @@ foreach(module_dir ${SPF_TEST_MODULES})
       if(TARGET spf_cli)
         add_dependencies(test_${module} spf_cli)
       endif()
-      target_compile_definitions(test_${module} PRIVATE SPF_CLI="$<TARGET_FILE:spf_cli>")
+      target_compile_definitions(test_${module} PRIVATE SPF_CLI="$<TARGET_FILE:spf_cli>"
+        SPF_KILL_AT_OUTPUT="$<TARGET_FILE:spf_kill_at_output>")
+      add_dependencies(test_${module} spf_kill_at_output)
       catch_discover_tests(test_${module} TEST_PREFIX "${module}: "
         WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
     endif()

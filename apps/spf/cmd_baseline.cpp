@@ -17,6 +17,7 @@
 #include "libspf/baseline/AmclBaseline.h"
 #include "libspf/baseline/GpsBaseline.h"
 #include "libspf/baseline/OccupancyGridBuilder.h"
+#include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/TumTrajectory.h"
@@ -32,9 +33,7 @@ void makeOutputDir(const std::string& dir)
 
 void writeJson(const std::string& path, const nlohmann::json& j)
 {
-	std::ofstream out(path);
-	out << j.dump(2) << "\n";
-	if (!out) throw spf::Error(path + ": cannot write");
+	spf::writeFileAtomically(path, j.dump(2) + "\n");
 }
 
 std::vector<spf::RawlogFrame> readFrames(const std::string& rawlog)

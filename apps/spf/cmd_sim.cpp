@@ -13,6 +13,7 @@
 #include "BenchGroup.h"
 #include "CommandRegistry.h"
 #include "SimulateSetup.h"
+#include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
 #include "libspf/sim/RecordingStats.h"
 #include "libspf/sim/Simulator.h"
@@ -187,19 +188,18 @@ void runStats(const StatsOptions& o)
 			j["rows"].push_back(jr);
 		}
 		j["outside"] = outside;
-		std::ofstream f(o.json);
-		f << j.dump(2) << "\n";
-		if (!f) throw Error(o.json + ": cannot write");
+		spf::writeFileAtomically(o.json, j.dump(2) + "\n");
 	}
 	if (!o.markdown.empty())
 	{
-		std::ofstream f(o.markdown);
+		spf::AtomicFile file(o.markdown);
+		std::ostream& f = file.stream();
 		f << "| statistic | real | simulated (mean ± std, " << sims.size() << " runs) | sim / real |\n|---|---:|---:|---:|\n";
 		for (const auto& r : rows)
 			f << "| " << r.label << (r.unit.empty() ? "" : " [" + r.unit + "]") << " | " << (r.real ? fmt(*r.real) : "–")
 			  << " | " << (r.sim.empty() ? "–" : fmt(r.mean) + " ± " + fmt(r.std)) << " | "
 			  << (r.relative && compared(r) ? fmt(1 + *r.relative) : "") << " |\n";
-		if (!f) throw Error(o.markdown + ": cannot write");
+		file.commit();
 	}
 	if (o.check && outside > 0)
 		throw Error("sim stats: " + std::to_string(outside) + " statistic(s) outside the tolerance");

@@ -1,7 +1,9 @@
 #include "libspf/baseline/OccupancyGridBuilder.h"
 
 #include <mrpt/io/CFileGZInputStream.h>
-#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/img/CImage.h>
+#include <mrpt/io/CMemoryStream.h>
+#include <opencv2/imgcodecs.hpp>
 #include <mrpt/poses/CPose3D.h>
 #include <mrpt/serialization/CArchive.h>
 #include <nlohmann/json.hpp>
@@ -10,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
 #include "libspf/eval/TrajectoryAssociation.h"
 
@@ -107,13 +110,20 @@ void saveGridDirectory(const std::string& dir, const mrpt::maps::COccupancyGridM
 	std::filesystem::create_directories(dir, ec);
 	if (ec) throw Error(dir + ": cannot create grid directory: " + ec.message());
 	const std::string bin = dir + "/grid.bin.gz", png = dir + "/grid.png", meta = dir + "/grid.json";
+	// Each file whole or not at all; grid.json, which the loader reads for the frame, last.
 	{
-		mrpt::io::CFileGZOutputStream out;
-		if (!out.open(bin)) throw Error(bin + ": cannot write");
-		auto arch = mrpt::serialization::archiveFrom(out);
+		mrpt::io::CMemoryStream mem;
+		auto arch = mrpt::serialization::archiveFrom(mem);
 		arch << grid;
+		writeGzipFileAtomically(bin, mem.getRawBufferData(), mem.getTotalBytesCount());
 	}
-	if (!grid.saveAsBitmapFile(png)) throw Error(png + ": cannot write");
+	{
+		mrpt::img::CImage image;
+		grid.getAsImage(image);	 // as saveAsBitmapFile writes it
+		std::vector<uchar> encoded;
+		if (!cv::imencode(".png", image.asCvMatRef(), encoded)) throw Error(png + ": cannot encode the image");
+		writeFileAtomically(png, std::string(encoded.begin(), encoded.end()));
+	}
 	nlohmann::json j = {
 		{"format", "MRPT COccupancyGridMap2D, serialized, gzip"},
 		{"resolution_m", grid.getResolution()},
@@ -134,9 +144,7 @@ void saveGridDirectory(const std::string& dir, const mrpt::maps::COccupancyGridM
 	j["scan_fingerprints"] = fps;  // scanFingerprint of the inserted scans: which recording mapped
 	if (info.origin)
 		j["origin"] = {{"lat_deg", info.origin->latDeg()}, {"lon_deg", info.origin->lonDeg()}, {"height_m", info.origin->heightM()}};
-	std::ofstream m(meta);
-	m << j.dump(2) << "\n";
-	if (!m) throw Error(meta + ": cannot write");
+	writeFileAtomically(meta, j.dump(2) + "\n");
 }
 
 mrpt::maps::COccupancyGridMap2D::Ptr loadGridDirectory(const std::string& dir, GridInfo* info)

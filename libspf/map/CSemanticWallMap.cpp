@@ -185,24 +185,19 @@ bool CSemanticWallMap::isEmpty() const
 
 void CSemanticWallMap::saveMetricMapRepresentationToFile(const std::string& prefix) const
 {
-	auto open = [](const std::string& path) {
-		std::ofstream f(path);
-		if (!f) throw Error(path + ": cannot open for writing");
-		f << std::setprecision(10);
-		return f;
-	};
-	const std::string wallsPath = prefix + "_walls.csv", landmarksPath = prefix + "_landmarks.csv";
-	std::ofstream w = open(wallsPath);
-	w << "x0,y0,x1,y1,class,row\n";
+	AtomicFile walls(prefix + "_walls.csv"), landmarks(prefix + "_landmarks.csv");
+	std::ostream& w = walls.stream();
+	std::ostream& l = landmarks.stream();
+	w << std::setprecision(10) << "x0,y0,x1,y1,class,row\n";
 	for (const Wall& s : m_geometry.walls)
 		w << s.x0 << ',' << s.y0 << ',' << s.x1 << ',' << s.y1 << ',' << spf::className(s.cls) << ','
 		  << m_geometry.rowNames.at(std::size_t(s.row)) << '\n';
-	std::ofstream l = open(landmarksPath);
-	l << "x,y,class,row,id\n";
+	l << std::setprecision(10) << "x,y,class,row,id\n";
 	for (const Landmark& m : m_geometry.landmarks)
 		l << m.x << ',' << m.y << ',' << spf::className(m.cls) << ','
 		  << m_geometry.rowNames.at(std::size_t(m.row)) << ',' << m.id << '\n';
-	if (!w.flush() || !l.flush()) throw Error(prefix + "_*.csv: write failed");
+	walls.commit();
+	landmarks.commit();
 }
 
 void CSemanticWallMap::getVisualizationInto(mrpt::opengl::CSetOfObjects& o) const

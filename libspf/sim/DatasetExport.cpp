@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
+#include <sstream>
 
 namespace spf::sim
 {
@@ -19,12 +21,11 @@ DatasetWriter::DatasetWriter(
 	std::error_code ec;
 	for (const char* sub : {"lidar", "depth", "masks"}) fs::create_directories(fs::path(dir) / sub, ec);
 	if (ec) throw Error(dir + ": cannot create the dataset folder: " + ec.message());
-	m_csv.open(fs::path(dir) / "data.csv");
-	if (!m_csv) throw Error(dir + "/data.csv: cannot write");
-	m_csv << "index,timestamp,rgb_image,depth_image,mask_image,lidar_csv,latitude,longitude,altitude,odom_pos_x,odom_pos_y,"
+	m_csv = std::make_unique<AtomicFile>((fs::path(dir) / "data.csv").string());
+	m_csv->stream() << "index,timestamp,rgb_image,depth_image,mask_image,lidar_csv,latitude,longitude,altitude,odom_pos_x,odom_pos_y,"
 			 "odom_pos_z,odom_orient_x,odom_orient_y,odom_orient_z,odom_orient_w,master_topic\n";
 	{
-		std::ofstream y(fs::path(dir) / "camera.yaml");
+		std::ostringstream y;
 		char buf[1024];
 		auto intr = [&](const char* key, const CameraIntrinsics& c) {
 			std::snprintf(
@@ -43,10 +44,9 @@ DatasetWriter::DatasetWriter(
 			"depth_units_m: %g\nmax_depth_m: %g\n",
 			c[0], c[1], c[2], c[3], c[4], c[5], s[0], s[1], s[2], s[3], s[4], s[5], cam.depthUnits, cam.maxDepth);
 		y << buf;
-		if (!y) throw Error(dir + "/camera.yaml: cannot write");
+		writeFileAtomically((fs::path(dir) / "camera.yaml").string(), y.str());
 	}
 	{
-		std::ofstream t(fs::path(dir) / "IMPORT.txt");
 		char buf[1024];
 		std::snprintf(
 			buf, sizeof(buf),
@@ -57,9 +57,13 @@ DatasetWriter::DatasetWriter(
 			"--origin %.10f,%.10f,%.4f --gt imported_gt.tum\n",
 			fs::path(dir).filename().c_str(), fs::path(dir).filename().c_str(), lidarPose.x(), lidarPose.y(), lidarPose.z(), lidarPose.yaw() * 180 / M_PI,
 			lidarPose.pitch() * 180 / M_PI, lidarPose.roll() * 180 / M_PI, frame.latDeg(), frame.lonDeg(), frame.heightM());
-		t << buf;
+		writeFileAtomically((fs::path(dir) / "IMPORT.txt").string(), buf);
 	}
 }
+
+DatasetWriter::~DatasetWriter() = default;
+
+void DatasetWriter::finish() { m_csv->commit(); }
 
 void DatasetWriter::write(const Frame& f)
 {
@@ -97,7 +101,6 @@ void DatasetWriter::write(const Frame& f)
 		line, sizeof(line), "%d,%.7f,,%s,%s,%s,%.12f,%.12f,%.4f,%.9f,%.9f,0,0,0,%.12f,%.12f,/gps/filtered\n", f.index,
 		f.timestamp, depthRel.c_str(), maskRel.c_str(), lidarRel.c_str(), f.rtk.lat_deg, f.rtk.lon_deg, f.rtk.height_m, f.odomX,
 		f.odomY, std::sin(0.5 * f.odomYaw), std::cos(0.5 * f.odomYaw));
-	m_csv << line;
-	if (!m_csv) throw Error(m_dir + "/data.csv: write failed");
+	m_csv->stream() << line;
 }
 }  // namespace spf::sim

@@ -6,7 +6,7 @@
 // the true (RTK-grade) antenna position, as in the real data; a `timestamp` column and an
 // `altitude` column carry the simulated time and the antenna height.
 
-#include <fstream>
+#include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -15,6 +15,11 @@
 #include "libspf/io/CameraConfig.h"
 #include "libspf/io/LidarCsv.h"
 #include "libspf/io/DatasetObservations.h"
+
+namespace spf
+{
+class AtomicFile;
+}
 
 namespace spf::sim
 {
@@ -27,6 +32,7 @@ class DatasetWriter
 	DatasetWriter(
 		const std::string& dir, const CameraConfig& camera, const mrpt::poses::CPose3D& lidarPose,
 		const GeoOrigin& frame);
+	~DatasetWriter();
 
 	struct Frame
 	{
@@ -39,9 +45,12 @@ class DatasetWriter
 		const InstanceMask* mask = nullptr;	//!< instance ids + classes, or null
 	};
 	void write(const Frame& f);
+	/** Writes data.csv, which names every frame's files: a folder without it is an export
+	 * that did not finish (the per-frame files are written in place as they come). */
+	void finish();
 
    private:
 	std::string m_dir;
-	std::ofstream m_csv;
+	std::unique_ptr<AtomicFile> m_csv;
 };
 }  // namespace spf::sim

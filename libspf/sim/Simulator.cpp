@@ -10,6 +10,7 @@
 #include <optional>
 #include <random>
 
+#include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/TumTrajectory.h"
 #include "libspf/io/DatasetObservations.h"
@@ -73,24 +74,25 @@ class FrameChange
 
 void writeWorldCsv(const std::string& path, const World& w, const FrameChange& frame)
 {
-	FILE* f = std::fopen(path.c_str(), "w");
-	if (!f) throw Error(path + ": cannot write");
-	std::fprintf(f, "kind,x,y,radius,z0,z1,landmark\n");
+	AtomicFile f(path);
+	char line[512];
+	f.stream() << "kind,x,y,radius,z0,z1,landmark\n";
 	for (const auto& c : w.cylinders)
 	{
 		const TumPose p = frame.pose(0, c.x, c.y, 0);
-		std::fprintf(
-			f, "%s,%.4f,%.4f,%.4f,%.3f,%.3f,%s\n", kindName(c.kind), p.x, p.y, c.r, c.z0, c.z1,
-			c.landmark >= 0 ? w.site.landmarks[c.landmark].name.c_str() : "");
+		std::snprintf(
+			line, sizeof(line), "%s,%.4f,%.4f,%.4f,%.3f,%.3f,", kindName(c.kind), p.x, p.y, c.r, c.z0, c.z1);
+		f.stream() << line << (c.landmark >= 0 ? w.site.landmarks[c.landmark].name : std::string()) << "\n";
 	}
 	for (std::size_t i = 0; i < w.site.landmarks.size(); ++i)
 		if (!w.landmarkPresent[i])
 		{
 			const auto& lm = w.site.landmarks[i];
 			const TumPose p = frame.pose(0, lm.x, lm.y, 0);
-			std::fprintf(f, "missing,%.4f,%.4f,0,0,0,%s\n", p.x, p.y, lm.name.c_str());
+			std::snprintf(line, sizeof(line), "missing,%.4f,%.4f,0,0,0,", p.x, p.y);
+			f.stream() << line << lm.name << "\n";
 		}
-	if (std::fclose(f) != 0) throw Error(path + ": write failed");
+	f.commit();
 }
 std::string frameComment(const SimulationSummary& s)
 {
@@ -105,8 +107,6 @@ std::string frameComment(const SimulationSummary& s)
 void writeSummaryJson(const std::string& path, const Scenario& sc, std::uint64_t seed, const SimulationSummary& s)
 {
 	// No wall-clock time here: the outputs of a seed are byte-identical.
-	std::ofstream f(path);
-	if (!f) throw Error(path + ": cannot write");
 	char buf[2048];
 	std::snprintf(
 		buf, sizeof(buf),
@@ -122,8 +122,7 @@ void writeSummaryJson(const std::string& path, const Scenario& sc, std::uint64_t
 		s.groundTruthOrigin.heightM(), s.groundTruthInMapFrame ? "survey_map" : "simulator", s.frames, sc.frameRate, s.duration, s.pathLength, s.travelled, s.corridors,
 		s.lidarScans, s.odometry, s.gpsFixes, s.gpsOutageFrames, s.cameraFrames, s.visibleInstances, s.detections,
 		s.falsePositives, s.confusedDetections, s.landmarks, s.landmarksPresent, s.surveyed, s.clutter);
-	f << buf;
-	if (!f) throw Error(path + ": write failed");
+	writeFileAtomically(path, buf);
 }
 }  // namespace
 
@@ -265,6 +264,7 @@ SimulationSummary runSimulation(
 		if (progress && (i % 50 == 0 || i + 1 == truth.size())) progress(static_cast<double>(i + 1) / truth.size());
 	}
 	rawlog.close();
+	if (dataset) dataset->finish();
 
 	const std::vector<std::string> comments{
 		"ground truth of simulated scenario '" + sc.name + "', seed " + std::to_string(seed),

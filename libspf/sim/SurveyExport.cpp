@@ -1,3 +1,4 @@
+#include "libspf/core/AtomicFile.h"
 #include "libspf/sim/SurveyExport.h"
 
 #include <algorithm>
@@ -58,8 +59,8 @@ std::vector<SurveyedLandmark> surveyLandmarks(const Site& site, const SurveyExpo
 
 void writeSurveyGeoJson(const std::string& path, const Site& site, const std::vector<SurveyedLandmark>& survey)
 {
-	std::ofstream f(path);
-	if (!f) throw Error(path + ": cannot write the survey");
+	AtomicFile file(path);
+	std::ostream& f = file.stream();
 	f << "{\n\"type\": \"FeatureCollection\",\n\"features\": [\n";
 	char buf[512];
 	for (std::size_t k = 0; k < survey.size(); ++k)
@@ -81,6 +82,6 @@ void writeSurveyGeoJson(const std::string& path, const Site& site, const std::ve
 		f << buf << "\"properties\": { " << props << " } }" << (k + 1 < survey.size() ? ",\n" : "\n");
 	}
 	f << "]\n}\n";
-	if (!f) throw Error(path + ": write failed");
+	file.commit();
 }
 }  // namespace spf::sim
