@@ -3,6 +3,7 @@
 #include <limits>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numeric>
 #include <regex>
@@ -91,6 +92,7 @@ class Builder
 		MapGeometry g;
 		g.origin = chooseOrigin();
 		makeCandidates(g.origin);
+		checkSpread(g.origin);
 		checkDuplicates();
 		groupRows();
 		std::vector<std::string> names;
@@ -253,6 +255,25 @@ class Builder
 		}
 	}
 
+	/** Landmarks that all coincide (coordinates zeroed, denormal or cut to a few digits) give
+	 * no map whatever the duplicate policy: an error naming where they are. */
+	void checkSpread(const GeoOrigin& origin) const
+	{
+		if (m_cands.size() < 2) return;
+		double x0 = m_cands[0].p.x, x1 = x0, y0 = m_cands[0].p.y, y1 = y0;
+		for (const auto& c : m_cands)
+		{
+			x0 = std::min(x0, c.p.x), x1 = std::max(x1, c.p.x);
+			y0 = std::min(y0, c.p.y), y1 = std::max(y1, c.p.y);
+		}
+		const double spread = std::hypot(x1 - x0, y1 - y0);
+		if (spread >= std::max(m_cfg.duplicates.distance, 1e-3)) return;
+		char where[128];
+		std::snprintf(where, sizeof(where), "lat %.9f, lon %.9f", origin.latDeg(), origin.lonDeg());
+		fail("all " + std::to_string(m_cands.size()) + " landmarks lie within " + metres(spread) + " of each other (at " +
+			 where + "): the coordinates are degenerate (zero, denormal or truncated?), no map can be built");
+	}
+
 	void checkDuplicates()
 	{
 		const double d = m_cfg.duplicates.distance;
@@ -272,7 +293,8 @@ class Builder
 				problem(
 					m_cfg.duplicates.policy, "duplicate landmarks " + metres(dist) + " apart (threshold " + metres(d) +
 												 "): " + first->label + " [row " + first->rowId + "] and " + second->label +
-												 " [row " + second->rowId + "]; the second is dropped");
+												 " [row " + second->rowId + "]" +
+												 (m_cfg.duplicates.policy == CheckPolicy::Error ? "" : "; the second is dropped"));
 				second->dropped = true;
 				++m_report.droppedDuplicates;
 			}

@@ -187,3 +187,44 @@ TEST_CASE("spf map info --json: a row name that is not UTF-8 is printed, not an 
 	const auto j = nlohmann::json::parse(r.output);
 	CHECK(j["row_list"].size() == g.rowNames.size());
 }
+
+TEST_CASE("spf map build: coordinates all zero, all denormal or all at lon 0 are clear errors", "[map][cli][errors]")
+{
+	// The surveys that once ended in a bare std::bad_alloc: every coordinate 0, every coordinate
+	// 5e-324 (denormal), and the Riseholme rows with every longitude 0 (the rows collapse onto
+	// one line). Each is refused naming the file and what is wrong, with the default (error)
+	// policies and with every validation policy at 'warn', which used to build a one-landmark map.
+	const std::string corpus = std::string(SPF_SOURCE_DIR) + "/tests/fuzz/corpus/survey/";
+	std::string lon0 = tmp("lon0.geojson");
+	{
+		std::ifstream in(corpus + "riseholme_3rows.geojson");
+		nlohmann::json j;
+		in >> j;
+		for (auto& f : j["features"]) f["geometry"]["coordinates"][0] = 0.0;
+		std::ofstream(lon0) << j.dump();
+	}
+	const std::string warn = tmp("warn.yaml");
+	std::ofstream(warn) << "validation:\n  duplicate: { distance: 0.10, policy: warn }\n"
+						   "  off_row: { distance: 0.50, policy: warn }\n  short_row: { min_landmarks: 2, policy: warn }\n";
+	const std::string out = tmp("degenerate.spfmap");
+	for (const std::string config : {std::string(), " --config " + warn})
+	{
+		for (const char* name : {"regression_all_zero.geojson", "regression_denormal.geojson"})
+		{
+			std::filesystem::remove(out);
+			const auto r = runCli("map build " + corpus + name + config + " -o " + out);
+			INFO(r.output);
+			CHECK(r.exitCode == 1);
+			CHECK(contains(r.output, std::string("error: ") + corpus + name + ": all 18 landmarks lie within 0.000 m of each other"));
+			CHECK(contains(r.output, "the coordinates are degenerate"));
+			CHECK_FALSE(contains(r.output, "bad_alloc"));
+			CHECK_FALSE(std::filesystem::exists(out));
+		}
+	}
+	const auto r = runCli("map build " + lon0 + " -o " + out);
+	INFO(r.output);
+	CHECK(r.exitCode == 1);
+	CHECK(contains(r.output, "error: " + lon0 + ": duplicate landmarks 0.040 m apart (threshold 0.100 m): feature FID 9 (ROW10VINE04)"));
+	CHECK_FALSE(contains(r.output, "the second is dropped"));  // it is an error, nothing is dropped
+	CHECK_FALSE(contains(r.output, "bad_alloc"));
+}
