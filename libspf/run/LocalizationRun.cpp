@@ -122,6 +122,14 @@ class SemanticRawlogSink : public IStepSink
 		move.timestamp = s.scan->timestamp;
 		actions.insert(move);
 		auto scan = CObservationSemanticScan::Create(*s.scan);
+		// The filter's update rule (update_min_d / update_min_a_deg) in the file itself: a scan
+		// the filter did not score goes out without beams and landmarks, so MRPT's filter, which
+		// weights every observation, scores only its GPS fix there.
+		if (!s.scanScored)
+		{
+			scan->beams.clear();
+			scan->landmarks.clear();
+		}
 		if (s.fix && s.geodeticFix)
 		{
 			scan->hasGps = true;

@@ -14,6 +14,10 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <mrpt/obs/CRawlog.h>
+#include <mrpt/obs/CSensoryFrame.h>
+
+#include "libspf/obs/CObservationSemanticScan.h"
 
 #include "../support/Errors.h"
 #include "../support/RunCli.h"
@@ -204,4 +208,28 @@ TEST_CASE("without LD_PRELOAD the stock app exits 0 but localises nothing", "[lo
 	const fs::path exp = experimentDir(r.outDir);
 	CHECK(statRows(exp) == 0);	// no filter step at all
 	CHECK_FALSE(lastParticleDump(exp).has_value());	 // only the initial uniform dump
+}
+
+TEST_CASE("the exported semantic rawlog carries beams only where the filter scored the scan", "[localization]")
+{
+	const std::string dir = scratchDir("stock-export-rule");
+	exportStockRun(dir, kFrames);
+	mrpt::obs::CRawlog rawlog;
+	REQUIRE(rawlog.loadFromRawLogFile(dir + "/semantic.rawlog"));
+	std::size_t withBeams = 0, without = 0, withGps = 0;
+	for (std::size_t i = 0; i < rawlog.size(); ++i)
+	{
+		if (rawlog.getType(i) != mrpt::obs::CRawlog::etSensoryFrame) continue;
+		const auto sf = rawlog.getAsObservations(i);
+		const auto scan = sf->getObservationByClass<spf::CObservationSemanticScan>();
+		REQUIRE(scan);
+		(scan->beams.empty() ? without : withBeams) += 1;
+		if (scan->beams.empty()) CHECK(scan->landmarks.empty());
+		withGps += scan->hasGps ? 1 : 0;
+	}
+	CHECK(withBeams + without == kFrames);
+	// The small scenario drives ~0.1 m per frame: a scan is due about every second frame.
+	CHECK(withBeams > 0);
+	CHECK(without > 0);
+	CHECK(withGps == kFrames);	// the GPS fix goes out with every frame
 }
