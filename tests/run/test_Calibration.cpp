@@ -50,3 +50,19 @@ TEST_CASE("Calibration: a 1.2x over-rotating odometry is learnt, an exact one is
 	CHECK(over.finalRotationScale == Approx(1 / 1.2).margin(0.05));
 	CHECK(exact.finalRotationScale == Approx(1.0).margin(0.05));
 }
+
+TEST_CASE("Smoother: later observations make the smoothed trajectory better than the filter's", "[localization]")
+{
+	// The 50 s run with the over-rotating odometry: the filter is worst right after the turn,
+	// before it has learnt the scale; the backward pass has learnt it by then.
+	int better = 0;
+	for (int seed : {1, 2, 3})
+	{
+		const auto r = localize(simulatedScenario(smallWithHeadingScaleError(0.2), seed), true);
+		REQUIRE(r.apeRmse);
+		REQUIRE(r.smoothedApeRmse);
+		UNSCOPED_INFO("seed " << seed << ": filter " << *r.apeRmse << " m, smoother " << *r.smoothedApeRmse << " m");
+		if (*r.smoothedApeRmse < *r.apeRmse) ++better;
+	}
+	CHECK(better == 3);
+}
