@@ -3,11 +3,14 @@
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/config/CLoadableOptions.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 
 #include "libspf/core/Error.h"
-#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlBase.h"
 
 namespace spf
@@ -101,11 +104,7 @@ void loadOptionsFromYaml(mrpt::config::CLoadableOptions& options, const YAML::No
 	{
 		const auto key = kv.first.as<std::string>();
 		if (!kv.second.IsScalar()) throw Error(where + ": parameter '" + key + "' must be a single value");
-		const auto value = kv.second.as<std::string>();
-		// MRPT's readers take "nan", "inf" or "1e999" as numbers: no option has such a value.
-		if (isNonFiniteNumber(value))
-			throw Error(where + ": parameter '" + key + "': " + value + " is not a finite number");
-		cfg.write(kSection, key, value);
+		cfg.write(kSection, key, kv.second.as<std::string>());
 		given.push_back(key);
 	}
 	try
@@ -118,6 +117,75 @@ void loadOptionsFromYaml(mrpt::config::CLoadableOptions& options, const YAML::No
 	}
 	for (const auto& key : given)
 		if (!cfg.keysRead.count(key)) throw Error(unknownKey(where, key, "parameter"));
+}
+
+namespace
+{
+std::string trimmed(std::string s)
+{
+	const auto notSpace = [](unsigned char c) { return !std::isspace(c); };
+	s.erase(s.begin(), std::find_if(s.begin(), s.end(), notSpace));
+	s.erase(std::find_if(s.rbegin(), s.rend(), notSpace).base(), s.end());
+	return s;
+}
+std::string lower(std::string s)
+{
+	std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+	return s;
+}
+// The key's text, trimmed; false when the section lacks the key.
+bool readText(const mrpt::config::CConfigFileBase& source, const std::string& section, const std::string& key,
+	std::string& text)
+{
+	constexpr const char* kAbsent = "\x01";
+	text = trimmed(source.read_string(section, key, kAbsent));
+	return text != kAbsent;
+}
+}  // namespace
+
+double readNumber(
+	const mrpt::config::CConfigFileBase& source, const std::string& section, const std::string& key, double current)
+{
+	std::string text;
+	if (!readText(source, section, key, text)) return current;
+	// Decimal only: strtod would also take hex ("0x10"), "nan" and "inf".
+	const bool decimal = !text.empty() && lower(text).find('x') == std::string::npos &&
+		std::all_of(text.begin(), text.end(), [](char c) {
+			return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-';
+		});
+	char* end = nullptr;
+	const double v = decimal ? std::strtod(text.c_str(), &end) : 0.0;
+	if (!decimal || end != text.c_str() + text.size() || !std::isfinite(v))
+		throw Error(key + ": not a finite number: '" + text + "'");
+	return v;
+}
+
+int readInteger(
+	const mrpt::config::CConfigFileBase& source, const std::string& section, const std::string& key, int current)
+{
+	std::string text;
+	if (!readText(source, section, key, text)) return current;
+	const bool digits = !text.empty() &&
+		std::all_of(text.begin() + (text[0] == '-' || text[0] == '+' ? 1 : 0), text.end(),
+			[](char c) { return std::isdigit(static_cast<unsigned char>(c)); }) &&
+		text.size() > (text[0] == '-' || text[0] == '+' ? 1u : 0u);
+	errno = 0;
+	char* end = nullptr;
+	const long v = digits ? std::strtol(text.c_str(), &end, 10) : 0;
+	if (!digits || errno == ERANGE || v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+		throw Error(key + ": not an integer: '" + text + "'");
+	return static_cast<int>(v);
+}
+
+bool readBoolean(
+	const mrpt::config::CConfigFileBase& source, const std::string& section, const std::string& key, bool current)
+{
+	std::string text;
+	if (!readText(source, section, key, text)) return current;
+	const std::string l = lower(text);
+	if (l == "true" || l == "yes" || l == "on" || l == "1") return true;
+	if (l == "false" || l == "no" || l == "off" || l == "0") return false;
+	throw Error(key + ": not a boolean: '" + text + "'");
 }
 
 YamlSection::YamlSection(YAML::Node node, std::string where) : m_node(node), m_where(std::move(where))

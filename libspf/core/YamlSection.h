@@ -1,6 +1,7 @@
 #pragma once
-// The one reader of spf's YAML configuration files (localiser and front-end configs,
-// simulator scenarios and layouts, survey and camera configs). Use it like this:
+// The one reader of spf's configuration: YAML files (localiser and front-end configs,
+// simulator scenarios and layouts, survey and camera configs) and the values of MRPT options
+// structs (readNumber & co. below, for ini sections and YAML alike). Use it like this:
 //
 //     YamlSection cfg = YamlSection::fromFile(path);    // resolves `base:` (core/YamlBase.h)
 //     double r = cfg.getDouble("max_range", 5.0);       // absent: the default
@@ -24,6 +25,7 @@
 
 namespace mrpt::config
 {
+class CConfigFileBase;
 class CLoadableOptions;
 }
 
@@ -77,8 +79,25 @@ class YamlSection
 };
 
 /** Loads MRPT options from a YAML mapping of scalars (null/absent: nothing happens), rejecting
- * keys the options never read; `where` names file and section in errors. */
+ * keys the options never read; `where` names file and section in errors. The values reach the
+ * options' loadFromConfigFile as ini text, where the strict reads below check them. */
 void loadOptionsFromYaml(mrpt::config::CLoadableOptions& options, const YAML::Node& section, const std::string& where);
+
+// Strict reads for T...Options::loadFromConfigFile, whether the section is an MRPT ini's (the
+// stock app's [MetricMap]) or a YAML mapping (loadOptionsFromYaml): MRPT's read_double turns
+// "x" into 0, read_int "3.5" into 3 and read_bool "perhaps" into false without a word. These
+// refuse anything else, naming the key, and keep `current` when the key is absent.
+
+/** A finite decimal number ("1e-3"; not "nan", "inf", hex). Throws spf::Error("KEY: not a
+ * finite number: 'TEXT'"); range checks are the options' validate(). */
+double readNumber(const mrpt::config::CConfigFileBase& source, const std::string& section, const std::string& key,
+	double current);
+/** A whole number within int's range. Throws spf::Error("KEY: not an integer: 'TEXT'"). */
+int readInteger(const mrpt::config::CConfigFileBase& source, const std::string& section, const std::string& key,
+	int current);
+/** true/false, yes/no, on/off, 1/0. Throws spf::Error("KEY: not a boolean: 'TEXT'"). */
+bool readBoolean(const mrpt::config::CConfigFileBase& source, const std::string& section, const std::string& key,
+	bool current);
 
 /** "maxRange" -> "max_range". */
 std::string toSnakeCase(const std::string& key);

@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlSection.h"
 
 namespace spf::frontend
 {
@@ -27,12 +28,12 @@ std::optional<LandmarkClass> classFromLabelName(const std::string& name)
 
 void TCameraProjectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s)
 {
-	MRPT_LOAD_HERE_CONFIG_VAR(depth_percentile, double, depthPercentile, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(min_depth, double, minDepth, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(max_depth, double, maxDepth, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(min_valid_pixels, int, minValidPixels, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(min_score, double, minScore, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(surface_to_centre, double, surfaceToCentre, c, s);
+	depthPercentile = readNumber(c, s, "depth_percentile", depthPercentile);
+	minDepth = readNumber(c, s, "min_depth", minDepth);
+	maxDepth = readNumber(c, s, "max_depth", maxDepth);
+	minValidPixels = readInteger(c, s, "min_valid_pixels", minValidPixels);
+	minScore = readNumber(c, s, "min_score", minScore);
+	surfaceToCentre = readNumber(c, s, "surface_to_centre", surfaceToCentre);
 	const std::string b = c.read_string(s, "bearing_pixel", "");
 	if (b == "centroid") bearingPixel = BearingPixel::MaskCentroid;
 	else if (b == "depth") bearingPixel = BearingPixel::DepthPixel;

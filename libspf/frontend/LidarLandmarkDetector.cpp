@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlSection.h"
 #include "libspf/frontend/CircleFit.h"
 
 namespace spf::frontend
@@ -14,21 +15,21 @@ namespace spf::frontend
 void TLidarLandmarkDetectorOptions::loadFromConfigFile(
 	const mrpt::config::CConfigFileBase& c, const std::string& s)
 {
-	MRPT_LOAD_HERE_CONFIG_VAR(min_range, double, minRange, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(max_range, double, maxRange, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(breakpoint_lambda_deg, double, breakpointLambdaDeg, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(breakpoint_sigma, double, breakpointSigma, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(max_gap_beams, int, maxGapBeams, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(min_points, int, minPoints, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(max_diameter, double, maxDiameter, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(point_count_slack, double, pointCountSlack, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(isolation_margin, double, isolationMargin, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(isolation_width, double, isolationWidth, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(isolation_min_beams, int, isolationMinBeams, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(merge_distance, double, mergeDistance, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(default_radius, double, defaultRadius, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(classify_by_diameter, bool, classifyByDiameter, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(pole_min_diameter, double, poleMinDiameter, c, s);
+	minRange = readNumber(c, s, "min_range", minRange);
+	maxRange = readNumber(c, s, "max_range", maxRange);
+	breakpointLambdaDeg = readNumber(c, s, "breakpoint_lambda_deg", breakpointLambdaDeg);
+	breakpointSigma = readNumber(c, s, "breakpoint_sigma", breakpointSigma);
+	maxGapBeams = readInteger(c, s, "max_gap_beams", maxGapBeams);
+	minPoints = readInteger(c, s, "min_points", minPoints);
+	maxDiameter = readNumber(c, s, "max_diameter", maxDiameter);
+	pointCountSlack = readNumber(c, s, "point_count_slack", pointCountSlack);
+	isolationMargin = readNumber(c, s, "isolation_margin", isolationMargin);
+	isolationWidth = readNumber(c, s, "isolation_width", isolationWidth);
+	isolationMinBeams = readInteger(c, s, "isolation_min_beams", isolationMinBeams);
+	mergeDistance = readNumber(c, s, "merge_distance", mergeDistance);
+	defaultRadius = readNumber(c, s, "default_radius", defaultRadius);
+	classifyByDiameter = readBoolean(c, s, "classify_by_diameter", classifyByDiameter);
+	poleMinDiameter = readNumber(c, s, "pole_min_diameter", poleMinDiameter);
 	validate();
 }
 

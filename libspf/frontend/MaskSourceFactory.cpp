@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlSection.h"
 #include "libspf/frontend/PngMaskSource.h"
 #include "libspf/frontend/RawlogMaskSource.h"
 #include "libspf/frontend/YoloSegMaskSource.h"
@@ -16,16 +17,16 @@ void TMaskSourceOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase&
 	MRPT_LOAD_CONFIG_VAR(source, string, c, s);
 	MRPT_LOAD_CONFIG_VAR(space, string, c, s);
 	MRPT_LOAD_CONFIG_VAR(directory, string, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(index_digits, int, indexDigits, c, s);
+	indexDigits = readInteger(c, s, "index_digits", indexDigits);
 	MRPT_LOAD_CONFIG_VAR(model, string, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(input_width, int, inputWidth, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(input_height, int, inputHeight, c, s);
-	MRPT_LOAD_CONFIG_VAR(confidence, double, c, s);
-	MRPT_LOAD_CONFIG_VAR(nms, double, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(mask_threshold, double, maskThreshold, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(agnostic_nms, bool, agnosticNms, c, s);
+	inputWidth = readInteger(c, s, "input_width", inputWidth);
+	inputHeight = readInteger(c, s, "input_height", inputHeight);
+	confidence = readNumber(c, s, "confidence", confidence);
+	nms = readNumber(c, s, "nms", nms);
+	maskThreshold = readNumber(c, s, "mask_threshold", maskThreshold);
+	agnosticNms = readBoolean(c, s, "agnostic_nms", agnosticNms);
 	MRPT_LOAD_CONFIG_VAR(classes, string, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(max_detections, int, maxDetections, c, s);
+	maxDetections = readInteger(c, s, "max_detections", maxDetections);
 	validate();
 }
 

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlSection.h"
 
 namespace spf::frontend
 {
@@ -20,10 +21,10 @@ UnknownClassPolicy parseUnknownClassPolicy(const std::string& s)
 
 void TSemanticScanBuilderOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s)
 {
-	MRPT_LOAD_HERE_CONFIG_VAR(max_range, double, maxRange, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(min_range, double, minRange, c, s);
-	MRPT_LOAD_HERE_CONFIG_VAR(semantic_radius, double, semanticRadius, c, s);
-	const int cap = c.read_int(s, "max_background_beams", int(maxBackgroundBeams));
+	maxRange = readNumber(c, s, "max_range", maxRange);
+	minRange = readNumber(c, s, "min_range", minRange);
+	semanticRadius = readNumber(c, s, "semantic_radius", semanticRadius);
+	const int cap = readInteger(c, s, "max_background_beams", int(maxBackgroundBeams));
 	if (cap < 0) throw Error("[" + s + "] max_background_beams must be >= 0 (0 = no cap)");
 	maxBackgroundBeams = unsigned(cap);
 	const std::string u = c.read_string(s, "unknown_class", "");

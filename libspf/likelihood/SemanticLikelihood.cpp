@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlSection.h"
 
 namespace spf
 {
@@ -54,29 +55,29 @@ double TSemanticLikelihoodOptions::classWeight(LandmarkClass c) const
 void TSemanticLikelihoodOptions::loadFromConfigFile(
 	const mrpt::config::CConfigFileBase& source, const std::string& section)
 {
-	MRPT_LOAD_CONFIG_VAR(sigma_obs, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(lambda_h, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(lambda_m, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(max_range, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(weight_pole, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(weight_trunk, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(weight_background, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(use_background, bool, source, section);
-	MRPT_LOAD_CONFIG_VAR(use_gps, bool, source, section);
-	MRPT_LOAD_CONFIG_VAR(gps_sigma, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(gps_outlier_k, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(obs_scale, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(alpha_K, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(alpha_min, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(alpha_max, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(adaptive_alpha, bool, source, section);
-	MRPT_LOAD_CONFIG_VAR(alpha_per_particle, bool, source, section);
-	MRPT_LOAD_CONFIG_VAR(range_error_cap, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(landmark_weight, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(landmark_sigma, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(landmark_gate, double, source, section);
-	MRPT_LOAD_CONFIG_VAR(landmark_match_class, bool, source, section);
-	MRPT_LOAD_CONFIG_VAR(static_alpha, double, source, section);
+	sigma_obs = readNumber(source, section, "sigma_obs", sigma_obs);
+	lambda_h = readNumber(source, section, "lambda_h", lambda_h);
+	lambda_m = readNumber(source, section, "lambda_m", lambda_m);
+	max_range = readNumber(source, section, "max_range", max_range);
+	weight_pole = readNumber(source, section, "weight_pole", weight_pole);
+	weight_trunk = readNumber(source, section, "weight_trunk", weight_trunk);
+	weight_background = readNumber(source, section, "weight_background", weight_background);
+	use_background = readBoolean(source, section, "use_background", use_background);
+	use_gps = readBoolean(source, section, "use_gps", use_gps);
+	gps_sigma = readNumber(source, section, "gps_sigma", gps_sigma);
+	gps_outlier_k = readNumber(source, section, "gps_outlier_k", gps_outlier_k);
+	obs_scale = readNumber(source, section, "obs_scale", obs_scale);
+	alpha_K = readNumber(source, section, "alpha_K", alpha_K);
+	alpha_min = readNumber(source, section, "alpha_min", alpha_min);
+	alpha_max = readNumber(source, section, "alpha_max", alpha_max);
+	adaptive_alpha = readBoolean(source, section, "adaptive_alpha", adaptive_alpha);
+	alpha_per_particle = readBoolean(source, section, "alpha_per_particle", alpha_per_particle);
+	range_error_cap = readNumber(source, section, "range_error_cap", range_error_cap);
+	landmark_weight = readNumber(source, section, "landmark_weight", landmark_weight);
+	landmark_sigma = readNumber(source, section, "landmark_sigma", landmark_sigma);
+	landmark_gate = readNumber(source, section, "landmark_gate", landmark_gate);
+	landmark_match_class = readBoolean(source, section, "landmark_match_class", landmark_match_class);
+	static_alpha = readNumber(source, section, "static_alpha", static_alpha);
 	try
 	{
 		validate();

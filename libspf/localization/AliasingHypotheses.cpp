@@ -9,7 +9,7 @@
 #include <set>
 
 #include "libspf/core/Error.h"
-#include "libspf/core/StrictConfigRead.h"
+#include "libspf/core/YamlSection.h"
 #include "libspf/geometry/VineyardLayout.h"
 #include "libspf/localization/GpsBiasModel.h"
 

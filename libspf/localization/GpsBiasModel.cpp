@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "libspf/core/Error.h"
-#include "libspf/core/StrictConfigRead.h"
+#include "libspf/core/YamlSection.h"
 
 namespace spf
 {

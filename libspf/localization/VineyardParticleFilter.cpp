@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "libspf/core/Error.h"
-#include "libspf/core/StrictConfigRead.h"
+#include "libspf/core/YamlSection.h"
 #include "libspf/map/CSemanticWallMap.h"
 
 namespace spf

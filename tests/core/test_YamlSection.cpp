@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <mrpt/config/CConfigFileBase.h>
+#include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/config/CLoadableOptions.h>
 
 #include <fstream>
@@ -25,10 +26,12 @@ struct TToyOptions : public mrpt::config::CLoadableOptions
 {
 	double max_range = 5.0;
 	int beams = 10;
+	bool enabled = true;
 	void loadFromConfigFile(const mrpt::config::CConfigFileBase& c, const std::string& s) override
 	{
-		MRPT_LOAD_CONFIG_VAR(max_range, double, c, s);
-		MRPT_LOAD_CONFIG_VAR(beams, int, c, s);
+		max_range = spf::readNumber(c, s, "max_range", max_range);
+		beams = spf::readInteger(c, s, "beams", beams);
+		enabled = spf::readBoolean(c, s, "enabled", enabled);
 	}
 };
 }  // namespace
@@ -75,4 +78,30 @@ TEST_CASE("YamlSection: MRPT options from a sub-mapping, unknown parameters reje
 	CHECK(spf::toSnakeCase("breakpointLambdaDeg") == "breakpoint_lambda_deg");
 	CHECK(spf::isSnakeCase("max_range"));
 	CHECK_FALSE(spf::isSnakeCase("maxRange"));
+}
+
+TEST_CASE("Strict option values: the same checks from an ini section and from YAML", "[core]")
+{
+	// MRPT's own readers would take "abc" as 0, "3.5" as 3 and "perhaps" as false.
+	const std::vector<std::pair<std::string, std::string>> bad = {{"max_range", "abc"}, {"max_range", "nan"},
+		{"max_range", "inf"}, {"max_range", "0x10"}, {"max_range", "1e999"}, {"beams", "3.5"}, {"beams", "ten"},
+		{"beams", "99999999999"}, {"beams", "-"}, {"enabled", "perhaps"}};
+	for (const auto& [key, value] : bad)
+	{
+		INFO(key << " = " << value);
+		TToyOptions ini;
+		const mrpt::config::CConfigFileMemory text("[s]\n" + key + " = " + value + "\n");
+		CHECK_THROWS_WITH(ini.loadFromConfigFile(text, "s"), Contains(key + ": not a"));
+		const std::string path = writeYaml("strict.yaml", "opts: {" + key + ": '" + value + "'}\n");
+		TToyOptions yaml;
+		CHECK_THROWS_WITH(YamlSection::fromFile(path).options("opts", yaml), Contains(path + " [opts]: " + key + ": not a"));
+	}
+	TToyOptions o;
+	o.loadFromConfigFile(mrpt::config::CConfigFileMemory("[s]\nmax_range = -2.5e-1\nbeams = +7\nenabled = off\n"), "s");
+	CHECK(o.max_range == -0.25);
+	CHECK(o.beams == 7);
+	CHECK_FALSE(o.enabled);
+	o.loadFromConfigFile(mrpt::config::CConfigFileMemory("[s]\n"), "s");	// absent keys: unchanged
+	CHECK(o.max_range == -0.25);
+	CHECK(o.beams == 7);
 }

@@ -90,31 +90,49 @@ TEST_CASE("SurveyConfig: mistakes are errors naming the file and key", "[map][co
 	};
 	{
 		const auto [p, e] = err("typo.yaml", "validation:\n  duplicates: {distance: 0.2}\n");
-		CHECK(contains(e, p + ": key 'validation.duplicates': unknown key"));
+		CHECK(contains(e, p + " [validation]: unknown key 'duplicates'"));
 	}
 	{
 		const auto [p, e] = err("policy.yaml", "validation:\n  off_row: {policy: ignore}\n");
-		CHECK(contains(e, p + ": key 'validation.off_row.policy': expected 'warn' or 'error', got 'ignore'"));
+		CHECK(contains(e, p + " [validation] [off_row]: 'policy' must be 'warn' or 'error', got 'ignore'"));
 	}
 	{
 		const auto [p, e] = err("regex.yaml", "rows:\n  vine: {attribute: r, pattern: '(unclosed'}\n");
-		CHECK(contains(e, p + ": key 'rows.vine.pattern': invalid regular expression"));
+		CHECK(contains(e, p + " [rows.vine]: 'pattern' is an invalid regular expression"));
 	}
 	{
 		const auto [p, e] = err("class.yaml", "classes:\n  values: {vine: shrub}\n");
-		CHECK(contains(e, "key 'classes.values.vine': expected 'trunk' or 'pole'"));
+		CHECK(contains(e, p + " [classes]: 'values.vine' must be 'trunk' or 'pole', got 'shrub'"));
 	}
 	{
 		const auto [p, e] = err("spacing.yaml", "row_lines:\n  trunk_spacing: -1\n");
-		CHECK(contains(e, "key 'row_lines.trunk_spacing': must be a finite number >= 0"));
+		CHECK(contains(e, p + " [row_lines]: 'trunk_spacing' must be > 0"));
 	}
 	{
 		const auto [p, e] = err("origin.yaml", "origin: {lat: 95, lon: 0}\n");
-		CHECK(contains(e, "key 'origin.lat': must be within [-90, 90]"));
+		CHECK(contains(e, p + " [origin]: 'lat' must be within [-90, 90]"));
 	}
 	{
 		const auto [p, e] = err("bad.yaml", "classes: [unclosed\n");
 		CHECK(contains(e, p + ": invalid YAML"));
 	}
-	CHECK(contains(errorOf([] { loadSurveyConfig("/nonexistent/survey.yaml"); }), "/nonexistent/survey.yaml: cannot read"));
+	{
+		const auto [p, e] = err("camel.yaml", "idAttribute: name\n");
+		CHECK(contains(e, p + ": unknown key 'idAttribute' (keys are snake_case: 'id_attribute')"));
+	}
+	{
+		const auto [p, e] = err("type.yaml", "row_lines:\n  post_clearance: wide\n");
+		CHECK(contains(e, p + " [row_lines]: 'post_clearance' must be a number"));
+	}
+	CHECK(contains(errorOf([] { loadSurveyConfig("/nonexistent/survey.yaml"); }), "/nonexistent/survey.yaml: configuration file not found"));
+}
+
+TEST_CASE("SurveyConfig: base: lays a file over another", "[map][config]")
+{
+	const auto base = writeYaml("base-survey.yaml", "id_attribute: label\nrow_lines:\n  trunk_spacing: 1.2\n  post_clearance: 0.5\n");
+	const auto derived = writeYaml("derived-survey.yaml", "base: test_map_base-survey.yaml\nrow_lines:\n  trunk_spacing: 1.6\n");
+	const SurveyConfig c = loadSurveyConfig(derived);
+	CHECK(c.read.nameAttribute == "label");	// from the base
+	CHECK(c.rowLines.trunkSpacing == 1.6);	// the derived file's
+	CHECK(c.rowLines.postClearance == 0.5);	// the base's, in a section the derived file overrides
 }

@@ -181,6 +181,8 @@ TEST_CASE("localize: bad values are errors naming the key", "[localization]")
 		{"hypotheses-fraction-nan", "hypotheses", "fraction", ".nan", "fraction"},
 		{"hypotheses-not-bool", "hypotheses", "across_rows", "perhaps", "across_rows"},
 		{"sigma-negative", "likelihood", "sigma_obs", "-1", "sigma_obs"},
+		{"lambda-not-a-number", "likelihood", "lambda_h", "abc", "lambda_h: not a finite number"},
+		{"gps-not-bool", "likelihood", "use_gps", "perhaps", "use_gps: not a boolean"},
 		{"alpha-clamp-inverted", "likelihood", "alpha_min", "0.99", "alpha"},
 	};
 	for (const auto& c : cases)
