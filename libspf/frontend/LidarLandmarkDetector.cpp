@@ -104,65 +104,60 @@ struct Cluster
 {
 	std::vector<std::size_t> beams;	 // scan indices, in scan order
 };
-}  // namespace
 
-std::vector<BevLandmark> LidarLandmarkDetector::detectInSensorFrame(
-	const PlanarScan& scan, LidarDetectionStats* statsOut) const
+// The scan as the detector sees it: which beams it uses, and their points in the sensor frame.
+struct ScanView
 {
-	scan.validate("LiDAR scan");
-	LidarDetectionStats stats;
-	std::vector<BevLandmark> out;
-	const std::size_t n = scan.size();
-	if (n < 2)
+	const PlanarScan& scan;
+	const TLidarLandmarkDetectorOptions& opts;
+	std::size_t n;
+	double dphi;  // |angular step|
+
+	bool usable(std::size_t i) const
 	{
-		if (statsOut) *statsOut = stats;
-		return out;
+		return scan.valid[i] && scan.ranges[i] >= opts.minRange && scan.ranges[i] <= opts.maxRange;
 	}
-	const double dphi = std::abs(scan.angularStep());
-	const bool wrap = scan.wrapsAround;
-	auto usable = [&](std::size_t i) {
-		return scan.valid[i] && scan.ranges[i] >= m_opts.minRange && scan.ranges[i] <= m_opts.maxRange;
-	};
-	auto point = [&](std::size_t i) {
-		return Point2{scan.ranges[i] * std::cos(double(scan.angles[i])),
-			scan.ranges[i] * std::sin(double(scan.angles[i]))};
-	};
-	const double lambda = m_opts.breakpointLambdaDeg * M_PI / 180.0;
+	Point2 point(std::size_t i) const
+	{
+		return Point2{scan.ranges[i] * std::cos(double(scan.angles[i])), scan.ranges[i] * std::sin(double(scan.angles[i]))};
+	}
+};
+
+// Adaptive breakpoint segmentation: consecutive usable beams (at most max_gap_beams missing
+// between them) stay in one cluster while their distance is below the breakpoint distance.
+std::vector<Cluster> segmentClusters(const ScanView& v)
+{
+	const double lambda = v.opts.breakpointLambdaDeg * M_PI / 180.0;
 	auto joined = [&](std::size_t a, std::size_t b, std::size_t steps) {
-		const double dth = dphi * steps;
+		const double dth = v.dphi * steps;
 		if (dth >= lambda) return false;
-		const double dmax = scan.ranges[a] * std::sin(dth) / std::sin(lambda - dth) + 3 * m_opts.breakpointSigma;
-		const Point2 pa = point(a), pb = point(b);
+		const double dmax = v.scan.ranges[a] * std::sin(dth) / std::sin(lambda - dth) + 3 * v.opts.breakpointSigma;
+		const Point2 pa = v.point(a), pb = v.point(b);
 		return std::hypot(pa.x - pb.x, pa.y - pb.y) <= dmax;
 	};
 
 	// Order of traversal: for a full-circle scan start right after a break so that no
 	// cluster is split across the seam.
-	std::vector<std::size_t> order;
-	order.reserve(n);
 	std::size_t start = 0;
-	if (wrap)
-	{
-		for (std::size_t i = 0; i < n; ++i)
-			if (!usable(i))
+	if (v.scan.wrapsAround)
+		for (std::size_t i = 0; i < v.n; ++i)
+			if (!v.usable(i))
 			{
-				start = (i + 1) % n;
+				start = (i + 1) % v.n;
 				break;
 			}
-	}
-	for (std::size_t k = 0; k < n; ++k) order.push_back((start + k) % n);
 
 	std::vector<Cluster> clusters;
 	Cluster cur;
-	std::size_t lastPos = 0;  // position in `order` of the last usable beam of `cur`
-	for (std::size_t pos = 0; pos < n; ++pos)
+	std::size_t lastPos = 0;  // traversal position of the last usable beam of `cur`
+	for (std::size_t pos = 0; pos < v.n; ++pos)
 	{
-		const std::size_t i = order[pos];
-		if (!usable(i)) continue;
+		const std::size_t i = (start + pos) % v.n;
+		if (!v.usable(i)) continue;
 		if (!cur.beams.empty())
 		{
 			const std::size_t steps = pos - lastPos;
-			if (steps - 1 > std::size_t(m_opts.maxGapBeams) || !joined(cur.beams.back(), i, steps))
+			if (steps - 1 > std::size_t(v.opts.maxGapBeams) || !joined(cur.beams.back(), i, steps))
 			{
 				clusters.push_back(std::move(cur));
 				cur = Cluster{};
@@ -172,82 +167,109 @@ std::vector<BevLandmark> LidarLandmarkDetector::detectInSensorFrame(
 		lastPos = pos;
 	}
 	if (!cur.beams.empty()) clusters.push_back(std::move(cur));
-	stats.clusters = int(clusters.size());
+	return clusters;
+}
 
-	// Is beam j (raw, any range) evidence against isolation of a cluster at range rmin?
-	auto blocks = [&](long j, double rmin) {
-		if (j < 0 || j >= long(n))
+// No return nearer than rmin + isolation_margin within the isolation width on either side of
+// the beams first..last (a trunk stands free; a wall or a hedge does not).
+bool isIsolated(const ScanView& v, long first, long last, double rmin)
+{
+	const long n = long(v.n);
+	// Is beam j (raw, any range) evidence against isolation?
+	auto blocks = [&](long j) {
+		if (j < 0 || j >= n)
 		{
-			if (!wrap) return true;	 // beyond the field of view: cannot tell, reject
-			j = (j % long(n) + long(n)) % long(n);
+			if (!v.scan.wrapsAround) return true;  // beyond the field of view: cannot tell, reject
+			j = (j % n + n) % n;
 		}
 		const auto jj = std::size_t(j);
-		if (!scan.valid[jj] || !std::isfinite(scan.ranges[jj])) return false;
-		const double r = scan.ranges[jj];
-		if (r < m_opts.minRange) return false;	// body/noise returns are not occluders
-		return r < rmin + m_opts.isolationMargin;
+		if (!v.scan.valid[jj] || !std::isfinite(v.scan.ranges[jj])) return false;
+		const double r = v.scan.ranges[jj];
+		if (r < v.opts.minRange) return false;	// body/noise returns are not occluders
+		return r < rmin + v.opts.isolationMargin;
 	};
+	const long w = std::max<long>(v.opts.isolationMinBeams,
+		long(std::ceil(v.opts.isolationWidth / std::max(1e-6, rmin * v.dphi))));
+	for (long k = 1; k <= w; ++k)
+		if (blocks(first - k) || blocks(last + k)) return false;
+	return true;
+}
 
-	for (const auto& c : clusters)
+enum class Rejection
+{
+	None,
+	TooFew,
+	TooLarge,
+	NotIsolated,
+	BadFit
+};
+
+// One cluster: the landmark it is, or why it is none.
+Rejection toLandmark(const ScanView& v, const Cluster& c, BevLandmark& lm)
+{
+	const TLidarLandmarkDetectorOptions& o = v.opts;
+	const std::size_t np = c.beams.size();
+	if (np < std::size_t(o.minPoints)) return Rejection::TooFew;
+	std::vector<Point2> pts;
+	pts.reserve(np);
+	double rmin = 1e9;
+	for (auto i : c.beams)
 	{
-		const std::size_t np = c.beams.size();
-		if (np < std::size_t(m_opts.minPoints))
-		{
-			++stats.tooFew;
-			continue;
-		}
-		std::vector<Point2> pts;
-		pts.reserve(np);
-		double rmin = 1e9;
-		for (auto i : c.beams)
-		{
-			pts.push_back(point(i));
-			rmin = std::min<double>(rmin, scan.ranges[i]);
-		}
-		const double extent = std::hypot(pts.front().x - pts.back().x, pts.front().y - pts.back().y);
-		// Beams spanned (including tolerated gaps), against those an object of maxDiameter fills.
-		const long first = long(c.beams.front());
-		long last = long(c.beams.back());
-		if (last < first) last += long(n);	// cluster across the seam of a full-circle scan
-		const long span = last - first + 1;
-		const double halfD = 0.5 * m_opts.maxDiameter;
-		const double expected = 2 * std::asin(std::min(1.0, halfD / (rmin + halfD))) / dphi + 1;
-		if (extent > m_opts.maxDiameter || span > expected + m_opts.pointCountSlack)
-		{
-			++stats.tooLarge;
-			continue;
-		}
-		const long w = std::max<long>(m_opts.isolationMinBeams,
-			long(std::ceil(m_opts.isolationWidth / std::max(1e-6, rmin * dphi))));
-		bool isolated = true;
-		for (long k = 1; k <= w && isolated; ++k)
-			isolated = !blocks(first - k, rmin) && !blocks(last + k, rmin);
-		if (!isolated)
-		{
-			++stats.notIsolated;
-			continue;
-		}
-
-		// Centre: a circle of the default radius behind the returns (a few returns of a 3-12 cm
-		// object with ~1 cm range noise do not constrain a free radius).
-		const CircleFitResult f = fitCircleFixedRadius(pts, m_opts.defaultRadius);
-		if (!f.ok || f.rmsResidual > kMaxFixedFitRms)
-		{
-			++stats.badFit;
-			continue;
-		}
-		BevLandmark lm;
-		lm.numPoints = int(np);
-		lm.x = f.cx;
-		lm.y = f.cy;
-		// Size: the angle the object subtends, from the beams it spans (each return stands for
-		// one beam step): diameter = 2 d sin(span dphi / 2) at the centre's distance d.
-		lm.radius = std::hypot(f.cx, f.cy) * std::sin(0.5 * double(span) * dphi);
-		if (m_opts.classifyByDiameter)
-			lm.cls = 2 * lm.radius >= m_opts.poleMinDiameter ? LandmarkClass::Pole : LandmarkClass::Trunk;
-		out.push_back(lm);
+		pts.push_back(v.point(i));
+		rmin = std::min<double>(rmin, v.scan.ranges[i]);
 	}
-	mergeClose(out, m_opts.mergeDistance, stats.merged);
+	const double extent = std::hypot(pts.front().x - pts.back().x, pts.front().y - pts.back().y);
+	// Beams spanned (including tolerated gaps), against those an object of maxDiameter fills.
+	const long first = long(c.beams.front());
+	long last = long(c.beams.back());
+	if (last < first) last += long(v.n);  // cluster across the seam of a full-circle scan
+	const long span = last - first + 1;
+	const double halfD = 0.5 * o.maxDiameter;
+	const double expected = 2 * std::asin(std::min(1.0, halfD / (rmin + halfD))) / v.dphi + 1;
+	if (extent > o.maxDiameter || span > expected + o.pointCountSlack) return Rejection::TooLarge;
+	if (!isIsolated(v, first, last, rmin)) return Rejection::NotIsolated;
+
+	// Centre: a circle of the default radius behind the returns (a few returns of a 3-12 cm
+	// object with ~1 cm range noise do not constrain a free radius).
+	const CircleFitResult f = fitCircleFixedRadius(pts, o.defaultRadius);
+	if (!f.ok || f.rmsResidual > kMaxFixedFitRms) return Rejection::BadFit;
+	lm = BevLandmark{};
+	lm.numPoints = int(np);
+	lm.x = f.cx;
+	lm.y = f.cy;
+	// Size: the angle the object subtends, from the beams it spans (each return stands for
+	// one beam step): diameter = 2 d sin(span dphi / 2) at the centre's distance d.
+	lm.radius = std::hypot(f.cx, f.cy) * std::sin(0.5 * double(span) * v.dphi);
+	if (o.classifyByDiameter) lm.cls = 2 * lm.radius >= o.poleMinDiameter ? LandmarkClass::Pole : LandmarkClass::Trunk;
+	return Rejection::None;
+}
+}  // namespace
+
+std::vector<BevLandmark> LidarLandmarkDetector::detectInSensorFrame(
+	const PlanarScan& scan, LidarDetectionStats* statsOut) const
+{
+	scan.validate("LiDAR scan");
+	LidarDetectionStats stats;
+	std::vector<BevLandmark> out;
+	if (scan.size() >= 2)
+	{
+		const ScanView view{scan, m_opts, scan.size(), std::abs(scan.angularStep())};
+		const auto clusters = segmentClusters(view);
+		stats.clusters = int(clusters.size());
+		for (const auto& c : clusters)
+		{
+			BevLandmark lm;
+			switch (toLandmark(view, c, lm))
+			{
+				case Rejection::None: out.push_back(lm); break;
+				case Rejection::TooFew: ++stats.tooFew; break;
+				case Rejection::TooLarge: ++stats.tooLarge; break;
+				case Rejection::NotIsolated: ++stats.notIsolated; break;
+				case Rejection::BadFit: ++stats.badFit; break;
+			}
+		}
+		mergeClose(out, m_opts.mergeDistance, stats.merged);
+	}
 	stats.kept = int(out.size());
 	if (statsOut) *statsOut = stats;
 	return out;
