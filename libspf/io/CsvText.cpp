@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "libspf/core/Error.h"
@@ -89,5 +90,27 @@ double parseDouble(const std::string& field, const std::string& context)
 		throw Error(context + ": not a decimal number: '" + t + "'");
 	if (!std::isfinite(v)) throw NonFiniteError(context + ": non-finite value '" + t + "'");
 	return v;
+}
+
+std::string exact(double v)
+{
+	char buf[32];
+	for (int digits = 15; digits <= 17; ++digits)
+	{
+		std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+		if (std::strtod(buf, nullptr) == v) break;
+	}
+	return buf;
+}
+
+std::string exactTime(mrpt::Clock::time_point t)
+{
+	// MRPT counts 100 ns ticks since 1601-01-01 (FILETIME); 1970 is this many ticks later.
+	constexpr long long kUnixEpochTicks = 116444736000000000LL;
+	const long long ticks = static_cast<long long>(t.time_since_epoch().count()) - kUnixEpochTicks;
+	if (ticks < 0) return exact(mrpt::Clock::toDouble(t));
+	char buf[48];
+	std::snprintf(buf, sizeof(buf), "%lld.%07lld", ticks / 10000000LL, ticks % 10000000LL);
+	return buf;
 }
 }  // namespace spf::csv

@@ -2,6 +2,8 @@
 // Small helpers for the plain comma-separated files of dataset folders (no quoting: the
 // layout never quotes, and a quote character is then just data that fails to parse).
 
+#include <mrpt/core/Clock.h>
+
 #include <functional>
 #include <string>
 #include <string_view>
@@ -32,4 +34,10 @@ class NonFiniteError : public Error
 double parseDouble(const std::string& field, const std::string& context);
 /** The same for hot loops: the context is only built when there is an error. */
 double parseDouble(std::string_view field, const std::function<std::string()>& context);
+
+/** A double as the shortest decimal that reads back as the same double ("%.17g" at most). */
+std::string exact(double v);
+/** A timestamp as decimal seconds since 1970 with 7 decimals: exactly its 100 ns tick, which
+ * reads back (through a double and mrpt::Clock::fromDouble) as the same time point. */
+std::string exactTime(mrpt::Clock::time_point t);
 }  // namespace spf::csv

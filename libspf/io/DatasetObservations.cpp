@@ -11,19 +11,23 @@ namespace spf
 {
 namespace
 {
-// The narrowest label storage that holds one bit per instance (bit k = k-th smallest id):
-// 848x480 labels take 0.4 MB a frame at 1 byte, 3.3 MB at 8.
+// The narrowest label storage that holds one bit per instance: 848x480 labels take 0.4 MB a
+// frame at 1 byte, 3.3 MB at 8. Bit k = the instance with the k-th smallest (id mod 1000, id):
+// the id order, except that class-coded ids 1000 * class + n (masks from a bag) keep the order
+// of their instance numbers n, the order of the uncoded ids they were made from.
 template <unsigned BYTES>
 mrpt::obs::TPixelLabelInfoBase::Ptr makePixelLabels(const InstanceMask& mask)
 {
 	auto labels = std::make_shared<mrpt::obs::TPixelLabelInfo<BYTES>>();
 	labels->setSize(mask.ids.rows, mask.ids.cols);
+	std::map<std::pair<int, int>, const std::pair<const int, std::string>*> order;
+	for (const auto& entry : mask.classOf) order[{entry.first % 1000, entry.first}] = &entry;
 	std::map<int, uint8_t> bitOf;
-	for (const auto& [id, cls] : mask.classOf)
+	for (const auto& [key, entry] : order)
 	{
 		const auto bit = static_cast<uint8_t>(bitOf.size());
-		bitOf[id] = bit;
-		labels->setLabelName(bit, cls + "/" + std::to_string(id));
+		bitOf[entry->first] = bit;
+		labels->setLabelName(bit, entry->second + "/" + std::to_string(entry->first));
 	}
 	for (int r = 0; r < mask.ids.rows; ++r)
 	{

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include "libspf/core/Error.h"
 #include "libspf/io/CsvText.h"
@@ -28,9 +29,56 @@ const char* toString(SkipReason r)
 	return "?";
 }
 
-double DatasetFrame::odomYaw() const
+double quaternionYaw(double qx, double qy, double qz, double qw)
 {
-	return std::atan2(2.0 * (odomQw * odomQz + odomQx * odomQy), 1.0 - 2.0 * (odomQy * odomQy + odomQz * odomQz));
+	return std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
+}
+
+double DatasetFrame::odomYaw() const { return quaternionYaw(odomQx, odomQy, odomQz, odomQw); }
+
+namespace
+{
+double yawOf(double z, double w) { return quaternionYaw(0, 0, z, w); }
+
+// A w within 1e-9 (relative) of w0 with yawOf(z, w) == yaw, if there is one: bisection on the
+// (monotone up to round-off) yaw as a function of w, then a scan of the last places around it.
+std::optional<double> solveW(double z, double w0, double yaw)
+{
+	double lo = w0 - 1e-9 * std::abs(w0) - 1e-300, hi = w0 + 1e-9 * std::abs(w0) + 1e-300;
+	double flo = yawOf(z, lo) - yaw;
+	const double fhi = yawOf(z, hi) - yaw;
+	if (flo == 0) return lo;
+	if (fhi == 0) return hi;
+	if ((flo > 0) == (fhi > 0)) return std::nullopt;
+	for (;;)
+	{
+		const double mid = 0.5 * (lo + hi);
+		if (mid == lo || mid == hi) break;
+		const double f = yawOf(z, mid) - yaw;
+		if (f == 0) return mid;
+		if ((f > 0) == (flo > 0)) lo = mid, flo = f;
+		else hi = mid;
+	}
+	double w = lo;
+	for (int i = 0; i < 32; ++i) w = std::nextafter(w, -HUGE_VAL);
+	for (int i = 0; i < 64; ++i, w = std::nextafter(w, HUGE_VAL))
+		if (yawOf(z, w) == yaw) return w;
+	return std::nullopt;
+}
+}  // namespace
+
+std::array<double, 2> yawQuaternion(double yaw)
+{
+	const double z0 = std::sin(0.5 * yaw), w0 = std::cos(0.5 * yaw);
+	if (yawOf(z0, w0) == yaw || !std::isfinite(yaw)) return {z0, w0};
+	for (int k = 0; k <= 256; ++k)	// z0, z0 + 1 ulp, z0 - 1 ulp, z0 + 2 ulp, ...
+	{
+		const int offset = (k + 1) / 2 * (k % 2 ? 1 : -1);
+		double z = z0;
+		for (int i = 0; i < std::abs(offset); ++i) z = std::nextafter(z, offset > 0 ? HUGE_VAL : -HUGE_VAL);
+		if (const auto w = solveW(z, w0, yaw)) return {z, *w};
+	}
+	return {z0, w0};  // none near: the plain values (one unit in the last place off)
 }
 
 namespace

@@ -14,6 +14,7 @@
 // the frame and count it. Problems of the whole file (missing folder / file / column, no
 // frames) are always fatal.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +62,16 @@ struct DatasetFrame
 	/** Heading [rad] of the odometry orientation (yaw of the quaternion). */
 	double odomYaw() const;
 };
+
+/** Heading [rad] of an orientation quaternion (its yaw; what DatasetFrame::odomYaw reads). */
+double quaternionYaw(double qx, double qy, double qz, double qw);
+
+/** (qz, qw) of a rotation about the vertical whose quaternionYaw(0, 0, qz, qw) is exactly
+ * `yaw` (a double): sin(yaw/2), cos(yaw/2) moved by a few units in the last place where the
+ * plain values would read back one off, so that a heading written to data.csv (or an Odometry
+ * message) and read back is the same number (except within a few 1e-16 rad of +-90 deg, where
+ * 1 - 2 qz^2 cannot be 0: one unit in the last place off). Within 1e-9 of a unit quaternion. */
+std::array<double, 2> yawQuaternion(double yaw);
 
 class DatasetReader
 {

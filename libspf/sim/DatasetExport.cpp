@@ -8,6 +8,8 @@
 
 #include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
+#include "libspf/io/CsvText.h"
+#include "libspf/io/DatasetReader.h"
 #include <sstream>
 
 namespace spf::sim
@@ -24,26 +26,29 @@ DatasetWriter::DatasetWriter(
 	m_csv = std::make_unique<AtomicFile>((fs::path(dir) / "data.csv").string());
 	m_csv->stream() << "index,timestamp,rgb_image,depth_image,mask_image,lidar_csv,latitude,longitude,altitude,odom_pos_x,odom_pos_y,"
 			 "odom_pos_z,odom_orient_x,odom_orient_y,odom_orient_z,odom_orient_w,master_topic\n";
+	m_gps = std::make_unique<AtomicFile>((fs::path(dir) / "noisy_gps.csv").string());
+	m_gps->stream() << "timestamp,latitude,longitude,altitude,sigma_m,fix_quality\n";
 	{
 		std::ostringstream y;
 		char buf[1024];
 		auto intr = [&](const char* key, const CameraIntrinsics& c) {
 			std::snprintf(
-				buf, sizeof(buf), "%s:\n  width: %d\n  height: %d\n  fx: %.6f\n  fy: %.6f\n  cx: %.6f\n  cy: %.6f\n  dist: [0, 0, 0, 0, 0]\n",
-				key, c.width, c.height, c.fx, c.fy, c.cx, c.cy);
+				buf, sizeof(buf), "%s:\n  width: %d\n  height: %d\n  fx: %s\n  fy: %s\n  cx: %s\n  cy: %s\n  dist: [%s, %s, %s, %s, %s]\n",
+				key, c.width, c.height, csv::exact(c.fx).c_str(), csv::exact(c.fy).c_str(), csv::exact(c.cx).c_str(),
+				csv::exact(c.cy).c_str(), csv::exact(c.dist[0]).c_str(), csv::exact(c.dist[1]).c_str(),
+				csv::exact(c.dist[2]).c_str(), csv::exact(c.dist[3]).c_str(), csv::exact(c.dist[4]).c_str());
 			y << buf;
 		};
 		y << "# The simulated RGB-D camera (spf simulate), for spf import --camera.\nname: " << cam.name << "\n";
 		intr("depth", cam.depth);
 		intr("color", cam.color);
-		const double* c = cam.colorFromDepth;
-		const double* s = cam.sensorPose;
-		std::snprintf(
-			buf, sizeof(buf),
-			"color_from_depth: [%g, %g, %g, %g, %g, %g]\nsensor_pose: [%.6f, %.6f, %.6f, %.6f, %.6f, %.6f]\n"
-			"depth_units_m: %g\nmax_depth_m: %g\n",
-			c[0], c[1], c[2], c[3], c[4], c[5], s[0], s[1], s[2], s[3], s[4], s[5], cam.depthUnits, cam.maxDepth);
-		y << buf;
+		auto list = [](const double* v) {
+			std::string out;
+			for (int i = 0; i < 6; ++i) out += (i ? ", " : "") + csv::exact(v[i]);
+			return "[" + out + "]";
+		};
+		y << "color_from_depth: " << list(cam.colorFromDepth) << "\nsensor_pose: " << list(cam.sensorPose)
+		  << "\ndepth_units_m: " << csv::exact(cam.depthUnits) << "\nmax_depth_m: " << csv::exact(cam.maxDepth) << "\n";
 		writeFileAtomically((fs::path(dir) / "camera.yaml").string(), y.str());
 	}
 	{
@@ -63,7 +68,11 @@ DatasetWriter::DatasetWriter(
 
 DatasetWriter::~DatasetWriter() = default;
 
-void DatasetWriter::finish() { m_csv->commit(); }
+void DatasetWriter::finish()
+{
+	m_gps->commit();
+	m_csv->commit();
+}
 
 void DatasetWriter::write(const Frame& f)
 {
@@ -76,11 +85,14 @@ void DatasetWriter::write(const Frame& f)
 		FILE* out = std::fopen((fs::path(m_dir) / lidarRel).c_str(), "w");
 		if (!out) throw Error(m_dir + "/" + lidarRel + ": cannot write");
 		const LidarScanCsv& sc = *f.scan;
-		std::fprintf(out, "# angle_min_rad,%.9f\n# angle_max_rad,%.9f\n# angle_increment_rad,%.9f\n", sc.angleMin, sc.angleMax, sc.angleIncrement);
-		std::fprintf(out, "# time_increment_s,%.9f\n# scan_time_s,%.9f\n", sc.timeIncrement, sc.scanTime);
-		std::fprintf(out, "# range_min_m,%.9f\n# range_max_m,%.9f\n", sc.rangeMin, sc.rangeMax);
+		const std::pair<const char*, double> header[] = {
+			{"angle_min_rad", sc.angleMin},		  {"angle_max_rad", sc.angleMax}, {"angle_increment_rad", sc.angleIncrement},
+			{"time_increment_s", sc.timeIncrement}, {"scan_time_s", sc.scanTime}, {"range_min_m", sc.rangeMin},
+			{"range_max_m", sc.rangeMax}};
+		for (const auto& [key, v] : header) std::fprintf(out, "# %s,%s\n", key, csv::exact(v).c_str());
 		std::fprintf(out, "beam_index,angle_rad,range_m,intensity\n");
-		for (std::size_t i = 0; i < sc.ranges.size(); ++i) std::fprintf(out, "%zu,%.9f,%.9f,\n", i, sc.angle(i), sc.ranges[i]);
+		// Ranges are single precision: 9 significant digits read back as the same float.
+		for (std::size_t i = 0; i < sc.ranges.size(); ++i) std::fprintf(out, "%zu,%.9f,%.9g,\n", i, sc.angle(i), sc.ranges[i]);
 		if (std::fclose(out) != 0) throw Error(m_dir + "/" + lidarRel + ": write failed");
 	}
 	const std::vector<int> png{cv::IMWRITE_PNG_COMPRESSION, 1};
@@ -96,11 +108,15 @@ void DatasetWriter::write(const Frame& f)
 		for (const auto& [id, name] : f.mask->classOf) cls << id << "," << name << "\n";
 		if (!cls) throw Error(sidecar.string() + ": cannot write");
 	}
-	char line[512];
-	std::snprintf(
-		line, sizeof(line), "%d,%.7f,,%s,%s,%s,%.12f,%.12f,%.4f,%.9f,%.9f,0,0,0,%.12f,%.12f,/gps/filtered\n", f.index,
-		f.timestamp, depthRel.c_str(), maskRel.c_str(), lidarRel.c_str(), f.rtk.lat_deg, f.rtk.lon_deg, f.rtk.height_m, f.odomX,
-		f.odomY, std::sin(0.5 * f.odomYaw), std::cos(0.5 * f.odomYaw));
-	m_csv->stream() << line;
+	const std::string time = csv::exactTime(f.stamp);
+	const auto q = yawQuaternion(f.odomYaw);  // reads back as exactly odomYaw
+	m_csv->stream() << f.index << "," << time << ",," << depthRel << "," << maskRel << "," << lidarRel << ","
+					<< csv::exact(f.rtk.lat_deg) << "," << csv::exact(f.rtk.lon_deg) << "," << csv::exact(f.rtk.height_m)
+					<< "," << csv::exact(f.odomX) << "," << csv::exact(f.odomY) << ",0,0,0," << csv::exact(q[0]) << ","
+					<< csv::exact(q[1]) << ",/gps/filtered\n";
+	if (f.gps)
+		m_gps->stream() << time << "," << csv::exact(f.gps->position.lat_deg) << ","
+						<< csv::exact(f.gps->position.lon_deg) << "," << csv::exact(f.gps->position.height_m) << ","
+						<< csv::exact(f.gps->sigma_m) << "," << f.gps->fixQuality << "\n";
 }
 }  // namespace spf::sim

@@ -4,7 +4,11 @@
 // (16-bit mm) + masks/mask_NNNNN.png (16-bit instance ids) with its masks/mask_NNNNN.csv
 // sidecar (instance,class), so that `spf import` is exercised end to end. The GPS columns hold
 // the true (RTK-grade) antenna position, as in the real data; a `timestamp` column and an
-// `altitude` column carry the simulated time and the antenna height.
+// `altitude` column carry the simulated time and the antenna height. noisy_gps.csv beside
+// data.csv holds the fixes the simulator gave the filter (a second receiver, e.g. for a bag
+// of the recording). Every number is written so that it reads back as the same double (and
+// the odometry heading through its quaternion), so an import reproduces the simulator's
+// observations bit for bit.
 
 #include <memory>
 #include <string>
@@ -15,6 +19,7 @@
 #include "libspf/io/CameraConfig.h"
 #include "libspf/io/LidarCsv.h"
 #include "libspf/io/DatasetObservations.h"
+#include "libspf/obs/GpsFix.h"
 
 namespace spf
 {
@@ -37,20 +42,22 @@ class DatasetWriter
 	struct Frame
 	{
 		int index = 0;
-		double timestamp = 0;  //!< seconds (the rawlog's timestamp as a double)
+		mrpt::Clock::time_point stamp{};  //!< the rawlog's timestamp
 		GeodeticPoint rtk;	//!< true antenna position
 		double odomX = 0, odomY = 0, odomYaw = 0;
 		const LidarScanCsv* scan = nullptr;
 		const cv::Mat* depth = nullptr;	 //!< CV_16U mm, or null (no image this frame)
 		const InstanceMask* mask = nullptr;	//!< instance ids + classes, or null
+		const GpsFix* gps = nullptr;  //!< the fix given to the filter, or null (none this frame)
 	};
 	void write(const Frame& f);
-	/** Writes data.csv, which names every frame's files: a folder without it is an export
-	 * that did not finish (the per-frame files are written in place as they come). */
+	/** Writes data.csv, which names every frame's files, and noisy_gps.csv: a folder without
+	 * data.csv is an export that did not finish (the per-frame files are written in place as
+	 * they come). */
 	void finish();
 
    private:
 	std::string m_dir;
-	std::unique_ptr<AtomicFile> m_csv;
+	std::unique_ptr<AtomicFile> m_csv, m_gps;
 };
 }  // namespace spf::sim

@@ -217,7 +217,8 @@ SimulationSummary runSimulation(
 		rawlog.write(*makeOdometryObservation(odo.x(), odo.y(), odo.phi(), stamp));
 		++sum.odometry;
 
-		if (auto fix = gps.step(static_cast<int>(i), s, stamp))
+		const auto fix = gps.step(static_cast<int>(i), s, stamp);
+		if (fix)
 		{
 			rawlog.write(*makeGpsObservation(fix->fix));
 			noisyGps.push_back(toOutput.pose(tumTime, fix->east, fix->north, 0.0));
@@ -251,7 +252,7 @@ SimulationSummary runSimulation(
 			const LidarScanCsv csvScan = lidar.toCsvScan(scan);
 			DatasetWriter::Frame df;
 			df.index = static_cast<int>(i);
-			df.timestamp = tumTime;
+			df.stamp = stamp;
 			df.rtk = site.origin.toGeodetic({ax, ay, sc.gps.z});
 			df.odomX = odo.x();
 			df.odomY = odo.y();
@@ -259,6 +260,7 @@ SimulationSummary runSimulation(
 			df.scan = &csvScan;
 			df.depth = cameraFrame ? &frame.depth : nullptr;
 			df.mask = cameraFrame ? &mask : nullptr;
+			df.gps = fix ? &fix->fix : nullptr;
 			dataset->write(df);
 		}
 		if (progress && (i % 50 == 0 || i + 1 == truth.size())) progress(static_cast<double>(i + 1) / truth.size());

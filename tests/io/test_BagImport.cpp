@@ -134,8 +134,9 @@ TEST_CASE("spf import BAG: ROS 1, ROS 2 (sqlite3) and ROS 2 (mcap) bags of a sim
 		CHECK(has(r.output, "odometry heading offset: 0.0 deg applied (auto:"));
 		CHECK_FALSE(fs::exists(rawlog + ".bag.d"));	 // the converted folder is removed
 
+		// Exactly the simulator's observations (its GPS is not in this bag: compared below).
 		auto imp = spf::test::byLabel(readRawlog(rawlog));
-		spf::test::checkSameSensorObservations(sim, imp);
+		spf::test::checkSameSensorObservations(sim, imp, {false, true});
 
 		// The RTK topic is the ground truth, and the filter's GPS is degraded from it exactly as
 		// the folder import degrades the folder's RTK columns.
@@ -150,11 +151,34 @@ TEST_CASE("spf import BAG: ROS 1, ROS 2 (sqlite3) and ROS 2 (mcap) bags of a sim
 		REQUIRE(gps.size() == folderGps.size());
 		for (std::size_t i = 0; i < gps.size(); ++i)
 		{
-			CHECK(std::abs(gps[i].position.lat_deg - folderGps[i].position.lat_deg) < 1e-9);
-			CHECK(std::abs(gps[i].position.lon_deg - folderGps[i].position.lon_deg) < 1e-9);
-			CHECK(gps[i].sigma_m == Approx(folderGps[i].sigma_m));
+			CHECK(gps[i].position.lat_deg == folderGps[i].position.lat_deg);
+			CHECK(gps[i].position.lon_deg == folderGps[i].position.lon_deg);
+			CHECK(gps[i].position.height_m == folderGps[i].position.height_m);
+			CHECK(gps[i].sigma_m == folderGps[i].sigma_m);
 			CHECK(gps[i].fixQuality == folderGps[i].fixQuality);
 		}
+	}
+}
+
+TEST_CASE("spf import BAG: a bag carrying the simulator's GPS imports to the simulator's rawlog, bit for bit", "[io][bag]")
+{
+	// The simulator's degraded GPS (the dataset's noisy_gps.csv) as a second receiver /fix:
+	// every observation of the import equals the simulator's own, GPS included, compared with ==
+	// (the LaserScan's angle increment is a float32: the unused beam aperture to float32).
+	const Recording& rec = recording();
+	auto sim = spf::test::byLabel(readRawlog((rec.out / "run.rawlog").string()));
+	REQUIRE(sim["GPS"].size() == sim["LIDAR"].size());
+	for (const std::string format : {"ros1", "ros2-mcap"})
+	{
+		INFO("format " << format);
+		const fs::path bag = writeBag(format == "ros1" ? "sim-gps.bag" : "sim-gps-" + format, format, "--gps-fixes " + (rec.dataset / "noisy_gps.csv").string());
+		const std::string rawlog = (spf::test::scratchDir() / ("sim-gps-" + format + ".rawlog")).string();
+		const auto r = cli("import " + bag.string() + " -o " + rawlog);
+		INFO(r.output);
+		REQUIRE(r.exitCode == 0);
+		CHECK(has(r.output, "ground truth from /gps/filtered, the filter gets the recorded fixes of /fix"));
+		auto imp = spf::test::byLabel(readRawlog(rawlog));
+		spf::test::checkSameSensorObservations(sim, imp, {true, true});
 	}
 }
 
@@ -301,7 +325,7 @@ TEST_CASE("spf import BAG: colour images (CompressedImage) become the RGB-D obse
 	CHECK(has(r.output, "CAMERA " + std::to_string(images) + " with colour " + std::to_string(images)));
 	auto a = spf::test::byLabel(readRawlog((dir / "colour-folder.rawlog").string()));
 	auto b = spf::test::byLabel(readRawlog((dir / "colour-bag.rawlog").string()));
-	spf::test::checkSameSensorObservations(a, b);
+	spf::test::checkSameSensorObservations(a, b, {true, true});
 	REQUIRE(a["CAMERA"].size() == std::size_t(images));
 	for (std::size_t i = 0; i < a["CAMERA"].size(); ++i)
 	{

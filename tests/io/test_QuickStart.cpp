@@ -1,20 +1,17 @@
 // The README's quick start for one's own vineyard (survey -> map -> bag -> localise -> eval),
 // run as written on generated data: a simulated vineyard's survey among other farm features,
 // and the simulated recording written as a ROS 2 bag with rosbags (RTK topic + the
-// simulator's degraded GPS as a second fix topic). Its APE equals that of localising the
-// simulator's own rawlog with the same configuration and seed.
+// simulator's degraded GPS as a second fix topic). The import is the simulator's rawlog bit
+// for bit, so localising it gives the simulator's run: the same trajectory, byte for byte.
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
-
-#include <mrpt/obs/CObservationGPS.h>
 
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 
-#include "libspf/obs/GpsFix.h"
 #include "tests/sim/SimTestRun.h"
 #include "tests/support/TempPath.h"
 
@@ -79,22 +76,15 @@ TEST_CASE("README quick start: survey -> map -> bag -> localise -> eval on a sim
 		std::ofstream(work / "survey.geojson") << survey.dump(1);
 	}
 	// The bag: RTK on /gps/filtered, the simulator's degraded GPS (and its stated sigma) on /fix.
-	double sigma = 0;
-	for (const auto& o : spf::sim::test::readRawlog((sim / "run.rawlog").string()))
-		if (const auto* g = dynamic_cast<const mrpt::obs::CObservationGPS*>(o.get()))
-			if (const auto f = spf::readGpsFix(*g, 1.0); f && sigma == 0) sigma = f->sigma_m;
-	REQUIRE(sigma > 0);
 	const std::string import = readFile(sim / "dataset" / "IMPORT.txt");
 	std::smatch m;
-	REQUIRE(std::regex_search(import, m, std::regex("--lidar-pose (\\S+) --origin (\\S+)")));
-	const std::string lidarPose = m[1], origin = m[2];
-	char sig[32];
-	std::snprintf(sig, sizeof(sig), "%.17g", sigma);
+	REQUIRE(std::regex_search(import, m, std::regex("--lidar-pose (\\S+)")));
+	const std::string lidarPose = m[1];
 	const std::string writeBag = std::string(SPF_SOURCE_DIR) + "/.venv/bin/python3 " + SPF_SOURCE_DIR +
 								 "/tools/rosbag/spf_bag.py from-dataset " + (sim / "dataset").string() +
 								 " run.bag --format ros1 --lidar-pose " + lidarPose + " --camera " +
-								 (sim / "dataset" / "camera.yaml").string() + " --gps-tum " +
-								 (sim / "noisy_gps.tum").string() + " --gps-origin " + origin + " --gps-sigma " + sig;
+								 (sim / "dataset" / "camera.yaml").string() + " --gps-fixes " +
+								 (sim / "dataset" / "noisy_gps.csv").string();
 	INFO(readFile(log));
 	REQUIRE(sh(writeBag, work, log) == 0);
 
@@ -111,9 +101,11 @@ TEST_CASE("README quick start: survey -> map -> bag -> localise -> eval on a sim
 	CHECK(out.find("where: \"feature_type IN ('vine', 'row_post')\" selected 27 of 30 features") != std::string::npos);
 	CHECK(out.find("ground truth from /gps/filtered, the filter gets the recorded fixes of /fix") != std::string::npos);
 
-	// The same localisation of the simulator's own rawlog: the same APE.
+	// The same localisation of the simulator's own rawlog: the same trajectory, the same APE
+	// (both against the simulator's ground truth; the bag's gt.tum is the RTK antenna track).
 	const std::string cli = SPF_CLI;
-	REQUIRE(sh(cli + " eval --ref gt.tum --est out/trajectory.tum --json bag-eval.json", work, log) == 0);
+	REQUIRE(sh(cli + " eval --ref " + (sim / "ground_truth.tum").string() + " --est out/trajectory.tum --json bag-eval.json",
+			   work, log) == 0);
 	REQUIRE(sh(cli + " localize --map farm.spfmap --rawlog " + (sim / "run.rawlog").string() +
 				   " --config cfg/riseholme.yaml -o sim-out --seed 1",
 			   work, log) == 0);
@@ -123,9 +115,12 @@ TEST_CASE("README quick start: survey -> map -> bag -> localise -> eval on a sim
 	const double bagApe = apeRmse(work / "bag-eval.json"), simApe = apeRmse(work / "sim-eval.json"),
 				 gpsApe = apeRmse(work / "gps-eval.json");
 	INFO("APE rmse: bag " << bagApe << " m, simulator's rawlog " << simApe << " m, its GPS alone " << gpsApe << " m");
-	// The observations are the same (tests/io/test_BagImport.cpp); the GPS reaches the bag through
-	// noisy_gps.tum at 1 um, and a particle filter turns such differences into different
-	// resampling draws over a run: the same APE within 10 %, not to the millimetre.
-	CHECK(bagApe == Approx(simApe).epsilon(0.1));
+	// The poses byte for byte (the first line, a comment, names the rawlog).
+	auto poses = [](const fs::path& tum) {
+		const std::string text = readFile(tum);
+		return text.substr(text.find('\n') + 1);
+	};
+	CHECK(poses(work / "out" / "trajectory.tum") == poses(work / "sim-out" / "trajectory.tum"));
+	CHECK(bagApe == simApe);
 	CHECK(bagApe < 0.6 * gpsApe);  // the filter does better than its GPS
 }

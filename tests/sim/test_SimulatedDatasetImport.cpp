@@ -49,7 +49,8 @@ TEST_CASE("spf simulate --dataset: the flat folder imports with spf import to th
 	auto imp = spf::test::byLabel(readRawlog((out / "imported.rawlog").string()));
 	REQUIRE(imp["GPS"].size() == sim["LIDAR"].size());	// the importer gives every frame a fix
 	REQUIRE(sim["CAMERA"].size() > 10);
-	spf::test::checkSameSensorObservations(sim, imp);
+	// Exactly (==) the simulator's observations; the GPS is the dataset's RTK (no --gps-noise).
+	spf::test::checkSameSensorObservations(sim, imp, {false, false});
 	// The folder keeps the instance ids too (label names "<class>/<id>").
 	for (std::size_t i = 0; i < sim["CAMERA"].size(); ++i)
 		CHECK(dynamic_cast<const mrpt::obs::CObservation3DRangeScan&>(*sim["CAMERA"][i]).pixelLabels->pixelLabelNames ==

@@ -7,6 +7,7 @@
                                       [--color-info-topic T] [--base-frame F] [--max-age S]
     spf_bag.py from-dataset DATASET_DIR BAG --format ros1|ros2|ros2-mcap
                                       [--lidar-pose x,y,z,yaw,pitch,roll] [--camera camera.yaml]
+                                      [--gps-fixes noisy_gps.csv] [--gps-offset E,N]
 
 `to-dataset` is what `spf import BAG` runs; `from-dataset` writes a recording in the folder
 layout (e.g. `spf simulate --dataset`) as a bag, with the same library (rosbags).
@@ -107,9 +108,12 @@ def pose6_to_tf(v):
 
 
 def tf_to_pose6(m):
+    """4x4 -> [x, y, z, yaw, pitch, roll] (m, degrees), to 12 significant digits: far below any
+    mount's calibration, and it removes the 1e-16 round-off of the quaternion round trip, so a
+    mount given as decimals (a URDF, --lidar-pose) comes back as the same numbers."""
     yaw, pitch, roll = matrix_to_ypr(m[:3, :3])
     d = 180 / math.pi
-    return [float(m[0, 3]), float(m[1, 3]), float(m[2, 3]), yaw * d, pitch * d, roll * d]
+    return [float("%.12g" % v) + 0.0 for v in (m[0, 3], m[1, 3], m[2, 3], yaw * d, pitch * d, roll * d)]
 
 
 # A camera's optical frame (z forward, x right, y down) in MRPT's sensor frame (x forward).
@@ -279,8 +283,9 @@ def intrinsics_yaml(key, info):
         k = info.K
     d = list(getattr(info, "d", None) if getattr(info, "d", None) is not None else info.D)
     d = (d + [0.0] * 5)[:5]
-    return ("%s:\n  width: %d\n  height: %d\n  fx: %.9g\n  fy: %.9g\n  cx: %.9g\n  cy: %.9g\n  dist: [%s]\n"
-            % (key, info.width, info.height, k[0], k[4], k[2], k[5], ", ".join("%.9g" % v for v in d)))
+    return ("%s:\n  width: %d\n  height: %d\n  fx: %r\n  fy: %r\n  cx: %r\n  cy: %r\n  dist: [%s]\n"
+            % (key, info.width, info.height, float(k[0]), float(k[4]), float(k[2]), float(k[5]),
+               ", ".join("%r" % float(v) for v in d)))
 
 
 def to_dataset(a):
@@ -339,11 +344,11 @@ def _to_dataset(a, reader):
             scans.append((t, msg))
         elif conn.topic == odom_t:
             p, q = msg.pose.pose.position, msg.pose.pose.orientation
-            odoms.append((t, (p.x, p.y, p.z, q.x, q.y, q.z, q.w)))
+            odoms.append((t, tuple(float(v) for v in (p.x, p.y, p.z, q.x, q.y, q.z, q.w))))
             if base_frame is None and msg.child_frame_id:
                 base_frame = msg.child_frame_id.lstrip("/")
         elif conn.topic in fixes:
-            fixes[conn.topic].append((t, {"lat": msg.latitude, "lon": msg.longitude, "alt": msg.altitude,
+            fixes[conn.topic].append((t, {"lat": float(msg.latitude), "lon": float(msg.longitude), "alt": float(msg.altitude),
                                           "status": int(msg.status.status), "sigma": fix_sigma(msg)}))
         elif conn.topic in images:
             # Images are written as they come (they do not fit in memory), named by stamp.
@@ -444,11 +449,11 @@ def _to_dataset(a, reader):
                                 rgb_rel = images[tpc][j][1]
                             else:
                                 mask_rel = images[tpc][j][1]
-            line = "%d,%d.%09d,%s,%s,%s,%s,%.12f,%.12f,%r,%r,%r,%r,%r,%r,%r,%r" % (
+            line = "%d,%d.%09d,%s,%s,%s,%s,%r,%r,%r,%r,%r,%r,%r,%r,%r,%r" % (
                 i, t // 1_000_000_000, t % 1_000_000_000, rgb_rel, depth_rel, mask_rel, lidar_rel,
                 truth["lat"], truth["lon"], truth["alt"], *od)
             if gps_t:
-                line += ",%.12f,%.12f,%r,%r" % (gps["lat"], gps["lon"], gps["alt"],
+                line += ",%r,%r,%r,%r" % (gps["lat"], gps["lon"], gps["alt"],
                                                 gps["sigma"] if gps["sigma"] is not None else -1.0)
             csv.write(line + "\n")
 
@@ -494,24 +499,43 @@ def write_camera_yaml(out, infos, dinfo_t, cinfo_t, tf, base_frame):
         raise BagError("no TF from the base frame '%s' to the depth camera's frame '%s': give the camera's mount "
                        "with --camera FILE" % (base_frame, dframe))
     # CameraInfo frames are optical frames (z forward); MRPT's sensor pose looks along +x.
-    text += "sensor_pose: [%s]\n" % ", ".join("%.9g" % v for v in tf_to_pose6(m @ np.linalg.inv(OPTICAL_IN_BODY)))
+    text += "sensor_pose: [%s]\n" % ", ".join("%r" % v for v in tf_to_pose6(m @ np.linalg.inv(OPTICAL_IN_BODY)))
     if cinfo is not None:
         mc = tf.lookup(dframe, cinfo.header.frame_id.lstrip("/"))
         if mc is not None:  # colour optical frame in the depth optical frame, as MRPT body frames
             text += "color_from_depth: [%s]\n" % ", ".join(
-                "%.9g" % v for v in tf_to_pose6(OPTICAL_IN_BODY @ mc @ np.linalg.inv(OPTICAL_IN_BODY)))
+                "%r" % v for v in tf_to_pose6(OPTICAL_IN_BODY @ mc @ np.linalg.inv(OPTICAL_IN_BODY)))
     (out / "camera.yaml").write_text(text)
     return "camera.yaml"
 
 
+def scan_geometry(s):
+    """(angle_min, angle_max, increment) of a LaserScan, whose angles are float32. When angle_max
+    is angle_min + (n - 1) increments to float32 precision, the end angles define the scan: the
+    increment is their span / (n - 1) and angle_min is written so that the importer's centre
+    (angle_min + (n - 1) increment / 2) is the ends' midpoint. Rounding the increment alone to
+    float32 and multiplying it by n - 1 would move the last beam by up to (n - 1)/2 float32 units
+    of the increment (1e-7 rad for 1000 beams) and turn a symmetric scan off-centre."""
+    n = len(s.ranges)
+    amin, amax, inc = float(s.angle_min), float(s.angle_max), float(s.angle_increment)
+    if n < 2:
+        return amin, amax, inc
+    tol = (n - 1) * float(np.spacing(np.float32(inc))) + 2 * float(np.spacing(np.float32(max(abs(amin), abs(amax)))))
+    if abs((amax - amin) - (n - 1) * inc) > tol:
+        return amin, amax, inc  # not n - 1 increments apart: the increment as given
+    inc = (amax - amin) / (n - 1)
+    span = float(n - 1) * inc  # as the importer computes the aperture
+    lo = 0.5 * (amin + amax) - 0.5 * span
+    return lo, lo + span, inc
+
+
 def write_lidar_csv(path, s):
     n = len(s.ranges)
-    inc = float(s.angle_increment)
-    lines = ["# angle_min_rad,%r" % float(s.angle_min), "# angle_max_rad,%r" % float(s.angle_max),
+    amin, amax, inc = scan_geometry(s)
+    lines = ["# angle_min_rad,%r" % amin, "# angle_max_rad,%r" % amax,
              "# angle_increment_rad,%r" % inc, "# time_increment_s,%r" % float(s.time_increment),
              "# scan_time_s,%r" % float(s.scan_time), "# range_min_m,%r" % float(s.range_min),
              "# range_max_m,%r" % float(s.range_max), "beam_index,angle_rad,range_m,intensity"]
-    amin = float(s.angle_min)
     inten = s.intensities if len(s.intensities) == n else None
     for i in range(n):
         lines.append("%d,%r,%r,%s" % (i, amin + i * inc, float(s.ranges[i]), "%r" % float(inten[i]) if inten is not None else ""))
@@ -519,41 +543,17 @@ def write_lidar_csv(path, s):
 
 
 # ---------------------------------------------------------------- writing (from a dataset folder)
-WGS84_A, WGS84_F = 6378137.0, 1 / 298.257223563
-WGS84_E2 = WGS84_F * (2 - WGS84_F)
-
-
-def geodetic_to_ecef(lat, lon, h):
-    la, lo = math.radians(lat), math.radians(lon)
-    n = WGS84_A / math.sqrt(1 - WGS84_E2 * math.sin(la) ** 2)
-    return np.array([(n + h) * math.cos(la) * math.cos(lo), (n + h) * math.cos(la) * math.sin(lo),
-                     (n * (1 - WGS84_E2) + h) * math.sin(la)])
-
-
-def enu_to_geodetic(origin, e, n, u):
-    """Local ENU [m] at origin (lat, lon, h) -> (lat, lon, h), exact WGS84 (as spf::GeoOrigin)."""
-    la, lo = math.radians(origin[0]), math.radians(origin[1])
-    r = np.array([[-math.sin(lo), -math.sin(la) * math.cos(lo), math.cos(la) * math.cos(lo)],
-                  [math.cos(lo), -math.sin(la) * math.sin(lo), math.cos(la) * math.sin(lo)],
-                  [0, math.cos(la), math.sin(la)]])
-    x, y, z = geodetic_to_ecef(*origin) + r @ np.array([e, n, u])
-    lon = math.atan2(y, x)
-    p = math.hypot(x, y)
-    lat = math.atan2(z, p * (1 - WGS84_E2))
-    for _ in range(10):
-        nn = WGS84_A / math.sqrt(1 - WGS84_E2 * math.sin(lat) ** 2)
-        h = p / math.cos(lat) - nn
-        lat = math.atan2(z, p * (1 - WGS84_E2 * nn / (nn + h)))
-    nn = WGS84_A / math.sqrt(1 - WGS84_E2 * math.sin(lat) ** 2)
-    return math.degrees(lat), math.degrees(lon), p / math.cos(lat) - nn
-
-
-def read_tum(path):
+def read_gps_fixes(path):
+    """noisy_gps.csv (spf simulate --dataset): timestamp -> (lat, lon, alt, sigma), exact."""
     out = {}
-    for line in Path(path).read_text().splitlines():
-        if line.strip() and not line.startswith("#"):
-            f = line.split()
-            out[int(Decimal(f[0]) * 10**6)] = (float(f[1]), float(f[2]), float(f[3]))
+    lines = Path(path).read_text().splitlines()
+    if not lines or not lines[0].startswith("timestamp,latitude,longitude,altitude,sigma_m"):
+        raise BagError("%s: expected the header timestamp,latitude,longitude,altitude,sigma_m,..." % path)
+    for k, line in enumerate(lines[1:], 2):
+        f = line.split(",")
+        if len(f) < 5:
+            raise BagError("%s:%d: expected timestamp,latitude,longitude,altitude,sigma_m" % (path, k))
+        out[int(Decimal(f[0]) * 10**9)] = tuple(float(v) for v in f[1:5])
     return out
 
 TF_MSG = "geometry_msgs/TransformStamped[] transforms\n"
@@ -672,10 +672,7 @@ def from_dataset(a):
             writer.write(conn(topic, ty), t, ser(msg, ty))
 
     gps_offset = [float(v) for v in a.gps_offset.split(",")] if a.gps_offset else None
-    gps_tum = read_tum(a.gps_tum) if a.gps_tum else None
-    gps_origin = [float(v) for v in a.gps_origin.split(",")] if a.gps_origin else None
-    if gps_tum is not None and gps_origin is None:
-        raise BagError("--gps-tum needs --gps-origin lat,lon,h (the TUM file's local frame)")
+    gps_fixes = read_gps_fixes(a.gps_fixes) if a.gps_fixes else None
 
     cov = np.zeros(36, dtype=np.float64)
     writer.open()
@@ -725,16 +722,11 @@ def from_dataset(a):
                 header=header(t, "gps", k), status=M["sensor_msgs/msg/NavSatStatus"](status=GBAS_FIX, service=1),
                 latitude=float(g("latitude")), longitude=float(g("longitude")), altitude=float(g("altitude", "0")),
                 position_covariance=fcov, position_covariance_type=2))
-            if gps_tum is not None:  # a second receiver: the fixes of a TUM track (e.g. noisy_gps.tum)
-                key = int(round(t / 1000))  # microseconds, as TUM files print them
-                p = gps_tum.get(key) or gps_tum.get(key - 1) or gps_tum.get(key + 1)
-                if p is None:
-                    raise BagError("%s: no pose at t = %.6f s" % (a.gps_tum, t / 1e9))
-                lat, lon, _ = enu_to_geodetic(gps_origin, *p)
-                alt = float(g("altitude", "0"))  # a planar track: the antenna's height from the row
+            if gps_fixes is not None and t in gps_fixes:  # a second receiver (frames without a fix: none)
+                lat, lon, alt, sigma = gps_fixes[t]
                 gcov = np.zeros(9, dtype=np.float64)
-                gcov[0] = gcov[4] = a.gps_sigma ** 2
-                gcov[8] = (2 * a.gps_sigma) ** 2
+                gcov[0] = gcov[4] = sigma * sigma  # read back as sqrt((c00 + c11) / 2): sigma exactly
+                gcov[8] = (2 * sigma) ** 2
                 put("/fix", FIX, t, M[FIX](
                     header=header(t, "gps", k), status=M["sensor_msgs/msg/NavSatStatus"](status=0, service=1),
                     latitude=lat, longitude=lon, altitude=alt, position_covariance=gcov, position_covariance_type=2))
@@ -803,9 +795,9 @@ def main(argv=None):
     f.add_argument("--rate", type=float, default=3.4, help="frame rate for data.csv without timestamps [Hz]")
     f.add_argument("--rtk-sigma", type=float, default=0.02, help="1-sigma the RTK fixes state [m]")
     f.add_argument("--gps-offset", default=None, help="also write /fix: a GPS at the RTK position + E,N [m]")
-    f.add_argument("--gps-tum", default=None, help="also write /fix: the positions of this TUM track")
-    f.add_argument("--gps-origin", default=None, help="lat,lon,h of the --gps-tum track's local frame")
-    f.add_argument("--gps-sigma", type=float, default=1.5, help="1-sigma the /fix fixes state [m]")
+    f.add_argument("--gps-fixes", default=None, help="also write /fix: the fixes of this file (the dataset's "
+                                                     "noisy_gps.csv: the simulator's GPS, as the filter got it)")
+    f.add_argument("--gps-sigma", type=float, default=1.5, help="1-sigma the --gps-offset fixes state [m]")
     f.add_argument("--omit", default=None, help="topics not to write: comma-separated first name parts "
                                                 "(scan, odom, gps, camera, tf_static)")
     a = ap.parse_args(argv)
