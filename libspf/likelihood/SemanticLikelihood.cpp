@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include "libspf/core/Error.h"
@@ -192,38 +193,33 @@ double gpsAlpha(const TSemanticLikelihoodOptions& opt, int nSem)
 							  : opt.static_alpha;
 }
 
-double semanticLogLikelihood(
-	const WallIndex& index, const TSemanticLikelihoodOptions& opt, const GeoOrigin& origin,
-	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
-	LikelihoodBreakdown* breakdown, const LandmarkIndex* landmarks)
+namespace
 {
-	opt.validate();
-	LikelihoodBreakdown b;
-	const double x = robotPose.x(), y = robotPose.y(), phi = robotPose.phi();
-	if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(phi))
-	{
-		b.total = kUnusablePoseLogLikelihood;
-		if (breakdown) *breakdown = b;
-		return b.total;
-	}
+// The robot pose in the map, with the cosine and sine of its heading.
+struct PlanarPose
+{
+	double x, y, phi, c, s;
+};
 
+// Eqs. (3)-(4) before the division by N: the usable beams cast together from the sensor pose
+// (one origin: castFan), each scored against the wall it hits. Returns the sum of
+// omega_c log p(o_i); fills the hit and miss counters and beamsUsed of `b`.
+double beamLogSum(const WallIndex& index, const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs,
+	const PlanarPose& p, ScanCache& cache, LikelihoodBreakdown& b)
+{
 	// Sensor pose in the map: robot (+) the sensor's planar offset and yaw.
-	const double c = std::cos(phi), s = std::sin(phi);
 	const double sx = obs.sensorPose.x(), sy = obs.sensorPose.y(), syaw = obs.sensorPose.yaw();
-	const double ox = x + c * sx - s * sy, oy = y + s * sx + c * sy;
-	const double cs = std::cos(phi + syaw), ss = std::sin(phi + syaw);
+	const double ox = p.x + p.c * sx - p.s * sy, oy = p.y + p.s * sx + p.c * sy;
+	const double cs = std::cos(p.phi + syaw), ss = std::sin(p.phi + syaw);
 
 	const double range = std::min(opt.max_range, double(obs.maxRange));
 	const double inv2s2 = 1.0 / (2.0 * opt.sigma_obs * opt.sigma_obs);
 	const double penaltyHit = -opt.lambda_h * opt.lambda_h * inv2s2;
 	const double penaltyMiss = -opt.lambda_m * opt.lambda_m * inv2s2;
-	const double weight[kNumClasses] = {
-		opt.weight_background, opt.weight_trunk, opt.weight_pole};
+	const double weight[kNumClasses] = {opt.weight_background, opt.weight_trunk, opt.weight_pole};
 
-	ScanCache& cache = t_cache;
 	cache.updateBearings(obs.beams);
 	const std::size_t n = obs.beams.size();
-	// The rays of the usable beams, cast together (one origin: castFan).
 	cache.rayBeam.clear();
 	cache.rayDx.clear();
 	cache.rayDy.clear();
@@ -275,35 +271,70 @@ double semanticLogLikelihood(
 		sum += weight[classIndex(beam.cls)] * lp;
 		++b.beamsUsed;
 	}
-	b.logPObs = b.beamsUsed > 0 ? sum / b.beamsUsed : 0.0;
+	return sum;
+}
 
+// The point-landmark term: each detected centre (robot frame) taken to the map, its squared
+// distance to the nearest surveyed landmark (capped by the gate). Returns log p_landmarks.
+double landmarkLogLikelihood(const LandmarkIndex& landmarks, const TSemanticLikelihoodOptions& opt,
+	const CObservationSemanticScan& obs, const PlanarPose& p)
+{
+	double lsum = 0;
+	for (const SemanticLandmark& l : obs.landmarks)
+	{
+		const double mx = p.x + p.c * l.x - p.s * l.y, my = p.y + p.s * l.x + p.c * l.y;
+		const bool byClass = opt.landmark_match_class && l.cls != LandmarkClass::Background;
+		lsum += landmarks.nearestSquaredDistance(
+			mx, my, opt.landmark_gate, byClass ? std::optional<LandmarkClass>(l.cls) : std::nullopt);
+	}
+	return -lsum / (2.0 * opt.landmark_sigma * opt.landmark_sigma * static_cast<double>(obs.landmarks.size()));
+}
+
+// Eq. (5): the fix's sigma when the scan carries a usable fix the options use, else nullopt.
+std::optional<double> usableGpsSigma(const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs)
+{
+	const double sigma = opt.gps_sigma > 0 ? opt.gps_sigma : obs.gpsSigma;
+	if (opt.use_gps && obs.hasGps && std::isfinite(sigma) && sigma > 0 && std::isfinite(obs.gps.lat_deg) &&
+		std::isfinite(obs.gps.lon_deg) && std::isfinite(obs.gps.height_m))
+		return sigma;
+	return std::nullopt;
+}
+}  // namespace
+
+double semanticLogLikelihood(
+	const WallIndex& index, const TSemanticLikelihoodOptions& opt, const GeoOrigin& origin,
+	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+	LikelihoodBreakdown* breakdown, const LandmarkIndex* landmarks)
+{
+	opt.validate();
+	LikelihoodBreakdown b;
+	const double x = robotPose.x(), y = robotPose.y(), phi = robotPose.phi();
+	if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(phi))
+	{
+		b.total = kUnusablePoseLogLikelihood;
+		if (breakdown) *breakdown = b;
+		return b.total;
+	}
+	const PlanarPose pose{x, y, phi, std::cos(phi), std::sin(phi)};
+	ScanCache& cache = t_cache;
+
+	const double sum = beamLogSum(index, opt, obs, pose, cache, b);
+	b.logPObs = b.beamsUsed > 0 ? sum / b.beamsUsed : 0.0;
 	if (opt.landmark_weight > 0 && landmarks && !landmarks->empty() && !obs.landmarks.empty())
 	{
-		// Detected centres (robot frame) to the map: distance to the nearest survey point.
-		double lsum = 0;
-		for (const SemanticLandmark& l : obs.landmarks)
-		{
-			const double mx = x + c * l.x - s * l.y, my = y + s * l.x + c * l.y;
-			const bool byClass = opt.landmark_match_class && l.cls != LandmarkClass::Background;
-			lsum += landmarks->nearestSquaredDistance(
-				mx, my, opt.landmark_gate, byClass ? std::optional<LandmarkClass>(l.cls) : std::nullopt);
-		}
 		b.landmarksUsed = static_cast<int>(obs.landmarks.size());
-		b.logPLandmarks = -lsum / (2.0 * opt.landmark_sigma * opt.landmark_sigma * b.landmarksUsed);
+		b.logPLandmarks = landmarkLogLikelihood(*landmarks, opt, obs, pose);
 		b.logPObs += opt.landmark_weight * b.logPLandmarks;
 	}
 	b.logPObs *= opt.obs_scale;
 	b.nSem = opt.alpha_per_particle ? b.correctHits : b.correctHits + b.wrongHits + b.misses;
 	b.total = b.logPObs;
 
-	const double gpsSigma = opt.gps_sigma > 0 ? opt.gps_sigma : obs.gpsSigma;
-	if (opt.use_gps && obs.hasGps && std::isfinite(gpsSigma) && gpsSigma > 0 &&
-		std::isfinite(obs.gps.lat_deg) && std::isfinite(obs.gps.lon_deg) &&
-		std::isfinite(obs.gps.height_m))
+	if (const auto gpsSigma = usableGpsSigma(opt, obs))
 	{
 		cache.updateGps(obs.gps, origin);
 		const double ex = x - cache.gpsX, ey = y - cache.gpsY;
-		const double z2 = (ex * ex + ey * ey) / (gpsSigma * gpsSigma);
+		const double z2 = (ex * ex + ey * ey) / (*gpsSigma * *gpsSigma);
 		const double k2 = opt.gps_outlier_k * opt.gps_outlier_k;
 		b.logPGps = -0.5 * (opt.gps_outlier_k > 0 && z2 > k2 ? k2 : z2);
 		b.alpha = gpsAlpha(opt, b.nSem);
