@@ -136,6 +136,66 @@ std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream, std::uint64_t
 	return (static_cast<std::uint64_t>(out[0]) << 32) | out[1];
 }
 
+namespace
+{
+// Writes survey.geojson, and sets the frame the ground truth is written in: that of the map
+// `spf map build survey.geojson` makes (its origin is the survey's centroid, which survey
+// noise and removed landmarks move), or the simulator's own if the survey does not build.
+std::vector<SurveyedLandmark> writeSurvey(
+	const Site& site, const Scenario& sc, std::uint64_t seed, const std::string& outDir, SimulationSummary& sum)
+{
+	std::mt19937_64 surveyRng(streamSeed(seed, kSurvey));
+	auto surveyed = surveyLandmarks(site, sc.survey, surveyRng);
+	const std::string surveyPath = (fs::path(outDir) / "survey.geojson").string();
+	writeSurveyGeoJson(surveyPath, site, surveyed);
+	sum.groundTruthOrigin = site.origin;
+	try
+	{
+		sum.groundTruthOrigin = defaultMapOrigin(surveyPath);
+		sum.groundTruthInMapFrame = true;
+	}
+	catch (const std::exception& e)
+	{
+		sum.warnings.push_back(
+			std::string("the written survey does not build with the default configuration (") + e.what() +
+			"); ground truth is in the simulator's frame");
+	}
+	return surveyed;
+}
+
+// A camera frame into the rawlog and the detection counters.
+CameraFrame recordCameraFrame(const CameraSim& camera, const TruthSample& s, mrpt::Clock::time_point stamp,
+	std::mt19937_64& rng, RawlogWriter& rawlog, SimulationSummary& sum)
+{
+	CameraFrame frame = camera.render(s, rng);
+	sum.visibleInstances += frame.visibleInstances;
+	rawlog.write(*camera.toObservation(frame, stamp));
+	++sum.cameraFrames;
+	for (const auto& d : frame.detections)
+	{
+		++sum.detections;
+		if (d.landmark < 0) ++sum.falsePositives;
+		else if (d.cls != d.trueCls)
+			++sum.confusedDetections;
+	}
+	return frame;
+}
+
+// What the summary counts once every frame is written.
+void countWorld(const Site& site, const World& world, const std::vector<SurveyedLandmark>& surveyed,
+	const std::vector<TruthSample>& truth, const std::optional<SerpentinePath>& path, SimulationSummary& sum)
+{
+	sum.frames = static_cast<int>(truth.size());
+	sum.landmarks = static_cast<int>(site.landmarks.size());
+	for (bool b : world.landmarkPresent) sum.landmarksPresent += b ? 1 : 0;
+	sum.surveyed = static_cast<int>(surveyed.size());
+	sum.clutter = static_cast<int>(world.cylinders.size()) - sum.landmarksPresent;
+	sum.corridors = path ? path->corridorCount() : 0;
+	sum.pathLength = !path ? (truth.empty() ? 0 : truth.back().pathPos - truth.front().pathPos) : path->length();
+	sum.duration = truth.empty() ? 0 : truth.back().t;
+}
+}  // namespace
+
 SimulationSummary runSimulation(
 	const Site& site, const Scenario& sc, std::uint64_t seed, const std::string& outDir,
 	const std::function<void(double)>& progress)
@@ -167,37 +227,17 @@ SimulationSummary runSimulation(
 	GpsSim gps(sc.gps, streamSeed(seed, kGps), site);
 	OdometrySim odometry(sc.odometry);
 	std::mt19937_64 odoRng(streamSeed(seed, kOdometry));
-	std::mt19937_64 surveyRng(streamSeed(seed, kSurvey));
 
 	// Survey first: it fixes the frame the ground truth is written in.
-	const auto surveyed = surveyLandmarks(site, sc.survey, surveyRng);
-	const std::string surveyPath = (fs::path(outDir) / "survey.geojson").string();
-	writeSurveyGeoJson(surveyPath, site, surveyed);
-	// Ground truth goes in the frame of the map `spf map build survey.geojson` makes (its
-	// origin is the survey's centroid, which survey noise and removed landmarks move).
-	sum.groundTruthOrigin = site.origin;
-	try
-	{
-		sum.groundTruthOrigin = defaultMapOrigin(surveyPath);
-		sum.groundTruthInMapFrame = true;
-	}
-	catch (const std::exception& e)
-	{
-		sum.warnings.push_back(
-			std::string("the written survey does not build with the default configuration (") + e.what() +
-			"); ground truth is in the simulator's frame");
-	}
+	const auto surveyed = writeSurvey(site, sc, seed, outDir, sum);
 	const FrameChange toOutput(site.origin, sum.groundTruthOrigin);
 	writeWorldCsv((fs::path(outDir) / "world.csv").string(), world, toOutput);
 
-	const std::string rawlogPath = (fs::path(outDir) / "run.rawlog").string();
-	RawlogWriter rawlog(rawlogPath, sc.output.rawlogCompression);
+	RawlogWriter rawlog((fs::path(outDir) / "run.rawlog").string(), sc.output.rawlogCompression);
 	std::unique_ptr<DatasetWriter> dataset;
 	if (sc.output.dataset)
 		dataset = std::make_unique<DatasetWriter>(
-			(fs::path(outDir) / "dataset").string(), camera.cameraConfig(),
-			sc.lidar.statedMount(),
-			sum.groundTruthOrigin);
+			(fs::path(outDir) / "dataset").string(), camera.cameraConfig(), sc.lidar.statedMount(), sum.groundTruthOrigin);
 
 	std::vector<TumPose> gt, noisyGps;
 	for (std::size_t i = 0; i < truth.size(); ++i)
@@ -232,17 +272,7 @@ SimulationSummary runSimulation(
 		if (cameraFrame)
 		{
 			std::mt19937_64 camRng(streamSeed(seed, kCamera, i));
-			frame = camera.render(s, camRng);
-			sum.visibleInstances += frame.visibleInstances;
-			rawlog.write(*camera.toObservation(frame, stamp));
-			++sum.cameraFrames;
-			for (const auto& d : frame.detections)
-			{
-				++sum.detections;
-				if (d.landmark < 0) ++sum.falsePositives;
-				else if (d.cls != d.trueCls)
-					++sum.confusedDetections;
-			}
+			frame = recordCameraFrame(camera, s, stamp, camRng, rawlog, sum);
 		}
 		if (dataset)
 		{
@@ -269,19 +299,11 @@ SimulationSummary runSimulation(
 	if (dataset) dataset->finish();
 
 	const std::vector<std::string> comments{
-		"ground truth of simulated scenario '" + sc.name + "', seed " + std::to_string(seed),
-		frameComment(sum)};
+		"ground truth of simulated scenario '" + sc.name + "', seed " + std::to_string(seed), frameComment(sum)};
 	writeTum((fs::path(outDir) / "ground_truth.tum").string(), gt, comments);
 	writeTum((fs::path(outDir) / "noisy_gps.tum").string(), noisyGps, {"noisy GPS fixes given to the filter", frameComment(sum)});
 
-	sum.frames = static_cast<int>(truth.size());
-	sum.landmarks = static_cast<int>(site.landmarks.size());
-	for (bool b : world.landmarkPresent) sum.landmarksPresent += b ? 1 : 0;
-	sum.surveyed = static_cast<int>(surveyed.size());
-	sum.clutter = static_cast<int>(world.cylinders.size()) - sum.landmarksPresent;
-	sum.corridors = path ? path->corridorCount() : 0;
-	sum.pathLength = onRoute ? (truth.empty() ? 0 : truth.back().pathPos - truth.front().pathPos) : path->length();
-	sum.duration = truth.empty() ? 0 : truth.back().t;
+	countWorld(site, world, surveyed, truth, path, sum);
 	writeSummaryJson((fs::path(outDir) / "summary.json").string(), sc, seed, sum);
 	sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
 	return sum;
