@@ -195,15 +195,124 @@ OdomYawEvidence odomYawCheck(const std::vector<DatasetFrame>& frames, const Odom
 	return e;
 }
 
-ImportSummary importDataset(const ImportOptions& opts)
+namespace
 {
-	const auto start = std::chrono::steady_clock::now();
+void checkImportOptions(const ImportOptions& opts)
+{
 	if (!(opts.rate > 0) || !std::isfinite(opts.rate)) throw Error("--rate must be > 0 Hz");
 	if (opts.every < 1) throw Error("--every must be >= 1");
 	if (opts.firstIndex && opts.endIndex && *opts.endIndex <= *opts.firstIndex)
 		throw Error("--frames A:B needs A < B");
 	if ((!opts.gtTumPath.empty() || !opts.noisyGpsTumPath.empty()) && !opts.origin)
 		throw Error("--gt and --noisy-gps-tum need the map's local frame: give --map MAP or --origin lat,lon[,h]");
+}
+
+// The odometry heading offset [rad]: given, or measured on the whole valid track (then an
+// error unless the evidence is clear); its source and value go into the summary.
+double resolveOdomYawOffset(const DatasetReader& reader, const ImportOptions& opts, ImportSummary& s)
+{
+	double odomYawOffset = opts.odomYawOffset;
+	if (opts.odomYawAuto)
+	{
+		const OdomYawCheckOptions check;
+		const auto e = odomYawCheck(reader.frames(), check);
+		const std::string evidence = "median (motion direction - odometry heading) " + fmt1(e.median) + " deg over " +
+									 std::to_string(e.steps) + " steps of " + fmt1(check.minStep) + " m, spread " +
+									 fmt1(e.spread) + " deg";
+		if (!e.clear)
+			throw Error(reader.csvPath() + ": --odom-yaw-offset auto: the odometry's heading offset is not clear (" +
+						(e.steps ? evidence : "no step of " + fmt1(check.minStep) + " m") + "; needs " +
+						std::to_string(check.minSteps) + " steps within " + fmt1(check.maxSpread) +
+						" deg of a multiple of 90): give --odom-yaw-offset DEG (0: the odometry's x axis points forwards)");
+		odomYawOffset = e.nearest90 * M_PI / 180.0;
+		s.odomYawSource = "auto: " + evidence;
+	}
+	else
+		s.odomYawSource = "--odom-yaw-offset";
+	s.odomYawOffsetDeg = odomYawOffset * 180.0 / M_PI;
+	if (std::abs(s.odomYawOffsetDeg) < 1e-9) s.odomYawOffsetDeg = 0;
+	return odomYawOffset;
+}
+
+struct DegradedFix
+{
+	GpsFix fix;
+	GpsNoiseSample noise;  //!< the fix's offset from the RTK position, and its stated sigma
+	mrpt::math::TPoint3D trueEnu;  //!< the RTK position in the local frame
+};
+
+// The fix the filter gets: a recorded one as it is (its offset from the RTK is the "noise"),
+// else the RTK position plus the noise model's sample, back to WGS84.
+DegradedFix degradedFix(const DatasetFrame& f, double tSec, mrpt::Clock::time_point t, const GeoOrigin& origin,
+	const ImportOptions& opts, GpsNoiseModel& noise, const std::string& csvPath)
+{
+	DegradedFix d;
+	GpsFix& fix = d.fix;
+	GpsNoiseSample& n = d.noise;
+	fix.timestamp = t;
+	const double hTrue = f.hasAltitude ? f.rtk.height_m : origin.heightM();
+	d.trueEnu = origin.toLocal({f.rtk.lat_deg, f.rtk.lon_deg, hTrue});
+	const auto& trueEnu = d.trueEnu;
+	if (f.recordedGps)
+	{
+		const auto enu = origin.toLocal(*f.recordedGps);
+		n.east = enu.x - trueEnu.x, n.north = enu.y - trueEnu.y;
+		n.statedSigma = f.recordedGpsSigma >= 0 ? f.recordedGpsSigma : opts.gpsNoise.statedSigma;
+		if (n.statedSigma < 0)
+			throw Error(csvPath + ":" + std::to_string(f.line) +
+						": gps_sigma not stated (covariance unknown): give --gps-stated-sigma");
+		fix.position = *f.recordedGps;
+		fix.fixQuality = 1;
+	}
+	else
+	{
+		n = noise.sample(tSec);
+		fix.position = origin.toGeodetic({trueEnu.x + n.east, trueEnu.y + n.north, trueEnu.z});
+		fix.fixQuality = opts.gpsNoise.kind == GpsNoiseParams::Kind::None ? 4 : 1;
+	}
+	fix.sigma_m = n.statedSigma;
+	return d;
+}
+
+std::string imageNote(bool imageColumns, std::size_t framesWithoutImages, std::size_t written,
+	const std::string& firstMissingImage)
+{
+	if (imageColumns && framesWithoutImages > 0)
+		return framesWithoutImages == written
+			? "no images: the depth images of all " + std::to_string(written) + " frames are absent (e.g. " +
+				firstMissingImage + "): no CAMERA observations"
+			: std::to_string(framesWithoutImages) + " of " + std::to_string(written) +
+				" frames have no depth image (first: " + firstMissingImage + ")";
+	if (!imageColumns) return "no image columns in data.csv: no CAMERA observations";
+	return {};
+}
+
+template <typename T>
+T medianOf(std::vector<T>& v)
+{
+	std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+	return v[v.size() / 2];
+}
+
+// The statistics of the GPS degradation and of the odometry's motion direction.
+void summariseNoise(std::vector<double> radii, double sumE2, double sumN2, std::vector<double> statedSigmas,
+	std::vector<double> odomAngles, ImportSummary& s)
+{
+	const double n = double(radii.size());
+	s.noiseRmsEast = std::sqrt(sumE2 / n);
+	s.noiseRmsNorth = std::sqrt(sumN2 / n);
+	s.noiseMaxRadius = *std::max_element(radii.begin(), radii.end());
+	s.noiseMedianRadius = medianOf(radii);
+	if (s.recordedGps) s.statedSigma = medianOf(statedSigmas);	// the median stated
+	s.odomMovingSteps = odomAngles.size();
+	if (!odomAngles.empty()) s.odomMotionVsHeadingDeg = medianOf(odomAngles);
+}
+}  // namespace
+
+ImportSummary importDataset(const ImportOptions& opts)
+{
+	const auto start = std::chrono::steady_clock::now();
+	checkImportOptions(opts);
 
 	ImportSummary s;
 	DatasetReader reader(opts.datasetDir, !opts.skipBad);
@@ -244,27 +353,7 @@ ImportSummary importDataset(const ImportOptions& opts)
 	const TrackHeading heading = computeTrackHeading(tt, xx, yy, opts.heading);
 	s.gtReliableHeadings = heading.reliableCount;
 
-	// The odometry heading offset: given, or measured on the whole valid track.
-	double odomYawOffset = opts.odomYawOffset;
-	if (opts.odomYawAuto)
-	{
-		const OdomYawCheckOptions check;
-		const auto e = odomYawCheck(reader.frames(), check);
-		const std::string evidence = "median (motion direction - odometry heading) " + fmt1(e.median) + " deg over " +
-									 std::to_string(e.steps) + " steps of " + fmt1(check.minStep) + " m, spread " +
-									 fmt1(e.spread) + " deg";
-		if (!e.clear)
-			throw Error(reader.csvPath() + ": --odom-yaw-offset auto: the odometry's heading offset is not clear (" +
-						(e.steps ? evidence : "no step of " + fmt1(check.minStep) + " m") + "; needs " +
-						std::to_string(check.minSteps) + " steps within " + fmt1(check.maxSpread) +
-						" deg of a multiple of 90): give --odom-yaw-offset DEG (0: the odometry's x axis points forwards)");
-		odomYawOffset = e.nearest90 * M_PI / 180.0;
-		s.odomYawSource = "auto: " + evidence;
-	}
-	else
-		s.odomYawSource = "--odom-yaw-offset";
-	s.odomYawOffsetDeg = odomYawOffset * 180.0 / M_PI;
-	if (std::abs(s.odomYawOffsetDeg) < 1e-9) s.odomYawOffsetDeg = 0;
+	const double odomYawOffset = resolveOdomYawOffset(reader, opts, s);
 
 	s.recordedGps = reader.hasRecordedGps();
 	if (s.recordedGps && opts.gpsNoise.kind != GpsNoiseParams::Kind::None)
@@ -311,37 +400,15 @@ ImportSummary importDataset(const ImportOptions& opts)
 				firstMissingImage = f.depthPath.empty() ? "frame " + std::to_string(f.index) + ", no depth_image" : f.depthPath;
 		}
 
-		// The degraded fix: true ENU position + noise, back to WGS84.
 		const std::size_t ti = trackIndex.at(&f);
-		GpsFix fix;
-		fix.timestamp = t;
-		const double hTrue = f.hasAltitude ? f.rtk.height_m : origin.heightM();
-		const auto trueEnu = origin.toLocal({f.rtk.lat_deg, f.rtk.lon_deg, hTrue});
-		GpsNoiseSample n;
-		if (f.recordedGps)
-		{
-			// A recorded fix goes to the filter as it is; its offset from the RTK is the "noise".
-			const auto enu = origin.toLocal(*f.recordedGps);
-			n.east = enu.x - trueEnu.x, n.north = enu.y - trueEnu.y;
-			n.statedSigma = f.recordedGpsSigma >= 0 ? f.recordedGpsSigma : opts.gpsNoise.statedSigma;
-			if (n.statedSigma < 0)
-				throw Error(reader.csvPath() + ":" + std::to_string(f.line) +
-							": gps_sigma not stated (covariance unknown): give --gps-stated-sigma");
-			fix.position = *f.recordedGps;
-			fix.fixQuality = 1;
-		}
-		else
-		{
-			n = noise.sample(tSec);
-			fix.position = origin.toGeodetic({trueEnu.x + n.east, trueEnu.y + n.north, trueEnu.z});
-			fix.fixQuality = opts.gpsNoise.kind == GpsNoiseParams::Kind::None ? 4 : 1;
-		}
-		fix.sigma_m = n.statedSigma;
+		const DegradedFix d = degradedFix(f, tSec, t, origin, opts, noise, reader.csvPath());
+		const GpsNoiseSample& n = d.noise;
+		const auto& trueEnu = d.trueEnu;
 		statedSigmas.push_back(n.statedSigma);
 
 		out.write(*b.scan);
 		out.write(*b.odometry);
-		out.write(*makeGpsObservation(fix));
+		out.write(*makeGpsObservation(d.fix));
 		s.observations += 3;
 		++s.scans, ++s.odometry, ++s.gpsFixes;
 		s.beams += b.scan->getScanSize();
@@ -375,14 +442,7 @@ ImportSummary importDataset(const ImportOptions& opts)
 	if (s.written == 0) throw Error(reader.csvPath() + ": every selected frame was bad, nothing imported");
 	out.close();
 
-	if (reader.hasImageColumns() && framesWithoutImages > 0)
-		s.imageNote = framesWithoutImages == s.written
-						  ? "no images: the depth images of all " + std::to_string(s.written) +
-								" frames are absent (e.g. " + firstMissingImage + "): no CAMERA observations"
-						  : std::to_string(framesWithoutImages) + " of " + std::to_string(s.written) +
-								" frames have no depth image (first: " + firstMissingImage + ")";
-	else if (!reader.hasImageColumns())
-		s.imageNote = "no image columns in data.csv: no CAMERA observations";
+	s.imageNote = imageNote(reader.hasImageColumns(), framesWithoutImages, s.written, firstMissingImage);
 
 	const std::vector<std::string> frameNote = {
 		"frame: local ENU of origin " + formatOrigin(origin) + " (" + s.originSource + ")",
@@ -404,23 +464,7 @@ ImportSummary importDataset(const ImportOptions& opts)
 		s.noisyGpsPoses = noisy.size();
 	}
 
-	const double n = double(radii.size());
-	s.noiseRmsEast = std::sqrt(sumE2 / n);
-	s.noiseRmsNorth = std::sqrt(sumN2 / n);
-	s.noiseMaxRadius = *std::max_element(radii.begin(), radii.end());
-	std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
-	s.noiseMedianRadius = radii[radii.size() / 2];
-	if (s.recordedGps)
-	{
-		std::nth_element(statedSigmas.begin(), statedSigmas.begin() + statedSigmas.size() / 2, statedSigmas.end());
-		s.statedSigma = statedSigmas[statedSigmas.size() / 2];	// the median stated
-	}
-	s.odomMovingSteps = odomAngles.size();
-	if (!odomAngles.empty())
-	{
-		std::nth_element(odomAngles.begin(), odomAngles.begin() + odomAngles.size() / 2, odomAngles.end());
-		s.odomMotionVsHeadingDeg = odomAngles[odomAngles.size() / 2];
-	}
+	summariseNoise(std::move(radii), sumE2, sumN2, std::move(statedSigmas), std::move(odomAngles), s);
 	s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 	return s;
 }
