@@ -67,6 +67,98 @@ void plotFrame(const std::string& path, const PlanarScan& scan, const std::vecto
 	if (!cv::imwrite(path, img)) throw Error(path + ": cannot write image");
 }
 
+// What eval-lidar accumulates over the frames.
+struct EvalTotals
+{
+	DetectionScore all, visible, observable;
+	LidarDetectionStats clusters;
+	long onWall = 0, detections = 0;
+	int used = 0, skipped = 0, unaligned = 0;
+	// Per surveyed landmark and direction of travel: the sums of the matched detections' world
+	// offsets (dx, dy) and their count.
+	std::vector<std::array<std::array<double, 3>, 2>> residuals;
+};
+
+void addClusterStats(LidarDetectionStats& sum, const LidarDetectionStats& st)
+{
+	sum.clusters += st.clusters, sum.tooFew += st.tooFew, sum.tooLarge += st.tooLarge,
+		sum.notIsolated += st.notIsolated, sum.badFit += st.badFit, sum.merged += st.merged, sum.kept += st.kept;
+}
+
+// Distance of a world point to the nearest semantic wall of the map.
+double distanceToWalls(const MapGeometry& map, double wx, double wy)
+{
+	double best = 1e9;
+	for (const auto& w : map.walls)
+	{
+		const double ex = w.x1 - w.x0, ey = w.y1 - w.y0, len2 = ex * ex + ey * ey;
+		const double t = len2 > 0 ? std::clamp(((wx - w.x0) * ex + (wy - w.y0) * ey) / len2, 0.0, 1.0) : 0.0;
+		best = std::min(best, std::hypot(wx - w.x0 - t * ex, wy - w.y0 - t * ey));
+	}
+	return best;
+}
+
+void printEvalReport(const EvalArgs& a, const TLidarLandmarkDetectorOptions& opts, const EvalTotals& t)
+{
+	const double maxR = opts.maxRange;
+	const DetectionScore &all = t.all, &visible = t.visible, &observable = t.observable;
+	const LidarDetectionStats& clusterStats = t.clusters;
+	auto pct = [](double v) { return 100.0 * v; };
+	std::printf("frames evaluated: %d (skipped %d: stationary or turning, no reliable track heading)\n", t.used, t.skipped);
+	if (a.align) std::printf("reference pose aligned per frame to the surveyed landmarks (%d frames could not be aligned, left out)\n", t.unaligned);
+	std::printf("match gate %.2f m, landmarks in [%.2f, %.2f] m of the sensor\n", a.gate, opts.minRange + 0.1, maxR - 0.1);
+	std::printf("all in range : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %%\n", pct(all.recall()),
+		all.truePositives, all.truePositives + all.falseNegatives, pct(all.classRecall(LandmarkClass::Trunk)),
+		pct(all.classRecall(LandmarkClass::Pole)));
+	std::printf("unoccluded   : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %%\n", pct(visible.recall()),
+		visible.truePositives, visible.truePositives + visible.falseNegatives,
+		pct(visible.classRecall(LandmarkClass::Trunk)), pct(visible.classRecall(LandmarkClass::Pole)));
+	std::printf("observable   : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %% (>= 2 returns within 0.12 m)\n",
+		pct(observable.recall()), observable.truePositives, observable.truePositives + observable.falseNegatives,
+		pct(observable.classRecall(LandmarkClass::Trunk)), pct(observable.classRecall(LandmarkClass::Pole)));
+	std::printf("precision    : %.1f %% (%d false of %d detections), mean match error %.3f m\n",
+		pct(visible.precision()), visible.falsePositives, visible.truePositives + visible.falsePositives,
+		visible.meanMatchError());
+	std::printf("match error on the observable landmarks: mean %.3f m (%d matches)\n", observable.meanMatchError(),
+		observable.truePositives);
+	std::printf("on the map's walls: %.1f %% of detections within %.2f m of a semantic wall (%ld / %ld)\n",
+		t.detections ? 100.0 * t.onWall / t.detections : 0.0, a.wallGate, t.onWall, t.detections);
+	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d\n",
+		clusterStats.clusters, clusterStats.kept, clusterStats.tooFew, clusterStats.tooLarge, clusterStats.notIsolated,
+		clusterStats.badFit, clusterStats.merged);
+	{
+		// Per-landmark mean offset of the detections (both directions of travel seen at least
+		// 5 times each): the mean over both directions is the survey's own error at that landmark.
+		std::vector<double> common, half;
+		double se = 0, sn = 0;
+		for (const auto& r : t.residuals)
+		{
+			if (r[0][2] < 5 || r[1][2] < 5) continue;
+			const double ax = r[0][0] / r[0][2], ay = r[0][1] / r[0][2], bx = r[1][0] / r[1][2], by = r[1][1] / r[1][2];
+			common.push_back(std::hypot(0.5 * (ax + bx), 0.5 * (ay + by)));
+			half.push_back(0.5 * std::hypot(ax - bx, ay - by));
+			se += 0.5 * (ax + bx), sn += 0.5 * (ay + by);
+		}
+		auto median = [](std::vector<double> v) {
+			if (v.empty()) return 0.0;
+			std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+			return v[v.size() / 2];
+		};
+		if (!common.empty())
+			std::printf("per-landmark offset of the detections (%zu landmarks seen both ways): mean east %+.3f north %+.3f m, "
+						"median |common| %.3f m, median |direction-dependent| %.3f m\n",
+				common.size(), se / double(common.size()), sn / double(common.size()), median(common), median(half));
+	}
+	std::printf("class by diameter: %d of %d matched detections classified, %.1f %% correct\n", visible.classified,
+		visible.truePositives, visible.classified ? pct(double(visible.classCorrect) / visible.classified) : 0.0);
+	if (visible.classified)
+	{
+		const auto tr = classIndex(LandmarkClass::Trunk), p = classIndex(LandmarkClass::Pole);
+		std::printf("class by diameter per surveyed class: trunks %d / %d right, poles %d / %d right\n",
+			visible.correctByClass[tr], visible.classifiedByClass[tr], visible.correctByClass[p], visible.classifiedByClass[p]);
+	}
+}
+
 void runEvalLidar(const EvalArgs& a)
 {
 	// The detector options of a localiser configuration (`frontend.detector`, as spf localize
@@ -91,10 +183,8 @@ void runEvalLidar(const EvalArgs& a)
 		if (!csv) throw Error(a.csv + ": cannot write");
 		std::fprintf(csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn,align_x,align_y,align_yaw,step\n");
 	}
-	DetectionScore all, visible, observable;
-	LidarDetectionStats clusterStats;
-	long onWall = 0, detections = 0;
-	int used = 0, skipped = 0, unaligned = 0;
+	EvalTotals t;
+	t.residuals.resize(mapLm.size());
 	const double maxR = opts.maxRange;
 	// Track window around each frame: the nearest frames at least minTrackStep away.
 	auto window = [&](std::size_t i) {
@@ -111,7 +201,6 @@ void runEvalLidar(const EvalArgs& a)
 		const double odx = frames[l].odomX - frames[j].odomX, ody = frames[l].odomY - frames[j].odomY;
 		return odx * std::cos(frames[j].odomYaw()) + ody * std::sin(frames[j].odomYaw()) >= 0 ? 1 : -1;
 	};
-	std::vector<std::array<std::array<double, 3>, 2>> residuals(mapLm.size());  // sum dx, dy, n per direction
 	int votes = 0;
 	for (std::size_t i = 0; i < frames.size(); ++i)
 	{
@@ -128,7 +217,7 @@ void runEvalLidar(const EvalArgs& a)
 		const double turn = std::remainder(frames[l].odomYaw() - frames[j].odomYaw(), 2 * M_PI);
 		if (std::hypot(dx, dy) < 1.5 * a.minTrackStep || std::abs(turn) > a.maxTurnDeg * M_PI / 180)
 		{
-			++skipped;
+			++t.skipped;
 			continue;
 		}
 		double heading = std::atan2(dy, dx);
@@ -137,8 +226,7 @@ void runEvalLidar(const EvalArgs& a)
 		const PlanarScan scan = toPlanarScan(readLidarCsv(frames[i].lidarPath));
 		LidarDetectionStats st;
 		const auto det = detector.detectInSensorFrame(scan, &st);
-		clusterStats.clusters += st.clusters, clusterStats.tooFew += st.tooFew, clusterStats.tooLarge += st.tooLarge,
-			clusterStats.notIsolated += st.notIsolated, clusterStats.badFit += st.badFit, clusterStats.merged += st.merged, clusterStats.kept += st.kept;
+		addClusterStats(t.clusters, st);
 		// Reference landmarks in the sensor frame; "visible" = in range and not hidden behind a
 		// closer landmark (angular overlap of trunk-sized discs).
 		// RTK position at the scan's time: frame i + delay (linear between frames).
@@ -168,7 +256,7 @@ void runEvalLidar(const EvalArgs& a)
 		mrpt::poses::CPose2D correction;  // scan frame -> reference frame
 		if (a.align && !alignReferences(scan, maxR, ref, correction))
 		{
-			++unaligned;
+			++t.unaligned;
 			continue;
 		}
 		refVis = ref;
@@ -179,7 +267,7 @@ void runEvalLidar(const EvalArgs& a)
 		auto refObs = refVis;
 		keepObservable(scan, maxR, refObs);
 		std::vector<DetectionMatch> obsMatches;
-		observable += scoreDetections(det, refObs, a.gate, &obsMatches);
+		t.observable += scoreDetections(det, refObs, a.gate, &obsMatches);
 		// World-frame offset of each matched detection from its surveyed landmark, split by the
 		// direction of travel (north- or southbound half-plane of the heading).
 		for (const auto& mt : obsMatches)
@@ -187,7 +275,7 @@ void runEvalLidar(const EvalArgs& a)
 			double qx, qy;
 			correction.composePoint(det[mt.detection].x, det[mt.detection].y, qx, qy);
 			const auto& m = mapLm[refIds[mt.reference]];
-			auto& acc = residuals[refIds[mt.reference]][std::sin(heading) >= 0 ? 0 : 1];
+			auto& acc = t.residuals[refIds[mt.reference]][std::sin(heading) >= 0 ? 0 : 1];
 			acc[0] += sx + c * qx - s * qy - m.x;
 			acc[1] += sy + s * qx + c * qy - m.y;
 			acc[2] += 1;
@@ -199,21 +287,14 @@ void runEvalLidar(const EvalArgs& a)
 			double qx, qy;
 			correction.composePoint(d.x, d.y, qx, qy);
 			const double wx = sx + c * qx - s * qy, wy = sy + s * qx + c * qy;
-			double best = 1e9;
-			for (const auto& w : map.walls)
-			{
-				const double ex = w.x1 - w.x0, ey = w.y1 - w.y0, len2 = ex * ex + ey * ey;
-				const double t = len2 > 0 ? std::clamp(((wx - w.x0) * ex + (wy - w.y0) * ey) / len2, 0.0, 1.0) : 0.0;
-				best = std::min(best, std::hypot(wx - w.x0 - t * ex, wy - w.y0 - t * ey));
-			}
-			onWall += best <= a.wallGate;
-			++detections;
+			t.onWall += distanceToWalls(map, wx, wy) <= a.wallGate;
+			++t.detections;
 		}
 		const DetectionScore sa = scoreDetections(det, ref, a.gate);
 		const DetectionScore sv = scoreDetections(det, refVis, a.gate);
-		all += sa;
-		visible += sv;
-		++used;
+		t.all += sa;
+		t.visible += sv;
+		++t.used;
 		if (csv)
 		{
 			int nref = 0, nvis = 0;
@@ -222,63 +303,10 @@ void runEvalLidar(const EvalArgs& a)
 				enu[i].y, heading, nref, nvis, det.size(), sv.truePositives, sv.falsePositives, sv.falseNegatives,
 				correction.x(), correction.y(), correction.phi(), stepLen * (odomSign(j, l) == forwardSign ? 1 : -1));
 		}
-		if (used % 200 == 0) std::fprintf(stderr, "  %d frames evaluated\n", used);
+		if (t.used % 200 == 0) std::fprintf(stderr, "  %d frames evaluated\n", t.used);
 	}
 	if (csv) std::fclose(csv);
-	auto pct = [](double v) { return 100.0 * v; };
-	std::printf("frames evaluated: %d (skipped %d: stationary or turning, no reliable track heading)\n", used, skipped);
-	if (a.align) std::printf("reference pose aligned per frame to the surveyed landmarks (%d frames could not be aligned, left out)\n", unaligned);
-	std::printf("match gate %.2f m, landmarks in [%.2f, %.2f] m of the sensor\n", a.gate, opts.minRange + 0.1, maxR - 0.1);
-	std::printf("all in range : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %%\n", pct(all.recall()),
-		all.truePositives, all.truePositives + all.falseNegatives, pct(all.classRecall(LandmarkClass::Trunk)),
-		pct(all.classRecall(LandmarkClass::Pole)));
-	std::printf("unoccluded   : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %%\n", pct(visible.recall()),
-		visible.truePositives, visible.truePositives + visible.falseNegatives,
-		pct(visible.classRecall(LandmarkClass::Trunk)), pct(visible.classRecall(LandmarkClass::Pole)));
-	std::printf("observable   : recall %.1f %% (%d / %d), trunks %.1f %%, poles %.1f %% (>= 2 returns within 0.12 m)\n",
-		pct(observable.recall()), observable.truePositives, observable.truePositives + observable.falseNegatives,
-		pct(observable.classRecall(LandmarkClass::Trunk)), pct(observable.classRecall(LandmarkClass::Pole)));
-	std::printf("precision    : %.1f %% (%d false of %d detections), mean match error %.3f m\n",
-		pct(visible.precision()), visible.falsePositives, visible.truePositives + visible.falsePositives,
-		visible.meanMatchError());
-	std::printf("match error on the observable landmarks: mean %.3f m (%d matches)\n", observable.meanMatchError(),
-		observable.truePositives);
-	std::printf("on the map's walls: %.1f %% of detections within %.2f m of a semantic wall (%ld / %ld)\n",
-		detections ? 100.0 * onWall / detections : 0.0, a.wallGate, onWall, detections);
-	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d\n",
-		clusterStats.clusters, clusterStats.kept, clusterStats.tooFew, clusterStats.tooLarge, clusterStats.notIsolated,
-		clusterStats.badFit, clusterStats.merged);
-	{
-		// Per-landmark mean offset of the detections (both directions of travel seen at least
-		// 5 times each): the mean over both directions is the survey's own error at that landmark.
-		std::vector<double> common, half;
-		double se = 0, sn = 0;
-		for (const auto& r : residuals)
-		{
-			if (r[0][2] < 5 || r[1][2] < 5) continue;
-			const double ax = r[0][0] / r[0][2], ay = r[0][1] / r[0][2], bx = r[1][0] / r[1][2], by = r[1][1] / r[1][2];
-			common.push_back(std::hypot(0.5 * (ax + bx), 0.5 * (ay + by)));
-			half.push_back(0.5 * std::hypot(ax - bx, ay - by));
-			se += 0.5 * (ax + bx), sn += 0.5 * (ay + by);
-		}
-		auto median = [](std::vector<double> v) {
-			if (v.empty()) return 0.0;
-			std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-			return v[v.size() / 2];
-		};
-		if (!common.empty())
-			std::printf("per-landmark offset of the detections (%zu landmarks seen both ways): mean east %+.3f north %+.3f m, "
-						"median |common| %.3f m, median |direction-dependent| %.3f m\n",
-				common.size(), se / double(common.size()), sn / double(common.size()), median(common), median(half));
-	}
-	std::printf("class by diameter: %d of %d matched detections classified, %.1f %% correct\n", visible.classified,
-		visible.truePositives, visible.classified ? pct(double(visible.classCorrect) / visible.classified) : 0.0);
-	if (visible.classified)
-	{
-		const auto t = classIndex(LandmarkClass::Trunk), p = classIndex(LandmarkClass::Pole);
-		std::printf("class by diameter per surveyed class: trunks %d / %d right, poles %d / %d right\n",
-			visible.correctByClass[t], visible.classifiedByClass[t], visible.correctByClass[p], visible.classifiedByClass[p]);
-	}
+	printEvalReport(a, opts, t);
 }
 
 void setupFrontendCommands(CLI::App& app)
