@@ -29,13 +29,13 @@ using namespace spf::frontend;
 
 struct EvalArgs
 {
-	std::string dataset, survey, surveyConfig, config, csv;
+	std::string dataset, survey, surveyConfig, config, csv, detCsv;
 	int stride = 1;
 	double gate = 0.3, minTrackStep = 1.0, lidarForward = 0, lidarLeft = 0, lidarYawDeg = 0, maxTurnDeg = 10;
 	double rtkDelayFrames = 0;	// the scan of frame i was taken at the RTK time of frame i + delay
 	long firstIndex = -1, lastIndex = -1;
 	std::vector<double> surveyShift{0, 0};	// the survey's offset from the RTK frame (east, north) [m]
-	double occluderRadius = 0.06, wallGate = 0.3;
+	double occluderRadius = 0.06, wallGate = 0.3, surveyMargin = 0.5;
 	bool align = false;
 	long plotFrame = -1;
 	std::string plotPath;
@@ -73,6 +73,7 @@ struct EvalTotals
 	DetectionScore all, visible, observable;
 	LidarDetectionStats clusters;
 	long onWall = 0, detections = 0;
+	long outsideFalse = 0;	// false positives outside the surveyed area (not judged there)
 	int used = 0, skipped = 0, unaligned = 0;
 	// Per surveyed landmark and direction of travel: the sums of the matched detections' world
 	// offsets (dx, dy) and their count.
@@ -82,7 +83,8 @@ struct EvalTotals
 void addClusterStats(LidarDetectionStats& sum, const LidarDetectionStats& st)
 {
 	sum.clusters += st.clusters, sum.tooFew += st.tooFew, sum.tooLarge += st.tooLarge,
-		sum.notIsolated += st.notIsolated, sum.badFit += st.badFit, sum.merged += st.merged, sum.kept += st.kept;
+		sum.notIsolated += st.notIsolated, sum.badFit += st.badFit, sum.merged += st.merged, sum.offRow += st.offRow,
+		sum.kept += st.kept;
 }
 
 // Distance of a world point to the nearest semantic wall of the map.
@@ -119,13 +121,20 @@ void printEvalReport(const EvalArgs& a, const TLidarLandmarkDetectorOptions& opt
 	std::printf("precision    : %.1f %% (%d false of %d detections), mean match error %.3f m\n",
 		pct(visible.precision()), visible.falsePositives, visible.truePositives + visible.falsePositives,
 		visible.meanMatchError());
+	{
+		const int tp = visible.truePositives, fpIn = visible.falsePositives - int(t.outsideFalse);
+		std::printf("precision in the surveyed area: %.1f %% (%d false of %d detections; not judged: %ld false positives "
+					"more than %.2f m outside the survey's hull)\n",
+			tp + fpIn ? pct(double(tp) / (tp + fpIn)) : 0.0, fpIn, tp + fpIn, t.outsideFalse, a.surveyMargin);
+	}
 	std::printf("match error on the observable landmarks: mean %.3f m (%d matches)\n", observable.meanMatchError(),
 		observable.truePositives);
 	std::printf("on the map's walls: %.1f %% of detections within %.2f m of a semantic wall (%ld / %ld)\n",
 		t.detections ? 100.0 * t.onWall / t.detections : 0.0, a.wallGate, t.onWall, t.detections);
-	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d\n",
+	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d; "
+				"off the rows %d\n",
 		clusterStats.clusters, clusterStats.kept, clusterStats.tooFew, clusterStats.tooLarge, clusterStats.notIsolated,
-		clusterStats.badFit, clusterStats.merged);
+		clusterStats.badFit, clusterStats.merged, clusterStats.offRow);
 	{
 		// Per-landmark mean offset of the detections (both directions of travel seen at least
 		// 5 times each): the mean over both directions is the survey's own error at that landmark.
@@ -165,9 +174,11 @@ void runEvalLidar(const EvalArgs& a)
 	// reads them); the configuration's other sections are spf localize's and are not read here.
 	TLidarLandmarkDetectorOptions opts;
 	if (!a.config.empty()) YamlSection::fromFile(a.config).section("frontend").options("detector", opts);
-	const LidarLandmarkDetector detector(opts);
 	const MapGeometry map =
 		buildMapFromSurvey(a.survey, a.surveyConfig.empty() ? SurveyConfig{} : loadSurveyConfig(a.surveyConfig));
+	opts.resolveRowSpacing(map);
+	std::printf("row spacing %.3f m%s\n", opts.rowSpacing, opts.rowSpacing > 0 ? "" : " (row filter off)");
+	const LidarLandmarkDetector detector(opts);
 	const DatasetReader dataset(a.dataset, true);
 	const auto& frames = dataset.frames();
 	const GeoOrigin& origin = map.origin;
@@ -183,6 +194,19 @@ void runEvalLidar(const EvalArgs& a)
 		if (!csv) throw Error(a.csv + ": cannot write");
 		std::fprintf(csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn,align_x,align_y,align_yaw,step\n");
 	}
+	std::FILE* dcsv = nullptr;
+	if (!a.detCsv.empty())
+	{
+		dcsv = std::fopen(a.detCsv.c_str(), "w");
+		if (!dcsv) throw Error(a.detCsv + ": cannot write");
+		// kind det: counted = inside the surveyed area, status 1 true / 0 false positive / 2 absorbed;
+		// kind ref: counted 0 out of range / 1 occluded / 2 visible / 3 observable, status 1 found.
+		std::fprintf(dcsv, "index,kind,wx,wy,sx,sy,cls,counted,status,npts,diam,lm\n");
+	}
+	// False positives farther than surveyMargin outside the survey's hull are not judged.
+	std::vector<Landmark> shiftedSurvey = map.landmarks;
+	for (auto& l : shiftedSurvey) l.x -= a.surveyShift[0], l.y -= a.surveyShift[1];
+	const SurveyedArea area(shiftedSurvey, a.surveyMargin);
 	EvalTotals t;
 	t.residuals.resize(mapLm.size());
 	const double maxR = opts.maxRange;
@@ -280,18 +304,41 @@ void runEvalLidar(const EvalArgs& a)
 			acc[1] += sy + s * qx + c * qy - m.y;
 			acc[2] += 1;
 		}
-		// Detections on the semantic walls (the map the filter uses) within the wall gate:
-		// a false positive there (a stake, an unsurveyed plant) still agrees with the map.
-		for (const auto& d : det)
-		{
+		const DetectionScore sa = scoreDetections(det, ref, a.gate);
+		std::vector<DetectionMatch> visMatches;
+		std::vector<char> falsePositive;
+		const DetectionScore sv = scoreDetections(det, refVis, a.gate, &visMatches, &falsePositive);
+		std::vector<int> detRef(det.size(), -1), refFound(ref.size(), 0);	// matched reference / matched
+		for (const auto& mt : visMatches) detRef[mt.detection] = int(mt.reference), refFound[mt.reference] = 1;
+		auto toWorld = [&](double x, double y, double& wx, double& wy) {
 			double qx, qy;
-			correction.composePoint(d.x, d.y, qx, qy);
-			const double wx = sx + c * qx - s * qy, wy = sy + s * qx + c * qy;
+			correction.composePoint(x, y, qx, qy);
+			wx = sx + c * qx - s * qy, wy = sy + s * qx + c * qy;
+		};
+		for (std::size_t u = 0; u < det.size(); ++u)
+		{
+			double wx, wy;
+			toWorld(det[u].x, det[u].y, wx, wy);
+			// On the semantic walls (the map the filter uses) within the wall gate: a false
+			// positive there (a stake, an unsurveyed plant) still agrees with the map.
 			t.onWall += distanceToWalls(map, wx, wy) <= a.wallGate;
 			++t.detections;
+			const bool inside = area.contains(wx, wy);
+			t.outsideFalse += falsePositive[u] && !inside;
+			if (dcsv)
+				std::fprintf(dcsv, "%lld,det,%.4f,%.4f,%.4f,%.4f,-,%d,%d,%d,%.4f,%d\n", frames[i].index, wx, wy, det[u].x,
+					det[u].y, inside ? 1 : 0, detRef[u] >= 0 ? 1 : (falsePositive[u] ? 0 : 2), det[u].numPoints,
+					2 * det[u].radius, detRef[u] >= 0 ? int(refIds[std::size_t(detRef[u])]) : -1);
 		}
-		const DetectionScore sa = scoreDetections(det, ref, a.gate);
-		const DetectionScore sv = scoreDetections(det, refVis, a.gate);
+		if (dcsv)
+			for (std::size_t v = 0; v < ref.size(); ++v)
+			{
+				double wx, wy;
+				toWorld(ref[v].x, ref[v].y, wx, wy);
+				const int counted = ref[v].counted ? (refVis[v].counted ? (refObs[v].counted ? 3 : 2) : 1) : 0;
+				std::fprintf(dcsv, "%lld,ref,%.4f,%.4f,%.4f,%.4f,%s,%d,%d,0,0,%d\n", frames[i].index, wx, wy, ref[v].x,
+					ref[v].y, ref[v].cls == LandmarkClass::Pole ? "pole" : "trunk", counted, refFound[v], int(refIds[v]));
+			}
 		t.all += sa;
 		t.visible += sv;
 		++t.used;
@@ -306,6 +353,7 @@ void runEvalLidar(const EvalArgs& a)
 		if (t.used % 200 == 0) std::fprintf(stderr, "  %d frames evaluated\n", t.used);
 	}
 	if (csv) std::fclose(csv);
+	if (dcsv) std::fclose(dcsv);
 	printEvalReport(a, opts, t);
 }
 
@@ -329,6 +377,8 @@ void setupFrontendCommands(CLI::App& app)
 	ev->add_option("--lidar-left", args->lidarLeft, "LiDAR left of the GPS antenna [m]");
 	ev->add_option("--lidar-yaw", args->lidarYawDeg, "LiDAR yaw on the robot [deg]");
 	ev->add_option("--rtk-delay", args->rtkDelayFrames, "RTK fix delay behind the scan [frames]");
+	ev->add_option("--max-turn", args->maxTurnDeg,
+		"Frames turning more than this over the track window are skipped (odometry) [deg]; large values with --align");
 	ev->add_option("--survey-shift", args->surveyShift, "Offset of the survey from the RTK frame, east north [m]")
 		->expected(2);
 	ev->add_option("--first-index", args->firstIndex, "First data.csv index evaluated");
@@ -338,6 +388,9 @@ void setupFrontendCommands(CLI::App& app)
 	ev->add_flag("--align", args->align,
 		"Correct each reference pose by aligning the frame's LiDAR returns to the survey (ICP)");
 	ev->add_option("--csv", args->csv, "Per-frame results CSV");
+	ev->add_option("--detections-csv", args->detCsv, "Per-detection and per-reference CSV (world and sensor frame)");
+	ev->add_option("--survey-margin", args->surveyMargin,
+		"False positives farther than this outside the survey's convex hull are not judged [m]");
 	ev->callback([args] { runEvalLidar(*args); });
 }
 SPF_REGISTER_COMMANDS(setupFrontendCommands)

@@ -41,7 +41,8 @@ DetectionScore& DetectionScore::operator+=(const DetectionScore& o)
 }
 
 DetectionScore scoreDetections(const std::vector<BevLandmark>& det,
-	const std::vector<ReferenceLandmark>& ref, double gate, std::vector<DetectionMatch>* matches)
+	const std::vector<ReferenceLandmark>& ref, double gate, std::vector<DetectionMatch>* matches,
+	std::vector<char>* falsePositive)
 {
 	if (matches) matches->clear();
 	std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
@@ -74,6 +75,11 @@ DetectionScore scoreDetections(const std::vector<BevLandmark>& det,
 		}
 	}
 	for (std::size_t i = 0; i < det.size(); ++i) s.falsePositives += !detUsed[i];
+	if (falsePositive)
+	{
+		falsePositive->resize(det.size());
+		for (std::size_t i = 0; i < det.size(); ++i) (*falsePositive)[i] = !detUsed[i];
+	}
 	for (std::size_t j = 0; j < ref.size(); ++j) s.falseNegatives += ref[j].counted && !refUsed[j];
 	return s;
 }

@@ -38,9 +38,10 @@ struct DetectionMatch
 };
 
 /** Greedy nearest-pair matching within `gate` [m]. Uncounted references can absorb a
- * detection but never count as missed. `matches`, if given, receives the true positives. */
+ * detection but never count as missed. `matches`, if given, receives the true positives;
+ * `falsePositive`, if given, flags per detection the false positives. */
 DetectionScore scoreDetections(const std::vector<BevLandmark>& detections,
 	const std::vector<ReferenceLandmark>& references, double gate,
-	std::vector<DetectionMatch>* matches = nullptr);
+	std::vector<DetectionMatch>* matches = nullptr, std::vector<char>* falsePositive = nullptr);
 
 }  // namespace spf::frontend

@@ -85,6 +85,55 @@ bool alignReferences(const PlanarScan& scan, double maxRange, std::vector<Refere
 	return true;
 }
 
+SurveyedArea::SurveyedArea(const std::vector<Landmark>& landmarks, double margin) : m_margin(margin)
+{
+	std::vector<std::pair<double, double>> p;
+	for (const auto& l : landmarks) p.emplace_back(l.x, l.y);
+	std::sort(p.begin(), p.end());
+	p.erase(std::unique(p.begin(), p.end()), p.end());
+	if (p.size() < 3)
+	{
+		m_hull = p;
+		return;
+	}
+	auto cross = [](const auto& o, const auto& a, const auto& b) {
+		return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
+	};
+	// Andrew's monotone chain.
+	std::vector<std::pair<double, double>> h(2 * p.size());
+	std::size_t k = 0;
+	for (std::size_t i = 0; i < p.size(); ++i)
+	{
+		while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+		h[k++] = p[i];
+	}
+	for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;)
+	{
+		while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+		h[k++] = p[i];
+	}
+	h.resize(k - 1);
+	m_hull = std::move(h);
+}
+
+bool SurveyedArea::contains(double x, double y) const
+{
+	if (m_hull.empty()) return false;
+	bool inside = m_hull.size() >= 3;
+	double best = 1e300;
+	for (std::size_t i = 0; i < m_hull.size(); ++i)
+	{
+		const auto& a = m_hull[i];
+		const auto& b = m_hull[(i + 1) % m_hull.size()];
+		const double ex = b.first - a.first, ey = b.second - a.second, px = x - a.first, py = y - a.second;
+		const double len2 = ex * ex + ey * ey;
+		const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
+		best = std::min(best, std::hypot(px - t * ex, py - t * ey));
+		if (ex * py - ey * px < 0) inside = false;
+	}
+	return inside || best <= m_margin;
+}
+
 void hideOccluded(std::vector<ReferenceLandmark>& ref, const std::vector<std::pair<double, double>>& polar,
 	double occluderRadius)
 {
@@ -113,7 +162,7 @@ namespace
 void addClusters(LidarDetectionStats& a, const LidarDetectionStats& b)
 {
 	a.clusters += b.clusters, a.tooFew += b.tooFew, a.tooLarge += b.tooLarge, a.notIsolated += b.notIsolated,
-		a.badFit += b.badFit, a.merged += b.merged, a.kept += b.kept;
+		a.badFit += b.badFit, a.merged += b.merged, a.offRow += b.offRow, a.kept += b.kept;
 }
 }  // namespace
 

@@ -72,6 +72,20 @@ void hideOccluded(std::vector<ReferenceLandmark>& ref, const std::vector<std::pa
  * of their centre: what no detector working on this scan could find. */
 void keepObservable(const PlanarScan& scan, double maxRange, std::vector<ReferenceLandmark>& ref);
 
+/** The area a survey covers: the convex hull of its landmarks grown by a margin. Outside it the
+ * survey says nothing (a hedge beyond the last row, trees at the field's edge): a detection
+ * there can be neither confirmed nor refuted. */
+class SurveyedArea
+{
+   public:
+	SurveyedArea(const std::vector<Landmark>& landmarks, double margin);
+	bool contains(double x, double y) const;
+
+   private:
+	std::vector<std::pair<double, double>> m_hull;	// counter-clockwise
+	double m_margin;
+};
+
 class LidarDetectionEvaluator
 {
    public:
