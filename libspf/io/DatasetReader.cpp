@@ -100,16 +100,24 @@ std::string resolve(const std::string& dir, const std::string& rel)
 }
 }  // namespace
 
-DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
+namespace
 {
-	if (!fs::is_directory(dir)) throw Error(dir + ": not a dataset folder (no such directory)");
-	m_csv = (fs::path(dir) / "data.csv").string();
-	if (!fs::exists(m_csv)) throw Error(dir + ": no data.csv (empty or not a dataset folder)");
-	std::ifstream in(m_csv);
-	if (!in) throw Error(m_csv + ": cannot open");
+// data.csv's header: the column of each name (-1: an optional column that is absent).
+struct CsvColumns
+{
+	std::map<std::string, std::size_t> col;
+	std::vector<std::string> names;
+	long timestamp = -1, alt = -1, z = -1, rgb = -1, depth = -1, mask = -1;
+	long gpsLat = -1, gpsLon = -1, gpsAlt = -1, gpsSigma = -1;
 
+	std::size_t count() const { return names.size(); }
+	bool recordedGps() const { return gpsLat >= 0; }  // all four or none (checked)
+};
+
+// Reads the header line (after blank lines); `lineNo` is then its line number.
+CsvColumns readHeader(std::istream& in, const std::string& csvPath, std::size_t& lineNo)
+{
 	std::string line;
-	std::size_t lineNo = 0;
 	std::vector<std::string> fields;
 	// Header: skip blank lines before it.
 	while (std::getline(in, line))
@@ -118,38 +126,139 @@ DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
 		csv::stripCr(line);
 		if (!csv::trim(line).empty()) break;
 	}
-	if (csv::trim(line).empty()) throw Error(m_csv + ": empty file (no header line)");
+	if (csv::trim(line).empty()) throw Error(csvPath + ": empty file (no header line)");
 	// A UTF-8 byte-order mark, as spreadsheet programs write it, is not part of the first name.
 	if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
 	csv::split(line, fields);
-	std::map<std::string, std::size_t> col;
-	std::vector<std::string> names;
+	CsvColumns h;
 	for (std::size_t i = 0; i < fields.size(); ++i)
 	{
 		const std::string name = csv::trim(fields[i]);
-		names.push_back(name);
-		if (!col.emplace(name, i).second)
-			throw Error(m_csv + ":" + std::to_string(lineNo) + ": duplicate column '" + name + "'");
+		h.names.push_back(name);
+		if (!h.col.emplace(name, i).second)
+			throw Error(csvPath + ":" + std::to_string(lineNo) + ": duplicate column '" + name + "'");
 	}
 	for (const char* name : kRequired)
-		if (!col.count(name))
-			throw Error(m_csv + ":" + std::to_string(lineNo) + ": missing column '" + std::string(name) + "'");
-	const std::size_t nCols = fields.size();
-	auto optCol = [&](const char* name) -> long { return col.count(name) ? long(col[name]) : -1; };
-	const long cTimestamp = optCol("timestamp"), cAlt = optCol("altitude"), cZ = optCol("odom_pos_z"),
-			   cRgb = optCol("rgb_image"), cDepth = optCol("depth_image"), cMask = optCol("mask_image");
-	const long cGpsLat = optCol("gps_latitude"), cGpsLon = optCol("gps_longitude"), cGpsAlt = optCol("gps_altitude"),
-			   cGpsSigma = optCol("gps_sigma");
-	const int gpsColumns = (cGpsLat >= 0) + (cGpsLon >= 0) + (cGpsAlt >= 0) + (cGpsSigma >= 0);
+		if (!h.col.count(name))
+			throw Error(csvPath + ":" + std::to_string(lineNo) + ": missing column '" + std::string(name) + "'");
+	auto optCol = [&](const char* name) -> long { return h.col.count(name) ? long(h.col.at(name)) : -1; };
+	h.timestamp = optCol("timestamp"), h.alt = optCol("altitude"), h.z = optCol("odom_pos_z");
+	h.rgb = optCol("rgb_image"), h.depth = optCol("depth_image"), h.mask = optCol("mask_image");
+	h.gpsLat = optCol("gps_latitude"), h.gpsLon = optCol("gps_longitude"), h.gpsAlt = optCol("gps_altitude");
+	h.gpsSigma = optCol("gps_sigma");
+	const int gpsColumns = (h.gpsLat >= 0) + (h.gpsLon >= 0) + (h.gpsAlt >= 0) + (h.gpsSigma >= 0);
 	if (gpsColumns != 0 && gpsColumns != 4)
-		throw Error(m_csv + ":" + std::to_string(lineNo) +
+		throw Error(csvPath + ":" + std::to_string(lineNo) +
 					": a recorded GPS needs all of gps_latitude, gps_longitude, gps_altitude, gps_sigma");
-	m_hasRecordedGps = gpsColumns == 4;
-	m_hasTimestamp = cTimestamp >= 0;
-	m_hasImages = cRgb >= 0 || cDepth >= 0;
+	return h;
+}
+
+// One data row (the monotonic index and time are the caller's checks). Throws RowError.
+DatasetFrame parseRow(const std::vector<std::string>& fields, const CsvColumns& h, const std::string& where,
+	std::size_t lineNo, const std::string& dir)
+{
+	if (fields.size() != h.count())
+		throw RowError{
+			SkipReason::MalformedLine, where + ": expected " + std::to_string(h.count()) + " fields, found " +
+										   std::to_string(fields.size())};
+	auto num = [&](std::size_t c) {
+		try
+		{
+			return csv::parseDouble(fields[c], where + ": column '" + h.names[c] + "'");
+		}
+		catch (const csv::NonFiniteError& e)
+		{
+			throw RowError{SkipReason::NonFiniteValue, e.what()};
+		}
+		catch (const Error& e)
+		{
+			throw RowError{SkipReason::MalformedLine, e.what()};
+		}
+	};
+	auto named = [&](const char* name) { return num(h.col.at(name)); };
+	DatasetFrame f;
+	f.line = lineNo;
+	const double index = named("index");
+	// (an index beyond 10^12 frames overflows the synthesised timestamps)
+	if (index != std::floor(index) || index < 0 || index > 1e12)
+		throw RowError{SkipReason::InvalidValue, where + ": index must be an integer in [0, 10^12]"};
+	f.index = static_cast<long long>(index);
+	if (h.timestamp >= 0)
+	{
+		f.timestamp = num(std::size_t(h.timestamp));
+		if (*f.timestamp <= 0)
+			throw RowError{SkipReason::InvalidValue, where + ": timestamp must be > 0 s"};
+	}
+	f.rtk.lat_deg = named("latitude");
+	f.rtk.lon_deg = named("longitude");
+	if (std::abs(f.rtk.lat_deg) > 90 || std::abs(f.rtk.lon_deg) > 180)
+		throw RowError{SkipReason::InvalidValue, where + ": latitude/longitude out of range"};
+	if (h.alt >= 0)
+	{
+		f.rtk.height_m = num(std::size_t(h.alt));
+		f.hasAltitude = true;
+	}
+	if (h.recordedGps())
+	{
+		GeodeticPoint g{num(std::size_t(h.gpsLat)), num(std::size_t(h.gpsLon)), num(std::size_t(h.gpsAlt))};
+		if (std::abs(g.lat_deg) > 90 || std::abs(g.lon_deg) > 180)
+			throw RowError{SkipReason::InvalidValue, where + ": gps_latitude/gps_longitude out of range"};
+		f.recordedGps = g;
+		f.recordedGpsSigma = num(std::size_t(h.gpsSigma));
+	}
+	f.odomX = named("odom_pos_x");
+	f.odomY = named("odom_pos_y");
+	if (h.z >= 0) f.odomZ = num(std::size_t(h.z));
+	// Dead-reckoned metres: a robot never drives 1000 km in one recording.
+	if (std::abs(f.odomX) > 1e6 || std::abs(f.odomY) > 1e6 || std::abs(f.odomZ) > 1e6)
+		throw RowError{SkipReason::InvalidValue, where + ": odometry position beyond 1000 km"};
+	if (h.alt >= 0 && (f.rtk.height_m < -1000 || f.rtk.height_m > 10000))
+		throw RowError{SkipReason::InvalidValue, where + ": altitude " + std::to_string(f.rtk.height_m) +
+													 " m out of range [-1000, 10000]"};
+	f.odomQx = named("odom_orient_x");
+	f.odomQy = named("odom_orient_y");
+	f.odomQz = named("odom_orient_z");
+	f.odomQw = named("odom_orient_w");
+	const double qn = std::sqrt(f.odomQx * f.odomQx + f.odomQy * f.odomQy + f.odomQz * f.odomQz + f.odomQw * f.odomQw);
+	if (std::abs(qn - 1.0) > 1e-3)
+		throw RowError{SkipReason::InvalidValue, where + ": odometry quaternion not normalised (norm " +
+													 std::to_string(qn) + ")"};
+	const std::string lidar = csv::trim(fields[h.col.at("lidar_csv")]);
+	if (lidar.empty()) throw RowError{SkipReason::MalformedLine, where + ": empty lidar_csv"};
+	f.lidarPath = resolve(dir, lidar);
+	if (h.rgb >= 0 && !csv::trim(fields[h.rgb]).empty()) f.rgbPath = resolve(dir, csv::trim(fields[h.rgb]));
+	if (h.depth >= 0 && !csv::trim(fields[h.depth]).empty())
+		f.depthPath = resolve(dir, csv::trim(fields[h.depth]));
+	if (h.mask >= 0 && !csv::trim(fields[h.mask]).empty())
+		f.maskPath = resolve(dir, csv::trim(fields[h.mask]));
+	else
+	{
+		char name[64];
+		std::snprintf(name, sizeof(name), "masks/mask_%05lld.png", f.index);
+		f.maskPath = resolve(dir, name);
+	}
+	return f;
+}
+}  // namespace
+
+DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
+{
+	if (!fs::is_directory(dir)) throw Error(dir + ": not a dataset folder (no such directory)");
+	m_csv = (fs::path(dir) / "data.csv").string();
+	if (!fs::exists(m_csv)) throw Error(dir + ": no data.csv (empty or not a dataset folder)");
+	std::ifstream in(m_csv);
+	if (!in) throw Error(m_csv + ": cannot open");
+
+	std::size_t lineNo = 0;
+	const CsvColumns h = readHeader(in, m_csv, lineNo);
+	m_hasRecordedGps = h.recordedGps();
+	m_hasTimestamp = h.timestamp >= 0;
+	m_hasImages = h.rgb >= 0 || h.depth >= 0;
 
 	// Compared by value: m_frames reallocates as it grows.
 	std::optional<DatasetFrame> last;
+	std::string line;
+	std::vector<std::string> fields;
 	while (std::getline(in, line))
 	{
 		++lineNo;
@@ -158,89 +267,11 @@ DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
 		++m_rows;
 		const std::string where = m_csv + ":" + std::to_string(lineNo);
 		csv::split(line, fields);
-		std::string frameName = fields.size() > col["index"] ? csv::trim(fields[col["index"]]) : "";
+		const std::size_t indexCol = h.col.at("index");
+		std::string frameName = fields.size() > indexCol ? csv::trim(fields[indexCol]) : "";
 		try
 		{
-			if (fields.size() != nCols)
-				throw RowError{
-					SkipReason::MalformedLine, where + ": expected " + std::to_string(nCols) + " fields, found " +
-												   std::to_string(fields.size())};
-			auto num = [&](std::size_t c) {
-				try
-				{
-					return csv::parseDouble(fields[c], where + ": column '" + names[c] + "'");
-				}
-				catch (const csv::NonFiniteError& e)
-				{
-					throw RowError{SkipReason::NonFiniteValue, e.what()};
-				}
-				catch (const Error& e)
-				{
-					throw RowError{SkipReason::MalformedLine, e.what()};
-				}
-			};
-			auto named = [&](const char* name) { return num(col[name]); };
-			DatasetFrame f;
-			f.line = lineNo;
-			const double index = named("index");
-			// (an index beyond 10^12 frames overflows the synthesised timestamps)
-			if (index != std::floor(index) || index < 0 || index > 1e12)
-				throw RowError{SkipReason::InvalidValue, where + ": index must be an integer in [0, 10^12]"};
-			f.index = static_cast<long long>(index);
-			if (cTimestamp >= 0)
-			{
-				f.timestamp = num(std::size_t(cTimestamp));
-				if (*f.timestamp <= 0)
-					throw RowError{SkipReason::InvalidValue, where + ": timestamp must be > 0 s"};
-			}
-			f.rtk.lat_deg = named("latitude");
-			f.rtk.lon_deg = named("longitude");
-			if (std::abs(f.rtk.lat_deg) > 90 || std::abs(f.rtk.lon_deg) > 180)
-				throw RowError{SkipReason::InvalidValue, where + ": latitude/longitude out of range"};
-			if (cAlt >= 0)
-			{
-				f.rtk.height_m = num(std::size_t(cAlt));
-				f.hasAltitude = true;
-			}
-			if (m_hasRecordedGps)
-			{
-				GeodeticPoint g{num(std::size_t(cGpsLat)), num(std::size_t(cGpsLon)), num(std::size_t(cGpsAlt))};
-				if (std::abs(g.lat_deg) > 90 || std::abs(g.lon_deg) > 180)
-					throw RowError{SkipReason::InvalidValue, where + ": gps_latitude/gps_longitude out of range"};
-				f.recordedGps = g;
-				f.recordedGpsSigma = num(std::size_t(cGpsSigma));
-			}
-			f.odomX = named("odom_pos_x");
-			f.odomY = named("odom_pos_y");
-			if (cZ >= 0) f.odomZ = num(std::size_t(cZ));
-			// Dead-reckoned metres: a robot never drives 1000 km in one recording.
-			if (std::abs(f.odomX) > 1e6 || std::abs(f.odomY) > 1e6 || std::abs(f.odomZ) > 1e6)
-				throw RowError{SkipReason::InvalidValue, where + ": odometry position beyond 1000 km"};
-			if (cAlt >= 0 && (f.rtk.height_m < -1000 || f.rtk.height_m > 10000))
-				throw RowError{SkipReason::InvalidValue, where + ": altitude " + std::to_string(f.rtk.height_m) +
-															 " m out of range [-1000, 10000]"};
-			f.odomQx = named("odom_orient_x");
-			f.odomQy = named("odom_orient_y");
-			f.odomQz = named("odom_orient_z");
-			f.odomQw = named("odom_orient_w");
-			const double qn = std::sqrt(f.odomQx * f.odomQx + f.odomQy * f.odomQy + f.odomQz * f.odomQz + f.odomQw * f.odomQw);
-			if (std::abs(qn - 1.0) > 1e-3)
-				throw RowError{SkipReason::InvalidValue, where + ": odometry quaternion not normalised (norm " +
-															 std::to_string(qn) + ")"};
-			const std::string lidar = csv::trim(fields[col["lidar_csv"]]);
-			if (lidar.empty()) throw RowError{SkipReason::MalformedLine, where + ": empty lidar_csv"};
-			f.lidarPath = resolve(dir, lidar);
-			if (cRgb >= 0 && !csv::trim(fields[cRgb]).empty()) f.rgbPath = resolve(dir, csv::trim(fields[cRgb]));
-			if (cDepth >= 0 && !csv::trim(fields[cDepth]).empty())
-				f.depthPath = resolve(dir, csv::trim(fields[cDepth]));
-			if (cMask >= 0 && !csv::trim(fields[cMask]).empty())
-				f.maskPath = resolve(dir, csv::trim(fields[cMask]));
-			else
-			{
-				char name[64];
-				std::snprintf(name, sizeof(name), "masks/mask_%05lld.png", f.index);
-				f.maskPath = resolve(dir, name);
-			}
+			DatasetFrame f = parseRow(fields, h, where, lineNo, dir);
 			if (last && f.index <= last->index)
 				throw RowError{SkipReason::InvalidValue, where + ": index " + std::to_string(f.index) +
 															 " not increasing (previous frame " +
