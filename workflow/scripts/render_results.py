@@ -31,6 +31,8 @@ NAMES = {
     "spf": "our filter",
     "smoother": "our filter + smoother (--smooth)",
     "abl-no-hypotheses": "ablation: no aliasing hypotheses",
+    "abl-no-across-evidence": "ablation: no move across the rows on GPS evidence",
+    "abl-no-along-copies": "ablation: no copies along the rows",
     "abl-no-calibration": "ablation: no odometry calibration (rotation scale 1)",
     "abl-white-gps": "ablation: GPS as white noise (no bias model)",
     "gps": "GPS alone (`spf baseline gps`)",
@@ -264,8 +266,8 @@ def main():
       "the grid of each direction is built from the *other* direction's scans at its ground-truth "
       "poses (same seed, same world).\n"
       "- **Ablations** follow the paper's definitions where it has them: *no GPS* removes the GPS "
-      "term (the GPS still gives the initial particles; re-seeding and corridor shadow copies, which "
-      "only the GPS can arbitrate, are off); *poles/trunks only* ignore the other class's "
+      "term (the GPS still gives the initial particles; the moves across the rows, which only the "
+      "GPS can decide, do not happen); *poles/trunks only* ignore the other class's "
       "detections (their beams stay background). The paper-1 ablation numbers are means (std) over "
       "the poses of one run with i.i.d. GPS, not RMSE over seeds: an order of magnitude, not a "
       "like-for-like comparison.\n")
