@@ -26,8 +26,8 @@ using namespace spf::sim;
 
 struct StatsOptions
 {
-	std::string real, realGt, survey, scenario, json, markdown;
-	std::vector<std::string> sims;
+	std::string realGt, survey, scenario, json, markdown;
+	std::vector<std::string> reals, sims;
 	std::string seeds = "1";
 	int stride = 5;
 	double tolerance = 0.2;
@@ -87,8 +87,9 @@ std::vector<unsigned long long> parseSeeds(const std::string& s)
 struct Row
 {
 	std::string key, label, unit;
-	std::optional<double> real;
-	std::vector<double> sim;
+	std::optional<double> real;	 //!< mean over the real recordings
+	double realStd = 0;
+	std::vector<double> reals, sim;
 	double mean = 0, std = 0;
 	std::optional<double> relative;	 //!< (mean - real) / |real|
 };
@@ -109,6 +110,9 @@ nlohmann::json statsJson(const std::string& name, const RecordingStats& s)
 	for (const auto& t : s.turns)
 		j["turns"].push_back({{"begin", t.begin}, {"end", t.end}, {"truth_deg", t.truthDeg}, {"odometry_deg", t.odomDeg},
 			{"ratio", t.ratio()}});
+	for (const auto& st : s.stretches)
+		j["stretches"].push_back(
+			{{"begin", st.begin}, {"end", st.end}, {"length_m", st.lengthM}, {"span_m", st.spanM}, {"drift_deg_per_m", st.driftDegPerM}});
 	return j;
 }
 
@@ -116,9 +120,12 @@ void runStats(const StatsOptions& o)
 {
 	if (o.sims.empty() && o.scenario.empty()) throw Error("sim stats: give --sim OUTDIR... or --scenario S.yaml");
 	const RecordingStatsOptions opts;
-	std::fprintf(stderr, "sim stats: measuring %s\n", o.real.c_str());
-	const StatsRecording realRec = loadRecording(o.real, o.realGt, o.survey, o.stride);
-	const RecordingStats real = computeRecordingStats(realRec, opts);
+	std::vector<std::pair<std::string, RecordingStats>> reals;
+	for (const auto& r : o.reals)
+	{
+		std::fprintf(stderr, "sim stats: measuring %s\n", r.c_str());
+		reals.emplace_back(r, computeRecordingStats(loadRecording(r, o.realGt, o.survey, o.stride), opts));
+	}
 	std::vector<std::pair<std::string, RecordingStats>> sims;
 	for (const auto& d : o.sims)
 	{
@@ -141,48 +148,68 @@ void runStats(const StatsOptions& o)
 		}
 	}
 
+	// Several real recordings are draws of the same traverse (its GPS degraded with different
+	// seeds): the real value is their mean, like the simulated one.
+	const auto meanStd = [](const std::vector<double>& x, double& mean, double& std) {
+		mean = std = 0;
+		for (double v : x) mean += v;
+		mean /= double(x.size());
+		for (double v : x) std += (v - mean) * (v - mean);
+		std = std::sqrt(std / double(x.size()));
+	};
+	const auto valuesOf = [](const std::vector<std::pair<std::string, RecordingStats>>& runs, const std::string& key) {
+		std::vector<double> x;
+		for (const auto& [name, s] : runs)
+			if (const StatValue* sv = s.find(key); sv && sv->value) x.push_back(*sv->value);
+		return x;
+	};
 	std::vector<Row> rows;
-	for (const auto& v : real.values)
+	for (const auto& v : reals.front().second.values)
 	{
-		Row r{v.key, v.label, v.unit, v.value, {}, 0, 0, {}};
-		for (const auto& [name, s] : sims)
-			if (const StatValue* sv = s.find(v.key); sv && sv->value) r.sim.push_back(*sv->value);
+		Row r{v.key, v.label, v.unit, std::nullopt, 0, valuesOf(reals, v.key), valuesOf(sims, v.key), 0, 0, {}};
+		if (!r.reals.empty())
+		{
+			double m = 0;
+			meanStd(r.reals, m, r.realStd);
+			r.real = m;
+		}
 		if (!r.sim.empty())
 		{
-			for (double x : r.sim) r.mean += x;
-			r.mean /= double(r.sim.size());
-			for (double x : r.sim) r.std += (x - r.mean) * (x - r.mean);
-			r.std = std::sqrt(r.std / double(r.sim.size()));
+			meanStd(r.sim, r.mean, r.std);
 			if (r.real && *r.real != 0) r.relative = (r.mean - *r.real) / std::abs(*r.real);
 		}
 		rows.push_back(r);
 	}
+	const auto realText = [](const Row& r) {
+		return !r.real ? std::string("-") : r.realStd > 0 ? fmt(*r.real) + " ± " + fmt(r.realStd) : fmt(*r.real);
+	};
 	// Counts (turns, frames) describe the recordings; they are not statistics to match.
 	const auto compared = [](const Row& r) { return r.key != "turns" && r.key != "lidar_frames"; };
 	int outside = 0;
-	std::printf("%-62s %12s %20s %9s\n", "statistic", "real", "simulated (mean ± std)", "sim/real");
+	std::printf("%-62s %20s %20s %9s\n", "statistic", "real", "simulated (mean ± std)", "sim/real");
 	for (const auto& r : rows)
 	{
 		const std::string label = r.label + (r.unit.empty() ? "" : " [" + r.unit + "]");
 		const bool bad = compared(r) && r.relative && std::abs(*r.relative) > o.tolerance;
 		outside += bad;
-		std::printf("%-62s %12s %20s %9s%s\n", label.c_str(), r.real ? fmt(*r.real).c_str() : "-",
+		std::printf("%-62s %20s %20s %9s%s\n", label.c_str(), realText(r).c_str(),
 			r.sim.empty() ? "-" : (fmt(r.mean) + " ± " + fmt(r.std)).c_str(),
 			r.relative ? fmt(1 + *r.relative).c_str() : "-", bad ? "  outside" : "");
 	}
-	std::printf("%zu simulated recording(s); %d statistic(s) outside ±%.0f %% of the real value\n", sims.size(), outside,
+	std::printf("%zu real and %zu simulated recording(s); %d statistic(s) outside ±%.0f %% of the real value\n", reals.size(), sims.size(), outside,
 		100 * o.tolerance);
 
 	if (!o.json.empty())
 	{
 		nlohmann::json j;
 		j["tolerance"] = o.tolerance;
-		j["real"] = statsJson(o.real, real);
+		for (const auto& [name, s] : reals) j["real"].push_back(statsJson(name, s));
 		for (const auto& [name, s] : sims) j["simulated"].push_back(statsJson(name, s));
 		for (const auto& r : rows)
 		{
 			nlohmann::json jr{{"key", r.key}, {"label", r.label}, {"unit", r.unit}, {"compared", compared(r)}};
 			jr["real"] = r.real ? nlohmann::json(*r.real) : nlohmann::json(nullptr);
+			if (!r.reals.empty()) jr["real_values"] = r.reals;
 			if (!r.sim.empty()) jr["sim_mean"] = r.mean, jr["sim_std"] = r.std, jr["sim_values"] = r.sim;
 			jr["relative"] = r.relative ? nlohmann::json(*r.relative) : nlohmann::json(nullptr);
 			j["rows"].push_back(jr);
@@ -194,9 +221,10 @@ void runStats(const StatsOptions& o)
 	{
 		spf::AtomicFile file(o.markdown);
 		std::ostream& f = file.stream();
-		f << "| statistic | real | simulated (mean ± std, " << sims.size() << " runs) | sim / real |\n|---|---:|---:|---:|\n";
+		f << "| statistic | real" << (reals.size() > 1 ? " (mean ± std, " + std::to_string(reals.size()) + " recordings)" : "")
+		  << " | simulated (mean ± std, " << sims.size() << " runs) | sim / real |\n|---|---:|---:|---:|\n";
 		for (const auto& r : rows)
-			f << "| " << r.label << (r.unit.empty() ? "" : " [" + r.unit + "]") << " | " << (r.real ? fmt(*r.real) : "–")
+			f << "| " << r.label << (r.unit.empty() ? "" : " [" + r.unit + "]") << " | " << (r.real ? realText(r) : "–")
 			  << " | " << (r.sim.empty() ? "–" : fmt(r.mean) + " ± " + fmt(r.std)) << " | "
 			  << (r.relative && compared(r) ? fmt(1 + *r.relative) : "") << " |\n";
 		file.commit();
@@ -213,9 +241,10 @@ void setupSimCommands(CLI::App& app)
 	auto* cmd = group->add_subcommand("stats",
 		"Error statistics (odometry turns and drift, LiDAR returns and detector scores, GPS error) of a real "
 		"recording and of simulated ones, side by side");
-	cmd->add_option("--real", o->real,
+	cmd->add_option("--real", o->reals,
 		   "the real recording: a rawlog (with --real-gt and --survey), a dataset folder (data.csv, with --survey) "
-		   "or a simulator output folder")
+		   "or a simulator output folder; several: draws of the same traverse (e.g. its GPS degraded with "
+		   "different seeds), the real value is their mean")
 		->required();
 	cmd->add_option("--real-gt", o->realGt, "ground truth TUM of the real rawlog");
 	cmd->add_option("--survey", o->survey, "survey of the real recording's landmarks (GeoJSON, ...)");

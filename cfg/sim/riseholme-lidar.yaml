@@ -34,7 +34,7 @@ odometry:
   scale_error: -0.008               # rh_run1: odometry path 264.9 m, RTK 267.1 m
   heading_scale_error: 0.18         # rh_run1: U-turns over-rotated 1.12-1.34x, median 1.19
   turn_noise_deg_per_sqrt_rad: 3.0
-  heading_drift_deg_per_m: 0.3
-  heading_noise_deg_per_sqrt_m: 1.5
+  heading_drift_deg_per_m: 0.29       # rh_run1: 0.268 between U-turns, 0.26 over the whole path (69.2 deg in 267 m)
+  heading_noise_deg_per_sqrt_m: 0.6   # rh_run1: the stretches' drifts scatter by 0.79 deg/sqrt(m) (simulated 0.88)
 survey:
   noise_sigma: 0.06

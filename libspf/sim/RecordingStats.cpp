@@ -28,6 +28,22 @@ std::vector<double> unwrap(const std::vector<double>& a)
 	return out;
 }
 
+/** The sums of a least-squares line through (x, y): slope = sxy / sxx. */
+struct LineFit
+{
+	double sxy = 0, sxx = 0;
+};
+LineFit leastSquares(const std::vector<double>& x, const std::vector<double>& y)
+{
+	LineFit f;
+	if (x.empty()) return f;
+	double mx = 0, my = 0;
+	for (std::size_t i = 0; i < x.size(); ++i) mx += x[i], my += y[i];
+	mx /= double(x.size()), my /= double(x.size());
+	for (std::size_t i = 0; i < x.size(); ++i) f.sxy += (x[i] - mx) * (y[i] - my), f.sxx += (x[i] - mx) * (x[i] - mx);
+	return f;
+}
+
 double median(std::vector<double> v)
 {
 	std::sort(v.begin(), v.end());
@@ -202,29 +218,56 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 		ratios.push_back(t.ratio());
 		for (std::size_t k = b; k <= e; ++k) inTurn[k] = 1;
 	}
-	// Heading drift: per stretch between U-turns (at least 3 m long), the odometry's heading
-	// change minus what the turn ratio makes of the truth's (the stretches still bend by
-	// +-10 degrees), over the stretch's length; the median over the stretches (a random walk
-	// makes the mean of one traverse a matter of its last stretches).
+	// Heading drift: per stretch between U-turns (at least minStretch long), the least-squares
+	// slope over distance of the odometry's heading error, beyond what the turn ratio makes of
+	// the truth's heading changes (the stretches still bend by +-10 degrees). The headings are
+	// the directions of motion of the two tracks over the same chords, driftChord m long,
+	// inside the stretch (never reaching into a turn), each placed at its chord's middle: an
+	// RTK track's per-frame heading jitters by +-10 degrees where its fixes update
+	// irregularly, which at a stretch's two ends alone would be the whole figure. The figure
+	// is the stretches' pooled slope (the sums of the per-stretch regressions: a stretch
+	// counts by the spread of its chord positions).
 	const double turnRatio = ratios.empty() ? 1.0 : median(ratios);
-	double truthLen = 0, odomLen = 0, stretchLen = 0, stretchDrift = 0;
-	std::vector<double> drifts;
+	double truthLen = 0, odomLen = 0;
+	std::vector<double> along(n, 0.0);
 	for (std::size_t i = 1; i < n; ++i)
 	{
 		const double d = std::hypot(rec.x[i] - rec.x[i - 1], rec.y[i] - rec.y[i - 1]);
 		truthLen += d;
+		along[i] = truthLen;
 		odomLen += std::hypot(rec.odomX[i] - rec.odomX[i - 1], rec.odomY[i] - rec.odomY[i - 1]);
-		const bool straight = !inTurn[i] && !inTurn[i - 1];
-		if (straight)
+	}
+	// The stretches: runs of frames outside the U-turn windows.
+	std::vector<std::pair<std::size_t, std::size_t>> stretches;
+	for (std::size_t a = 0; a < n; ++a)
+		if (!inTurn[a])
 		{
-			stretchLen += d;
-			stretchDrift += (oh[i] - oh[i - 1]) - turnRatio * (th[i] - th[i - 1]);
+			std::size_t b = a;
+			while (b + 1 < n && !inTurn[b + 1]) ++b;
+			stretches.emplace_back(a, b);
+			a = b;
 		}
-		if ((!straight || i + 1 == n) && stretchLen > 0)
+	double driftSxy = 0, driftSxx = 0;
+	for (const auto& [a, b] : stretches)
+	{
+		if (along[b] - along[a] < opts.minStretch) continue;
+		std::vector<double> s, e;
+		double oc0 = 0, tc0 = 0;
+		for (std::size_t i = a, l = a; i <= b; ++i)
 		{
-			if (stretchLen >= 3.0) drifts.push_back(stretchDrift / kDeg / stretchLen);
-			stretchLen = stretchDrift = 0;
+			while (l <= b && along[l] - along[i] < opts.driftChord) ++l;
+			if (l > b) break;
+			const double oc = std::atan2(rec.odomY[l] - rec.odomY[i], rec.odomX[l] - rec.odomX[i]),
+						 tc = std::atan2(rec.y[l] - rec.y[i], rec.x[l] - rec.x[i]);
+			if (e.empty()) oc0 = oc, tc0 = tc;
+			// Heading changes since the stretch's first chord (well below 180 degrees).
+			s.push_back(0.5 * (along[i] + along[l]) - along[a]);
+			e.push_back((std::remainder(oc - oc0, 2 * M_PI) - turnRatio * std::remainder(tc - tc0, 2 * M_PI)) / kDeg);
 		}
+		const LineFit fit = leastSquares(s, e);
+		if (fit.sxx <= 0) continue;
+		out.stretches.push_back({a, b, along[b] - along[a], s.back() - s.front(), fit.sxy / fit.sxx});
+		driftSxy += fit.sxy, driftSxx += fit.sxx;
 	}
 	auto opt = [](bool ok, double v) { return ok ? std::optional<double>(v) : std::nullopt; };
 	auto& v = out.values;
@@ -235,8 +278,42 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 		opt(!ratios.empty(), ratios.empty() ? 0 : *std::min_element(ratios.begin(), ratios.end()))});
 	v.push_back({"turn_ratio_max", "  ... largest", "",
 		opt(!ratios.empty(), ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end()))});
-	v.push_back({"heading_drift_deg_per_m", "odometry heading drift between U-turns (beyond the turn ratio), median", "deg/m",
-		opt(!drifts.empty(), drifts.empty() ? 0 : median(drifts))});
+	v.push_back({"heading_drift_deg_per_m", "odometry heading drift between U-turns (beyond the turn ratio)", "deg/m",
+		opt(driftSxx > 0, driftSxy / std::max(driftSxx, 1e-12))});
+	// The random walk of the odometry's heading between U-turns, from the scatter of the
+	// stretches' drifts, with smoother headings: both tracks' directions over walkChord-m
+	// chords of the whole track (computeTrackHeading; near a stretch's ends they reach into the
+	// turns, which shifts a stretch's slope, but alike on a real and a simulated traverse of
+	// one route). Over a stretch of length L a random walk of sigma deg/sqrt(m) gives the
+	// least-squares slope a variance of 6 sigma^2 / (5 L): each stretch's deviation from their
+	// length-weighted mean, times sqrt(5 L / 6), is a draw of sigma; their RMS. (On a real
+	// track the ground truth's own heading error adds to it: an upper bound.)
+	TrackHeadingOptions chord;
+	chord.window = opts.walkChord;
+	chord.maxGap = opts.walkChordMaxGap;
+	const std::vector<double> tcw = unwrap(computeTrackHeading(rec.t, rec.x, rec.y, chord).yaw),
+							  ocw = unwrap(computeTrackHeading(rec.t, rec.odomX, rec.odomY, chord).yaw);
+	std::vector<std::pair<double, double>> walkSlopes;	// (length, slope)
+	double walkMean = 0, walkLen = 0;
+	for (const auto& [a, b] : stretches)
+	{
+		const double L = along[b] - along[a];
+		if (L < opts.walkMinStretch) continue;
+		std::vector<double> s, e;
+		for (std::size_t i = a; i <= b; ++i)
+		{
+			s.push_back(along[i] - along[a]);
+			e.push_back(((ocw[i] - ocw[a]) - turnRatio * (tcw[i] - tcw[a])) / kDeg);
+		}
+		const LineFit fit = leastSquares(s, e);
+		if (fit.sxx <= 0) continue;
+		walkSlopes.emplace_back(L, fit.sxy / fit.sxx);
+		walkMean += L * walkSlopes.back().second, walkLen += L;
+	}
+	double walk2 = 0;
+	for (const auto& [L, slope] : walkSlopes) walk2 += (slope - walkMean / walkLen) * (slope - walkMean / walkLen) * 5 * L / 6;
+	v.push_back({"heading_walk_deg_per_sqrt_m", "odometry heading random walk between U-turns (scatter of the stretches' drift)",
+		"deg/sqrt(m)", opt(walkSlopes.size() >= 3, std::sqrt(walk2 / double(std::max<std::size_t>(1, walkSlopes.size()))))});
 	v.push_back({"heading_error_end_deg", "odometry heading error at the end", "deg",
 		((oh[n - 1] - oh[0]) - (th[n - 1] - th[0])) / kDeg});
 	v.push_back({"translation_scale", "odometry / true path length", "", opt(truthLen > 0, odomLen / std::max(truthLen, 1e-9))});

@@ -57,6 +57,12 @@ struct RecordingStatsOptions
 	 * (the track heading is no reliable reference there), like eval-lidar. */
 	double maxTurnDeg = 10;
 	double minTrackStep = 1.0;	//!< [m] the track chord on each side of a frame
+	/** Heading drift between U-turns: stretches at least minStretch long [m], headings of
+	 * both tracks as the direction of chords driftChord m long inside the stretch. */
+	double minStretch = 8.0, driftChord = 4.0;
+	/** Its random walk: stretches at least walkMinStretch long [m], headings over chords of
+	 * walkChord m of the whole track (TrackHeadingOptions::window) within walkChordMaxGap s. */
+	double walkMinStretch = 3.0, walkChord = 6.0, walkChordMaxGap = 15.0;
 	/** The LiDAR figures with each frame's reference pose aligned to the survey (default: they
 	 * then measure the scanner, not the ground truth's own error). */
 	frontend::LidarEvaluationOptions lidar = alignedLidarEvaluation();
@@ -70,6 +76,15 @@ struct TurnStat
 	double ratio() const { return truthDeg != 0 ? odomDeg / truthDeg : 0.0; }
 };
 
+/** A stretch between U-turns and its heading drift. */
+struct StretchStat
+{
+	std::size_t begin = 0, end = 0;	 //!< frames
+	double lengthM = 0;	 //!< along the ground truth
+	double spanM = 0;  //!< between the first and last chord's middle
+	double driftDegPerM = 0;  //!< least-squares slope of the odometry's heading error
+};
+
 /** One statistic: its key (JSON), a label, the unit, the value (nullopt: not measurable here). */
 struct StatValue
 {
@@ -80,6 +95,7 @@ struct StatValue
 struct RecordingStats
 {
 	std::vector<TurnStat> turns;
+	std::vector<StretchStat> stretches;
 	frontend::LidarEvaluationTotals lidar;
 	std::vector<StatValue> values;	//!< the statistics in a fixed order
 	const StatValue* find(const std::string& key) const;

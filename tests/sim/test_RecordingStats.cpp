@@ -8,6 +8,7 @@
 #include <set>
 
 #include "SimTestRun.h"
+#include "libspf/geo/TrackHeading.h"
 #include "libspf/sim/RecordingStats.h"
 
 using namespace spf::sim;
@@ -56,6 +57,65 @@ TEST_CASE("sim stats: the correlation time of white noise plus a Gauss-Markov bi
 	CHECK((!tw || *tw < 2 * dt));
 }
 
+TEST_CASE("sim stats: heading drift between U-turns as driven, whatever the jitter of an RTK track's heading", "[sim]")
+{
+	// A serpentine of 20 m corridors and half-circle U-turns (radius 1.25 m) at 0.5 m/s, 3.4 Hz.
+	// The odometry over-rotates every heading change by 1.2 and drifts 0.3 deg/m (no noise).
+	// The "RTK" ground truth holds its fix for 1-4 frames at random (as rh_run1's fixes update
+	// irregularly) with 2 cm noise, and its heading is the importer's: the direction of motion
+	// over 1 m, which then jitters by degrees from frame to frame.
+	const double dt = 1 / 3.4, v = 0.5, r = 1.25, len = 20, drift = 0.3 * M_PI / 180;
+	std::vector<double> px, py, ph;	 // the true path, sampled every frame
+	{
+		double x = 0, y = 0, h = 0, s = 0;
+		for (int c = 0; c < 8; ++c)
+		{
+			for (; s < len; s += v * dt) px.push_back(x + std::cos(h) * s), py.push_back(y + std::sin(h) * s), ph.push_back(h);
+			x += std::cos(h) * len, y += std::sin(h) * len;
+			if (c == 7) break;	// 8 corridors, 7 U-turns
+			const double side = c % 2 ? -1 : 1;	// left, right, left, ...
+			const double cx = x - std::sin(h) * side * r, cy = y + std::cos(h) * side * r;
+			for (double a = 0; a < M_PI; a += v * dt / r)
+			{
+				const double hh = h + side * a;
+				px.push_back(cx + std::sin(hh) * side * r), py.push_back(cy - std::cos(hh) * side * r), ph.push_back(hh);
+			}
+			x = 2 * cx - x, y = 2 * cy - y, h += side * M_PI, s = 0;
+		}
+	}
+	StatsRecording rec;
+	rec.name = "synthetic";
+	std::mt19937_64 rng(3);
+	std::normal_distribution<double> n01(0, 1);
+	std::uniform_int_distribution<int> hold(1, 4);
+	double ox = 0, oy = 0, oh = 0, fx = px[0], fy = py[0];
+	for (std::size_t i = 0, next = 0; i < px.size(); ++i)
+	{
+		if (i > 0)
+		{
+			const double ds = std::hypot(px[i] - px[i - 1], py[i] - py[i - 1]);
+			oh += 1.2 * (ph[i] - ph[i - 1]) + drift * ds;
+			ox += std::cos(oh) * ds, oy += std::sin(oh) * ds;
+		}
+		if (i >= next) fx = px[i] + 0.02 * n01(rng), fy = py[i] + 0.02 * n01(rng), next = i + std::size_t(hold(rng));
+		rec.t.push_back(double(i) * dt), rec.x.push_back(fx), rec.y.push_back(fy);
+		rec.odomX.push_back(ox), rec.odomY.push_back(oy), rec.odomYaw.push_back(oh);
+		rec.hasGps.push_back(0), rec.gpsX.push_back(0), rec.gpsY.push_back(0), rec.scans.emplace_back();
+	}
+	rec.yaw = spf::computeTrackHeading(rec.t, rec.x, rec.y).yaw;
+	const auto stats = computeRecordingStats(rec);
+	REQUIRE(stats.turns.size() == 7);
+	CHECK(stats.find("turn_ratio_median")->value.value() == Approx(1.2).margin(0.02));
+	REQUIRE(stats.stretches.size() >= 6);
+	CHECK(stats.find("heading_drift_deg_per_m")->value.value() == Approx(0.3).epsilon(0.1));
+	CHECK(stats.find("heading_walk_deg_per_sqrt_m")->value.value() < 0.3);	// no random walk
+	// The importer's per-frame heading of this track jitters by degrees: taken at a stretch's
+	// two ends alone it would be the figure.
+	double jitter = 0;
+	for (std::size_t i = 1; i < rec.size(); ++i) jitter = std::max(jitter, std::abs(std::remainder(rec.yaw[i] - ph[i], 2 * M_PI)));
+	CHECK(jitter > 3 * M_PI / 180);
+}
+
 TEST_CASE("spf sim stats: riseholme-lidar seed 1 within 20 % of the real traverse, its error models as configured", "[sim]")
 {
 	namespace fs = std::filesystem;
@@ -70,10 +130,10 @@ TEST_CASE("spf sim stats: riseholme-lidar seed 1 within 20 % of the real travers
 	REQUIRE(rc == 0);
 	std::ifstream in(json);
 	const auto j = nlohmann::json::parse(in);
-	// The two heading-drift figures are one draw of a random walk (seed-to-seed std 0.15 deg/m
-	// and 18 deg over seeds 1-10, as large as the tolerance): their 10-seed means are in
-	// docs/simulator.md; every other statistic holds for this one seed.
-	const std::set<std::string> randomWalk{"heading_drift_deg_per_m", "heading_error_end_deg"};
+	// The three heading-drift figures are one draw of a random walk (seed-to-seed std 0.11
+	// deg/m, 0.26 deg/sqrt(m) and 21 deg over seeds 1-10, larger than the tolerance): their
+	// 10-seed means are in docs/simulator.md; every other statistic holds for this one seed.
+	const std::set<std::string> randomWalk{"heading_drift_deg_per_m", "heading_walk_deg_per_sqrt_m", "heading_error_end_deg"};
 	int compared = 0;
 	for (const auto& r : j["rows"])
 	{
@@ -91,5 +151,5 @@ TEST_CASE("spf sim stats: riseholme-lidar seed 1 within 20 % of the real travers
 	CHECK(s["turn_ratio_median"].get<double>() == Approx(1.18).margin(0.03));
 	CHECK(s["translation_scale"].get<double>() == Approx(0.992).margin(0.002));
 	CHECK(s["turns"].get<double>() == 10);
-	CHECK(j["real"]["stats"]["turns"].get<double>() == 10);	 // the ten U-turns of rh_run1
+	CHECK(j["real"][0]["stats"]["turns"].get<double>() == 10);	 // the ten U-turns of rh_run1
 }
