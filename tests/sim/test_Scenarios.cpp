@@ -101,3 +101,44 @@ TEST_CASE("cfg/sim: riseholme-lidar is the real traverse's vineyard and route, L
 	CHECK(rev.lidar.x == fwd.lidar.x);
 	CHECK(rev.survey.noiseSigma == fwd.survey.noiseSigma);
 }
+
+TEST_CASE("cfg/sim: paper-realistic is the paper-like traverse with riseholme-lidar's odometry, LiDAR, clutter and survey", "[sim]")
+{
+	const Scenario paper = scenario("paper"), real = scenario("riseholme-lidar");
+	for (const std::string name : {"paper-realistic", "paper-realistic-reverse"})
+	{
+		INFO(name);
+		const Scenario s = scenario(name);
+		// The paper-like traverse: its layout, serpentine, camera and GPS.
+		CHECK(s.layoutFile == paper.layoutFile);
+		CHECK(s.trajectory.route.empty());
+		CHECK(s.trajectory.reverse == (name == "paper-realistic-reverse"));
+		CHECK(s.camera.enabled);
+		CHECK(s.gps.model == paper.gps.model);
+		// The real traverse's odometry, LiDAR, clutter and survey, as riseholme-lidar has them.
+		const auto& o = s.odometry;
+		const auto& r = real.odometry;
+		CHECK(o.scaleError == r.scaleError);
+		CHECK(o.slipSigma == r.slipSigma);
+		CHECK(o.lateralSlipSigma == r.lateralSlipSigma);
+		CHECK(o.headingDriftDegPerM == r.headingDriftDegPerM);
+		CHECK(o.headingNoiseDegPerSqrtM == r.headingNoiseDegPerSqrtM);
+		CHECK(o.headingScaleError == r.headingScaleError);
+		CHECK(o.turnNoiseDegPerSqrtRad == r.turnNoiseDegPerSqrtRad);
+		CHECK(s.lidar.x == real.lidar.x);
+		CHECK(s.lidar.mountKnown == real.lidar.mountKnown);
+		CHECK(s.lidar.rangeSigma == real.lidar.rangeSigma);
+		CHECK(s.lidar.dropout == real.lidar.dropout);
+		const auto& w = s.world;
+		const auto& rw = real.world;
+		CHECK(w.weedsPerM2 == rw.weedsPerM2);
+		CHECK(w.foliagePerM == rw.foliagePerM);
+		CHECK(w.foliageHalfWidth == rw.foliageHalfWidth);
+		CHECK(w.foliageRadiusMin == rw.foliageRadiusMin);
+		CHECK(w.foliageRadiusMax == rw.foliageRadiusMax);
+		CHECK(w.headlandObjects == rw.headlandObjects);
+		CHECK(w.headlandDepth == rw.headlandDepth);
+		CHECK(w.missingVines == rw.missingVines);
+		CHECK(s.survey.noiseSigma == real.survey.noiseSigma);
+	}
+}
