@@ -181,7 +181,7 @@ void runStats(const StatsOptions& o)
 		rows.push_back(r);
 	}
 	const auto realText = [](const Row& r) {
-		return !r.real ? std::string("-") : r.realStd > 0 ? fmt(*r.real) + " ± " + fmt(r.realStd) : fmt(*r.real);
+		return !r.real ? std::string("-") : r.realStd > 1e-9 * std::abs(*r.real) ? fmt(*r.real) + " ± " + fmt(r.realStd) : fmt(*r.real);
 	};
 	// Counts (turns, frames) describe the recordings; they are not statistics to match.
 	const auto compared = [](const Row& r) { return r.key != "turns" && r.key != "lidar_frames"; };
