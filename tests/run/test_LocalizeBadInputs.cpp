@@ -328,27 +328,25 @@ TEST_CASE("localize: every numeric option refuses NaN, inf and values outside it
 	// (section, key, a value outside the stated range): NaN for every one, and the out-of-range
 	// value that was accepted before.
 	const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
-		{"filter", "particles_min", "0"}, {"filter", "particles_max", "100000000"}, {"filter", "particles_fixed", "0"},
-		{"filter", "kld_bin_xy", "0"}, {"filter", "kld_bin_phi_deg", "0"}, {"filter", "kld_delta", "0"},
-		{"filter", "kld_epsilon", "1"}, {"filter", "kld_min_samples_per_bin", "-1"}, {"filter", "beta", "2"},
-		{"filter", "pow_factor", "0"}, {"filter", "max_loglikelihood_dyn_range", "-1"},
-		{"motion", "a1", "-1"}, {"motion", "a2", "-1"}, {"motion", "a3", "-1"}, {"motion", "a4", "-1"},
-		{"motion", "min_std_xy", "-1"}, {"motion", "min_std_phi_deg", "-1"}, {"motion", "odometry_scale", "3"},
-		{"init", "particles", "0"}, {"init", "sigma_scale", "0"}, {"init", "gps_uere_m", "-1"},
-		{"init", "heading_align_travel_m", "1e300"}, {"init", "heading_align_sigma_deg", "0"},
-		{"aliasing", "fraction", "-0.1"}, {"aliasing", "max_corridors", "0"}, {"aliasing", "log_weight", "5"},
-		{"aliasing", "along_log_weight", "5"}, {"aliasing", "switch_memory_s", "0"},
-		{"aliasing", "switch_threshold", "0"}, {"aliasing", "switch_semantic_margin", "-1"},
-		{"recovery", "window_s", "-1"}, {"recovery", "threshold", "0"}, {"recovery", "fraction", "0.9"},
-		{"recovery", "corridor_share", "2"}, {"recovery", "cooldown_s", "-1"},
-		{"recovery", "heading_sigma_deg", "-1"}, {"recovery", "reverse_fraction", "2"},
+		{"filter", "particles", "5"}, {"filter", "init_particles", "1e7"}, {"filter", "init_sigma_scale", "0"},
+		{"filter", "resample_ess", "2"}, {"filter", "update_min_d", "-1"}, {"filter", "update_min_a_deg", "400"},
+		{"motion", "translation_sigma_per_m", "-1"}, {"motion", "lateral_sigma_per_m", "1"},
+		{"motion", "translation_sigma_min", "0"}, {"motion", "rotation_sigma_per_rad", "-1"},
+		{"motion", "rotation_sigma_per_sqrt_m_deg", "90"}, {"motion", "rotation_sigma_min_deg", "0"},
+		{"motion", "rotation_scale_prior", "3"}, {"motion", "rotation_scale_prior_sigma", "2"},
+		{"motion", "rotation_scale_walk", "-1"}, {"motion", "rotation_scale_min", "0"},
+		{"gps", "white_sigma", "1e300"}, {"gps", "bias_sigma", "-1"}, {"gps", "bias_tau_s", "0"},
+		{"gps", "outlier_sigmas", "1"}, {"gps", "uere_m", "0"}, {"hypotheses", "fraction", "-0.1"},
 		{"likelihood", "gps_sigma", "nan"}, {"likelihood", "sigma_obs", "inf"},
 	};
+
+	std::size_t index = 0;
 	for (const auto& [section, key, bad] : cases)
-		for (const std::string value : {std::string(".nan"), bad})
+		for (const std::string& value : {std::string(".nan"), bad})
 		{
-			const std::string name = section + "-" + key + "-" + value;
-			DYNAMIC_SECTION(name)
+			// The file's name must not contain the key: the error has to name it.
+			const std::string name = "numeric-" + std::to_string(index++);
+			DYNAMIC_SECTION(section + "." + key + " = " + value)
 			{
 				const auto path = editedConfig(name, [&, &section = section, &key = key](YAML::Node& cfg) {
 					cfg[section][key] = YAML::Load(value);
