@@ -21,7 +21,8 @@ struct TOdometryMotionOptions : public mrpt::config::CLoadableOptions
 	/** Std. dev. of the heading change, as a fraction of the (scale-corrected) heading change. */
 	double rotation_sigma_per_rad = 0.05;
 	/** [deg] heading random walk per sqrt(metre) travelled (wheel slip on uneven ground);
-	 * measured on rh_run1 against RTK: 2-3.5 deg/sqrt(m) in the rows (docs/localization.md). */
+	 * wider than the odometry alone needs (at most 0.8 deg/sqrt(m) between turns on rh_run1): kept
+	 * by the first-half protocol (docs/localization.md). */
 	double rotation_sigma_per_sqrt_m_deg = 2.0;
 	double rotation_sigma_min_deg = 0.1;  //!< [deg] per step
 	/** Prior of the rotation scale (true / odometry heading change): mean and std. dev. */
