@@ -38,7 +38,13 @@ class MapLandmarkClassifier
 	MapClassifierOptions m_opts;
 	double m_cell;
 	std::unordered_map<long long, std::vector<std::size_t>> m_grid;	 // cell key -> landmark indices
-	long long key(long ix, long iy) const { return (static_cast<long long>(ix) << 32) ^ (iy & 0xffffffffLL); }
+	/** ix in the high 32 bits, iy in the low ones (shifted as unsigned: a negative ix is not
+	 * undefined behaviour). */
+	long long key(long ix, long iy) const
+	{
+		return static_cast<long long>(
+			(static_cast<unsigned long long>(ix) << 32) ^ (static_cast<unsigned long long>(iy) & 0xffffffffULL));
+	}
 };
 
 }  // namespace spf::frontend
