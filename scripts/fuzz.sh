@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses of tests/fuzz (clang, ASan + UBSan, ./build-fuzz) and runs
-# each for SECONDS (default 60), one after the other, at the lowest CPU priority. New inputs go
-# to build-fuzz/corpus/<harness>/ (seeded from tests/fuzz/corpus/<harness>/); a crash leaves
-# build-fuzz/findings/<harness>/crash-* and ends the script non-zero: copy it into
-# tests/fuzz/corpus/<harness>/ as a regression input once fixed.
+# Builds the libFuzzer harnesses of tests/fuzz (clang, ASan + UBSan, in ./build-fuzz, the
+# build of scripts/sanitize.sh) and runs each for SECONDS (default 60), one after the other, at
+# the lowest CPU priority. New inputs go to build-fuzz/corpus/<harness>/ (seeded from
+# tests/fuzz/corpus/<harness>/); a crash leaves build-fuzz/findings/<harness>/crash-* and ends
+# the script non-zero: copy it into tests/fuzz/corpus/<harness>/ as a regression input once
+# fixed.
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]     SECONDS=0: replay the corpus only
 #   SPF_FUZZ_RUNS=N stops a harness after N executions (or SECONDS, whichever comes first).
 # Prints per harness the executions, the corpus size and the coverage reached.
@@ -12,24 +13,14 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 
-if ! command -v clang++ >/dev/null; then
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get install -y -qq --no-install-recommends clang libclang-rt-dev >/dev/null 2>&1 ||
-    $SUDO apt-get install -y -qq --no-install-recommends clang "libclang-rt-$(clang --version 2>/dev/null | sed -n 's/.*version \([0-9]*\).*/\1/p')-dev"
-fi
-generator=()
-command -v ninja >/dev/null && generator=(-G Ninja)
-if [ ! -f build-fuzz/CMakeCache.txt ]; then
-  CC=clang CXX=clang++ cmake -S . -B build-fuzz "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSPF_FUZZ=ON >/dev/null
-fi
+bash scripts/sanitize.sh --configure
 harnesses=("$@")
 if [ ${#harnesses[@]} -eq 0 ]; then
   for f in tests/fuzz/fuzz_*.cpp; do n=$(basename "$f" .cpp); harnesses+=("${n#fuzz_}"); done
 fi
 targets=()
 for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); done
-nice -n 19 cmake --build build-fuzz -j "$(nproc)" --target "${targets[@]}"
+cmake --build build-fuzz -j "$(nproc)" --target "${targets[@]}"
 
 # MRPT, GDAL and OpenCV keep some allocations for the life of the process.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:allocator_may_return_null=0}"

@@ -6,6 +6,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config ccache
+  clang libclang-rt-14-dev
   libmrpt-dev mrpt-apps
   libgdal-dev gdal-bin
   libopencv-dev
