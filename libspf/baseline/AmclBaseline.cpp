@@ -341,9 +341,9 @@ std::size_t kldSampleLimit(std::size_t k, const AmclOptions& o)
 	return std::clamp<std::size_t>(static_cast<std::size_t>(n), o.minParticles, o.maxParticles);
 }
 
-AmclResult runAmcl(
-	const mrpt::maps::COccupancyGridMap2D& grid, const std::vector<RawlogFrame>& frames, const AmclOptions& opts,
-	void (*progress)(std::size_t, std::size_t))
+namespace
+{
+void checkAmclInput(const std::vector<RawlogFrame>& frames, const AmclOptions& opts)
 {
 	if (opts.minParticles == 0 || opts.maxParticles < opts.minParticles)
 		throw Error("amcl: need 0 < min_particles <= max_particles");
@@ -355,10 +355,12 @@ AmclResult runAmcl(
 		throw Error("amcl: the rawlog has no LiDAR scan");
 	if (std::none_of(frames.begin(), frames.end(), [](const RawlogFrame& f) { return bool(f.odometry); }))
 		throw Error("amcl: the rawlog has no odometry (label ODOMETRY)");
+}
 
-	AmclResult res;
+// The result's description of the start.
+void recordStart(const Start& start, const std::vector<RawlogFrame>& frames, AmclResult& res)
+{
 	res.frames = frames.size();
-	const Start start = findStart(frames, opts);
 	res.initX = start.x;
 	res.initY = start.y;
 	res.initSigma = std::max(start.sigmaX, start.sigmaY);
@@ -368,6 +370,74 @@ AmclResult runAmcl(
 		res.initYawSigmaDeg = start.yawSigmaDeg;
 	}
 	if (start.frame < frames.size()) res.initStamp = frames[start.frame].stamp();
+}
+
+// The odometry the filter follows: the recorded one, or its increments with the rotation scaled.
+struct OdometryTrack
+{
+	std::optional<mrpt::poses::CPose2D> odom;  // latest odometry
+	std::optional<mrpt::poses::CPose2D> rawOdom;  // the recorded odometry, for the rotation scale
+
+	void add(const mrpt::poses::CPose2D& raw, double rotationScale)
+	{
+		if (!odom || rotationScale == 1.0)
+			odom = raw;
+		else
+		{
+			const mrpt::poses::CPose2D inc = raw - *rawOdom;
+			*odom = *odom + mrpt::poses::CPose2D(inc.x(), inc.y(), inc.phi() * rotationScale);
+		}
+		rawOdom = raw;
+	}
+};
+
+// amcl's update rule: the first scan is weighed without a motion step; later ones once the
+// odometry-frame change since the last update exceeds a threshold on one axis, after predicting it.
+bool predictIfMoved(
+	Filter& pf, const AmclOptions& opts, const mrpt::poses::CPose2D& odom,
+	std::optional<mrpt::poses::CPose2D>& pfOdom, mrpt::poses::CPose2D& odomAtEstimate)
+{
+	if (!pfOdom)
+	{
+		pfOdom = odom;
+		odomAtEstimate = odom;
+		return true;
+	}
+	const double dx = odom.x() - pfOdom->x(), dy = odom.y() - pfOdom->y();
+	const double da = wrapAngle(odom.phi() - pfOdom->phi());
+	const bool update =
+		std::abs(dx) > opts.updateMinD || std::abs(dy) > opts.updateMinD || std::abs(da) > opts.updateMinA;
+	if (update)
+	{
+		const mrpt::poses::CPose2D inc = odom - *pfOdom;  // in the frame of the last pose
+		pf.predict(mrpt::math::TPose2D(inc.x(), inc.y(), inc.phi()));
+		pfOdom = odom;
+	}
+	return update;
+}
+
+// The frame's GNSS fix in map coordinates, when GNSS is used and the frame has a valid one.
+std::optional<GpsFix> frameFix(const RawlogFrame& f, const AmclOptions& opts, mrpt::math::TPoint2D& fixXY)
+{
+	if (!opts.gnss || !f.gps) return std::nullopt;
+	std::optional<GpsFix> fix = readGpsFix(*f.gps, opts.gpsUere);
+	if (fix)
+	{
+		const auto p = opts.origin->toLocal(fix->position);
+		fixXY = {p.x, p.y};
+	}
+	return fix;
+}
+}  // namespace
+
+AmclResult runAmcl(
+	const mrpt::maps::COccupancyGridMap2D& grid, const std::vector<RawlogFrame>& frames, const AmclOptions& opts,
+	void (*progress)(std::size_t, std::size_t))
+{
+	checkAmclInput(frames, opts);
+	AmclResult res;
+	const Start start = findStart(frames, opts);
+	recordStart(start, frames, res);
 
 	const auto t0 = std::chrono::steady_clock::now();
 	const double cpu0 = threadCpuSeconds();
@@ -377,67 +447,26 @@ AmclResult runAmcl(
 	pf.init(start);
 
 	LikelihoodFieldBeams beams;
-	std::optional<mrpt::poses::CPose2D> odom;  // latest odometry
+	OdometryTrack track;
 	std::optional<mrpt::poses::CPose2D> pfOdom;	 // odometry at the last filter update
 	mrpt::poses::CPose2D odomAtEstimate;  // odometry when the estimate was last refreshed
 	mrpt::poses::CPose2D estimate(pf.estimate());
 	unsigned resampleCount = 0;
 	double particleSum = 0;
 	res.minParticles = res.maxParticles = pf.size();
-	std::optional<mrpt::poses::CPose2D> rawOdom;	 // the recorded odometry, for the rotation scale
 	for (std::size_t i = 0; i < frames.size(); ++i)
 	{
 		const auto& f = frames[i];
-		if (f.odometry)
-		{
-			const auto& raw = f.odometry->odometry;
-			if (!odom || opts.odomRotationScale == 1.0)
-				odom = raw;
-			else
-			{
-				const mrpt::poses::CPose2D inc = raw - *rawOdom;
-				*odom = *odom + mrpt::poses::CPose2D(inc.x(), inc.y(), inc.phi() * opts.odomRotationScale);
-			}
-			rawOdom = raw;
-		}
+		if (f.odometry) track.add(f.odometry->odometry, opts.odomRotationScale);
+		const auto& odom = track.odom;
 		if (i < start.frame || !f.scan || !odom) continue;
 
-		bool update = false;
-		if (!pfOdom)
-		{
-			// amcl's first scan: the filter is weighed without a motion step.
-			pfOdom = *odom;
-			odomAtEstimate = *odom;
-			update = true;
-		}
-		else
-		{
-			// amcl: the odometry-frame change since the last update, per axis.
-			const double dx = odom->x() - pfOdom->x(), dy = odom->y() - pfOdom->y();
-			const double da = wrapAngle(odom->phi() - pfOdom->phi());
-			update = std::abs(dx) > opts.updateMinD || std::abs(dy) > opts.updateMinD || std::abs(da) > opts.updateMinA;
-			if (update)
-			{
-				const mrpt::poses::CPose2D inc = *odom - *pfOdom;  // in the frame of the last pose
-				pf.predict(mrpt::math::TPose2D(inc.x(), inc.y(), inc.phi()));
-				pfOdom = *odom;
-			}
-		}
-		if (update)
+		if (predictIfMoved(pf, opts, *odom, pfOdom, odomAtEstimate))
 		{
 			field.selectBeams(*f.scan, beams);
-			std::optional<GpsFix> fix;
 			mrpt::math::TPoint2D fixXY;
-			if (opts.gnss && f.gps)
-			{
-				fix = readGpsFix(*f.gps, opts.gpsUere);
-				if (fix)
-				{
-					const auto p = opts.origin->toLocal(fix->position);
-					fixXY = {p.x, p.y};
-					++res.gnssUpdates;
-				}
-			}
+			const std::optional<GpsFix> fix = frameFix(f, opts, fixXY);
+			if (fix) ++res.gnssUpdates;
 			res.particleUpdates += pf.size();
 			particleSum += static_cast<double>(pf.size());
 			pf.weigh(beams, fix, fixXY);
