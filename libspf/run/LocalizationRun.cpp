@@ -192,6 +192,152 @@ std::vector<TumPose> toTum(const std::vector<PoseGaussian>& poses)
 	for (const auto& p : poses) out.push_back(TumPose::planar(p.t, p.pose.x, p.pose.y, p.pose.phi));
 	return out;
 }
+/** The step sinks the setup asks for: steps.csv in the output directory, the semantic rawlog. */
+std::vector<std::unique_ptr<IStepSink>> openSinks(const LocalizationRunSetup& setup, const TLocalizerConfig& config)
+{
+	std::vector<std::unique_ptr<IStepSink>> sinks;
+	if (!setup.outDir.empty())
+	{
+		requireWritableDirectory(setup.outDir);
+		sinks.push_back(std::make_unique<StepsCsvSink>(setup.outDir + "/steps.csv"));
+	}
+	if (!setup.semanticRawlogPath.empty())
+		sinks.push_back(std::make_unique<SemanticRawlogSink>(setup.semanticRawlogPath, config.motion));
+	if (!setup.stockAppIniPath.empty() && setup.semanticRawlogPath.empty())
+		throw Error("the stock-app ini needs the semantic rawlog (--export-semantic-rawlog)");
+	return sinks;
+}
+
+/** The stock pf-localization app's ini, started at the first step's GPS fix. */
+void writeStockAppIniAt(const LocalizationRunSetup& setup, const LocalizerStep& first, const TLocalizerConfig& config)
+{
+	namespace fs = std::filesystem;
+	StockAppIniSetup ini;
+	ini.mapPath = fs::absolute(setup.mapPath).string();
+	ini.semanticRawlogPath = fs::absolute(setup.semanticRawlogPath).string();
+	ini.logOutputDir = fs::absolute(setup.stockAppIniPath).parent_path().string() + "/pf-localization-out";
+	ini.firstFix = first.fix->position;
+	ini.firstFixSigma = first.fix->sigma;
+	writeStockAppIni(setup.stockAppIniPath, ini, config);
+}
+
+/** Per-step timings and particle counts of the forward pass, summarised at its end. */
+struct StepTimes
+{
+	std::vector<double> front, filter, likelihood, prediction;
+	double sumParticles = 0;
+};
+
+/** Adds an initialised step to the result: its pose, beam counts, timings and filter counters. */
+void recordStep(double t, const LocalizerStep& step, LocalizationRunResult& result, StepTimes& times)
+{
+	++result.steps;
+	const auto& e = step.estimate;
+	result.trajectory.push_back(TumPose::planar(t, e.pose.x, e.pose.y, e.pose.phi));
+	for (const auto& b : step.scan->beams)
+		(b.cls == LandmarkClass::Background ? result.backgroundBeams : result.semanticBeams)++;
+	times.front.push_back(step.timeFrontEndMs);
+	times.filter.push_back(step.timeFilterMs);
+	times.likelihood.push_back(step.timeLikelihoodMs);
+	times.prediction.push_back(step.timeFilterMs - step.timeLikelihoodMs);
+	times.sumParticles += static_cast<double>(e.particles);
+	result.maxParticles = std::max(result.maxParticles, e.particles);
+	result.resamplings += step.resampled ? 1 : 0;
+	result.gpsOutliers += step.gpsOutlier ? 1 : 0;
+	result.finalRotationScale = e.rotationScale;
+	result.finalRotationScaleStd = e.rotationScaleStd;
+}
+
+/** The reader's integrity report; an error when the rawlog gave no observation or no GPS fix. */
+void finishReading(const LocalizationRunSetup& setup, const RawlogFrameReader& reader,
+	std::size_t framesWithOdometry, LocalizationRunResult& result)
+{
+	result.truncation = reader.truncation();
+	result.rejectedOdometry = reader.rejected().odometry;
+	result.rejectedGps = reader.rejected().gps;
+	result.warnings = reader.warnings();
+	for (const auto& w : result.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+	if (result.frames == 0) throw Error(setup.rawlogPath + ": rawlog has no observations");
+	if (result.steps == 0)
+		throw Error(setup.rawlogPath + ": no GPS fix in the rawlog: the filter cannot be initialised");
+	if (framesWithOdometry == 0)
+		std::fprintf(stderr, "warning: %s has no odometry: motion is noise only\n", setup.rawlogPath.c_str());
+}
+
+/** The two-filter smoother: a backward pass over the kept frames fused with the forward estimates. */
+void smoothTrajectory(const LocalizationRunSetup& setup, const std::vector<RawlogFrame>& kept,
+	const std::vector<std::optional<PoseGaussian>>& forward, std::shared_ptr<const CSemanticWallMap> map,
+	const TLocalizerConfig& config, LocalizationRunResult& result)
+{
+	const auto s0 = SteadyClock::now();
+	if (setup.progress) std::fprintf(stderr, "localize: backward pass for smoothing\n");
+	const auto backward = backwardPass(kept, std::move(map), config, setup.configPath, setup.seed);
+	std::vector<PoseGaussian> f, b;
+	for (std::size_t k = 0; k < kept.size(); ++k)
+		if (forward[k])
+		{
+			f.push_back(*forward[k]);
+			b.push_back(backward[k] ? *backward[k] : *forward[k]);	// after the last fix: forward only
+		}
+	result.smoothedTrajectory = toTum(fuseTwoFilter(f, b, TSmootherOptions{}));
+	result.backwardTrajectory = toTum(b);
+	result.smoothWallTimeS = msSince(s0) / 1000.0;
+}
+
+nlohmann::ordered_json summaryJson(
+	const LocalizationRunSetup& setup, const LocalizationRunResult& result, const RawlogFrameReader& reader)
+{
+	nlohmann::ordered_json j;
+	j["map"] = setup.mapPath;
+	j["rawlog"] = setup.rawlogPath;
+	j["config"] = setup.configPath;
+	j["seed"] = setup.seed;
+	j["frontend"] = result.frontEnd;
+	j["frames"] = result.frames;
+	j["steps"] = result.steps;
+	j["semantic_beams"] = result.semanticBeams;
+	j["background_beams"] = result.backgroundBeams;
+	j["mean_particles"] = result.meanParticles;
+	j["max_particles"] = result.maxParticles;
+	j["resamplings"] = result.resamplings;
+	j["gps_outliers"] = result.gpsOutliers;
+	j["final_rotation_scale"] = result.finalRotationScale;
+	j["final_rotation_scale_std"] = result.finalRotationScaleStd;
+	auto timing = [](const TimingStats& s) {
+		return nlohmann::ordered_json{
+			{"mean_ms", s.meanMs}, {"p95_ms", s.p95Ms}, {"max_ms", s.maxMs}, {"total_ms", s.totalMs}};
+	};
+	j["timing"] = {{"frontend", timing(result.frontEndTime)}, {"filter", timing(result.filterTime)},
+		{"likelihood", timing(result.likelihoodTime)},
+		{"prediction_resampling", timing(result.predictionResamplingTime)}, {"wall_s", result.wallTimeS}};
+	if (setup.smooth) j["timing"]["smoother_wall_s"] = result.smoothWallTimeS;
+	if (result.apeRmse) j["ape_rmse_m"] = *result.apeRmse;
+	if (result.corridorCorrect) j["corridor_correct"] = *result.corridorCorrect;
+	if (result.smoothedApeRmse) j["smoothed_ape_rmse_m"] = *result.smoothedApeRmse;
+	if (result.smoothedCorridorCorrect) j["smoothed_corridor_correct"] = *result.smoothedCorridorCorrect;
+	j["rawlog_integrity"] = {{"frames_read", reader.framesRead()}, {"truncated", result.truncation.has_value()},
+		{"rejected_odometry", result.rejectedOdometry}, {"rejected_gps", result.rejectedGps},
+		{"warnings", result.warnings}};
+	return j;
+}
+
+/** The output directory's trajectories and summary.json. */
+void writeOutputs(const LocalizationRunSetup& setup, const LocalizationRunResult& result, const RawlogFrameReader& reader)
+{
+	const std::vector<std::string> header = {"spf localize: map " + setup.mapPath + ", rawlog " + setup.rawlogPath +
+		", config " + setup.configPath + ", seed " + std::to_string(setup.seed)};
+	writeTum(setup.outDir + "/trajectory.tum", result.trajectory, header);
+	if (setup.smooth)
+	{
+		auto h = header;
+		h.push_back("smoothed: forward and backward passes fused (two-filter smoother)");
+		writeTum(setup.outDir + "/trajectory_smoothed.tum", result.smoothedTrajectory, h);
+		h.back() = "backward pass: the filter run over the recording in reverse";
+		writeTum(setup.outDir + "/trajectory_backward.tum", result.backwardTrajectory, h);
+	}
+	writeFileAtomically(setup.outDir + "/summary.json",
+		summaryJson(setup, result, reader).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
 }  // namespace
 
 LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
@@ -209,23 +355,12 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 
 	Localizer localizer(constMap, config, setup.configPath);
 	mrpt::random::CRandomGenerator rng(static_cast<uint32_t>(setup.seed));
-
-	std::vector<std::unique_ptr<IStepSink>> sinks;
-	if (!setup.outDir.empty())
-	{
-		requireWritableDirectory(setup.outDir);
-		sinks.push_back(std::make_unique<StepsCsvSink>(setup.outDir + "/steps.csv"));
-	}
-	if (!setup.semanticRawlogPath.empty())
-		sinks.push_back(std::make_unique<SemanticRawlogSink>(setup.semanticRawlogPath, config.motion));
-	if (!setup.stockAppIniPath.empty() && setup.semanticRawlogPath.empty())
-		throw Error("the stock-app ini needs the semantic rawlog (--export-semantic-rawlog)");
+	std::vector<std::unique_ptr<IStepSink>> sinks = openSinks(setup, config);
 
 	LocalizationRunResult result;
 	result.frontEnd = localizer.frontEndName();
 	RawlogFrameReader reader(setup.rawlogPath, setup.strict);
-	std::vector<double> tFront, tFilter, tLik, tPred;
-	double sumParticles = 0;
+	StepTimes times;
 	std::size_t framesWithOdometry = 0, lastProgress = 0;
 	std::vector<RawlogFrame> kept;	// for the backward pass
 	std::vector<std::optional<PoseGaussian>> forward;
@@ -244,76 +379,28 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 			forward.push_back(step.initialised ? std::optional<PoseGaussian>(gaussianOf(t, step.estimate)) : std::nullopt);
 		}
 		if (!step.initialised) continue;
-		if (result.steps == 0 && !setup.stockAppIniPath.empty())
-		{
-			namespace fs = std::filesystem;
-			StockAppIniSetup ini;
-			ini.mapPath = fs::absolute(setup.mapPath).string();
-			ini.semanticRawlogPath = fs::absolute(setup.semanticRawlogPath).string();
-			ini.logOutputDir = fs::absolute(setup.stockAppIniPath).parent_path().string() + "/pf-localization-out";
-			ini.firstFix = step.fix->position;
-			ini.firstFixSigma = step.fix->sigma;
-			writeStockAppIni(setup.stockAppIniPath, ini, config);
-		}
-		++result.steps;
-		const auto& e = step.estimate;
-		result.trajectory.push_back(TumPose::planar(t, e.pose.x, e.pose.y, e.pose.phi));
-		for (const auto& b : step.scan->beams)
-			(b.cls == LandmarkClass::Background ? result.backgroundBeams : result.semanticBeams)++;
-		tFront.push_back(step.timeFrontEndMs);
-		tFilter.push_back(step.timeFilterMs);
-		tLik.push_back(step.timeLikelihoodMs);
-		tPred.push_back(step.timeFilterMs - step.timeLikelihoodMs);
-		sumParticles += static_cast<double>(e.particles);
-		result.maxParticles = std::max(result.maxParticles, e.particles);
-		result.resamplings += step.resampled ? 1 : 0;
-		result.gpsOutliers += step.gpsOutlier ? 1 : 0;
-		result.finalRotationScale = e.rotationScale;
-		result.finalRotationScaleStd = e.rotationScaleStd;
+		if (result.steps == 0 && !setup.stockAppIniPath.empty()) writeStockAppIniAt(setup, step, config);
+		recordStep(t, step, result, times);
 		for (auto& sink : sinks) sink->onStep(t, step);
 
 		if (setup.progress && result.frames - lastProgress >= 50)
 		{
 			lastProgress = result.frames;
 			std::fprintf(stderr, "\rlocalize: frame %zu  t %.1f s  rotation scale %.3f  ", result.frames,
-				t - result.trajectory.front().t, e.rotationScale);
+				t - result.trajectory.front().t, step.estimate.rotationScale);
 		}
 	}
 	if (setup.progress) std::fprintf(stderr, "\n");
-	result.truncation = reader.truncation();
-	result.rejectedOdometry = reader.rejected().odometry;
-	result.rejectedGps = reader.rejected().gps;
-	result.warnings = reader.warnings();
-	for (const auto& w : result.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-	if (result.frames == 0) throw Error(setup.rawlogPath + ": rawlog has no observations");
-	if (result.steps == 0)
-		throw Error(setup.rawlogPath + ": no GPS fix in the rawlog: the filter cannot be initialised");
-	if (framesWithOdometry == 0)
-		std::fprintf(stderr, "warning: %s has no odometry: motion is noise only\n", setup.rawlogPath.c_str());
+	finishReading(setup, reader, framesWithOdometry, result);
 
-	result.frontEndTime = statsOf(tFront);
-	result.filterTime = statsOf(tFilter);
-	result.likelihoodTime = statsOf(tLik);
-	result.predictionResamplingTime = statsOf(tPred);
-	result.meanParticles = sumParticles / static_cast<double>(result.steps);
+	result.frontEndTime = statsOf(times.front);
+	result.filterTime = statsOf(times.filter);
+	result.likelihoodTime = statsOf(times.likelihood);
+	result.predictionResamplingTime = statsOf(times.prediction);
+	result.meanParticles = times.sumParticles / static_cast<double>(result.steps);
 	result.wallTimeS = msSince(wall0) / 1000.0;
 
-	if (setup.smooth)
-	{
-		const auto s0 = SteadyClock::now();
-		if (setup.progress) std::fprintf(stderr, "localize: backward pass for smoothing\n");
-		const auto backward = backwardPass(kept, constMap, config, setup.configPath, setup.seed);
-		std::vector<PoseGaussian> f, b;
-		for (std::size_t k = 0; k < kept.size(); ++k)
-			if (forward[k])
-			{
-				f.push_back(*forward[k]);
-				b.push_back(backward[k] ? *backward[k] : *forward[k]);  // after the last fix: forward only
-			}
-		result.smoothedTrajectory = toTum(fuseTwoFilter(f, b, TSmootherOptions{}));
-		result.backwardTrajectory = toTum(b);
-		result.smoothWallTimeS = msSince(s0) / 1000.0;
-	}
+	if (setup.smooth) smoothTrajectory(setup, kept, forward, constMap, config, result);
 
 	if (!setup.gtPath.empty())
 	{
@@ -323,53 +410,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 				result.smoothedCorridorCorrect);
 	}
 
-	if (!setup.outDir.empty())
-	{
-		const std::vector<std::string> header = {"spf localize: map " + setup.mapPath + ", rawlog " +
-			setup.rawlogPath + ", config " + setup.configPath + ", seed " + std::to_string(setup.seed)};
-		writeTum(setup.outDir + "/trajectory.tum", result.trajectory, header);
-		if (setup.smooth)
-		{
-			auto h = header;
-			h.push_back("smoothed: forward and backward passes fused (two-filter smoother)");
-			writeTum(setup.outDir + "/trajectory_smoothed.tum", result.smoothedTrajectory, h);
-			h.back() = "backward pass: the filter run over the recording in reverse";
-			writeTum(setup.outDir + "/trajectory_backward.tum", result.backwardTrajectory, h);
-		}
-		nlohmann::ordered_json j;
-		j["map"] = setup.mapPath;
-		j["rawlog"] = setup.rawlogPath;
-		j["config"] = setup.configPath;
-		j["seed"] = setup.seed;
-		j["frontend"] = result.frontEnd;
-		j["frames"] = result.frames;
-		j["steps"] = result.steps;
-		j["semantic_beams"] = result.semanticBeams;
-		j["background_beams"] = result.backgroundBeams;
-		j["mean_particles"] = result.meanParticles;
-		j["max_particles"] = result.maxParticles;
-		j["resamplings"] = result.resamplings;
-		j["gps_outliers"] = result.gpsOutliers;
-		j["final_rotation_scale"] = result.finalRotationScale;
-		j["final_rotation_scale_std"] = result.finalRotationScaleStd;
-		auto timing = [](const TimingStats& s) {
-			return nlohmann::ordered_json{{"mean_ms", s.meanMs}, {"p95_ms", s.p95Ms}, {"max_ms", s.maxMs},
-				{"total_ms", s.totalMs}};
-		};
-		j["timing"] = {{"frontend", timing(result.frontEndTime)}, {"filter", timing(result.filterTime)},
-			{"likelihood", timing(result.likelihoodTime)},
-			{"prediction_resampling", timing(result.predictionResamplingTime)}, {"wall_s", result.wallTimeS}};
-		if (setup.smooth) j["timing"]["smoother_wall_s"] = result.smoothWallTimeS;
-		if (result.apeRmse) j["ape_rmse_m"] = *result.apeRmse;
-		if (result.corridorCorrect) j["corridor_correct"] = *result.corridorCorrect;
-		if (result.smoothedApeRmse) j["smoothed_ape_rmse_m"] = *result.smoothedApeRmse;
-		if (result.smoothedCorridorCorrect) j["smoothed_corridor_correct"] = *result.smoothedCorridorCorrect;
-		j["rawlog_integrity"] = {{"frames_read", reader.framesRead()}, {"truncated", result.truncation.has_value()},
-			{"rejected_odometry", result.rejectedOdometry}, {"rejected_gps", result.rejectedGps},
-			{"warnings", result.warnings}};
-		writeFileAtomically(
-			setup.outDir + "/summary.json", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-	}
+	if (!setup.outDir.empty()) writeOutputs(setup, result, reader);
 	// The outputs get their final names only once everything is written.
 	for (auto& sink : sinks) sink->finish();
 	return result;
