@@ -168,6 +168,114 @@ void printEvalReport(const EvalArgs& a, const TLidarLandmarkDetectorOptions& opt
 	}
 }
 
+// The RTK track in the map frame with the odometry: per frame, the window of the nearest
+// frames at least minTrackStep away, and the direction of motion.
+struct Track
+{
+	const std::vector<DatasetFrame>& frames;
+	std::vector<mrpt::math::TPoint3D> enu;
+	double minTrackStep;
+
+	Track(const std::vector<DatasetFrame>& f, const GeoOrigin& origin, double step) : frames(f), minTrackStep(step)
+	{
+		for (const auto& fr : frames) enu.push_back(origin.toLocal(fr.rtk));
+	}
+	std::pair<std::size_t, std::size_t> window(std::size_t i) const
+	{
+		long j = long(i), l = long(i);
+		while (j > 0 && std::hypot(enu[i].x - enu[j].x, enu[i].y - enu[j].y) < minTrackStep && long(i) - j < 40) --j;
+		while (l + 1 < long(frames.size()) && std::hypot(enu[l].x - enu[i].x, enu[l].y - enu[i].y) < minTrackStep &&
+			   l - long(i) < 40)
+			++l;
+		return std::make_pair(std::size_t(j), std::size_t(l));
+	}
+	// Odometry tells forward from reverse motion, but its frame may face either way relative
+	// to the LiDAR: the direction the robot moves most of the time is taken as forward.
+	int odomSign(std::size_t j, std::size_t l) const
+	{
+		const double odx = frames[l].odomX - frames[j].odomX, ody = frames[l].odomY - frames[j].odomY;
+		return odx * std::cos(frames[j].odomYaw()) + ody * std::sin(frames[j].odomYaw()) >= 0 ? 1 : -1;
+	}
+	int forwardSign() const
+	{
+		int votes = 0;
+		for (std::size_t i = 0; i < frames.size(); ++i)
+		{
+			const auto [j, l] = window(i);
+			if (std::hypot(enu[l].x - enu[j].x, enu[l].y - enu[j].y) >= 1.5 * minTrackStep) votes += odomSign(j, l);
+		}
+		return votes >= 0 ? 1 : -1;
+	}
+};
+
+// A CSV file with its header line, or none for an empty path.
+std::FILE* openCsv(const std::string& path, const char* header)
+{
+	if (path.empty()) return nullptr;
+	std::FILE* f = std::fopen(path.c_str(), "w");
+	if (!f) throw Error(path + ": cannot write");
+	std::fprintf(f, "%s\n", header);
+	return f;
+}
+
+// The LiDAR's pose in the map frame (position, cos and sin of its yaw) at frame i with the
+// track heading: the RTK position at the scan's time, frame i + delay (linear between frames).
+struct SensorPose
+{
+	double x, y, c, s;
+};
+
+SensorPose sensorPoseAt(const EvalArgs& a, const Track& track, std::size_t i, double heading)
+{
+	const auto& enu = track.enu;
+	const double ft = std::clamp(double(i) + a.rtkDelayFrames, 0.0, double(enu.size() - 1));
+	const std::size_t f0 = std::size_t(std::floor(ft)), f1 = std::min(f0 + 1, enu.size() - 1);
+	const double w1 = ft - double(f0);
+	const double px = (1 - w1) * enu[f0].x + w1 * enu[f1].x, py = (1 - w1) * enu[f0].y + w1 * enu[f1].y;
+	const double sensorYaw = heading + a.lidarYawDeg * M_PI / 180;
+	return {px + a.lidarForward * std::cos(heading) - a.lidarLeft * std::sin(heading),
+		py + a.lidarForward * std::sin(heading) + a.lidarLeft * std::cos(heading), std::cos(sensorYaw),
+		std::sin(sensorYaw)};
+}
+
+// The surveyed landmarks within range of the sensor, in the sensor frame, with their index in
+// mapLm and their range and bearing; those near the range limits are not counted (optional).
+void referencesInRange(const std::vector<ReferenceLandmark>& mapLm, const SensorPose& sp,
+	const TLidarLandmarkDetectorOptions& opts, std::vector<ReferenceLandmark>& ref, std::vector<std::size_t>& refIds,
+	std::vector<std::pair<double, double>>& polar)
+{
+	const double maxR = opts.maxRange;
+	for (const auto& m : mapLm)
+	{
+		const double ex = m.x - sp.x, ey = m.y - sp.y;
+		ReferenceLandmark r{sp.c * ex + sp.s * ey, -sp.s * ex + sp.c * ey, m.cls, true};
+		const double rr = std::hypot(r.x, r.y);
+		if (rr > maxR + 0.5) continue;
+		r.counted = rr >= opts.minRange + 0.1 && rr <= maxR - 0.1;
+		ref.push_back(r);
+		refIds.push_back(std::size_t(&m - mapLm.data()));
+		polar.emplace_back(rr, std::atan2(r.y, r.x));
+	}
+}
+
+// World-frame offset of each matched detection from its surveyed landmark, split by the
+// direction of travel (north- or southbound half-plane of the heading).
+void addResiduals(const std::vector<DetectionMatch>& matches, const std::vector<BevLandmark>& det,
+	const mrpt::poses::CPose2D& correction, const SensorPose& sp, double heading,
+	const std::vector<ReferenceLandmark>& mapLm, const std::vector<std::size_t>& refIds, EvalTotals& t)
+{
+	for (const auto& mt : matches)
+	{
+		double qx, qy;
+		correction.composePoint(det[mt.detection].x, det[mt.detection].y, qx, qy);
+		const auto& m = mapLm[refIds[mt.reference]];
+		auto& acc = t.residuals[refIds[mt.reference]][std::sin(heading) >= 0 ? 0 : 1];
+		acc[0] += sp.x + sp.c * qx - sp.s * qy - m.x;
+		acc[1] += sp.y + sp.s * qx + sp.c * qy - m.y;
+		acc[2] += 1;
+	}
+}
+
 void runEvalLidar(const EvalArgs& a)
 {
 	// The detector options of a localiser configuration (`frontend.detector`, as spf localize
@@ -181,28 +289,15 @@ void runEvalLidar(const EvalArgs& a)
 	const LidarLandmarkDetector detector(opts);
 	const DatasetReader dataset(a.dataset, true);
 	const auto& frames = dataset.frames();
-	const GeoOrigin& origin = map.origin;
 	std::vector<ReferenceLandmark> mapLm;
 	for (const auto& l : map.landmarks) mapLm.push_back({l.x - a.surveyShift[0], l.y - a.surveyShift[1], l.cls, true});
-	std::vector<mrpt::math::TPoint3D> enu;
-	for (const auto& f : frames) enu.push_back(origin.toLocal(f.rtk));
+	const Track track(frames, map.origin, a.minTrackStep);
+	const auto& enu = track.enu;
 
-	std::FILE* csv = nullptr;
-	if (!a.csv.empty())
-	{
-		csv = std::fopen(a.csv.c_str(), "w");
-		if (!csv) throw Error(a.csv + ": cannot write");
-		std::fprintf(csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn,align_x,align_y,align_yaw,step\n");
-	}
-	std::FILE* dcsv = nullptr;
-	if (!a.detCsv.empty())
-	{
-		dcsv = std::fopen(a.detCsv.c_str(), "w");
-		if (!dcsv) throw Error(a.detCsv + ": cannot write");
-		// kind det: counted = inside the surveyed area, status 1 true / 0 false positive / 2 absorbed;
-		// kind ref: counted 0 out of range / 1 occluded / 2 visible / 3 observable, status 1 found.
-		std::fprintf(dcsv, "index,kind,wx,wy,sx,sy,cls,counted,status,npts,diam,lm\n");
-	}
+	std::FILE* csv = openCsv(a.csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn,align_x,align_y,align_yaw,step");
+	// kind det: counted = inside the surveyed area, status 1 true / 0 false positive / 2 absorbed;
+	// kind ref: counted 0 out of range / 1 occluded / 2 visible / 3 observable, status 1 found.
+	std::FILE* dcsv = openCsv(a.detCsv, "index,kind,wx,wy,sx,sy,cls,counted,status,npts,diam,lm");
 	// False positives farther than surveyMargin outside the survey's hull are not judged.
 	std::vector<Landmark> shiftedSurvey = map.landmarks;
 	for (auto& l : shiftedSurvey) l.x -= a.surveyShift[0], l.y -= a.surveyShift[1];
@@ -210,33 +305,12 @@ void runEvalLidar(const EvalArgs& a)
 	EvalTotals t;
 	t.residuals.resize(mapLm.size());
 	const double maxR = opts.maxRange;
-	// Track window around each frame: the nearest frames at least minTrackStep away.
-	auto window = [&](std::size_t i) {
-		long j = long(i), l = long(i);
-		while (j > 0 && std::hypot(enu[i].x - enu[j].x, enu[i].y - enu[j].y) < a.minTrackStep && long(i) - j < 40) --j;
-		while (l + 1 < long(frames.size()) && std::hypot(enu[l].x - enu[i].x, enu[l].y - enu[i].y) < a.minTrackStep &&
-			   l - long(i) < 40)
-			++l;
-		return std::make_pair(std::size_t(j), std::size_t(l));
-	};
-	// Odometry tells forward from reverse motion, but its frame may face either way relative
-	// to the LiDAR: the direction the robot moves most of the time is taken as forward.
-	auto odomSign = [&](std::size_t j, std::size_t l) {
-		const double odx = frames[l].odomX - frames[j].odomX, ody = frames[l].odomY - frames[j].odomY;
-		return odx * std::cos(frames[j].odomYaw()) + ody * std::sin(frames[j].odomYaw()) >= 0 ? 1 : -1;
-	};
-	int votes = 0;
-	for (std::size_t i = 0; i < frames.size(); ++i)
-	{
-		const auto [j, l] = window(i);
-		if (std::hypot(enu[l].x - enu[j].x, enu[l].y - enu[j].y) >= 1.5 * a.minTrackStep) votes += odomSign(j, l);
-	}
-	const int forwardSign = votes >= 0 ? 1 : -1;
+	const int forwardSign = track.forwardSign();
 	for (std::size_t i = 0; i < frames.size(); i += std::size_t(a.stride))
 	{
 		if ((a.firstIndex >= 0 && frames[i].index < a.firstIndex) || (a.lastIndex >= 0 && frames[i].index > a.lastIndex))
 			continue;
-		const auto [j, l] = window(i);
+		const auto [j, l] = track.window(i);
 		const double dx = enu[l].x - enu[j].x, dy = enu[l].y - enu[j].y;
 		const double turn = std::remainder(frames[l].odomYaw() - frames[j].odomYaw(), 2 * M_PI);
 		if (std::hypot(dx, dy) < 1.5 * a.minTrackStep || std::abs(turn) > a.maxTurnDeg * M_PI / 180)
@@ -245,7 +319,7 @@ void runEvalLidar(const EvalArgs& a)
 			continue;
 		}
 		double heading = std::atan2(dy, dx);
-		if (odomSign(j, l) != forwardSign) heading += M_PI;	 // reversing
+		if (track.odomSign(j, l) != forwardSign) heading += M_PI;	 // reversing
 
 		const PlanarScan scan = toPlanarScan(readLidarCsv(frames[i].lidarPath));
 		LidarDetectionStats st;
@@ -253,30 +327,13 @@ void runEvalLidar(const EvalArgs& a)
 		addClusterStats(t.clusters, st);
 		// Reference landmarks in the sensor frame; "visible" = in range and not hidden behind a
 		// closer landmark (angular overlap of trunk-sized discs).
-		// RTK position at the scan's time: frame i + delay (linear between frames).
-		const double ft = std::clamp(double(i) + a.rtkDelayFrames, 0.0, double(frames.size() - 1));
-		const std::size_t f0 = std::size_t(std::floor(ft)), f1 = std::min(f0 + 1, frames.size() - 1);
-		const double w1 = ft - double(f0);
-		const double px = (1 - w1) * enu[f0].x + w1 * enu[f1].x, py = (1 - w1) * enu[f0].y + w1 * enu[f1].y;
 		const double stepLen = std::hypot(enu[l].x - enu[j].x, enu[l].y - enu[j].y) / double(std::max<std::size_t>(1, l - j));
-		const double sx = px + a.lidarForward * std::cos(heading) - a.lidarLeft * std::sin(heading),
-					 sy = py + a.lidarForward * std::sin(heading) + a.lidarLeft * std::cos(heading);
-		const double sensorYaw = heading + a.lidarYawDeg * M_PI / 180;
-		const double c = std::cos(sensorYaw), s = std::sin(sensorYaw);
+		const SensorPose sp = sensorPoseAt(a, track, i, heading);
+		const double sx = sp.x, sy = sp.y, c = sp.c, s = sp.s;
 		std::vector<ReferenceLandmark> ref, refVis;
 		std::vector<std::size_t> refIds;  // index in mapLm
 		std::vector<std::pair<double, double>> polar;  // range, bearing
-		for (const auto& m : mapLm)
-		{
-			const double ex = m.x - sx, ey = m.y - sy;
-			ReferenceLandmark r{c * ex + s * ey, -s * ex + c * ey, m.cls, true};
-			const double rr = std::hypot(r.x, r.y);
-			if (rr > maxR + 0.5) continue;
-			r.counted = rr >= opts.minRange + 0.1 && rr <= maxR - 0.1;	// near the limits: optional
-			ref.push_back(r);
-			refIds.push_back(std::size_t(&m - mapLm.data()));
-			polar.emplace_back(rr, std::atan2(r.y, r.x));
-		}
+		referencesInRange(mapLm, sp, opts, ref, refIds, polar);
 		mrpt::poses::CPose2D correction;  // scan frame -> reference frame
 		if (a.align && !alignReferences(scan, maxR, ref, correction))
 		{
@@ -292,18 +349,7 @@ void runEvalLidar(const EvalArgs& a)
 		keepObservable(scan, maxR, refObs);
 		std::vector<DetectionMatch> obsMatches;
 		t.observable += scoreDetections(det, refObs, a.gate, &obsMatches);
-		// World-frame offset of each matched detection from its surveyed landmark, split by the
-		// direction of travel (north- or southbound half-plane of the heading).
-		for (const auto& mt : obsMatches)
-		{
-			double qx, qy;
-			correction.composePoint(det[mt.detection].x, det[mt.detection].y, qx, qy);
-			const auto& m = mapLm[refIds[mt.reference]];
-			auto& acc = t.residuals[refIds[mt.reference]][std::sin(heading) >= 0 ? 0 : 1];
-			acc[0] += sx + c * qx - s * qy - m.x;
-			acc[1] += sy + s * qx + c * qy - m.y;
-			acc[2] += 1;
-		}
+		addResiduals(obsMatches, det, correction, sp, heading, mapLm, refIds, t);
 		const DetectionScore sa = scoreDetections(det, ref, a.gate);
 		std::vector<DetectionMatch> visMatches;
 		std::vector<char> falsePositive;
@@ -348,7 +394,7 @@ void runEvalLidar(const EvalArgs& a)
 			for (std::size_t k = 0; k < ref.size(); ++k) nref += ref[k].counted, nvis += refVis[k].counted;
 			std::fprintf(csv, "%lld,%.3f,%.3f,%.4f,%d,%d,%zu,%d,%d,%d,%.4f,%.4f,%.5f,%.4f\n", frames[i].index, enu[i].x,
 				enu[i].y, heading, nref, nvis, det.size(), sv.truePositives, sv.falsePositives, sv.falseNegatives,
-				correction.x(), correction.y(), correction.phi(), stepLen * (odomSign(j, l) == forwardSign ? 1 : -1));
+				correction.x(), correction.y(), correction.phi(), stepLen * (track.odomSign(j, l) == forwardSign ? 1 : -1));
 		}
 		if (t.used % 200 == 0) std::fprintf(stderr, "  %d frames evaluated\n", t.used);
 	}
