@@ -43,6 +43,8 @@ for h in "${harnesses[@]}"; do
   fi
   runs=()
   [ -n "${SPF_FUZZ_RUNS:-}" ] && runs=(-runs="$SPF_FUZZ_RUNS")
+  # A fixed seed (and a run count) makes a run repeatable: CI fuzzes the same inputs every time.
+  [ -n "${SPF_FUZZ_SEED:-}" ] && runs+=(-seed="$SPF_FUZZ_SEED")
   start=$(date +%s)
   if nice -n 19 "build-fuzz/tests/fuzz/fuzz_$h" "$work" "$seeds" -max_total_time="$seconds" "${runs[@]}" -rss_limit_mb=4096 \
       -malloc_limit_mb=4096 -timeout=30 -print_final_stats=1 -artifact_prefix="$findings/" >"$log" 2>&1; then

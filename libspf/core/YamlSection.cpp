@@ -17,6 +17,14 @@ namespace spf
 {
 namespace
 {
+/** A mapping key as text: a key that is itself a list or mapping (YAML's "? " form) is an error,
+ * not a yaml-cpp conversion exception. */
+std::string keyText(const YAML::Node& key, const std::string& where)
+{
+	if (!key.IsScalar()) throw Error(where + ": a key must be plain text, not a list or mapping");
+	return key.Scalar();
+}
+
 std::string unknownKey(const std::string& where, const std::string& key, const char* what)
 {
 	std::string msg = where + ": unknown " + what + " '" + key + "'";
@@ -102,7 +110,7 @@ void loadOptionsFromYaml(mrpt::config::CLoadableOptions& options, const YAML::No
 	std::vector<std::string> given;
 	for (const auto& kv : section)
 	{
-		const auto key = kv.first.as<std::string>();
+		const auto key = keyText(kv.first, where);
 		if (!kv.second.IsScalar()) throw Error(where + ": parameter '" + key + "' must be a single value");
 		cfg.write(kSection, key, kv.second.as<std::string>());
 		given.push_back(key);
@@ -191,6 +199,9 @@ bool readBoolean(
 YamlSection::YamlSection(YAML::Node node, std::string where) : m_node(node), m_where(std::move(where))
 {
 	if (m_node && !m_node.IsNull() && !m_node.IsMap()) fail("expected a mapping of keys to values");
+	// Looking a key up compares it with every key: a non-text key would throw from yaml-cpp there.
+	if (m_node && m_node.IsMap())
+		for (const auto& kv : m_node) keyText(kv.first, m_where);
 }
 
 YamlSection YamlSection::fromFile(const std::string& path) { return YamlSection(loadYamlWithBase(path), path); }
@@ -327,7 +338,7 @@ std::vector<std::pair<std::string, std::string>> YamlSection::entries(const std:
 	if (!n.IsMap()) fail("'" + key + "' must be a mapping");
 	for (const auto& kv : n)
 	{
-		const auto k = kv.first.as<std::string>();
+		const auto k = keyText(kv.first, m_where);
 		if (!kv.second.IsScalar()) fail("'" + key + "." + k + "' must be a single value");
 		out.emplace_back(k, kv.second.as<std::string>());
 	}
@@ -353,7 +364,7 @@ void YamlSection::finish() const
 	if (!m_node || !m_node.IsMap()) return;
 	for (const auto& kv : m_node)
 	{
-		const std::string key = kv.first.as<std::string>();
+		const std::string key = keyText(kv.first, m_where);
 		if (!m_used.count(key)) throw Error(unknownKey(m_where, key, "key"));
 	}
 }
