@@ -63,12 +63,20 @@ void TVineyardFilterOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, 
 VineyardParticleFilter::VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map,
 	const TVineyardFilterOptions& filter, const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps,
 	const THypothesisOptions& hypotheses)
+	: VineyardParticleFilter(map, filter, motion, gps, hypotheses,
+		  map ? aliasingShiftsOf(map->geometry()) : AliasingShifts{})
+{
+}
+
+VineyardParticleFilter::VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map,
+	const TVineyardFilterOptions& filter, const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps,
+	const THypothesisOptions& hypotheses, const AliasingShifts& shifts)
 	: m_map(map),
 	  m_opt(filter),
 	  m_motion(motion),
 	  m_gps(gps),
-	  m_hypotheses(hypotheses, map ? aliasingShiftsOf(map->geometry()) : AliasingShifts{}),
-	  m_acrossRows(hypotheses, map ? aliasingShiftsOf(map->geometry()) : AliasingShifts{})
+	  m_hypotheses(hypotheses, shifts),
+	  m_acrossRows(hypotheses, shifts)
 {
 	if (!m_map) throw Error("filter: no map");
 	m_opt.validate();

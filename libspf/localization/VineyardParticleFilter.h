@@ -99,6 +99,11 @@ class VineyardParticleFilter
 	const CSemanticWallMap& map() const { return *m_map; }
 
    private:
+	/** The shifts (a VineyardLayout of the map) computed once for both hypothesis halves. */
+	VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map, const TVineyardFilterOptions& filter,
+		const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps, const THypothesisOptions& hypotheses,
+		const AliasingShifts& shifts);
+
 	double normalisedEss() const;
 	double maxLogWeight() const;  //!< the reference the linear weights are taken against
 
