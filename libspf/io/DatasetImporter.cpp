@@ -294,28 +294,10 @@ T medianOf(std::vector<T>& v)
 	return v[v.size() / 2];
 }
 
-// The statistics of the GPS degradation and of the odometry's motion direction.
-void summariseNoise(std::vector<double> radii, double sumE2, double sumN2, std::vector<double> statedSigmas,
-	std::vector<double> odomAngles, ImportSummary& s)
+// The dataset's rows, valid frames and timestamp source, and the local frame's origin (given,
+// or the first fix), into the summary.
+void describeDataset(const DatasetReader& reader, const ImportOptions& opts, ImportSummary& s)
 {
-	const double n = double(radii.size());
-	s.noiseRmsEast = std::sqrt(sumE2 / n);
-	s.noiseRmsNorth = std::sqrt(sumN2 / n);
-	s.noiseMaxRadius = *std::max_element(radii.begin(), radii.end());
-	s.noiseMedianRadius = medianOf(radii);
-	if (s.recordedGps) s.statedSigma = medianOf(statedSigmas);	// the median stated
-	s.odomMovingSteps = odomAngles.size();
-	if (!odomAngles.empty()) s.odomMotionVsHeadingDeg = medianOf(odomAngles);
-}
-}  // namespace
-
-ImportSummary importDataset(const ImportOptions& opts)
-{
-	const auto start = std::chrono::steady_clock::now();
-	checkImportOptions(opts);
-
-	ImportSummary s;
-	DatasetReader reader(opts.datasetDir, !opts.skipBad);
 	s.rows = reader.rowCount();
 	s.skipped = reader.problems();
 	s.validFrames = reader.frames().size();
@@ -335,117 +317,130 @@ ImportSummary importDataset(const ImportOptions& opts)
 		s.origin = GeoOrigin(p.lat_deg, p.lon_deg, p.height_m);
 		s.originSource = "first fix (no --map/--origin; only used to apply the GPS noise)";
 	}
-	const GeoOrigin& origin = s.origin;
+}
 
-	// Headings of the whole valid RTK track (denser than the selection: better smoothing).
-	std::vector<double> tt, xx, yy;
-	std::map<const DatasetFrame*, std::size_t> trackIndex;
+// The whole valid RTK track in the local frame, with headings from the direction of motion
+// (denser than the selection: better smoothing); the ground truth of every written frame.
+struct RtkTrack
+{
+	std::vector<double> t, x, y;
+	std::map<const DatasetFrame*, std::size_t> index;
+	TrackHeading heading;
+
+	TumPose poseAt(const DatasetFrame& f, double tSec) const
+	{
+		const std::size_t i = index.at(&f);
+		return TumPose::planar(tSec, x[i], y[i], heading.yaw[i]);
+	}
+};
+
+RtkTrack rtkTrack(const DatasetReader& reader, const GeoOrigin& origin, const ImportOptions& opts)
+{
+	RtkTrack track;
 	for (const auto& f : reader.frames())
 	{
 		GeodeticPoint g = f.rtk;
 		if (!f.hasAltitude) g.height_m = origin.heightM();
 		const auto p = origin.toLocal(g);
-		trackIndex[&f] = tt.size();
-		tt.push_back(frameTime(f, opts.rate));
-		xx.push_back(p.x);
-		yy.push_back(p.y);
+		track.index[&f] = track.t.size();
+		track.t.push_back(frameTime(f, opts.rate));
+		track.x.push_back(p.x);
+		track.y.push_back(p.y);
 	}
-	const TrackHeading heading = computeTrackHeading(tt, xx, yy, opts.heading);
-	s.gtReliableHeadings = heading.reliableCount;
+	track.heading = computeTrackHeading(track.t, track.x, track.y, opts.heading);
+	return track;
+}
 
-	const double odomYawOffset = resolveOdomYawOffset(reader, opts, s);
-
+// The frames the import writes, by --frames / --every; none is an error.
+std::vector<const DatasetFrame*> selectFramesOrThrow(
+	const DatasetReader& reader, const ImportOptions& opts, ImportSummary& s)
+{
 	s.recordedGps = reader.hasRecordedGps();
 	if (s.recordedGps && opts.gpsNoise.kind != GpsNoiseParams::Kind::None)
 		throw Error(reader.csvPath() + ": the dataset carries recorded GPS fixes (gps_* columns), which the filter "
 									   "gets as recorded: --gps-noise degrades RTK-only recordings and does not apply");
-
-	const auto selected = selectFrames(reader, opts);
+	auto selected = selectFrames(reader, opts);
 	s.selected = selected.size();
 	if (selected.empty()) throw Error(reader.csvPath() + ": --frames/--every select no frame");
+	return selected;
+}
 
-	GpsNoiseModel noise(opts.gpsNoise, opts.seed);
-	s.noiseDescription = s.recordedGps ? "recorded fixes (gps_* columns), offsets from the RTK track"
-									   : opts.gpsNoise.describe();
-	s.statedSigma = opts.gpsNoise.effectiveStatedSigma();
-	std::vector<double> statedSigmas;
-	RawlogWriter out(opts.rawlogPath);
-	std::vector<TumPose> gt, noisy;
-	std::vector<double> radii, odomAngles;
-	std::optional<mrpt::poses::CPose2D> lastOdom;
-	double sumE2 = 0, sumN2 = 0;
-	std::size_t framesWithoutImages = 0;
-	std::string firstMissingImage;
-	const std::size_t progressStep = std::max<std::size_t>(1, selected.size() / 10);
-
-	for (std::size_t k = 0; k < selected.size(); ++k)
+// Writes one frame's observations (scan, odometry, GPS fix, camera) and counts them.
+void writeFrame(RawlogWriter& out, const BuiltFrame& b, const GpsFix& fix, ImportSummary& s)
+{
+	out.write(*b.scan);
+	out.write(*b.odometry);
+	out.write(*makeGpsObservation(fix));
+	s.observations += 3;
+	++s.scans, ++s.odometry, ++s.gpsFixes;
+	s.beams += b.scan->getScanSize();
+	s.invalidBeams += b.invalidBeams;
+	s.nonFiniteBeams += b.nonFiniteBeams;
+	if (b.camera)
 	{
-		const DatasetFrame& f = *selected[k];
-		const double tSec = frameTime(f, opts.rate);
-		const auto t = mrpt::Clock::fromDouble(tSec);
-		BuiltFrame b;
-		bool missingImages = false;
-		try
-		{
-			b = buildFrame(f, t, opts, odomYawOffset, missingImages);
-		}
-		catch (const FrameError& e)
-		{
-			throwOrRecord({f.line, std::to_string(f.index), e.reason, e.message}, opts, s);
-			continue;
-		}
-		if (missingImages && reader.hasImageColumns())
-		{
-			if (framesWithoutImages++ == 0)
-				firstMissingImage = f.depthPath.empty() ? "frame " + std::to_string(f.index) + ", no depth_image" : f.depthPath;
-		}
-
-		const std::size_t ti = trackIndex.at(&f);
-		const DegradedFix d = degradedFix(f, tSec, t, origin, opts, noise, reader.csvPath());
-		const GpsNoiseSample& n = d.noise;
-		const auto& trueEnu = d.trueEnu;
-		statedSigmas.push_back(n.statedSigma);
-
-		out.write(*b.scan);
-		out.write(*b.odometry);
-		out.write(*makeGpsObservation(d.fix));
-		s.observations += 3;
-		++s.scans, ++s.odometry, ++s.gpsFixes;
-		s.beams += b.scan->getScanSize();
-		s.invalidBeams += b.invalidBeams;
-		s.nonFiniteBeams += b.nonFiniteBeams;
-		if (b.camera)
-		{
-			out.write(*b.camera);
-			++s.observations, ++s.cameraFrames;
-			s.colorImages += b.hasColor, s.masks += b.hasMask;
-		}
-		++s.written;
-		const auto& od = b.odometry->odometry;
-		if (lastOdom && std::hypot(od.x() - lastOdom->x(), od.y() - lastOdom->y()) > 0.2)
-		{
-			const double motion = std::atan2(od.y() - lastOdom->y(), od.x() - lastOdom->x());
-			odomAngles.push_back(std::abs(mrpt::math::wrapToPi(motion - lastOdom->phi())) * 180.0 / M_PI);
-		}
-		lastOdom = od;
-
-		gt.push_back(TumPose::planar(tSec, xx[ti], yy[ti], heading.yaw[ti]));
-		noisy.push_back(TumPose::planar(tSec, trueEnu.x + n.east, trueEnu.y + n.north, 0.0));
-		sumE2 += n.east * n.east;
-		sumN2 += n.north * n.north;
-		radii.push_back(std::hypot(n.east, n.north));
-		s.noiseOutliers += n.outlier;
-
-		if (opts.progress && ((k + 1) % progressStep == 0 || k + 1 == selected.size()))
-			*opts.progress << "import: " << (k + 1) << "/" << selected.size() << " frames\n" << std::flush;
+		out.write(*b.camera);
+		++s.observations, ++s.cameraFrames;
+		s.colorImages += b.hasColor, s.masks += b.hasMask;
 	}
-	if (s.written == 0) throw Error(reader.csvPath() + ": every selected frame was bad, nothing imported");
-	out.close();
+	++s.written;
+}
 
-	s.imageNote = imageNote(reader.hasImageColumns(), framesWithoutImages, s.written, firstMissingImage);
+// What the written frames were: the GPS degradation applied, the odometry's motion direction
+// against its heading, the frames without images; summarised at the end.
+class ImportStatistics
+{
+public:
+	void addFix(const GpsNoiseSample& n)
+	{
+		statedSigmas_.push_back(n.statedSigma);
+		sumE2_ += n.east * n.east;
+		sumN2_ += n.north * n.north;
+		radii_.push_back(std::hypot(n.east, n.north));
+		outliers_ += n.outlier;
+	}
+	void addOdometry(const mrpt::poses::CPose2D& od)
+	{
+		if (lastOdom_ && std::hypot(od.x() - lastOdom_->x(), od.y() - lastOdom_->y()) > 0.2)
+		{
+			const double motion = std::atan2(od.y() - lastOdom_->y(), od.x() - lastOdom_->x());
+			odomAngles_.push_back(std::abs(mrpt::math::wrapToPi(motion - lastOdom_->phi())) * 180.0 / M_PI);
+		}
+		lastOdom_ = od;
+	}
+	void addMissingImages(const DatasetFrame& f)
+	{
+		if (framesWithoutImages_++ == 0)
+			firstMissingImage_ = f.depthPath.empty() ? "frame " + std::to_string(f.index) + ", no depth_image" : f.depthPath;
+	}
+	void summarise(bool imageColumns, ImportSummary& s)
+	{
+		s.imageNote = imageNote(imageColumns, framesWithoutImages_, s.written, firstMissingImage_);
+		const double n = double(radii_.size());
+		s.noiseRmsEast = std::sqrt(sumE2_ / n);
+		s.noiseRmsNorth = std::sqrt(sumN2_ / n);
+		s.noiseMaxRadius = *std::max_element(radii_.begin(), radii_.end());
+		s.noiseMedianRadius = medianOf(radii_);
+		s.noiseOutliers = outliers_;
+		if (s.recordedGps) s.statedSigma = medianOf(statedSigmas_);	 // the median stated
+		s.odomMovingSteps = odomAngles_.size();
+		if (!odomAngles_.empty()) s.odomMotionVsHeadingDeg = medianOf(odomAngles_);
+	}
 
+private:
+	std::vector<double> radii_, statedSigmas_, odomAngles_;
+	double sumE2_ = 0, sumN2_ = 0;
+	std::size_t outliers_ = 0;
+	std::optional<mrpt::poses::CPose2D> lastOdom_;
+	std::size_t framesWithoutImages_ = 0;
+	std::string firstMissingImage_;
+};
+
+// The ground-truth and degraded-GPS TUM files, when asked for.
+void writeTrajectories(const ImportOptions& opts, const std::vector<TumPose>& gt, const std::vector<TumPose>& noisy,
+	ImportSummary& s)
+{
 	const std::vector<std::string> frameNote = {
-		"frame: local ENU of origin " + formatOrigin(origin) + " (" + s.originSource + ")",
+		"frame: local ENU of origin " + formatOrigin(s.origin) + " (" + s.originSource + ")",
 		"timestamps: " + s.timestampSource};
 	if (!opts.gtTumPath.empty())
 	{
@@ -463,8 +458,66 @@ ImportSummary importDataset(const ImportOptions& opts)
 		writeTum(opts.noisyGpsTumPath, noisy, comments);
 		s.noisyGpsPoses = noisy.size();
 	}
+}
 
-	summariseNoise(std::move(radii), sumE2, sumN2, std::move(statedSigmas), std::move(odomAngles), s);
+void reportProgress(const ImportOptions& opts, std::size_t done, std::size_t total)
+{
+	const std::size_t step = std::max<std::size_t>(1, total / 10);
+	if (opts.progress && (done % step == 0 || done == total))
+		*opts.progress << "import: " << done << "/" << total << " frames\n" << std::flush;
+}
+}  // namespace
+
+ImportSummary importDataset(const ImportOptions& opts)
+{
+	const auto start = std::chrono::steady_clock::now();
+	checkImportOptions(opts);
+
+	ImportSummary s;
+	const DatasetReader reader(opts.datasetDir, !opts.skipBad);
+	describeDataset(reader, opts, s);
+	const RtkTrack track = rtkTrack(reader, s.origin, opts);
+	s.gtReliableHeadings = track.heading.reliableCount;
+	const double odomYawOffset = resolveOdomYawOffset(reader, opts, s);
+	const auto selected = selectFramesOrThrow(reader, opts, s);
+
+	GpsNoiseModel noise(opts.gpsNoise, opts.seed);
+	s.noiseDescription = s.recordedGps ? "recorded fixes (gps_* columns), offsets from the RTK track"
+									   : opts.gpsNoise.describe();
+	s.statedSigma = opts.gpsNoise.effectiveStatedSigma();
+	RawlogWriter out(opts.rawlogPath);
+	std::vector<TumPose> gt, noisy;
+	ImportStatistics stats;
+	for (std::size_t k = 0; k < selected.size(); ++k)
+	{
+		const DatasetFrame& f = *selected[k];
+		const double tSec = frameTime(f, opts.rate);
+		const auto t = mrpt::Clock::fromDouble(tSec);
+		BuiltFrame b;
+		bool missingImages = false;
+		try
+		{
+			b = buildFrame(f, t, opts, odomYawOffset, missingImages);
+		}
+		catch (const FrameError& e)
+		{
+			throwOrRecord({f.line, std::to_string(f.index), e.reason, e.message}, opts, s);
+			continue;
+		}
+		if (missingImages && reader.hasImageColumns()) stats.addMissingImages(f);
+		const DegradedFix d = degradedFix(f, tSec, t, s.origin, opts, noise, reader.csvPath());
+		writeFrame(out, b, d.fix, s);
+		stats.addFix(d.noise);
+		stats.addOdometry(b.odometry->odometry);
+		gt.push_back(track.poseAt(f, tSec));
+		noisy.push_back(TumPose::planar(tSec, d.trueEnu.x + d.noise.east, d.trueEnu.y + d.noise.north, 0.0));
+		reportProgress(opts, k + 1, selected.size());
+	}
+	if (s.written == 0) throw Error(reader.csvPath() + ": every selected frame was bad, nothing imported");
+	out.close();
+
+	writeTrajectories(opts, gt, noisy, s);
+	stats.summarise(reader.hasImageColumns(), s);
 	s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 	return s;
 }
