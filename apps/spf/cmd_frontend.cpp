@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <memory>
+#include <optional>
 
 #include "CommandRegistry.h"
 #include "libspf/core/Error.h"
@@ -208,13 +210,15 @@ struct Track
 	}
 };
 
-// A CSV file with its header line, or none for an empty path.
-std::FILE* openCsv(const std::string& path, const char* header)
+// A CSV file with its header line, or none for an empty path; closed when it goes.
+using CsvFile = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+
+CsvFile openCsv(const std::string& path, const char* header)
 {
-	if (path.empty()) return nullptr;
-	std::FILE* f = std::fopen(path.c_str(), "w");
+	if (path.empty()) return {nullptr, &std::fclose};
+	CsvFile f(std::fopen(path.c_str(), "w"), &std::fclose);
 	if (!f) throw Error(path + ": cannot write");
-	std::fprintf(f, "%s\n", header);
+	std::fprintf(f.get(), "%s\n", header);
 	return f;
 }
 
@@ -238,25 +242,94 @@ SensorPose sensorPoseAt(const EvalArgs& a, const Track& track, std::size_t i, do
 		std::sin(sensorYaw)};
 }
 
+// A point of the scan frame in the map frame: the alignment's correction, then the sensor pose.
+mrpt::math::TPoint2D toWorld(const mrpt::poses::CPose2D& correction, const SensorPose& sp, double x, double y)
+{
+	double qx, qy;
+	correction.composePoint(x, y, qx, qy);
+	return {sp.x + sp.c * qx - sp.s * qy, sp.y + sp.s * qx + sp.c * qy};
+}
+
+// The survey shifted into the RTK frame: the landmarks scored against, and the area in which a
+// false positive is judged (farther than surveyMargin outside the survey's hull it is not).
+struct EvalReference
+{
+	std::vector<ReferenceLandmark> landmarks;
+	SurveyedArea area;
+};
+
+EvalReference shiftedReference(const EvalArgs& a, const MapGeometry& map)
+{
+	std::vector<ReferenceLandmark> landmarks;
+	for (const auto& l : map.landmarks)
+		landmarks.push_back({l.x - a.surveyShift[0], l.y - a.surveyShift[1], l.cls, true});
+	std::vector<Landmark> shiftedSurvey = map.landmarks;
+	for (auto& l : shiftedSurvey) l.x -= a.surveyShift[0], l.y -= a.surveyShift[1];
+	return {std::move(landmarks), SurveyedArea(shiftedSurvey, a.surveyMargin)};
+}
+
+// The heading of frame i's reference pose, from the track window and the odometry's direction
+// of motion, and its signed step length [m/frame]; none when the robot stands or turns.
+struct FrameMotion
+{
+	double heading, signedStep;
+};
+
+std::optional<FrameMotion> frameMotion(const EvalArgs& a, const Track& track, std::size_t i, int forwardSign)
+{
+	const auto& enu = track.enu;
+	const auto& frames = track.frames;
+	const auto [j, l] = track.window(i);
+	const double dx = enu[l].x - enu[j].x, dy = enu[l].y - enu[j].y;
+	const double turn = std::remainder(frames[l].odomYaw() - frames[j].odomYaw(), 2 * M_PI);
+	if (std::hypot(dx, dy) < 1.5 * a.minTrackStep || std::abs(turn) > a.maxTurnDeg * M_PI / 180) return std::nullopt;
+	const bool forward = track.odomSign(j, l) == forwardSign;
+	double heading = std::atan2(dy, dx);
+	if (!forward) heading += M_PI;	// reversing
+	const double stepLen = std::hypot(dx, dy) / double(std::max<std::size_t>(1, l - j));
+	return FrameMotion{heading, stepLen * (forward ? 1 : -1)};
+}
+
 // The surveyed landmarks within range of the sensor, in the sensor frame, with their index in
 // mapLm and their range and bearing; those near the range limits are not counted (optional).
-void referencesInRange(const std::vector<ReferenceLandmark>& mapLm, const SensorPose& sp,
-	const TLidarLandmarkDetectorOptions& opts, std::vector<ReferenceLandmark>& ref, std::vector<std::size_t>& refIds,
-	std::vector<std::pair<double, double>>& polar)
+// After the alignment, `visible` un-counts those hidden behind a closer landmark (angular
+// overlap of trunk-sized discs) and `observable` those with fewer than 2 returns within 0.12 m
+// of the centre (what no detector working on this scan could find).
+struct FrameReferences
 {
-	const double maxR = opts.maxRange;
-	for (const auto& m : mapLm)
+	std::vector<ReferenceLandmark> inRange, visible, observable;
+	std::vector<std::size_t> ids;  // index in mapLm
+	std::vector<std::pair<double, double>> polar;  // range, bearing
+
+	FrameReferences(const std::vector<ReferenceLandmark>& mapLm, const SensorPose& sp,
+		const TLidarLandmarkDetectorOptions& opts)
 	{
-		const double ex = m.x - sp.x, ey = m.y - sp.y;
-		ReferenceLandmark r{sp.c * ex + sp.s * ey, -sp.s * ex + sp.c * ey, m.cls, true};
-		const double rr = std::hypot(r.x, r.y);
-		if (rr > maxR + 0.5) continue;
-		r.counted = rr >= opts.minRange + 0.1 && rr <= maxR - 0.1;
-		ref.push_back(r);
-		refIds.push_back(std::size_t(&m - mapLm.data()));
-		polar.emplace_back(rr, std::atan2(r.y, r.x));
+		const double maxR = opts.maxRange;
+		for (const auto& m : mapLm)
+		{
+			const double ex = m.x - sp.x, ey = m.y - sp.y;
+			ReferenceLandmark r{sp.c * ex + sp.s * ey, -sp.s * ex + sp.c * ey, m.cls, true};
+			const double rr = std::hypot(r.x, r.y);
+			if (rr > maxR + 0.5) continue;
+			r.counted = rr >= opts.minRange + 0.1 && rr <= maxR - 0.1;
+			inRange.push_back(r);
+			ids.push_back(std::size_t(&m - mapLm.data()));
+			polar.emplace_back(rr, std::atan2(r.y, r.x));
+		}
 	}
-}
+	void classify(const PlanarScan& scan, double maxRange, double occluderRadius)
+	{
+		visible = inRange;
+		hideOccluded(visible, polar, occluderRadius);
+		observable = visible;
+		keepObservable(scan, maxRange, observable);
+	}
+	// 0 out of range / 1 occluded / 2 visible / 3 observable
+	int countedLevel(std::size_t v) const
+	{
+		return inRange[v].counted ? (visible[v].counted ? (observable[v].counted ? 3 : 2) : 1) : 0;
+	}
+};
 
 // World-frame offset of each matched detection from its surveyed landmark, split by the
 // direction of travel (north- or southbound half-plane of the heading).
@@ -266,22 +339,91 @@ void addResiduals(const std::vector<DetectionMatch>& matches, const std::vector<
 {
 	for (const auto& mt : matches)
 	{
-		double qx, qy;
-		correction.composePoint(det[mt.detection].x, det[mt.detection].y, qx, qy);
+		const auto w = toWorld(correction, sp, det[mt.detection].x, det[mt.detection].y);
 		const auto& m = mapLm[refIds[mt.reference]];
 		auto& acc = t.residuals[refIds[mt.reference]][std::sin(heading) >= 0 ? 0 : 1];
-		acc[0] += sp.x + sp.c * qx - sp.s * qy - m.x;
-		acc[1] += sp.y + sp.s * qx + sp.c * qy - m.y;
+		acc[0] += w.x - m.x;
+		acc[1] += w.y - m.y;
 		acc[2] += 1;
 	}
 }
 
-void runEvalLidar(const EvalArgs& a)
+// One frame's detections scored against its references, into the totals and the CSV files:
+// recall / precision (in range, unoccluded, observable), the offsets of the observable matches,
+// the detections on the map's walls and the false positives outside the surveyed area.
+struct FrameContext
 {
-	// The detector options of a localiser configuration (`frontend.detector`, as spf localize
-	// reads them); the configuration's other sections are spf localize's and are not read here.
+	const EvalArgs& a;
+	const MapGeometry& map;
+	const EvalReference& reference;
+	std::FILE* csv;
+	std::FILE* dcsv;
+};
+
+void scoreFrame(const FrameContext& ctx, const DatasetFrame& frame, const mrpt::math::TPoint3D& rtk,
+	const FrameMotion& motion, const std::vector<BevLandmark>& det, const FrameReferences& refs,
+	const SensorPose& sp, const mrpt::poses::CPose2D& correction, EvalTotals& t)
+{
+	const EvalArgs& a = ctx.a;
+	std::vector<DetectionMatch> obsMatches;
+	t.observable += scoreDetections(det, refs.observable, a.gate, &obsMatches);
+	addResiduals(obsMatches, det, correction, sp, motion.heading, ctx.reference.landmarks, refs.ids, t);
+	const DetectionScore sa = scoreDetections(det, refs.inRange, a.gate);
+	std::vector<DetectionMatch> visMatches;
+	std::vector<char> falsePositive;
+	const DetectionScore sv = scoreDetections(det, refs.visible, a.gate, &visMatches, &falsePositive);
+	std::vector<int> detRef(det.size(), -1), refFound(refs.inRange.size(), 0);  // matched reference / matched
+	for (const auto& mt : visMatches) detRef[mt.detection] = int(mt.reference), refFound[mt.reference] = 1;
+	for (std::size_t u = 0; u < det.size(); ++u)
+	{
+		const auto w = toWorld(correction, sp, det[u].x, det[u].y);
+		// On the semantic walls (the map the filter uses) within the wall gate: a false
+		// positive there (a stake, an unsurveyed plant) still agrees with the map.
+		t.onWall += distanceToWalls(ctx.map, w.x, w.y) <= a.wallGate;
+		++t.detections;
+		const bool inside = ctx.reference.area.contains(w.x, w.y);
+		t.outsideFalse += falsePositive[u] && !inside;
+		// kind det: counted = inside the surveyed area, status 1 true / 0 false positive / 2 absorbed
+		if (ctx.dcsv)
+			std::fprintf(ctx.dcsv, "%lld,det,%.4f,%.4f,%.4f,%.4f,-,%d,%d,%d,%.4f,%d\n", frame.index, w.x, w.y, det[u].x,
+				det[u].y, inside ? 1 : 0, detRef[u] >= 0 ? 1 : (falsePositive[u] ? 0 : 2), det[u].numPoints,
+				2 * det[u].radius, detRef[u] >= 0 ? int(refs.ids[std::size_t(detRef[u])]) : -1);
+	}
+	// kind ref: counted 0 out of range / 1 occluded / 2 visible / 3 observable, status 1 found
+	if (ctx.dcsv)
+		for (std::size_t v = 0; v < refs.inRange.size(); ++v)
+		{
+			const auto& r = refs.inRange[v];
+			const auto w = toWorld(correction, sp, r.x, r.y);
+			std::fprintf(ctx.dcsv, "%lld,ref,%.4f,%.4f,%.4f,%.4f,%s,%d,%d,0,0,%d\n", frame.index, w.x, w.y, r.x, r.y,
+				r.cls == LandmarkClass::Pole ? "pole" : "trunk", refs.countedLevel(v), refFound[v], int(refs.ids[v]));
+		}
+	t.all += sa;
+	t.visible += sv;
+	++t.used;
+	if (ctx.csv)
+	{
+		int nref = 0, nvis = 0;
+		for (std::size_t k = 0; k < refs.inRange.size(); ++k)
+			nref += refs.inRange[k].counted, nvis += refs.visible[k].counted;
+		std::fprintf(ctx.csv, "%lld,%.3f,%.3f,%.4f,%d,%d,%zu,%d,%d,%d,%.4f,%.4f,%.5f,%.4f\n", frame.index, rtk.x, rtk.y,
+			motion.heading, nref, nvis, det.size(), sv.truePositives, sv.falsePositives, sv.falseNegatives,
+			correction.x(), correction.y(), correction.phi(), motion.signedStep);
+	}
+}
+
+// The detector options of a localiser configuration (`frontend.detector`, as spf localize
+// reads them); the configuration's other sections are spf localize's and are not read here.
+TLidarLandmarkDetectorOptions detectorOptions(const EvalArgs& a)
+{
 	TLidarLandmarkDetectorOptions opts;
 	if (!a.config.empty()) YamlSection::fromFile(a.config).section("frontend").options("detector", opts);
+	return opts;
+}
+
+void runEvalLidar(const EvalArgs& a)
+{
+	TLidarLandmarkDetectorOptions opts = detectorOptions(a);
 	const MapGeometry map =
 		buildMapFromSurvey(a.survey, a.surveyConfig.empty() ? SurveyConfig{} : loadSurveyConfig(a.surveyConfig));
 	opts.resolveRowSpacing(map);
@@ -289,117 +431,44 @@ void runEvalLidar(const EvalArgs& a)
 	const LidarLandmarkDetector detector(opts);
 	const DatasetReader dataset(a.dataset, true);
 	const auto& frames = dataset.frames();
-	std::vector<ReferenceLandmark> mapLm;
-	for (const auto& l : map.landmarks) mapLm.push_back({l.x - a.surveyShift[0], l.y - a.surveyShift[1], l.cls, true});
+	const EvalReference reference = shiftedReference(a, map);
 	const Track track(frames, map.origin, a.minTrackStep);
-	const auto& enu = track.enu;
 
-	std::FILE* csv = openCsv(a.csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn,align_x,align_y,align_yaw,step");
-	// kind det: counted = inside the surveyed area, status 1 true / 0 false positive / 2 absorbed;
-	// kind ref: counted 0 out of range / 1 occluded / 2 visible / 3 observable, status 1 found.
-	std::FILE* dcsv = openCsv(a.detCsv, "index,kind,wx,wy,sx,sy,cls,counted,status,npts,diam,lm");
-	// False positives farther than surveyMargin outside the survey's hull are not judged.
-	std::vector<Landmark> shiftedSurvey = map.landmarks;
-	for (auto& l : shiftedSurvey) l.x -= a.surveyShift[0], l.y -= a.surveyShift[1];
-	const SurveyedArea area(shiftedSurvey, a.surveyMargin);
+	const CsvFile csv =
+		openCsv(a.csv, "index,x,y,heading,reference,visible,detections,tp,fp,fn,align_x,align_y,align_yaw,step");
+	const CsvFile dcsv = openCsv(a.detCsv, "index,kind,wx,wy,sx,sy,cls,counted,status,npts,diam,lm");
+	const FrameContext ctx{a, map, reference, csv.get(), dcsv.get()};
 	EvalTotals t;
-	t.residuals.resize(mapLm.size());
+	t.residuals.resize(reference.landmarks.size());
 	const double maxR = opts.maxRange;
 	const int forwardSign = track.forwardSign();
 	for (std::size_t i = 0; i < frames.size(); i += std::size_t(a.stride))
 	{
 		if ((a.firstIndex >= 0 && frames[i].index < a.firstIndex) || (a.lastIndex >= 0 && frames[i].index > a.lastIndex))
 			continue;
-		const auto [j, l] = track.window(i);
-		const double dx = enu[l].x - enu[j].x, dy = enu[l].y - enu[j].y;
-		const double turn = std::remainder(frames[l].odomYaw() - frames[j].odomYaw(), 2 * M_PI);
-		if (std::hypot(dx, dy) < 1.5 * a.minTrackStep || std::abs(turn) > a.maxTurnDeg * M_PI / 180)
+		const auto motion = frameMotion(a, track, i, forwardSign);
+		if (!motion)
 		{
 			++t.skipped;
 			continue;
 		}
-		double heading = std::atan2(dy, dx);
-		if (track.odomSign(j, l) != forwardSign) heading += M_PI;	 // reversing
-
 		const PlanarScan scan = toPlanarScan(readLidarCsv(frames[i].lidarPath));
 		LidarDetectionStats st;
 		const auto det = detector.detectInSensorFrame(scan, &st);
 		addClusterStats(t.clusters, st);
-		// Reference landmarks in the sensor frame; "visible" = in range and not hidden behind a
-		// closer landmark (angular overlap of trunk-sized discs).
-		const double stepLen = std::hypot(enu[l].x - enu[j].x, enu[l].y - enu[j].y) / double(std::max<std::size_t>(1, l - j));
-		const SensorPose sp = sensorPoseAt(a, track, i, heading);
-		const double sx = sp.x, sy = sp.y, c = sp.c, s = sp.s;
-		std::vector<ReferenceLandmark> ref, refVis;
-		std::vector<std::size_t> refIds;  // index in mapLm
-		std::vector<std::pair<double, double>> polar;  // range, bearing
-		referencesInRange(mapLm, sp, opts, ref, refIds, polar);
+		const SensorPose sp = sensorPoseAt(a, track, i, motion->heading);
+		FrameReferences refs(reference.landmarks, sp, opts);
 		mrpt::poses::CPose2D correction;  // scan frame -> reference frame
-		if (a.align && !alignReferences(scan, maxR, ref, correction))
+		if (a.align && !alignReferences(scan, maxR, refs.inRange, correction))
 		{
 			++t.unaligned;
 			continue;
 		}
-		refVis = ref;
-		hideOccluded(refVis, polar, a.occluderRadius);
-		if (frames[i].index == a.plotFrame) plotFrame(a.plotPath, scan, det, refVis, maxR + 0.5);
-		// "Observable": at least 2 returns within 0.12 m of the landmark's centre — what any
-		// detector working on this scan could find.
-		auto refObs = refVis;
-		keepObservable(scan, maxR, refObs);
-		std::vector<DetectionMatch> obsMatches;
-		t.observable += scoreDetections(det, refObs, a.gate, &obsMatches);
-		addResiduals(obsMatches, det, correction, sp, heading, mapLm, refIds, t);
-		const DetectionScore sa = scoreDetections(det, ref, a.gate);
-		std::vector<DetectionMatch> visMatches;
-		std::vector<char> falsePositive;
-		const DetectionScore sv = scoreDetections(det, refVis, a.gate, &visMatches, &falsePositive);
-		std::vector<int> detRef(det.size(), -1), refFound(ref.size(), 0);	// matched reference / matched
-		for (const auto& mt : visMatches) detRef[mt.detection] = int(mt.reference), refFound[mt.reference] = 1;
-		auto toWorld = [&](double x, double y, double& wx, double& wy) {
-			double qx, qy;
-			correction.composePoint(x, y, qx, qy);
-			wx = sx + c * qx - s * qy, wy = sy + s * qx + c * qy;
-		};
-		for (std::size_t u = 0; u < det.size(); ++u)
-		{
-			double wx, wy;
-			toWorld(det[u].x, det[u].y, wx, wy);
-			// On the semantic walls (the map the filter uses) within the wall gate: a false
-			// positive there (a stake, an unsurveyed plant) still agrees with the map.
-			t.onWall += distanceToWalls(map, wx, wy) <= a.wallGate;
-			++t.detections;
-			const bool inside = area.contains(wx, wy);
-			t.outsideFalse += falsePositive[u] && !inside;
-			if (dcsv)
-				std::fprintf(dcsv, "%lld,det,%.4f,%.4f,%.4f,%.4f,-,%d,%d,%d,%.4f,%d\n", frames[i].index, wx, wy, det[u].x,
-					det[u].y, inside ? 1 : 0, detRef[u] >= 0 ? 1 : (falsePositive[u] ? 0 : 2), det[u].numPoints,
-					2 * det[u].radius, detRef[u] >= 0 ? int(refIds[std::size_t(detRef[u])]) : -1);
-		}
-		if (dcsv)
-			for (std::size_t v = 0; v < ref.size(); ++v)
-			{
-				double wx, wy;
-				toWorld(ref[v].x, ref[v].y, wx, wy);
-				const int counted = ref[v].counted ? (refVis[v].counted ? (refObs[v].counted ? 3 : 2) : 1) : 0;
-				std::fprintf(dcsv, "%lld,ref,%.4f,%.4f,%.4f,%.4f,%s,%d,%d,0,0,%d\n", frames[i].index, wx, wy, ref[v].x,
-					ref[v].y, ref[v].cls == LandmarkClass::Pole ? "pole" : "trunk", counted, refFound[v], int(refIds[v]));
-			}
-		t.all += sa;
-		t.visible += sv;
-		++t.used;
-		if (csv)
-		{
-			int nref = 0, nvis = 0;
-			for (std::size_t k = 0; k < ref.size(); ++k) nref += ref[k].counted, nvis += refVis[k].counted;
-			std::fprintf(csv, "%lld,%.3f,%.3f,%.4f,%d,%d,%zu,%d,%d,%d,%.4f,%.4f,%.5f,%.4f\n", frames[i].index, enu[i].x,
-				enu[i].y, heading, nref, nvis, det.size(), sv.truePositives, sv.falsePositives, sv.falseNegatives,
-				correction.x(), correction.y(), correction.phi(), stepLen * (track.odomSign(j, l) == forwardSign ? 1 : -1));
-		}
+		refs.classify(scan, maxR, a.occluderRadius);
+		if (frames[i].index == a.plotFrame) plotFrame(a.plotPath, scan, det, refs.visible, maxR + 0.5);
+		scoreFrame(ctx, frames[i], track.enu[i], *motion, det, refs, sp, correction, t);
 		if (t.used % 200 == 0) std::fprintf(stderr, "  %d frames evaluated\n", t.used);
 	}
-	if (csv) std::fclose(csv);
-	if (dcsv) std::fclose(dcsv);
 	printEvalReport(a, opts, t);
 }
 
