@@ -181,6 +181,171 @@ CameraFrame recordCameraFrame(const CameraSim& camera, const TruthSample& s, mrp
 	return frame;
 }
 
+// The ground-truth motion: along a recorded route, or along a serpentine path through the
+// site with the scenario's events.
+struct PlannedMotion
+{
+	std::optional<SerpentinePath> path;  //!< none on a route
+	std::vector<TruthSample> truth;
+};
+
+PlannedMotion planMotion(const Site& site, const Scenario& sc)
+{
+	PlannedMotion m;
+	if (!sc.trajectory.route.empty())
+		m.truth = routeMotion(readTum(sc.trajectory.route), sc.trajectory, sc.frameRate);
+	else
+	{
+		m.path.emplace(site, sc.trajectory);
+		m.truth = simulateMotion(*m.path, sc.trajectory, sc.events, sc.frameRate);
+	}
+	return m;
+}
+
+// The world, its clutter kept clear of the path (on a route: of the route's poses).
+World buildWorldAround(const Site& site, const Scenario& sc, std::uint64_t seed, const PlannedMotion& m)
+{
+	std::mt19937_64 worldRng(streamSeed(seed, kWorld));
+	const double clearance = sc.world.pathClearance;
+	return buildWorld(site, sc.world, worldRng, [&](double x, double y, double r) {
+		if (m.path) return m.path->near(x, y, clearance + r);
+		const double c2 = (clearance + r) * (clearance + r);
+		for (const auto& s : m.truth)
+			if ((s.x - x) * (s.x - x) + (s.y - y) * (s.y - y) < c2) return true;
+		return false;
+	});
+}
+
+// The simulated sensors of the robot, each with its own random stream.
+struct Sensors
+{
+	LidarSim lidar;
+	CameraSim camera;
+	GpsSim gps;
+	OdometrySim odometry;
+	std::mt19937_64 odometryRng;
+
+	Sensors(const Site& site, const World& world, const Scenario& sc, std::uint64_t seed)
+		: lidar(world, sc.lidar),
+		  camera(world, sc.camera),
+		  gps(sc.gps, streamSeed(seed, kGps), site),
+		  odometry(sc.odometry),
+		  odometryRng(streamSeed(seed, kOdometry))
+	{
+	}
+};
+
+// Writes each frame the sensors see: into the rawlog, the dataset folder (optional), and the
+// ground-truth and GPS trajectories (in the output frame), counting into the summary.
+class FrameRecorder
+{
+   public:
+	FrameRecorder(const Site& site, const Scenario& sc, std::uint64_t seed, const std::string& outDir, Sensors& sensors,
+		const FrameChange& toOutput, SimulationSummary& sum)
+		: m_site(site),
+		  m_sc(sc),
+		  m_seed(seed),
+		  m_sensors(sensors),
+		  m_toOutput(toOutput),
+		  m_sum(sum),
+		  m_rawlog((fs::path(outDir) / "run.rawlog").string(), sc.output.rawlogCompression)
+	{
+		if (sc.output.dataset)
+			m_dataset = std::make_unique<DatasetWriter>((fs::path(outDir) / "dataset").string(),
+				sensors.camera.cameraConfig(), sc.lidar.statedMount(), sum.groundTruthOrigin);
+	}
+
+	void record(std::size_t i, const TruthSample& s)
+	{
+		const auto stamp = mrpt::Clock::fromDouble(m_sc.timeOrigin + s.t);
+		const double tumTime = mrpt::Clock::toDouble(stamp);
+		m_gt.push_back(m_toOutput.pose(tumTime, s.x, s.y, s.yaw));
+
+		std::mt19937_64 lidarRng(streamSeed(m_seed, kLidar, i));
+		const LidarScan scan = m_sensors.lidar.scan(s, lidarRng);
+		m_rawlog.write(*m_sensors.lidar.toObservation(scan, stamp));
+		++m_sum.lidarScans;
+
+		const mrpt::poses::CPose2D odo = m_sensors.odometry.step(s, m_sensors.odometryRng);
+		m_rawlog.write(*makeOdometryObservation(odo.x(), odo.y(), odo.phi(), stamp));
+		++m_sum.odometry;
+
+		const auto fix = m_sensors.gps.step(static_cast<int>(i), s, stamp);
+		if (fix)
+		{
+			m_rawlog.write(*makeGpsObservation(fix->fix));
+			m_noisyGps.push_back(m_toOutput.pose(tumTime, fix->east, fix->north, 0.0));
+			++m_sum.gpsFixes;
+		}
+		else if (m_sc.gps.enabled && static_cast<int>(i) % m_sc.gps.every == 0)
+			++m_sum.gpsOutageFrames;
+
+		CameraFrame frame;
+		const bool cameraFrame = m_sc.camera.enabled && static_cast<int>(i) % m_sc.camera.every == 0;
+		if (cameraFrame)
+		{
+			std::mt19937_64 camRng(streamSeed(m_seed, kCamera, i));
+			frame = recordCameraFrame(m_sensors.camera, s, stamp, camRng, m_rawlog, m_sum);
+		}
+		if (m_dataset) writeDatasetFrame(i, s, stamp, scan, odo, fix ? &fix->fix : nullptr, cameraFrame ? &frame : nullptr);
+	}
+
+	// Closes the rawlog and the dataset folder, and writes ground_truth.tum and noisy_gps.tum.
+	void finish(const std::string& outDir)
+	{
+		m_rawlog.close();
+		if (m_dataset) m_dataset->finish();
+		const std::vector<std::string> comments{
+			"ground truth of simulated scenario '" + m_sc.name + "', seed " + std::to_string(m_seed), frameComment(m_sum)};
+		writeTum((fs::path(outDir) / "ground_truth.tum").string(), m_gt, comments);
+		writeTum((fs::path(outDir) / "noisy_gps.tum").string(), m_noisyGps,
+			{"noisy GPS fixes given to the filter", frameComment(m_sum)});
+	}
+
+   private:
+	// The frame in the dataset layout `spf import` reads: the antenna's true position as the RTK
+	// fix, the odometry, the scan as CSV, and on camera frames the depth image and instance mask.
+	void writeDatasetFrame(std::size_t i, const TruthSample& s, mrpt::Clock::time_point stamp, const LidarScan& scan,
+		const mrpt::poses::CPose2D& odo, const GpsFix* fix, const CameraFrame* frame)
+	{
+		double ax, ay;
+		m_sensors.gps.antenna(s, ax, ay);
+		const InstanceMask mask = frame ? m_sensors.camera.instanceMask(*frame) : InstanceMask{};
+		const LidarScanCsv csvScan = m_sensors.lidar.toCsvScan(scan);
+		DatasetWriter::Frame df;
+		df.index = static_cast<int>(i);
+		df.stamp = stamp;
+		df.rtk = m_site.origin.toGeodetic({ax, ay, m_sc.gps.z});
+		df.odomX = odo.x();
+		df.odomY = odo.y();
+		df.odomYaw = odo.phi();
+		df.scan = &csvScan;
+		df.depth = frame ? &frame->depth : nullptr;
+		df.mask = frame ? &mask : nullptr;
+		df.gps = fix;
+		m_dataset->write(df);
+	}
+
+	const Site& m_site;
+	const Scenario& m_sc;
+	std::uint64_t m_seed;
+	Sensors& m_sensors;
+	const FrameChange& m_toOutput;
+	SimulationSummary& m_sum;
+	RawlogWriter m_rawlog;
+	std::unique_ptr<DatasetWriter> m_dataset;
+	std::vector<TumPose> m_gt, m_noisyGps;
+};
+
+// The distance the robot travelled [m] (a teleport, as a kidnapping, does not count).
+double travelledDistance(const std::vector<TruthSample>& truth)
+{
+	double travelled = 0;
+	for (std::size_t i = 1; i < truth.size(); ++i)
+		if (!truth[i].teleported) travelled += std::hypot(truth[i].x - truth[i - 1].x, truth[i].y - truth[i - 1].y);
+	return travelled;
+}
+
 // What the summary counts once every frame is written.
 void countWorld(const Site& site, const World& world, const std::vector<SurveyedLandmark>& surveyed,
 	const std::vector<TruthSample>& truth, const std::optional<SerpentinePath>& path, SimulationSummary& sum)
@@ -193,6 +358,7 @@ void countWorld(const Site& site, const World& world, const std::vector<Surveyed
 	sum.corridors = path ? path->corridorCount() : 0;
 	sum.pathLength = !path ? (truth.empty() ? 0 : truth.back().pathPos - truth.front().pathPos) : path->length();
 	sum.duration = truth.empty() ? 0 : truth.back().t;
+	sum.travelled = travelledDistance(truth);
 }
 }  // namespace
 
@@ -206,104 +372,25 @@ SimulationSummary runSimulation(
 	fs::create_directories(outDir, ec);
 	if (ec) throw Error(outDir + ": cannot create the output folder: " + ec.message());
 
-	const bool onRoute = !sc.trajectory.route.empty();
-	std::optional<SerpentinePath> path;
-	if (!onRoute) path.emplace(site, sc.trajectory);
-	const std::vector<TruthSample> truth = onRoute
-		? routeMotion(readTum(sc.trajectory.route), sc.trajectory, sc.frameRate)
-		: simulateMotion(*path, sc.trajectory, sc.events, sc.frameRate);
-	std::mt19937_64 worldRng(streamSeed(seed, kWorld));
-	const double clearance = sc.world.pathClearance;
-	const World world = buildWorld(site, sc.world, worldRng, [&](double x, double y, double r) {
-		if (path) return path->near(x, y, clearance + r);
-		const double c2 = (clearance + r) * (clearance + r);
-		for (const auto& s : truth)
-			if ((s.x - x) * (s.x - x) + (s.y - y) * (s.y - y) < c2) return true;
-		return false;
-	});
-
-	const LidarSim lidar(world, sc.lidar);
-	const CameraSim camera(world, sc.camera);
-	GpsSim gps(sc.gps, streamSeed(seed, kGps), site);
-	OdometrySim odometry(sc.odometry);
-	std::mt19937_64 odoRng(streamSeed(seed, kOdometry));
+	const PlannedMotion motion = planMotion(site, sc);
+	const World world = buildWorldAround(site, sc, seed, motion);
+	Sensors sensors(site, world, sc, seed);
 
 	// Survey first: it fixes the frame the ground truth is written in.
 	const auto surveyed = writeSurvey(site, sc, seed, outDir, sum);
 	const FrameChange toOutput(site.origin, sum.groundTruthOrigin);
 	writeWorldCsv((fs::path(outDir) / "world.csv").string(), world, toOutput);
 
-	RawlogWriter rawlog((fs::path(outDir) / "run.rawlog").string(), sc.output.rawlogCompression);
-	std::unique_ptr<DatasetWriter> dataset;
-	if (sc.output.dataset)
-		dataset = std::make_unique<DatasetWriter>(
-			(fs::path(outDir) / "dataset").string(), camera.cameraConfig(), sc.lidar.statedMount(), sum.groundTruthOrigin);
-
-	std::vector<TumPose> gt, noisyGps;
+	FrameRecorder recorder(site, sc, seed, outDir, sensors, toOutput, sum);
+	const auto& truth = motion.truth;
 	for (std::size_t i = 0; i < truth.size(); ++i)
 	{
-		const TruthSample& s = truth[i];
-		const auto stamp = mrpt::Clock::fromDouble(sc.timeOrigin + s.t);
-		const double tumTime = mrpt::Clock::toDouble(stamp);
-		gt.push_back(toOutput.pose(tumTime, s.x, s.y, s.yaw));
-		if (i > 0 && !s.teleported) sum.travelled += std::hypot(s.x - truth[i - 1].x, s.y - truth[i - 1].y);
-
-		std::mt19937_64 lidarRng(streamSeed(seed, kLidar, i));
-		const LidarScan scan = lidar.scan(s, lidarRng);
-		rawlog.write(*lidar.toObservation(scan, stamp));
-		++sum.lidarScans;
-
-		const mrpt::poses::CPose2D odo = odometry.step(s, odoRng);
-		rawlog.write(*makeOdometryObservation(odo.x(), odo.y(), odo.phi(), stamp));
-		++sum.odometry;
-
-		const auto fix = gps.step(static_cast<int>(i), s, stamp);
-		if (fix)
-		{
-			rawlog.write(*makeGpsObservation(fix->fix));
-			noisyGps.push_back(toOutput.pose(tumTime, fix->east, fix->north, 0.0));
-			++sum.gpsFixes;
-		}
-		else if (sc.gps.enabled && static_cast<int>(i) % sc.gps.every == 0)
-			++sum.gpsOutageFrames;
-
-		CameraFrame frame;
-		const bool cameraFrame = sc.camera.enabled && static_cast<int>(i) % sc.camera.every == 0;
-		if (cameraFrame)
-		{
-			std::mt19937_64 camRng(streamSeed(seed, kCamera, i));
-			frame = recordCameraFrame(camera, s, stamp, camRng, rawlog, sum);
-		}
-		if (dataset)
-		{
-			double ax, ay;
-			gps.antenna(s, ax, ay);
-			const InstanceMask mask = cameraFrame ? camera.instanceMask(frame) : InstanceMask{};
-			const LidarScanCsv csvScan = lidar.toCsvScan(scan);
-			DatasetWriter::Frame df;
-			df.index = static_cast<int>(i);
-			df.stamp = stamp;
-			df.rtk = site.origin.toGeodetic({ax, ay, sc.gps.z});
-			df.odomX = odo.x();
-			df.odomY = odo.y();
-			df.odomYaw = odo.phi();
-			df.scan = &csvScan;
-			df.depth = cameraFrame ? &frame.depth : nullptr;
-			df.mask = cameraFrame ? &mask : nullptr;
-			df.gps = fix ? &fix->fix : nullptr;
-			dataset->write(df);
-		}
+		recorder.record(i, truth[i]);
 		if (progress && (i % 50 == 0 || i + 1 == truth.size())) progress(static_cast<double>(i + 1) / truth.size());
 	}
-	rawlog.close();
-	if (dataset) dataset->finish();
+	recorder.finish(outDir);
 
-	const std::vector<std::string> comments{
-		"ground truth of simulated scenario '" + sc.name + "', seed " + std::to_string(seed), frameComment(sum)};
-	writeTum((fs::path(outDir) / "ground_truth.tum").string(), gt, comments);
-	writeTum((fs::path(outDir) / "noisy_gps.tum").string(), noisyGps, {"noisy GPS fixes given to the filter", frameComment(sum)});
-
-	countWorld(site, world, surveyed, truth, path, sum);
+	countWorld(site, world, surveyed, truth, motion.path, sum);
 	writeSummaryJson((fs::path(outDir) / "summary.json").string(), sc, seed, sum);
 	sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
 	return sum;
