@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <limits>
 #include <cstring>
 #include <string_view>
 #include <vector>
@@ -13,81 +14,6 @@ namespace spf
 {
 namespace
 {
-// MRPT 2.5's layouts (CArchive::WriteObject: 0x80 | name length, class name, version byte,
-// the object's fields, end flag 0x88). Offsets are from the first byte of the object.
-// Each entry names a length field that MRPT allocates from before reading what it counts.
-enum class Field
-{
-	ScanBeams,	//!< uint32 N, then N float ranges and N validity bytes
-	Label,	//!< uint32 length of a std::string
-	FrameCount	//!< uint32 number of observations in a sensory frame
-};
-
-struct Layout
-{
-	std::string_view header;  //!< length byte, class name, version byte
-	std::string_view nested;  //!< a fixed-size member object expected at nestedAt (consistency check)
-	std::size_t nestedAt;
-	Field field;
-	std::size_t fieldAt;
-};
-
-using namespace std::string_view_literals;
-// The 2D scan: aperture f32, rightToLeft u8, maxRange f32, sensorPose (a CPose3D object of 119
-// bytes), then the beam count. Odometry: a CPose2D object (47 bytes), then the label. GPS:
-// two timestamps (16 bytes), then the label. Sensory frame: the count right after the version.
-const Layout kLayouts[] = {
-	{"\xA2mrpt::obs::CObservation2DRangeScan\x07"sv, "\x94mrpt::poses::CPose3D\x03"sv, 45, Field::ScanBeams, 164},
-	{"\x9Fmrpt::obs::CObservationOdometry\x02"sv, "\x94mrpt::poses::CPose2D\x01"sv, 33, Field::Label, 80},
-	{"\x9Amrpt::obs::CObservationGPS\x0B"sv, ""sv, 0, Field::Label, 44},
-	{"\x98mrpt::obs::CSensoryFrame\x02"sv, ""sv, 0, Field::FrameCount, 26},
-};
-constexpr std::size_t kMaxReach = 168;	// the farthest byte any layout above looks at
-// After the scan's ranges and validity flags: stdError f32, timestamp u64, beamAperture f32,
-// then the label length.
-constexpr std::size_t kScanLabelAfterData = 16;
-
-std::uint32_t u32At(const std::string& buf, std::size_t i)
-{
-	std::uint32_t v;
-	std::memcpy(&v, buf.data() + i, 4);	 // MRPT streams are little endian, as is every target here
-	return v;
-}
-
-// A claim that the bytes [fieldEnd, fieldEnd + need) exist.
-struct Claim
-{
-	std::uint64_t fieldOffset, need;
-	Field field;
-	std::uint32_t value;
-};
-
-std::string describe(const Claim& c, std::uint64_t size)
-{
-	const std::uint64_t remain = size - std::min(size, c.fieldOffset + 4);
-	std::string what;
-	switch (c.field)
-	{
-		case Field::ScanBeams: what = "2D range scan beam count " + std::to_string(c.value); break;
-		case Field::Label: what = "sensor label length " + std::to_string(c.value); break;
-		case Field::FrameCount: what = "sensory frame observation count " + std::to_string(c.value); break;
-	}
-	return what + " (at byte " + std::to_string(c.fieldOffset) + ") needs " + std::to_string(c.need) +
-		   " bytes, only " + std::to_string(remain) + " follow: the file is truncated or corrupt";
-}
-
-// Counts no real recording exceeds (a 2D LiDAR has at most a few thousand beams).
-std::uint32_t plausibleMax(Field f)
-{
-	switch (f)
-	{
-		case Field::ScanBeams: return 1u << 20;
-		case Field::Label: return 1u << 12;
-		case Field::FrameCount: return 1u << 12;
-	}
-	return 0;
-}
-
 gzFile openGz(const std::string& path)
 {
 	gzFile f = gzopen(path.c_str(), "rb");
@@ -102,11 +28,108 @@ std::string gzErrorText(gzFile f)
 	const char* msg = gzerror(f, &code);
 	return code == Z_OK ? std::string() : std::string(msg ? msg : "zlib error");
 }
+
+constexpr std::size_t kChunk = 1 << 20;
 }  // namespace
 
-CCheckedInputStream::CCheckedInputStream(const std::string& path)
+bool CCheckCursor::fill(std::size_t n)
 {
-	scan(path);
+	while (m_buf.size() - m_head < n && !m_end)
+	{
+		if (m_head > 0)
+		{
+			m_buf.erase(0, m_head);
+			m_head = 0;
+		}
+		const auto have = m_buf.size();
+		m_buf.resize(have + kChunk);
+		auto* gz = static_cast<gzFile>(m_gz);
+		const int got = gzread(gz, m_buf.data() + have, static_cast<unsigned>(kChunk));
+		if (got < 0 || !gzErrorText(gz).empty())
+			throw Error(
+				m_path + ": corrupt or truncated gzip data after " + std::to_string(m_pos + have) +
+				" decompressed bytes (" + gzErrorText(gz) + ")");
+		m_buf.resize(have + static_cast<std::size_t>(got));
+		if (got == 0) m_end = true;
+	}
+	return m_buf.size() - m_head >= n;
+}
+
+bool CCheckCursor::read(void* out, std::size_t n)
+{
+	if (!fill(n))
+	{
+		skip(std::numeric_limits<std::uint64_t>::max());
+		return false;
+	}
+	if (out) std::memcpy(out, m_buf.data() + m_head, n);
+	m_head += n;
+	m_pos += n;
+	return true;
+}
+
+bool CCheckCursor::skip(std::uint64_t n)
+{
+	for (;;)
+	{
+		const std::uint64_t avail = m_buf.size() - m_head;
+		if (n <= avail)
+		{
+			m_head += static_cast<std::size_t>(n);
+			m_pos += n;
+			return true;
+		}
+		m_pos += avail;
+		n -= avail;
+		m_buf.clear();
+		m_head = 0;
+		if (!fill(1)) return false;
+	}
+}
+
+int CCheckCursor::find(const std::vector<std::string_view>& needles)
+{
+	std::size_t longest = 1;
+	for (const auto& s : needles) longest = std::max(longest, s.size());
+	for (;;)
+	{
+		std::size_t best = std::string::npos;
+		int which = -1;
+		const std::string_view hay(m_buf.data() + m_head, m_buf.size() - m_head);
+		for (std::size_t i = 0; i < needles.size(); ++i)
+			if (const auto at = hay.find(needles[i]); at != std::string_view::npos && at < best)
+			{
+				best = at;
+				which = static_cast<int>(i);
+			}
+		if (which >= 0)
+		{
+			m_head += best;
+			m_pos += best;
+			return which;
+		}
+		// Keep what could be the start of a needle, read more.
+		const std::size_t keep = std::min(hay.size(), longest - 1);
+		skip(hay.size() - keep);
+		if (m_end) return skip(keep), -1;
+		fill(m_buf.size() - m_head + 1);
+	}
+}
+
+void CCheckCursor::claim(
+	std::uint64_t offset, std::uint64_t need, std::uint64_t value, std::uint64_t plausible, std::string what)
+{
+	m_claims.push_back({offset, need, value, plausible, std::move(what)});
+}
+
+void CCheckCursor::refuse(std::uint64_t offset, std::string what)
+{
+	if (!m_refusal || offset < m_refusal->first) m_refusal = {offset, std::move(what)};
+}
+
+CCheckedInputStream::CCheckedInputStream(const std::string& path, const LayoutCheck& layoutCheck)
+{
+	scan(path, layoutCheck);
 	m_gz = openGz(path);
 }
 
@@ -115,79 +138,38 @@ CCheckedInputStream::~CCheckedInputStream()
 	if (m_gz) gzclose(static_cast<gzFile>(m_gz));
 }
 
-void CCheckedInputStream::scan(const std::string& path)
+void CCheckedInputStream::scan(const std::string& path, const LayoutCheck& layoutCheck)
 {
 	gzFile f = openGz(path);
-	std::vector<Claim> claims;
-	std::vector<Claim> pendingLabels;  // scan labels, whose position depends on the beam count
-	std::string win;  // bytes [winStart, winStart + win.size())
-	std::uint64_t winStart = 0;
-	std::size_t searched = 0;  // offset in win up to which object starts have been looked for
-	std::vector<char> chunk(1 << 20);
-	bool end = false;
-	while (!end)
+	CCheckCursor cursor(f, path);
+	try
 	{
-		const int n = gzread(f, chunk.data(), static_cast<unsigned>(chunk.size()));
-		if (n < 0 || !gzErrorText(f).empty())
-		{
-			const auto msg = gzErrorText(f);
-			const auto at = winStart + win.size();
-			gzclose(f);
-			throw Error(
-				path + ": corrupt or truncated gzip data after " + std::to_string(at) + " decompressed bytes (" +
-				msg + ")");
-		}
-		if (n == 0) end = true;
-		win.append(chunk.data(), static_cast<std::size_t>(n));
-		const std::size_t limit = end ? win.size() : (win.size() > kMaxReach ? win.size() - kMaxReach : 0);
-		for (const auto& L : kLayouts)
-			for (std::size_t p = win.find(L.header, searched); p != std::string::npos && p < limit;
-				 p = win.find(L.header, p + 1))
-			{
-				if (p + L.fieldAt + 4 > win.size()) continue;  // cut inside: the reader reports it
-				if (!L.nested.empty() && win.compare(p + L.nestedAt, L.nested.size(), L.nested) != 0) continue;
-				const std::uint32_t v = u32At(win, p + L.fieldAt);
-				const std::uint64_t at = winStart + p + L.fieldAt;
-				switch (L.field)
-				{
-					case Field::ScanBeams:
-						claims.push_back({at, 5ull * v + kScanLabelAfterData + 4, L.field, v});
-						pendingLabels.push_back({at + 4 + 5ull * v + kScanLabelAfterData, 0, Field::Label, 0});
-						break;
-					case Field::Label: claims.push_back({at, v, L.field, v}); break;
-					case Field::FrameCount: claims.push_back({at, 2ull * v, L.field, v}); break;
-				}
-			}
-		searched = limit;
-		// Scan labels that are now inside the window.
-		const std::uint64_t winEnd = winStart + win.size();
-		for (auto it = pendingLabels.begin(); it != pendingLabels.end();)
-			if (it->fieldOffset >= winStart && it->fieldOffset + 4 <= winEnd)
-			{
-				const std::uint32_t v = u32At(win, static_cast<std::size_t>(it->fieldOffset - winStart));
-				claims.push_back({it->fieldOffset, v, Field::Label, v});
-				it = pendingLabels.erase(it);
-			}
-			else
-				++it;
-		// Keep the unsearched tail.
-		if (!end && searched > 0)
-		{
-			win.erase(0, searched);
-			winStart += searched;
-			searched = 0;
-		}
+		if (layoutCheck) layoutCheck(cursor);
+		// The rest of the data: its size, and the gzip trailer.
+		cursor.skip(std::numeric_limits<std::uint64_t>::max());
+	}
+	catch (...)
+	{
+		gzclose(f);
+		throw;
 	}
 	m_compressed = gzdirect(f) == 0;
 	gzclose(f);
-	m_size = winStart + win.size();
+	m_size = cursor.position();
 	// A plausible count that runs past the end is a file cut inside the object: MRPT's bounded
 	// allocation for it is harmless and the read ends at the end of the data, which the reader
 	// reports as a truncation. An implausible one is refused here.
-	for (const auto& c : claims)
-		if (c.fieldOffset + 4 + c.need > m_size && c.value > plausibleMax(c.field) &&
-			(!m_defect || c.fieldOffset < m_defect->offset))
-			m_defect = Defect{c.fieldOffset, describe(c, m_size)};
+	for (const auto& c : cursor.m_claims)
+		if (c.offset + 4 + c.need > m_size && c.value > c.plausible && (!m_defect || c.offset < m_defect->offset))
+		{
+			const std::uint64_t remain = m_size - std::min(m_size, c.offset + 4);
+			m_defect = Defect{
+				c.offset, c.what + " (at byte " + std::to_string(c.offset) + ") needs " + std::to_string(c.need) +
+							  " bytes, only " + std::to_string(remain) +
+							  " follow: the file is truncated or corrupt"};
+		}
+	if (const auto& r = cursor.m_refusal; r && (!m_defect || r->first < m_defect->offset))
+		m_defect = Defect{r->first, r->second + " (at byte " + std::to_string(r->first) + ")"};
 }
 
 size_t CCheckedInputStream::Read(void* buf, size_t count)

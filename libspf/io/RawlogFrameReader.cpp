@@ -11,6 +11,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/core/ExceptionText.h"
+#include "libspf/io/RawlogLayout.h"
 #include "libspf/obs/GpsFix.h"
 
 namespace spf
@@ -51,7 +52,7 @@ RawlogFrameReader::RawlogFrameReader(const std::string& path, bool strict) : m_p
 	if (!std::ifstream(path).good()) throw Error(path + ": cannot open rawlog");
 	try
 	{
-		m_in = std::make_unique<CCheckedInputStream>(path);
+		m_in = std::make_unique<CCheckedInputStream>(path, checkRawlogLayout);
 	}
 	catch (const Error&)
 	{

@@ -14,6 +14,7 @@ namespace
 {
 // A corrupt count must not make us allocate gigabytes before the read fails.
 constexpr std::uint32_t kMaxBeams = 10'000'000;
+constexpr std::uint32_t kMaxLabel = 4096;
 }
 
 std::array<std::size_t, kNumClasses> CObservationSemanticScan::beamCountByClass() const
@@ -43,7 +44,16 @@ void CObservationSemanticScan::serializeFrom(mrpt::serialization::CArchive& in, 
 		case 0:
 		case 1:
 		{
-			in >> timestamp >> sensorLabel >> sensorPose >> maxRange;
+			in >> timestamp;
+			// The label's length is checked before the string is sized (MRPT's operator>> would
+			// allocate whatever the file says).
+			const auto labelLength = in.ReadAs<uint32_t>();
+			if (labelLength > kMaxLabel)
+				throw Error("CObservationSemanticScan: corrupt sensor label length " + std::to_string(labelLength));
+			sensorLabel.assign(labelLength, '\0');
+			if (labelLength && in.ReadBuffer(sensorLabel.data(), labelLength) != labelLength)
+				throw Error("CObservationSemanticScan: truncated sensor label");
+			in >> sensorPose >> maxRange;
 			const auto n = in.ReadAs<uint32_t>();
 			if (n > kMaxBeams)
 				throw Error("CObservationSemanticScan: corrupt beam count " + std::to_string(n));

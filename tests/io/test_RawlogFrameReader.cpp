@@ -6,6 +6,9 @@
 #include <mrpt/serialization/CArchive.h>
 
 #include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/obs/TPixelLabelInfo.h>
+
+#include <opencv2/core.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -343,4 +346,112 @@ TEST_CASE("rawlog integrity: non-finite odometry and GPS are rejected per observ
 	CHECK(reader.rejected().first.find("entry 4: non-finite odometry") != std::string::npos);
 	REQUIRE(reader.warnings().size() == 1);
 	CHECK(reader.warnings()[0].find("rejected 3 odometry and 3 GPS") != std::string::npos);
+}
+
+TEST_CASE("rawlog integrity: a member pose's class name or version does not hide the beam count", "[io]")
+{
+	// The scan's sensor pose is a member object: MRPT reads it by the member's type, whatever
+	// class name the file gives, so the check must too (tests/fuzz/corpus/rawlog/
+	// regression_scan_pose_name.rawlog is the fuzzer's version of this).
+	const auto bytes = readBytes(plainRawlog("pose_name_good.rawlog", 2));
+	const auto scan = bytes.find(kScanHeader);
+	REQUIRE(scan != std::string::npos);
+	REQUIRE(bytes.compare(scan + 45, 6, "\x94mrpt:") == 0);
+	auto check = [&](std::string bad, const std::string& expected) {
+		const auto path = tempPath("pose_name_bad.rawlog");
+		writeBytes(path, bad);
+		const auto msg = errorOf(path);
+		CAPTURE(msg);
+		CHECK(msg.find("pose_name_bad.rawlog: entry 0 (byte 0 of") != std::string::npos);
+		CHECK(msg.find(expected) != std::string::npos);
+	};
+	auto renamed = bytes;
+	renamed[scan + 48] = '\x8e';  // "mr\x8et::poses::CPose3D"
+	setU32(renamed, scan + 164, 0xFFFFFFFFu);
+	check(renamed, "2D range scan beam count 4294967295 (at byte 164)");
+	auto oldScan = bytes;
+	oldScan[scan + 35] = 6;
+	check(oldScan, "2D range scan in serialisation version 6, not the version 7");
+	auto oldPose = bytes;
+	oldPose[scan + 45 + 21] = 2;
+	check(oldPose, "2D range scan sensor pose in serialisation version 2, not the version 3");
+}
+
+namespace
+{
+void putU32(std::string& s, std::size_t at, std::uint32_t v) { setU32(s, at, v); }
+std::string u32Bytes(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
+
+// A plain rawlog of two frames with a 2D scan, odometry, GPS and an RGB-D observation (range
+// image, colour image, one-byte pixel labels), as spf import writes them.
+std::string rgbdRawlog(const std::string& name)
+{
+	const auto path = tempPath(name);
+	mrpt::io::CFileOutputStream out(path);
+	auto arch = mrpt::serialization::archiveFrom(out);
+	for (int k = 0; k < 2; ++k)
+	{
+		const double t = 1e9 + 0.1 * k;
+		auto cam = mrpt::obs::CObservation3DRangeScan::Create();
+		cam->sensorLabel = "CAMLABEL";
+		cam->timestamp = at(t);
+		cam->hasRangeImage = true;
+		cam->rangeImage_setSize(37, 41);
+		cam->cameraParams.ncols = cam->cameraParamsIntensity.ncols = 41;
+		cam->cameraParams.nrows = cam->cameraParamsIntensity.nrows = 37;
+		cam->hasIntensityImage = true;
+		cam->intensityImage = mrpt::img::CImage(cv::Mat(2, 3, CV_8UC3, cv::Scalar(1, 2, 3)), mrpt::img::DEEP_COPY);
+		auto labels = std::make_shared<mrpt::obs::TPixelLabelInfo<1>>();
+		labels->setSize(37, 41);
+		labels->setLabelName(0, "TRUNKLABEL");
+		cam->pixelLabels = labels;
+		arch << *scanAt(t, 10) << *odoAt(t, 0.1 * k) << *gpsAt(t, 53.27) << *cam;
+	}
+	return path;
+}
+}  // namespace
+
+TEST_CASE("rawlog integrity: RGB-D observations and GPS messages: corrupt lengths name the field", "[io]")
+{
+	const auto good = rgbdRawlog("rgbd_good.rawlog");
+	{
+		spf::RawlogFrameReader reader(good, true);
+		spf::RawlogFrame f;
+		int frames = 0;
+		while (reader.next(f))
+		{
+			REQUIRE(f.camera);
+			CHECK(f.camera->sensorLabel == "CAMLABEL");
+			++frames;
+		}
+		CHECK(frames == 2);
+	}
+	const auto bytes = readBytes(good);
+	const auto cam = bytes.rfind("\xA2mrpt::obs::CObservation3DRangeScan");
+	const auto gps = bytes.rfind("\x9Amrpt::obs::CObservationGPS");
+	REQUIRE(cam != std::string::npos);
+	REQUIRE(gps != std::string::npos);
+	auto check = [&](std::size_t fieldAt, std::uint32_t value, const std::string& expected) {
+		REQUIRE(fieldAt != std::string::npos);
+		auto bad = bytes;
+		putU32(bad, fieldAt, value);
+		const auto path = tempPath("rgbd_bad.rawlog");
+		writeBytes(path, bad);
+		const auto msg = errorOf(path);
+		CAPTURE(expected, msg);
+		CHECK(msg.find("rgbd_bad.rawlog: entry " + std::to_string(fieldAt > cam ? 7 : 6)) != std::string::npos);
+		CHECK(msg.find(expected) != std::string::npos);
+	};
+	const auto dims = u32Bytes(37) + u32Bytes(41);
+	check(bytes.find(dims, cam), 0x7FFFFFFFu, "3D range scan range image size 2147483647 x 41");
+	// The pixel labels: a format byte (1), one byte per pixel, the matrix size.
+	const auto labels = bytes.find(std::string("\x01\x01", 2) + dims, cam);
+	check(labels == std::string::npos ? labels : labels + 2, 0x7FFFFFFFu, "3D range scan pixel label image size");
+	check(bytes.find(u32Bytes(8) + "CAMLABEL", cam), 0xFFFFFFF0u, "3D range scan sensor label length 4294967280");
+	check(bytes.find(u32Bytes(10) + "TRUNKLABEL", cam), 0xFFFFFFF0u, "3D range scan pixel label name length");
+	check(bytes.find(u32Bytes(std::uint32_t(-3)) + u32Bytes(std::uint32_t(-2)), cam), 0x80000001u,
+		  "3D range scan intensity image size 2147483647 x 2");
+	const auto gga = bytes.find(u32Bytes(10) + u32Bytes(68), gps);  // NMEA GGA, 68 bytes
+	check(gga == std::string::npos ? gga : gga + 4, 0x7FFFFFFFu, "GPS message length 2147483647");
+	check(gga, 13, "GPS message type 13: this reader checks NMEA GGA (10) and NovAtel BESTPOS (1042)");
 }

@@ -104,6 +104,12 @@ TEST_CASE("CObservationSemanticScan: unknown versions and classes are refused", 
 		auto arch = mrpt::serialization::archiveFrom(in);
 		arch.ReadObject();
 	};
+	// The sensor label's length (after the version and the 8-byte timestamp) is checked before
+	// anything is allocated for it.
+	auto badLabel = bytes;
+	const std::uint32_t huge = 0xFFFFFFF0u;
+	std::memcpy(&badLabel[versionAt + 1 + 8], &huge, 4);
+	CHECK_THROWS_WITH(readBack(badLabel), Catch::Contains("corrupt sensor label length 4294967280"));
 	bytes[versionAt] = 9;
 	CHECK_THROWS_WITH(readBack(bytes), Catch::Contains("unknown serialization version"));
 

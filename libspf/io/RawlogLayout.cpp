@@ -1,0 +1,321 @@
+#include "libspf/io/RawlogLayout.h"
+
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace spf
+{
+namespace
+{
+using namespace std::string_view_literals;
+
+// Class headers as MRPT writes them (0x80 | name length, then the name); the version byte follows.
+constexpr std::string_view k2DScan = "\xA2mrpt::obs::CObservation2DRangeScan"sv;
+constexpr std::string_view k3DScan = "\xA2mrpt::obs::CObservation3DRangeScan"sv;
+constexpr std::string_view kOdometry = "\x9Fmrpt::obs::CObservationOdometry"sv;
+constexpr std::string_view kGps = "\x9Amrpt::obs::CObservationGPS"sv;
+constexpr std::string_view kSensoryFrame = "\x98mrpt::obs::CSensoryFrame"sv;
+constexpr std::string_view kActions = "\x9Cmrpt::obs::CActionCollection"sv;
+const std::vector<std::string_view> kWalked = {k2DScan, k3DScan, kOdometry, kGps, kSensoryFrame, kActions};
+
+// The largest values a real recording has (a 2D LiDAR has a few thousand beams, a depth
+// camera a few million pixels). A larger value that the file holds is read as it is; one
+// that runs past the end of the file is refused.
+constexpr std::uint64_t kMaxBeams = 1u << 20, kMaxString = 1u << 12, kMaxCount = 1u << 12;
+constexpr std::uint64_t kMaxPixels = 1u << 26, kMaxImageBytes = 1u << 28;
+// GPS messages: NMEA GGA and NovAtel BESTPOS (mrpt::obs::gnss::gnss_message_type_t).
+constexpr std::uint32_t kGgaType = 10, kBestPosType = 1042;
+constexpr std::uint8_t kEndFlag = 0x88;
+
+std::uint64_t times(std::uint64_t a, std::uint64_t b)
+{
+	return (b != 0 && a > std::numeric_limits<std::uint64_t>::max() / b) ? std::numeric_limits<std::uint64_t>::max()
+																		  : a * b;
+}
+
+struct DataEnded
+{
+};	// the file ends inside an object: the reader reports the truncation
+struct Lost
+{
+};	// not an object the walk knows: resume at the next one it knows
+struct Refused
+{
+};	// the walk cannot follow the data: reading stops there
+
+struct Header
+{
+	std::uint64_t start = 0, versionAt = 0;
+	std::string name;
+	std::uint8_t version = 0;
+};
+
+class Walker
+{
+   public:
+	explicit Walker(CCheckCursor& c) : m_c(c) {}
+
+	void object()
+	{
+		const Header h = header();
+		if (is(h, k2DScan)) scan2D(h);
+		else if (is(h, kOdometry)) odometry(h);
+		else if (is(h, kGps)) gps(h);
+		else if (is(h, k3DScan)) scan3D(h);
+		else if (is(h, kSensoryFrame) || is(h, kActions)) collection(h);
+		else throw Lost{};
+		end();
+	}
+
+   private:
+	static bool is(const Header& h, std::string_view header) { return h.name == header.substr(1); }
+
+	std::uint8_t u8()
+	{
+		std::uint8_t v = 0;
+		if (!m_c.read(&v, 1)) throw DataEnded{};
+		return v;
+	}
+	std::uint32_t u32()
+	{
+		std::uint32_t v = 0;  // MRPT streams are little endian, as is every target here
+		if (!m_c.read(&v, 4)) throw DataEnded{};
+		return v;
+	}
+	void skip(std::uint64_t n)
+	{
+		if (!m_c.skip(n)) throw DataEnded{};
+	}
+	void refuse(std::uint64_t at, const std::string& what)
+	{
+		m_c.refuse(at, what);
+		throw Refused{};
+	}
+	/** A count of `unit`-byte items; returns it. */
+	std::uint32_t count(const std::string& what, std::uint64_t unit, std::uint64_t plausible)
+	{
+		const auto at = m_c.position();
+		const auto n = u32();
+		m_c.claim(at, times(unit, n), n, plausible, what + " " + std::to_string(n));
+		return n;
+	}
+	/** rows and cols (two uint32), then rows * cols * unit bytes; skips them. */
+	void matrix(const std::string& what, std::uint64_t unit)
+	{
+		const auto at = m_c.position();
+		const std::uint64_t rows = u32(), cols = u32();
+		const auto pixels = times(rows, cols);
+		m_c.claim(
+			at, 4 + times(pixels, unit), pixels, kMaxPixels,
+			what + " " + std::to_string(rows) + " x " + std::to_string(cols));
+		skip(times(pixels, unit));
+	}
+	void string(const std::string& what) { skip(count(what + " length", 1, kMaxString)); }
+
+	Header header()
+	{
+		Header h;
+		h.start = m_c.position();
+		const auto b = u8();
+		if (!(b & 0x80)) throw Lost{};	// the pre-2005 header: no class of ours
+		h.name.resize(b & 0x7F);
+		if (!m_c.read(h.name.data(), h.name.size())) throw DataEnded{};
+		h.versionAt = m_c.position();
+		h.version = u8();
+		return h;
+	}
+	void version(const Header& h, std::uint8_t expected, std::string_view what)
+	{
+		if (h.version != expected)
+			refuse(
+				h.versionAt, std::string(what) + " in serialisation version " + std::to_string(h.version) +
+								 ", not the version " + std::to_string(expected) + " of MRPT 2.5 that this reader checks");
+	}
+	void end()
+	{
+		if (u8() != kEndFlag) throw Lost{};	 // MRPT refuses the object there too
+	}
+	/** A member object read by its type (MRPT does not compare the class name). */
+	void member(std::string_view what, std::uint8_t expectedVersion, std::uint64_t payload)
+	{
+		const Header h = header();
+		version(h, expectedVersion, what);
+		skip(payload);
+		end();
+	}
+	void pose3D(std::string_view what) { member(what, 3, 12 * 8); }	  // translation and rotation matrix
+	void pose2D(std::string_view what) { member(what, 1, 3 * 8); }
+
+	void scan2D(const Header& h)
+	{
+		version(h, 7, "2D range scan");
+		skip(4 + 1 + 4);  // aperture, rightToLeft, maxRange
+		pose3D("2D range scan sensor pose");
+		// Ranges (float) and validity flags (byte), stdError, timestamp, beamAperture.
+		const auto n = count("2D range scan beam count", 5, kMaxBeams);
+		skip(times(5, n) + 4 + 8 + 4);
+		string("2D range scan sensor label");
+		skip(8);  // deltaPitch
+		if (u8()) skip(times(4, n));  // intensities
+	}
+
+	void odometry(const Header& h)
+	{
+		version(h, 2, "odometry");
+		pose2D("odometry pose");
+		string("odometry sensor label");
+		skip(8);  // timestamp
+		if (u8()) skip(2 * 4);	// encoder ticks
+		if (u8()) skip(3 * 8);	// velocities
+	}
+
+	void gps(const Header& h)
+	{
+		version(h, 11, "GPS observation");
+		skip(2 * 8);  // timestamps
+		string("GPS sensor label");
+		pose3D("GPS sensor pose");
+		skip(1);  // has_satellite_timestamp
+		const auto n = count("GPS message count", 8, kMaxCount);
+		for (std::uint32_t i = 0; i < n; ++i)
+		{
+			const auto at = m_c.position();
+			const auto type = u32();
+			if (type != kGgaType && type != kBestPosType)
+				refuse(
+					at, "GPS message type " + std::to_string(type) +
+							": this reader checks NMEA GGA (10) and NovAtel BESTPOS (1042) messages only");
+			skip(count("GPS message length", 1, kMaxString));
+		}
+	}
+
+	void image(std::string_view what)
+	{
+		const Header h = header();
+		version(h, 9, what);
+		if (u8())  // stored in an external file
+		{
+			string(std::string(what) + " file name");
+		}
+		else if (u8())	// colour: -width, -height, then the raw pixels (MRPT 2.5 writes no JPEG)
+		{
+			const auto at = m_c.position();
+			const auto w = static_cast<std::int32_t>(u32()), hgt = static_cast<std::int32_t>(u32());
+			if (w > 0 || hgt > 0) refuse(at, std::string(what) + ": JPEG-compressed colour image");
+			const auto pixels = times(std::uint64_t(std::abs(std::int64_t(w))), std::uint64_t(std::abs(std::int64_t(hgt))));
+			m_c.claim(at, 4 + times(pixels, 3), pixels, kMaxPixels, std::string(what) + " size " + std::to_string(-std::int64_t(w)) + " x " + std::to_string(-std::int64_t(hgt)));
+			skip(times(pixels, 3));
+		}
+		else  // grey: width, height, origin, data length, depth, a flag, then the data
+		{
+			const auto at = m_c.position();
+			const std::uint64_t w = u32(), hgt = u32();
+			m_c.claim(at, 4 + 4 + 4 + 4 + 1 + times(w, hgt), times(w, hgt), kMaxPixels,
+					  std::string(what) + " size " + std::to_string(w) + " x " + std::to_string(hgt));
+			skip(4);
+			const auto bytes = count(std::string(what) + " data length", 1, kMaxImageBytes);
+			skip(4 + 1);
+			skip(bytes);
+		}
+		end();
+	}
+
+	void camera(std::string_view what)
+	{
+		const Header h = header();
+		version(h, 6, what);
+		skip(104 + 2 * 4);	// intrinsics, distortion, focal length; nrows, ncols
+		string(std::string(what) + " name");
+		skip(1);
+		end();
+	}
+
+	void scan3D(const Header& h)
+	{
+		version(h, 10, "3D range scan");
+		skip(4);  // maxRange
+		pose3D("3D range scan sensor pose");
+		if (u8()) skip(times(16, count("3D range scan point count", 16, kMaxPixels)));	// x, y, z, two indices
+		const bool range = u8();
+		skip(4);  // rangeUnits
+		if (range) matrix("3D range scan range image size", 2);
+		if (u8()) image("3D range scan intensity image");
+		if (u8()) image("3D range scan confidence image");
+		camera("3D range scan depth camera");
+		camera("3D range scan intensity camera");
+		pose3D("3D range scan intensity camera pose");
+		skip(4 + 8);  // stdError, timestamp
+		string("3D range scan sensor label");
+		skip(1);
+		string("3D range scan points file name");
+		skip(1);
+		string("3D range scan range image file name");
+		skip(2);  // range_is_depth, intensityImageChannel
+		if (u8())  // pixel labels: a format byte, the bytes per pixel, the matrix, then the names
+		{
+			skip(1);
+			const auto at = m_c.position();
+			const auto bytes = u8();
+			if (bytes != 1 && bytes != 2 && bytes != 4 && bytes != 8)
+				refuse(at, "3D range scan pixel labels of " + std::to_string(bytes) + " bytes");
+			matrix("3D range scan pixel label image size", bytes);
+			for (int i = 0; i < 3; ++i) string("3D range scan pixel label type name");
+			const auto n = count("3D range scan pixel label count", 8, kMaxCount);
+			for (std::uint32_t i = 0; i < n; ++i)
+			{
+				skip(4);
+				string("3D range scan pixel label name");
+			}
+		}
+		const auto layers = u8();
+		for (unsigned i = 0; i < layers; ++i)
+		{
+			string("3D range scan layer name");
+			matrix("3D range scan layer size", 2);
+		}
+	}
+
+	void collection(const Header& h)
+	{
+		const bool frame = is(h, kSensoryFrame);
+		version(h, frame ? 2 : 0, frame ? "sensory frame" : "action collection");
+		const auto n = count(frame ? "sensory frame observation count" : "action collection action count", 2, kMaxCount);
+		for (std::uint32_t i = 0; i < n; ++i) object();
+	}
+
+	CCheckCursor& m_c;
+};
+}  // namespace
+
+void checkRawlogLayout(CCheckCursor& cursor)
+{
+	Walker walker(cursor);
+	while (!cursor.atEnd())
+	{
+		const auto start = cursor.position();
+		try
+		{
+			walker.object();
+		}
+		catch (const Lost&)
+		{
+			// MRPT reads an object of another class unchecked, or refuses it (a corrupt header or
+			// end flag): the walk goes on at the next object of a class it knows.
+			if (cursor.position() == start) cursor.skip(1);
+			if (cursor.find(kWalked) < 0) return;
+		}
+		catch (const DataEnded&)
+		{
+			return;
+		}
+		catch (const Refused&)
+		{
+			return;	 // reading stops there
+		}
+	}
+}
+}  // namespace spf

@@ -1,0 +1,25 @@
+#pragma once
+// The layout check of a rawlog (CCheckedInputStream's checking pass): walks the objects of
+// the file as MRPT 2.5 reads them and names every length field MRPT allocates from before it
+// reads what the field counts, so that an implausible one is refused before MRPT allocates:
+//  - CObservation2DRangeScan (version 7): beam count, sensor label;
+//  - CObservationOdometry (2): sensor label;
+//  - CObservationGPS (11): sensor label, message count and lengths (NMEA GGA and NovAtel
+//    BESTPOS messages, the ones spf writes and reads; another message type is refused);
+//  - CObservation3DRangeScan (10): point count, range image size, intensity and confidence
+//    images (CImage 9: size and data length; external file names), the camera models (TCamera
+//    6: name), sensor label, external file names, the pixel-label matrix, type names and
+//    label names, the extra range layers;
+//  - CSensoryFrame (2) and CActionCollection (0): their object counts, then each object.
+// Member objects (poses, cameras, images) are followed by their own header, as MRPT does (it
+// reads a member by the member's type, whatever class name the file gives). A version other
+// than the one MRPT 2.5 writes is refused (the check could not follow it). Objects of other
+// classes (e.g. the actions inside an action collection, spf's own semantic scans, which check
+// their own counts) are not walked: the walk resumes at the next object of a class above.
+
+#include "libspf/core/CCheckedInputStream.h"
+
+namespace spf
+{
+void checkRawlogLayout(CCheckCursor& cursor);
+}  // namespace spf
