@@ -103,13 +103,14 @@ class StepsCsvSink : public IStepSink
 
 // The semantic rawlog in the classic action/sensory-frame layout, which every MRPT tool
 // (pf-localization included) reads. The action is the odometry increment with its heading
-// change corrected by the filter's rotation scale at that instant (a causal estimate): what
-// of the calibration MRPT's pose-only particles can use. The GPS fix rides in the scan.
+// change corrected by the filter's rotation scale at that instant (a causal estimate), with
+// our motion model's noise for that increment and the scale's uncertainty (stockMotionModel):
+// what of the calibration MRPT's pose-only particles can use. The GPS fix rides in the scan.
 class SemanticRawlogSink : public IStepSink
 {
    public:
 	SemanticRawlogSink(const std::string& path, const TOdometryMotionOptions& motion)
-		: m_motion(stockMotionModel(motion)), m_out(path)
+		: m_motion(motion), m_out(path)
 	{
 	}
 	void onStep(double, const LocalizerStep& s) override
@@ -118,7 +119,8 @@ class SemanticRawlogSink : public IStepSink
 		const mrpt::poses::CPose2D corrected(inc.x(), inc.y(), s.estimate.rotationScale * inc.phi());
 		mrpt::obs::CActionCollection actions;
 		mrpt::obs::CActionRobotMovement2D move;
-		move.computeFromOdometry(corrected, m_motion);
+		move.computeFromOdometry(corrected,
+			stockMotionModel(m_motion, inc, s.estimate.rotationScale, s.estimate.rotationScaleStd));
 		move.timestamp = s.scan->timestamp;
 		actions.insert(move);
 		auto scan = CObservationSemanticScan::Create(*s.scan);
@@ -144,7 +146,7 @@ class SemanticRawlogSink : public IStepSink
 	void finish() override { m_out.close(); }
 
    private:
-	mrpt::obs::CActionRobotMovement2D::TMotionModelOptions m_motion;
+	TOdometryMotionOptions m_motion;
 	RawlogWriter m_out;  // atomic: a partial file never carries the final name
 };
 

@@ -4,6 +4,8 @@
 
 #include <mrpt/core/bits_math.h>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "libspf/core/AtomicFile.h"
@@ -13,20 +15,21 @@ namespace spf
 {
 namespace
 {
-// MRPT's KLD filter as the paper ran it (80-500 particles).
-constexpr int kStockMinParticles = 80, kStockMaxParticles = 500;
 }  // namespace
 
-mrpt::obs::CActionRobotMovement2D::TMotionModelOptions stockMotionModel(const TOdometryMotionOptions& m)
+mrpt::obs::CActionRobotMovement2D::TMotionModelOptions stockMotionModel(const TOdometryMotionOptions& m,
+	const mrpt::poses::CPose2D& inc, double rotationScale, double rotationScaleStd)
 {
+	// OdometryMotionModel::propagate's std. devs. for this increment.
+	const double dist = std::hypot(inc.x(), inc.y()), turned = std::abs(inc.phi());
+	const double along = std::max(m.translation_sigma_min, m.translation_sigma_per_m * dist);
+	const double side = std::max(m.translation_sigma_min, m.lateral_sigma_per_m * dist);
+	const double rotation = std::max(mrpt::DEG2RAD(m.rotation_sigma_min_deg),
+		std::hypot(m.rotation_sigma_per_rad * rotationScale * turned,
+			mrpt::DEG2RAD(m.rotation_sigma_per_sqrt_m_deg) * std::sqrt(dist)));
 	mrpt::obs::CActionRobotMovement2D::TMotionModelOptions o;
 	o.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
-	o.gaussianModel.a1 = static_cast<float>(m.translation_sigma_per_m);
-	o.gaussianModel.a2 = 0;
-	o.gaussianModel.a3 = static_cast<float>(mrpt::DEG2RAD(m.rotation_sigma_per_sqrt_m_deg));
-	o.gaussianModel.a4 = static_cast<float>(m.rotation_sigma_per_rad);
-	o.gaussianModel.minStdXY = static_cast<float>(m.translation_sigma_min);
-	o.gaussianModel.minStdPHI = static_cast<float>(mrpt::DEG2RAD(m.rotation_sigma_min_deg));
+	o.gaussianModel = {0, 0, 0, 0, std::max(along, side), std::hypot(rotation, rotationScaleStd * turned)};
 	return o;
 }
 
@@ -50,22 +53,16 @@ void writeStockAppIni(const std::string& iniPath, const StockAppIniSetup& s, con
 		<< "SHOW_PROGRESS_3D_REAL_TIME=0\nGENERATE_LOG_INFO=1\nGENERATE_LOG_JOINT_H=0\n"
 		<< "SAVE_LOG_FREQUENCY=1\n\n"
 		<< "[PF_options]\n"
+		<< "# our filter's resampling: a fixed set, systematic resampling when the normalised ESS\n"
+		<< "# drops below BETA (MRPT's KLD sampling resamples at every step, also on the GPS alone)\n"
 		<< "PF_algorithm=pfStandardProposal\n"
-		<< "resamplingMethod=prMultinomial\n"
-		<< "adaptiveSampleSize=1\n"
-		<< "BETA=0.5\n"
+		<< "resamplingMethod=prSystematic\n"
+		<< "adaptiveSampleSize=0\n"
+		<< "BETA=" << config.filter.resample_ess << "\n"
 		<< "sampleSize=1\n"
 		<< "powFactor=1\n"
 		<< "max_loglikelihood_dyn_range=15\n\n"
-		<< "[KLD_options]\n"
-		<< "KLD_binSize_XY=0.2\n"
-		<< "KLD_binSize_PHI_deg=5\n"
-		<< "KLD_delta=0.02\n"
-		<< "KLD_epsilon=0.02\n"
-		<< "KLD_minSampleSize=" << kStockMinParticles << "\n"
-		<< "KLD_maxSampleSize=" << kStockMaxParticles << "\n"
-		<< "KLD_minSamplesPerBin=0\n\n"
-		<< "# The motion model is in the rawlog's actions (written with the same options).\n\n"
+		<< "# The motion model is in the rawlog's actions (our model's noise for each increment).\n\n"
 		<< "[MetricMap]\n"
 		<< "semanticWalls_count=1\n\n"
 		<< "[MetricMap_semanticWalls_00_creationOpts]\n"

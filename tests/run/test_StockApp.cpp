@@ -43,6 +43,7 @@ struct ParticleDump
 	int step = -1;
 	std::size_t particles = 0;
 	double x = 0, y = 0;  //!< weighted mean
+	double spread = 0;	//!< weighted RMS distance of the particles from the mean [m]
 };
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
@@ -122,6 +123,9 @@ std::optional<ParticleDump> lastParticleDump(const fs::path& outDir)
 	}
 	d.x /= sw;
 	d.y /= sw;
+	double s2 = 0;
+	for (const auto& v : rows) s2 += std::exp(v[3] - maxW) * (std::pow(v[0] - d.x, 2) + std::pow(v[1] - d.y, 2));
+	d.spread = std::sqrt(s2 / sw);
 	return d;
 }
 }  // namespace
@@ -156,11 +160,12 @@ constexpr std::size_t kFrames = 40;	 // the first corridor: about 12 s
 }  // namespace
 
 // Measured (12 runs of the app on the same export; the app seeds its generator from the
-// clock, so runs differ): error of the last dump (step 39) 0.02, 0.15, 0.23, 0.48, 0.81, 1.48,
-// 2.02, 2.51, 2.51, 2.59, 3.21, 3.32 m. The errors near 2.5 m are the neighbouring corridor:
-// the stock app has neither the corridor shadow hypotheses nor the GPS re-seeding of
-// `spf localize`. So "converged" here means: the cloud has collapsed, and the estimate is
-// within 4 m of the truth (the uniform initial box spans +-5.7 m), in 2 of 3 runs.
+// clock, so runs differ): error of the last dump (step 39) 0.01, 0.03, 0.03, 0.04, 0.04, 0.04,
+// 0.05, 0.94, 2.49, 2.50, 2.51, 2.52 m, spread of the dump 0.04-0.06 m. The errors near 2.5 m
+// are the neighbouring corridor: the stock app has neither the aliasing hypotheses nor the GPS
+// bias model of `spf localize`. So "converged" here means: the cloud has collapsed (spread
+// below 1 m; the uniform initial box has 3.3 m per axis), and the estimate is within 4 m of
+// the truth (the box spans +-5.7 m), in 2 of 3 runs.
 TEST_CASE("the stock pf-localization app runs our map and likelihood (LD_PRELOAD) and converges", "[localization]")
 {
 	const std::string dir = scratchDir("stock-app");
@@ -175,6 +180,13 @@ TEST_CASE("the stock pf-localization app runs our map and likelihood (LD_PRELOAD
 	fromIni.loadFromConfigFile(mrpt::config::CConfigFile(ini), "MetricMap_semanticWalls_00_likelihoodOpts");
 	CHECK(fromIni == config.likelihood);
 	CHECK(fromIni.sigma_obs == 0.1);  // cfg/camera.yaml's value, not the default 0.05
+	// Our filter's particle count and resampling rule, not MRPT's KLD sampling (which
+	// resamples at every step, also on the GPS fixes of a standing robot).
+	const mrpt::config::CConfigFile pf(ini);
+	CHECK(pf.read_int("LocalizationExperiment", "particles_count", 0) == int(config.filter.init_particles));
+	CHECK(pf.read_bool("PF_options", "adaptiveSampleSize", true) == false);
+	CHECK(pf.read_string("PF_options", "resamplingMethod", "") == "prSystematic");
+	CHECK(pf.read_double("PF_options", "BETA", 0) == config.filter.resample_ess);
 
 	int converged = 0;
 	for (int run = 0; run < 3; ++run)
@@ -191,8 +203,9 @@ TEST_CASE("the stock pf-localization app runs our map and likelihood (LD_PRELOAD
 		CHECK(dump->step == static_cast<int>(kFrames) - 1);
 		const auto gt = groundTruthAtStep(dump->step);
 		const double error = std::hypot(dump->x - gt.x, dump->y - gt.y);
-		UNSCOPED_INFO("run " << run << ": final error " << error << " m, " << dump->particles << " particles");
-		if (error < 4.0 && dump->particles <= 500) ++converged;
+		UNSCOPED_INFO("run " << run << ": final error " << error << " m, spread " << dump->spread << " m");
+		CHECK(dump->particles == config.filter.init_particles);
+		if (error < 4.0 && dump->spread < 1.0) ++converged;
 	}
 	CHECK(converged >= 2);
 }
