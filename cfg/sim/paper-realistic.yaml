@@ -17,7 +17,7 @@ lidar:
   mount_known: false
   range_sigma: 0.02
 odometry:
-  scale_error: -0.008
+  scale_error: 0.05
   heading_scale_error: 0.18
   turn_noise_deg_per_sqrt_rad: 3.0
   heading_drift_deg_per_m: 0.29

@@ -31,7 +31,7 @@ lidar:
 gps:
   model: gm
 odometry:
-  scale_error: -0.008               # rh_run1: odometry path 264.9 m, RTK 267.1 m
+  scale_error: 0.05                 # rh_run1: 1.05 m of odometry per metre driven in every row (net displacement, 11 rows: 1.052 +- 0.009)
   heading_scale_error: 0.18         # rh_run1: U-turns over-rotated 1.12-1.34x, median 1.19
   turn_noise_deg_per_sqrt_rad: 3.0
   heading_drift_deg_per_m: 0.29       # rh_run1: 0.268 between U-turns, 0.26 over the whole path (69.2 deg in 267 m)

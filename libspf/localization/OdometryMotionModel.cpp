@@ -42,6 +42,10 @@ void TOdometryMotionOptions::validate() const
 	require(finiteNonNegative(rotation_scale_prior_sigma) && rotation_scale_prior_sigma <= 1,
 		"rotation_scale_prior_sigma must be in [0, 1]");
 	require(finiteNonNegative(rotation_scale_walk) && rotation_scale_walk <= 1, "rotation_scale_walk must be in [0, 1]");
+	require(finiteNonNegative(translation_scale_prior_sigma) && translation_scale_prior_sigma <= 0.2,
+		"translation_scale_prior_sigma must be in [0, 0.2]");
+	require(finiteNonNegative(translation_scale_walk) && translation_scale_walk <= 0.1,
+		"translation_scale_walk must be in [0, 0.1]");
 }
 
 void TOdometryMotionOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)
@@ -57,6 +61,9 @@ void TOdometryMotionOptions::loadFromConfigFile(const mrpt::config::CConfigFileB
 	rotation_scale_walk = readNumber(source, section, "rotation_scale_walk", rotation_scale_walk);
 	rotation_scale_min = readNumber(source, section, "rotation_scale_min", rotation_scale_min);
 	rotation_scale_max = readNumber(source, section, "rotation_scale_max", rotation_scale_max);
+	translation_scale_prior_sigma =
+		readNumber(source, section, "translation_scale_prior_sigma", translation_scale_prior_sigma);
+	translation_scale_walk = readNumber(source, section, "translation_scale_walk", translation_scale_walk);
 	validate();
 }
 
@@ -73,18 +80,27 @@ void TOdometryMotionOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, 
 	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_walk, "random walk of the scale per sqrt(rad turned)");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_min, "lower bound of the scale");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(rotation_scale_max, "upper bound of the scale");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(translation_scale_prior_sigma, "prior std. dev. of true/odometry distance");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(translation_scale_walk, "random walk of that scale per sqrt(m)");
 }
 
-void OdometryMotionModel::drawCalibration(VineyardParticle& p, mrpt::random::CRandomGenerator& rng) const
+void OdometryMotionModel::drawRotationScale(VineyardParticle& p, mrpt::random::CRandomGenerator& rng) const
 {
 	p.rotationScale = std::clamp(rng.drawGaussian1D(m_opt.rotation_scale_prior, m_opt.rotation_scale_prior_sigma),
 		m_opt.rotation_scale_min, m_opt.rotation_scale_max);
 }
 
+void OdometryMotionModel::drawTranslationScale(VineyardParticle& p, mrpt::random::CRandomGenerator& rng) const
+{
+	p.translationScale = m_opt.translation_scale_prior_sigma > 0
+		? std::clamp(rng.drawGaussian1D(1.0, m_opt.translation_scale_prior_sigma), kTranslationScaleMin, kTranslationScaleMax)
+		: 1.0;
+}
+
 void OdometryMotionModel::propagate(
 	VineyardParticle& p, const mrpt::poses::CPose2D& increment, mrpt::random::CRandomGenerator& rng) const
 {
-	const double dx = increment.x(), dy = increment.y();
+	const double dx = p.translationScale * increment.x(), dy = p.translationScale * increment.y();
 	const double dist = std::hypot(dx, dy);
 	const double turned = std::abs(increment.phi());
 	const double sigmaAlong = std::max(m_opt.translation_sigma_min, m_opt.translation_sigma_per_m * dist);
@@ -109,5 +125,8 @@ void OdometryMotionModel::propagate(
 	if (m_opt.rotation_scale_walk > 0 && turned > 0)
 		p.rotationScale = std::clamp(p.rotationScale + rng.drawGaussian1D(0, m_opt.rotation_scale_walk * std::sqrt(turned)),
 			m_opt.rotation_scale_min, m_opt.rotation_scale_max);
+	if (m_opt.translation_scale_prior_sigma > 0 && m_opt.translation_scale_walk > 0 && dist > 0)
+		p.translationScale = std::clamp(p.translationScale + rng.drawGaussian1D(0, m_opt.translation_scale_walk * std::sqrt(dist)),
+			kTranslationScaleMin, kTranslationScaleMax);
 }
 }  // namespace spf

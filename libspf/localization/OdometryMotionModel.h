@@ -1,7 +1,7 @@
 #pragma once
-// Sampling motion model for wheel odometry with an unknown rotation scale (a calibration
-// carried by every particle) and noise proportional to the motion, as measured on the
-// robot's odometry against RTK (docs/localization.md, "Motion model").
+// Sampling motion model for wheel odometry with an unknown rotation scale and translation
+// scale (a calibration carried by every particle) and noise proportional to the motion, as
+// measured on the robot's odometry against RTK (docs/localization.md, "Motion model").
 
 #include <mrpt/config/CLoadableOptions.h>
 #include <mrpt/poses/CPose2D.h>
@@ -34,6 +34,13 @@ struct TOdometryMotionOptions : public mrpt::config::CLoadableOptions
 	 * unobserved along each row (0.62 before a U-turn on rh_run1) and miss the turn by 25 deg. */
 	double rotation_scale_walk = 0.02;
 	double rotation_scale_min = 0.5, rotation_scale_max = 1.5;	//!< physically plausible range
+	/** Prior std. dev. of the translation scale (true / odometry distance; prior mean 1): the
+	 * wheel radius and the rolling slip on grass bias every metre the same way, which the
+	 * per-step noise above (zero mean) cannot absorb. 0: no translation calibration. */
+	double translation_scale_prior_sigma = 0.05;
+	/** Random walk of the translation scale, std. dev. per sqrt(metre): ground and load change
+	 * the slip slowly. */
+	double translation_scale_walk = 0.002;
 
 	void validate() const;
 	void loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section) override;
@@ -42,6 +49,11 @@ struct TOdometryMotionOptions : public mrpt::config::CLoadableOptions
 
 /** [rad] total turn of the odometry before the rotation scale counts as observed. */
 constexpr double kUninformedTurnRad = 0.5;
+/** [m] distance travelled before the translation scale counts as observed: a 5 % spread of
+ * the scale moves the set by at most 0.1 m, about the scan's resolution. */
+constexpr double kUninformedDistanceM = 2.0;
+/** Physically plausible range of the translation scale. */
+constexpr double kTranslationScaleMin = 0.7, kTranslationScaleMax = 1.3;
 
 class OdometryMotionModel
 {
@@ -52,11 +64,13 @@ class OdometryMotionModel
 	 * resampling until the robot has first turned kUninformedTurnRad in total: before that no
 	 * evidence can have told scales apart (a 0.2 spread of the scale moves headings by at
 	 * most 6 deg), and resampling would only keep the scales of a few random ancestors. */
-	void drawCalibration(VineyardParticle& p, mrpt::random::CRandomGenerator& rng) const;
+	void drawRotationScale(VineyardParticle& p, mrpt::random::CRandomGenerator& rng) const;
+	/** The same for the translation scale, until the robot has travelled kUninformedDistanceM. */
+	void drawTranslationScale(VineyardParticle& p, mrpt::random::CRandomGenerator& rng) const;
 
 	/** Moves `p` by one odometry increment (in the robot frame of the previous pose; a negative
 	 * x is reversing), its heading change corrected by the particle's rotation scale, with
-	 * noise drawn from `rng`. */
+	 * its distance by its translation scale, with noise drawn from `rng`. */
 	void propagate(VineyardParticle& p, const mrpt::poses::CPose2D& increment, mrpt::random::CRandomGenerator& rng) const;
 
 	const TOdometryMotionOptions& options() const { return m_opt; }

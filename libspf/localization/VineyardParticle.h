@@ -12,6 +12,7 @@ struct VineyardParticle
 {
 	double x = 0, y = 0, phi = 0;  //!< robot pose in the map frame [m, m, rad]
 	double rotationScale = 1;  //!< true heading change / odometry heading change
+	double translationScale = 1;  //!< true distance / odometry distance
 	double biasX = 0, biasY = 0;  //!< mean of the GPS bias given this particle's past [m]
 };
 }  // namespace spf

@@ -95,17 +95,20 @@ void VineyardParticleFilter::initialise(const LocalFix& fix, mrpt::random::CRand
 		// Rows are parallel and look alike both ways: motion against the GPS and the walls
 		// resolve the heading.
 		p.phi = rng.drawUniform(-M_PI, M_PI);
-		m_motion.drawCalibration(p, rng);
+		m_motion.drawRotationScale(p, rng);
+		m_motion.drawTranslationScale(p, rng);
 		p.biasX = p.biasY = 0;
 	}
 	m_gps.reset();
 	m_acrossRows.reset();
 	m_odometryTurn = 0;
+	m_odometryDistance = 0;
 }
 
 void VineyardParticleFilter::predict(const mrpt::poses::CPose2D& increment, mrpt::random::CRandomGenerator& rng)
 {
 	m_odometryTurn += std::abs(increment.phi());
+	m_odometryDistance += std::hypot(increment.x(), increment.y());
 	for (auto& p : m_particles) m_motion.propagate(p, increment, rng);
 }
 
@@ -237,7 +240,9 @@ bool VineyardParticleFilter::resampleIfNeeded(mrpt::random::CRandomGenerator& rn
 	m_particles.swap(m_scratchParticles);
 	m_logW.assign(out, 0.0);
 	if (m_odometryTurn < kUninformedTurnRad)
-		for (auto& p : m_particles) m_motion.drawCalibration(p, rng);
+		for (auto& p : m_particles) m_motion.drawRotationScale(p, rng);
+	if (m_odometryDistance < kUninformedDistanceM)
+		for (auto& p : m_particles) m_motion.drawTranslationScale(p, rng);
 	return true;
 }
 
@@ -264,7 +269,7 @@ FilterEstimate VineyardParticleFilter::estimate() const
 	e.particles = n;
 	if (n == 0) return e;
 	const double maxW = maxLogWeight();
-	double sw = 0, sx = 0, sy = 0, ss = 0, sc = 0, sk = 0, sk2 = 0, sbx = 0, sby = 0;
+	double sw = 0, sx = 0, sy = 0, ss = 0, sc = 0, sk = 0, sk2 = 0, st = 0, st2 = 0, sbx = 0, sby = 0;
 	for (std::size_t i = 0; i < n; ++i)
 	{
 		const auto& p = m_particles[i];
@@ -276,12 +281,16 @@ FilterEstimate VineyardParticleFilter::estimate() const
 		sc += w * std::cos(p.phi);
 		sk += w * p.rotationScale;
 		sk2 += w * p.rotationScale * p.rotationScale;
+		st += w * p.translationScale;
+		st2 += w * p.translationScale * p.translationScale;
 		sbx += w * p.biasX;
 		sby += w * p.biasY;
 	}
 	e.pose = {sx / sw, sy / sw, std::atan2(ss, sc)};
 	e.rotationScale = sk / sw;
 	e.rotationScaleStd = std::sqrt(std::max(0.0, sk2 / sw - e.rotationScale * e.rotationScale));
+	e.translationScale = st / sw;
+	e.translationScaleStd = std::sqrt(std::max(0.0, st2 / sw - e.translationScale * e.translationScale));
 	e.gpsBias = {sbx / sw, sby / sw};
 	e.cov.setZero();
 	for (std::size_t i = 0; i < n; ++i)

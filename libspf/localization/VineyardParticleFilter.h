@@ -52,6 +52,7 @@ struct FilterEstimate
 	mrpt::math::TPose2D pose;  //!< weighted mean, circular mean heading
 	mrpt::math::CMatrixDouble33 cov;  //!< weighted covariance (x, y, phi), heading wrapped about the mean
 	double rotationScale = 1, rotationScaleStd = 0;
+	double translationScale = 1, translationScaleStd = 0;
 	mrpt::math::TPoint2D gpsBias;  //!< weighted mean of the bias means
 	std::size_t particles = 0;
 };
@@ -114,6 +115,7 @@ class VineyardParticleFilter
 	AliasingHypotheses m_hypotheses;
 	AcrossRowEvidence m_acrossRows;
 	double m_odometryTurn = 0;	//!< total |heading change| of the odometry since initialisation [rad]
+	double m_odometryDistance = 0;	//!< total distance of the odometry since initialisation [m]
 	double m_movedSinceScan = 1e9, m_turnedSinceScan = 1e9;	 //!< the first scan is always scored
 	std::vector<VineyardParticle> m_particles;
 	std::vector<double> m_logW;

@@ -71,7 +71,7 @@ class StepsCsvSink : public IStepSink
 	explicit StepsCsvSink(const std::string& path) : m_file(path), m_out(m_file.stream())
 	{
 		m_out << "t,x,y,yaw,std_x,std_y,std_yaw_deg,particles,ess,resampled,rotation_scale,rotation_scale_std,"
-				 "gps_bias_x,gps_bias_y,gps_used,gps_outlier,beams_pole,beams_trunk,beams_background,"
+				 "translation_scale,translation_scale_std,gps_bias_x,gps_bias_y,gps_used,gps_outlier,beams_pole,beams_trunk,beams_background,"
 				 "correct_hits,wrong_hits,misses,background_hits,background_misses,landmarks,gps_residual,"
 				 "frontend_ms,likelihood_ms,prediction_resampling_ms\n";
 	}
@@ -83,11 +83,11 @@ class StepsCsvSink : public IStepSink
 		const auto& b = s.atEstimate;
 		char line[640];
 		std::snprintf(line, sizeof(line),
-			"%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.3f,%zu,%.4f,%d,%.4f,%.4f,%.3f,%.3f,%d,%d,%zu,%zu,%zu,%d,%d,%d,%d,%d,%d,%s,%.3f,"
+			"%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.3f,%zu,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%zu,%zu,%zu,%d,%d,%d,%d,%d,%d,%s,%.3f,"
 			"%.3f,%.3f\n",
 			t, e.pose.x, e.pose.y, e.pose.phi, std::sqrt(e.cov(0, 0)), std::sqrt(e.cov(1, 1)),
 			mrpt::RAD2DEG(std::sqrt(e.cov(2, 2))), e.particles, s.ess, s.resampled ? 1 : 0, e.rotationScale,
-			e.rotationScaleStd, e.gpsBias.x, e.gpsBias.y, s.gpsUsed ? 1 : 0, s.gpsOutlier ? 1 : 0,
+			e.rotationScaleStd, e.translationScale, e.translationScaleStd, e.gpsBias.x, e.gpsBias.y, s.gpsUsed ? 1 : 0, s.gpsOutlier ? 1 : 0,
 			byClass[classIndex(LandmarkClass::Pole)], byClass[classIndex(LandmarkClass::Trunk)],
 			byClass[classIndex(LandmarkClass::Background)], b.correctHits, b.wrongHits, b.misses, b.backgroundHits,
 			b.backgroundMisses, b.landmarksUsed, s.gpsResidual ? fmt("%.4f", *s.gpsResidual).c_str() : "",
@@ -103,9 +103,10 @@ class StepsCsvSink : public IStepSink
 
 // The semantic rawlog in the classic action/sensory-frame layout, which every MRPT tool
 // (pf-localization included) reads. The action is the odometry increment with its heading
-// change corrected by the filter's rotation scale at that instant (a causal estimate), with
-// our motion model's noise for that increment and the scale's uncertainty (stockMotionModel):
-// what of the calibration MRPT's pose-only particles can use. The GPS fix rides in the scan.
+// change and distance corrected by the filter's rotation and translation scales at that instant
+// (causal estimates), with our motion model's noise for that increment and the rotation scale's
+// uncertainty (stockMotionModel): what of the calibration MRPT's pose-only particles can use.
+// The GPS fix rides in the scan.
 class SemanticRawlogSink : public IStepSink
 {
    public:
@@ -116,7 +117,8 @@ class SemanticRawlogSink : public IStepSink
 	void onStep(double, const LocalizerStep& s) override
 	{
 		const auto inc = s.odometryIncrement.value_or(mrpt::poses::CPose2D());
-		const mrpt::poses::CPose2D corrected(inc.x(), inc.y(), s.estimate.rotationScale * inc.phi());
+		const double k = s.estimate.translationScale;
+		const mrpt::poses::CPose2D corrected(k * inc.x(), k * inc.y(), s.estimate.rotationScale * inc.phi());
 		mrpt::obs::CActionCollection actions;
 		mrpt::obs::CActionRobotMovement2D move;
 		move.computeFromOdometry(corrected,
@@ -248,6 +250,8 @@ void recordStep(double t, const LocalizerStep& step, LocalizationRunResult& resu
 	result.gpsOutliers += step.gpsOutlier ? 1 : 0;
 	result.finalRotationScale = e.rotationScale;
 	result.finalRotationScaleStd = e.rotationScaleStd;
+	result.finalTranslationScale = e.translationScale;
+	result.finalTranslationScaleStd = e.translationScaleStd;
 }
 
 /** The reader's integrity report; an error when the rawlog gave no observation or no GPS fix. */
@@ -305,6 +309,8 @@ nlohmann::ordered_json summaryJson(
 	j["gps_outliers"] = result.gpsOutliers;
 	j["final_rotation_scale"] = result.finalRotationScale;
 	j["final_rotation_scale_std"] = result.finalRotationScaleStd;
+	j["final_translation_scale"] = result.finalTranslationScale;
+	j["final_translation_scale_std"] = result.finalTranslationScaleStd;
 	auto timing = [](const TimingStats& s) {
 		return nlohmann::ordered_json{
 			{"mean_ms", s.meanMs}, {"p95_ms", s.p95Ms}, {"max_ms", s.maxMs}, {"total_ms", s.totalMs}};
@@ -424,12 +430,12 @@ std::string formatRunSummary(const LocalizationRunResult& r)
 	std::string s;
 	std::snprintf(buf, sizeof(buf),
 		"frames %zu, filter steps %zu, front-end %s, semantic beams %zu, background beams %zu\n"
-		"particles: mean %.0f, max %zu; resamplings %zu, GPS outliers %zu; rotation scale %.3f +- %.3f\n"
+		"particles: mean %.0f, max %zu; resamplings %zu, GPS outliers %zu; rotation scale %.3f +- %.3f, translation scale %.3f +- %.3f\n"
 		"time per step [ms]: front-end %.3f (p95 %.3f), likelihood %.3f (p95 %.3f), prediction+resampling %.3f "
 		"(p95 %.3f)\n"
 		"wall time %.2f s\n",
 		r.frames, r.steps, r.frontEnd.c_str(), r.semanticBeams, r.backgroundBeams, r.meanParticles, r.maxParticles,
-		r.resamplings, r.gpsOutliers, r.finalRotationScale, r.finalRotationScaleStd, r.frontEndTime.meanMs,
+		r.resamplings, r.gpsOutliers, r.finalRotationScale, r.finalRotationScaleStd, r.finalTranslationScale, r.finalTranslationScaleStd, r.frontEndTime.meanMs,
 		r.frontEndTime.p95Ms, r.likelihoodTime.meanMs, r.likelihoodTime.p95Ms, r.predictionResamplingTime.meanMs,
 		r.predictionResamplingTime.p95Ms, r.wallTimeS);
 	s += buf;

@@ -51,6 +51,7 @@ struct LocalizationRunResult
 	std::size_t maxParticles = 0;
 	std::size_t resamplings = 0, gpsOutliers = 0;
 	double finalRotationScale = 1, finalRotationScaleStd = 0;
+	double finalTranslationScale = 1, finalTranslationScaleStd = 0;
 	std::size_t semanticBeams = 0, backgroundBeams = 0;
 	std::optional<double> apeRmse;	//!< translation RMSE vs --gt, evo's definition (no alignment)
 	std::optional<double> corridorCorrect;	//!< share of in-row poses in the right corridor (needs --gt)

@@ -228,14 +228,13 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 	// is the stretches' pooled slope (the sums of the per-stretch regressions: a stretch
 	// counts by the spread of its chord positions).
 	const double turnRatio = ratios.empty() ? 1.0 : median(ratios);
-	double truthLen = 0, odomLen = 0;
+	double truthLen = 0;
 	std::vector<double> along(n, 0.0);
 	for (std::size_t i = 1; i < n; ++i)
 	{
 		const double d = std::hypot(rec.x[i] - rec.x[i - 1], rec.y[i] - rec.y[i - 1]);
 		truthLen += d;
 		along[i] = truthLen;
-		odomLen += std::hypot(rec.odomX[i] - rec.odomX[i - 1], rec.odomY[i] - rec.odomY[i - 1]);
 	}
 	// The stretches: runs of frames outside the U-turn windows.
 	std::vector<std::pair<std::size_t, std::size_t>> stretches;
@@ -316,7 +315,18 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 		"deg/sqrt(m)", opt(walkSlopes.size() >= 3, std::sqrt(walk2 / double(std::max<std::size_t>(1, walkSlopes.size()))))});
 	v.push_back({"heading_error_end_deg", "odometry heading error at the end", "deg",
 		((oh[n - 1] - oh[0]) - (th[n - 1] - th[0])) / kDeg});
-	v.push_back({"translation_scale", "odometry / true path length", "", opt(truthLen > 0, odomLen / std::max(truthLen, 1e-9))});
+	// Distance scale from the stretches' net displacements: summed |step| lengths of an RTK
+	// track grow with its jitter (rh_run1: 267.1 m of track against 264.9 m of odometry, while
+	// in every row the odometry reports 1.05 m per metre driven).
+	double stretchTruth = 0, stretchOdom = 0;
+	for (const auto& [a, b] : stretches)
+	{
+		if (along[b] - along[a] < opts.minStretch) continue;
+		stretchTruth += std::hypot(rec.x[b] - rec.x[a], rec.y[b] - rec.y[a]);
+		stretchOdom += std::hypot(rec.odomX[b] - rec.odomX[a], rec.odomY[b] - rec.odomY[a]);
+	}
+	v.push_back({"translation_scale", "odometry / true net displacement over the stretches between U-turns", "",
+		opt(stretchTruth > 0, stretchOdom / std::max(stretchTruth, 1e-9))});
 
 	// --- LiDAR (frames with a reliable track heading, not turning) ---
 	// The detector without its row filter (row spacing not taken from the map): with it the

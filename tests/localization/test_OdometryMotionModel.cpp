@@ -102,7 +102,7 @@ TEST_CASE("Motion model: the rotation scale prior and its bounds", "[localizatio
 	for (int i = 0; i < n; ++i)
 	{
 		VineyardParticle p;
-		model.drawCalibration(p, rng);
+		model.drawRotationScale(p, rng);
 		CHECK(p.rotationScale >= o.rotation_scale_min);
 		CHECK(p.rotationScale <= o.rotation_scale_max);
 		s += p.rotationScale, ss += p.rotationScale * p.rotationScale;
@@ -111,5 +111,46 @@ TEST_CASE("Motion model: the rotation scale prior and its bounds", "[localizatio
 	CHECK(std::sqrt(ss / n - (s / n) * (s / n)) == Approx(0.1).epsilon(0.03));
 	// Out of range options are refused.
 	o.rotation_scale_prior = 2.0;
+	CHECK_THROWS(o.validate());
+}
+
+TEST_CASE("Motion model: the translation scale multiplies the distance and walks only with it", "[localization]")
+{
+	TOdometryMotionOptions o;
+	o.translation_sigma_per_m = 0;
+	o.lateral_sigma_per_m = 0;
+	o.translation_sigma_min = 1e-9;
+	o.rotation_sigma_min_deg = 1e-6;
+	o.rotation_sigma_per_sqrt_m_deg = 0;
+	const OdometryMotionModel model(o);
+	mrpt::random::CRandomGenerator rng(4);
+	// A particle that knows the odometry over-reports by 5 % moves 0.95 m per reported metre.
+	VineyardParticle p;
+	p.translationScale = 1 / 1.05;
+	for (int i = 0; i < 10; ++i) model.propagate(p, mrpt::poses::CPose2D(0.1, 0, 0), rng);
+	CHECK(p.x == Approx(1 / 1.05).margin(0.003));  // the scale walks a little on the way
+	CHECK(p.translationScale != 1 / 1.05);	// it walked: 0.002 per sqrt(m)
+	CHECK(std::abs(p.translationScale - 1 / 1.05) < 0.02);
+	// Standing still, it does not walk.
+	const double before = p.translationScale;
+	for (int i = 0; i < 10; ++i) model.propagate(p, mrpt::poses::CPose2D(0, 0, 0), rng);
+	CHECK(p.translationScale == before);
+	// Its prior: N(1, sigma), and none without one.
+	double s = 0, ss = 0;
+	const int n = 20000;
+	for (int i = 0; i < n; ++i)
+	{
+		VineyardParticle q;
+		model.drawTranslationScale(q, rng);
+		s += q.translationScale, ss += q.translationScale * q.translationScale;
+	}
+	CHECK(s / n == Approx(1.0).margin(0.002));
+	CHECK(std::sqrt(ss / n - (s / n) * (s / n)) == Approx(o.translation_scale_prior_sigma).epsilon(0.03));
+	o.translation_scale_prior_sigma = 0;
+	VineyardParticle q;
+	q.translationScale = 0.9;
+	OdometryMotionModel(o).drawTranslationScale(q, rng);
+	CHECK(q.translationScale == 1.0);
+	o.translation_scale_walk = -1;
 	CHECK_THROWS(o.validate());
 }

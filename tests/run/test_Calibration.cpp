@@ -1,6 +1,7 @@
 // The filter's state models the real errors: an odometry that over-rotates by 1.2 is learnt
-// (rotation scale 1/1.2) on a simulated recording, an exact one stays at 1; and the smoother
-// uses later observations to do better than the filter on a simulated run.
+// (rotation scale 1/1.2) on a simulated recording, and one that over-reports distance by 5 %
+// (translation scale 1/1.05), while exact ones stay at 1; and the smoother uses later
+// observations to do better than the filter on a simulated run.
 
 #include <catch2/catch.hpp>
 
@@ -15,17 +16,18 @@ namespace
 {
 // cfg/sim/small.yaml with the odometry's heading scale error set, run for 50 s: the headland
 // turn and 25 s of the next corridor, where a wrongly turned heading shows.
-std::string smallWithHeadingScaleError(double error)
+std::string smallWithOdometryError(const std::string& key, double error)
 {
 	std::string text = readFile(sourcePath("cfg/sim/small.yaml"));
 	const auto at = text.find("max_duration: 25");
 	REQUIRE(at != std::string::npos);
 	text.replace(at, 16, "max_duration: 50");
-	text += "odometry:\n  heading_scale_error: " + std::to_string(error) + "\n";
-	const std::string path = scratchDir("scenario-hse-" + std::to_string(error)) + "/small-hse.yaml";
+	text += "odometry:\n  " + key + ": " + std::to_string(error) + "\n";
+	const std::string path = scratchDir("scenario-" + key + "-" + std::to_string(error)) + "/small-odometry.yaml";
 	writeFile(path, text);
 	return path;
 }
+std::string smallWithHeadingScaleError(double error) { return smallWithOdometryError("heading_scale_error", error); }
 
 spf::LocalizationRunResult localize(const SimulatedScenario& s, bool smooth)
 {
@@ -49,6 +51,20 @@ TEST_CASE("Calibration: a 1.2x over-rotating odometry is learnt, an exact one is
 								 << exact.finalRotationScaleStd << ", APE " << *exact.apeRmse << " m");
 	CHECK(over.finalRotationScale == Approx(1 / 1.2).margin(0.05));
 	CHECK(exact.finalRotationScale == Approx(1.0).margin(0.05));
+}
+
+TEST_CASE("Calibration: an odometry over-reporting distance by 5 % is learnt, an exact one is left alone", "[localization]")
+{
+	// rh_run1's odometry reports 1.05 m per metre driven in every row (net displacement
+	// against RTK, 11 rows: 0.951 +- 0.008).
+	const auto over = localize(simulatedScenario(smallWithOdometryError("scale_error", 0.05), 1), false);
+	const auto exact = localize(simulatedScenario(smallWithOdometryError("scale_error", 0.0), 1), false);
+	INFO("over-reporting: scale " << over.finalTranslationScale << " +- " << over.finalTranslationScaleStd << ", APE "
+								  << *over.apeRmse << " m; exact: scale " << exact.finalTranslationScale << " +- "
+								  << exact.finalTranslationScaleStd << ", APE " << *exact.apeRmse << " m");
+	// Learnt about 0.025 low, as on rh_run1 (0.934 against 0.951 measured in the rows).
+	CHECK(over.finalTranslationScale == Approx(1 / 1.05).margin(0.035));
+	CHECK(exact.finalTranslationScale == Approx(1.0).margin(0.035));
 }
 
 TEST_CASE("Smoother: later observations make the smoothed trajectory better than the filter's", "[localization]")

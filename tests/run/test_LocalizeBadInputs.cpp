@@ -335,6 +335,7 @@ TEST_CASE("localize: every numeric option refuses NaN, inf and values outside it
 		{"motion", "rotation_sigma_per_sqrt_m_deg", "90"}, {"motion", "rotation_sigma_min_deg", "0"},
 		{"motion", "rotation_scale_prior", "3"}, {"motion", "rotation_scale_prior_sigma", "2"},
 		{"motion", "rotation_scale_walk", "-1"}, {"motion", "rotation_scale_min", "0"},
+		{"motion", "translation_scale_prior_sigma", "0.5"}, {"motion", "translation_scale_walk", "-1"},
 		{"gps", "white_sigma", "1e300"}, {"gps", "bias_sigma", "-1"}, {"gps", "bias_tau_s", "0"},
 		{"gps", "outlier_sigmas", "1"}, {"gps", "uere_m", "0"}, {"hypotheses", "fraction", "-0.1"},
 		{"likelihood", "gps_sigma", "nan"}, {"likelihood", "sigma_obs", "inf"},

@@ -221,7 +221,7 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	const auto rows = lines(readFile(out + "/steps.csv"));
 	REQUIRE(rows.size() == r.steps + 1);
 	const std::vector<std::string> expected = {"t", "x", "y", "yaw", "std_x", "std_y", "std_yaw_deg", "particles",
-		"ess", "resampled", "rotation_scale", "rotation_scale_std", "gps_bias_x", "gps_bias_y", "gps_used",
+		"ess", "resampled", "rotation_scale", "rotation_scale_std", "translation_scale", "translation_scale_std", "gps_bias_x", "gps_bias_y", "gps_used",
 		"gps_outlier", "beams_pole", "beams_trunk", "beams_background", "correct_hits", "wrong_hits", "misses",
 		"background_hits", "background_misses", "landmarks", "gps_residual", "frontend_ms", "likelihood_ms",
 		"prediction_resampling_ms"};
@@ -252,7 +252,7 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	// summary.json: the documented keys, consistent with the run.
 	nlohmann::json j = nlohmann::json::parse(readFile(out + "/summary.json"));
 	for (const char* key : {"map", "rawlog", "config", "seed", "frontend", "frames", "steps", "semantic_beams",
-			 "background_beams", "mean_particles", "max_particles", "resamplings", "gps_outliers", "final_rotation_scale",
+			 "background_beams", "mean_particles", "max_particles", "resamplings", "gps_outliers", "final_rotation_scale", "final_translation_scale",
 			 "timing", "ape_rmse_m"})
 		CHECK(j.contains(key));
 	for (const char* key : {"frontend", "filter", "likelihood", "prediction_resampling"})

@@ -146,10 +146,10 @@ TEST_CASE("spf sim stats: riseholme-lidar seed 1 within 20 % of the real travers
 	CHECK(compared == 14);
 	// The simulated output carries the configured odometry errors: U-turns over-rotated by
 	// heading_scale_error 0.18 (the drift and turn noise move single turns by a few percent),
-	// translation scaled by 1 + scale_error (-0.008).
+	// translation scaled by 1 + scale_error (0.05; slip adds its noise).
 	const auto& s = j["simulated"][0]["stats"];
 	CHECK(s["turn_ratio_median"].get<double>() == Approx(1.18).margin(0.03));
-	CHECK(s["translation_scale"].get<double>() == Approx(0.992).margin(0.002));
+	CHECK(s["translation_scale"].get<double>() == Approx(1.05).margin(0.01));
 	CHECK(s["turns"].get<double>() == 10);
 	CHECK(j["real"][0]["stats"]["turns"].get<double>() == 10);	 // the ten U-turns of rh_run1
 }
