@@ -54,9 +54,7 @@ class LidarFrontEnd : public ISemanticFrontEnd
    public:
 	LidarFrontEnd(YamlSection& cfg, const CSemanticWallMap& map)
 	{
-		auto detector = loadValidated<frontend::TLidarLandmarkDetectorOptions>(cfg, "detector");
-		detector.resolveRowSpacing(map.geometry());
-		m_detector = frontend::LidarLandmarkDetector(detector);
+		m_detector = frontend::LidarLandmarkDetector(loadValidated<frontend::TLidarLandmarkDetectorOptions>(cfg, "detector"));
 		m_builder = frontend::SemanticScanBuilder(loadValidated<frontend::TSemanticScanBuilderOptions>(cfg, "labelling"));
 
 		frontend::MapClassifierOptions mc;
