@@ -1,6 +1,6 @@
-# Ablation of the real-traverse configuration: no odometry calibration in the state (the
-# rotation scale fixed at 1, as a filter whose particles carry only a pose).
 base: ../riseholme.yaml
+# The filter without its odometry calibration: rotation and translation scale fixed at 1.
 motion:
   rotation_scale_prior_sigma: 0
   rotation_scale_walk: 0
+  translation_scale_prior_sigma: 0
