@@ -85,7 +85,8 @@ struct EvalTotals
 void addClusterStats(LidarDetectionStats& sum, const LidarDetectionStats& st)
 {
 	sum.clusters += st.clusters, sum.tooFew += st.tooFew, sum.tooLarge += st.tooLarge,
-		sum.notIsolated += st.notIsolated, sum.badFit += st.badFit, sum.merged += st.merged, sum.kept += st.kept;
+		sum.notIsolated += st.notIsolated, sum.badFit += st.badFit, sum.merged += st.merged, sum.offRow += st.offRow,
+		sum.kept += st.kept;
 }
 
 // Distance of a world point to the nearest semantic wall of the map.
@@ -132,9 +133,10 @@ void printEvalReport(const EvalArgs& a, const TLidarLandmarkDetectorOptions& opt
 		observable.truePositives);
 	std::printf("on the map's walls: %.1f %% of detections within %.2f m of a semantic wall (%ld / %ld)\n",
 		t.detections ? 100.0 * t.onWall / t.detections : 0.0, a.wallGate, t.onWall, t.detections);
-	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d\n",
+	std::printf("clusters: %d, kept %d; rejected: too few points %d, too large %d, not isolated %d, bad fit %d; merged %d; "
+				"off the rows %d\n",
 		clusterStats.clusters, clusterStats.kept, clusterStats.tooFew, clusterStats.tooLarge, clusterStats.notIsolated,
-		clusterStats.badFit, clusterStats.merged);
+		clusterStats.badFit, clusterStats.merged, clusterStats.offRow);
 	{
 		// Per-landmark mean offset of the detections (both directions of travel seen at least
 		// 5 times each): the mean over both directions is the survey's own error at that landmark.
@@ -424,6 +426,8 @@ void runEvalLidar(const EvalArgs& a)
 	TLidarLandmarkDetectorOptions opts = detectorOptions(a);
 	const MapGeometry map =
 		buildMapFromSurvey(a.survey, a.surveyConfig.empty() ? SurveyConfig{} : loadSurveyConfig(a.surveyConfig));
+	opts.resolveRowSpacing(map);
+	std::printf("row spacing %.3f m%s\n", opts.rowSpacing, opts.rowSpacing > 0 ? "" : " (row filter off)");
 	const LidarLandmarkDetector detector(opts);
 	const DatasetReader dataset(a.dataset, true);
 	const auto& frames = dataset.frames();

@@ -162,7 +162,7 @@ namespace
 void addClusters(LidarDetectionStats& a, const LidarDetectionStats& b)
 {
 	a.clusters += b.clusters, a.tooFew += b.tooFew, a.tooLarge += b.tooLarge, a.notIsolated += b.notIsolated,
-		a.badFit += b.badFit, a.merged += b.merged, a.kept += b.kept;
+		a.badFit += b.badFit, a.merged += b.merged, a.offRow += b.offRow, a.kept += b.kept;
 }
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlSection.h"
 #include "libspf/frontend/CircleFit.h"
+#include "libspf/frontend/RowFamily.h"
 
 namespace spf::frontend
 {
@@ -27,6 +28,8 @@ void TLidarLandmarkDetectorOptions::loadFromConfigFile(
 	isolationWidth = readNumber(c, s, "isolation_width", isolationWidth);
 	isolationMinBeams = readInteger(c, s, "isolation_min_beams", isolationMinBeams);
 	mergeDistance = readNumber(c, s, "merge_distance", mergeDistance);
+	rowSpacing = readNumber(c, s, "row_spacing", rowSpacing);
+	rowTolerance = readNumber(c, s, "row_tolerance", rowTolerance);
 	defaultRadius = readNumber(c, s, "default_radius", defaultRadius);
 	classifyByDiameter = readBoolean(c, s, "classify_by_diameter", classifyByDiameter);
 	poleMinDiameter = readNumber(c, s, "pole_min_diameter", poleMinDiameter);
@@ -40,6 +43,7 @@ void TLidarLandmarkDetectorOptions::dumpToTextStream(std::ostream& o) const
 	  << " minPoints=" << minPoints << " maxDiameter=" << maxDiameter << " pointCountSlack="
 	  << pointCountSlack << " isolationMargin=" << isolationMargin << " isolationWidth=" << isolationWidth
 	  << " isolationMinBeams=" << isolationMinBeams << " mergeDistance=" << mergeDistance
+	  << " rowSpacing=" << rowSpacing << " rowTolerance=" << rowTolerance
 	  << " defaultRadius=" << defaultRadius << " classifyByDiameter=" << classifyByDiameter
 	  << " poleMinDiameter=" << poleMinDiameter << "\n";
 }
@@ -59,8 +63,16 @@ void TLidarLandmarkDetectorOptions::validate() const
 	need(isolationMargin >= 0 && isolationWidth >= 0 && isolationMinBeams >= 0,
 		"isolation parameters must be >= 0");
 	need(mergeDistance >= 0, "merge_distance must be >= 0");
+	need(rowSpacing == kRowSpacingFromMap || rowSpacing >= 0, "row_spacing must be >= 0 (0 = off) or -1 (from the map)");
+	need(rowTolerance > 0 && (rowSpacing <= 0 || 2 * rowTolerance < rowSpacing),
+		"row_tolerance must be > 0 and below half the row spacing");
 	need(defaultRadius > 0, "default_radius must be > 0");
 	need(poleMinDiameter > 0, "pole_min_diameter must be > 0");
+}
+
+void TLidarLandmarkDetectorOptions::resolveRowSpacing(const MapGeometry& map)
+{
+	if (rowSpacing == kRowSpacingFromMap) rowSpacing = mapRowSpacing(map);
 }
 
 LidarLandmarkDetector::LidarLandmarkDetector(TLidarLandmarkDetectorOptions opts) : m_opts(std::move(opts))
@@ -70,6 +82,13 @@ LidarLandmarkDetector::LidarLandmarkDetector(TLidarLandmarkDetectorOptions opts)
 
 namespace
 {
+// Largest fixed-radius fit residual still accepted as "a round thing" [m].
+constexpr double kMaxFixedFitRms = 0.03;
+
+// The row family filters only when it holds this many times the returns of the best family
+// more than 10 degrees away (docs/frontend.md: the sweep on the halves of rh_run1).
+constexpr double kMinRowContrast = 1.2;
+
 // Merges detections closer than `dist` (point-count weighted centre; the class survives only
 // if all merged parts agree). Quadratic, but a scan yields a few dozen detections.
 void mergeClose(std::vector<BevLandmark>& lms, double dist, int& merged)
@@ -168,9 +187,7 @@ std::vector<Cluster> segmentClusters(const ScanView& v)
 }
 
 // No return nearer than rmin + isolation_margin within the isolation width on either side of
-// the beams first..last. With the default margin 0 this is an occlusion test: a closer return
-// beside the cluster may hide part of the object, so its extent and centre are unknown;
-// returns beside it at its own range or farther (foliage, weeds behind a trunk) are not.
+// the beams first..last (a trunk stands free; a wall or a hedge does not).
 bool isIsolated(const ScanView& v, long first, long last, double rmin)
 {
 	const long n = long(v.n);
@@ -229,11 +246,9 @@ Rejection toLandmark(const ScanView& v, const Cluster& c, BevLandmark& lm)
 	if (!isIsolated(v, first, last, rmin)) return Rejection::NotIsolated;
 
 	// Centre: a circle of the default radius behind the returns (a few returns of a 3-12 cm
-	// object with ~1 cm range noise do not constrain a free radius). Its residual is not a
-	// test: the size and isolation tests have decided already, and on the real scans no
-	// residual threshold kept precision while losing recall less (docs/frontend.md).
+	// object with ~1 cm range noise do not constrain a free radius).
 	const CircleFitResult f = fitCircleFixedRadius(pts, o.defaultRadius);
-	if (!f.ok) return Rejection::BadFit;
+	if (!f.ok || f.rmsResidual > kMaxFixedFitRms) return Rejection::BadFit;
 	lm = BevLandmark{};
 	lm.numPoints = int(np);
 	lm.x = f.cx;
@@ -245,6 +260,22 @@ Rejection toLandmark(const ScanView& v, const Cluster& c, BevLandmark& lm)
 	return Rejection::None;
 }
 
+// Drops the detections off the row family fitted to all usable returns, when the family stands
+// out (in a headland the row ends, a hedge and the turn's clutter can explain the returns about
+// as well in another direction: then nothing is dropped). Returns how many were dropped.
+int dropOffRow(const ScanView& v, std::vector<BevLandmark>& lms)
+{
+	std::vector<Point2> all;
+	for (std::size_t i = 0; i < v.n; ++i)
+		if (v.usable(i)) all.push_back(v.point(i));
+	const RowFamily rows = fitRowFamily(all, v.opts.rowSpacing, v.opts.rowTolerance);
+	if (rows.support < kMinRowContrast * rows.rivalSupport) return 0;
+	const auto before = lms.size();
+	lms.erase(std::remove_if(lms.begin(), lms.end(),
+				  [&](const BevLandmark& l) { return rows.offset(l.x, l.y) > v.opts.rowTolerance; }),
+		lms.end());
+	return int(before - lms.size());
+}
 }  // namespace
 
 std::vector<BevLandmark> LidarLandmarkDetector::detectInSensorFrame(
@@ -271,6 +302,7 @@ std::vector<BevLandmark> LidarLandmarkDetector::detectInSensorFrame(
 			}
 		}
 		mergeClose(out, m_opts.mergeDistance, stats.merged);
+		if (m_opts.rowSpacing > 0 && !out.empty()) stats.offRow = dropOffRow(view, out);
 	}
 	stats.kept = int(out.size());
 	if (statsOut) *statsOut = stats;

@@ -6,11 +6,13 @@
 //  1. splits the scan into clusters where consecutive returns jump further than a
 //     range-adaptive breakpoint distance (Borges & Aldon's adaptive breakpoint),
 //  2. keeps small compact clusters: metric extent, point count consistent with an object
-//     of at most maxDiameter at that range, and not occluded (no closer return on either
-//     side: a closer occluder may hide part of the object),
+//     of at most maxDiameter at that range, and isolation (no return within a margin in
+//     range on either side, which also rejects clusters cut by a closer occluder),
 //  3. places the centre by a fixed-radius circle fit behind the returns and measures the
 //     diameter from the angle the returns span,
-//  4. optionally labels it pole/trunk by that diameter, otherwise leaves the class unknown
+//  4. keeps the detections on the rows: a family of parallel lines a row spacing apart,
+//     fitted to all returns of the scan (RowFamily),
+//  5. optionally labels it pole/trunk by that diameter, otherwise leaves the class unknown
 //     (MapLandmarkClassifier can resolve it).
 
 #include <mrpt/config/CLoadableOptions.h>
@@ -19,6 +21,7 @@
 
 #include "libspf/frontend/FrontendTypes.h"
 #include "libspf/frontend/PlanarScan.h"
+#include "libspf/geometry/MapGeometry.h"
 
 namespace spf::frontend
 {
@@ -37,9 +40,7 @@ struct TLidarLandmarkDetectorOptions : public mrpt::config::CLoadableOptions
 	int minPoints = 2;	//!< fewer returns: ignored
 	double maxDiameter = 0.18;	//!< [m] largest object kept (cluster extent and point count)
 	double pointCountSlack = 2;	 //!< extra beams allowed over the count expected for maxDiameter
-	/** [m] returns beside a cluster must be at least this much farther than its nearest one
-	 * (or missing); 0 = only closer returns (occluders) reject it. */
-	double isolationMargin = 0;
+	double isolationMargin = 0.15;	//!< [m] neighbours must be this much farther (or no return)
 	double isolationWidth = 0.05;  //!< [m] lateral width checked on each side of a cluster
 	int isolationMinBeams = 1;	//!< ... but at least this many beams per side
 
@@ -47,12 +48,23 @@ struct TLidarLandmarkDetectorOptions : public mrpt::config::CLoadableOptions
 	 * split by a missing return): merged, weighted by point count. 0 = no merging. */
 	double mergeDistance = 0.35;
 
+	// --- rows (the whole scan) ---
+	/** [m] distance between neighbouring rows: detections off the row family fitted to the
+	 * scan are dropped. kRowSpacingFromMap (the default): the map's row spacing where the
+	 * caller has a map (resolveRowSpacing), else off; 0 = off. */
+	double rowSpacing = kRowSpacingFromMap;
+	double rowTolerance = 0.2;	//!< [m] largest distance of a detection across from a row line
+	static constexpr double kRowSpacingFromMap = -1;
+
 	// --- centre and class ---
 	double defaultRadius = 0.04;  //!< [m] radius of the circle fitted behind the returns
 	/** Label detections pole/trunk by the diameter their angular extent gives (off: on the
 	 * Riseholme scans posts and trunks look equally wide, see docs/frontend.md). */
 	bool classifyByDiameter = false;
 	double poleMinDiameter = 0.09;	//!< [m] diameters >= this are poles
+
+	/** With the default kRowSpacingFromMap, takes the row spacing of `map` (mapRowSpacing). */
+	void resolveRowSpacing(const MapGeometry& map);
 
 	void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
 		const std::string& section) override;
@@ -64,7 +76,7 @@ struct TLidarLandmarkDetectorOptions : public mrpt::config::CLoadableOptions
 /** Diagnostic counters of one detect() call. */
 struct LidarDetectionStats
 {
-	int clusters = 0, tooFew = 0, tooLarge = 0, notIsolated = 0, badFit = 0, merged = 0, kept = 0;
+	int clusters = 0, tooFew = 0, tooLarge = 0, notIsolated = 0, badFit = 0, merged = 0, offRow = 0, kept = 0;
 };
 
 class LidarLandmarkDetector

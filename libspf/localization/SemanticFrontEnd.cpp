@@ -54,7 +54,9 @@ class LidarFrontEnd : public ISemanticFrontEnd
    public:
 	LidarFrontEnd(YamlSection& cfg, const CSemanticWallMap& map)
 	{
-		m_detector = frontend::LidarLandmarkDetector(loadValidated<frontend::TLidarLandmarkDetectorOptions>(cfg, "detector"));
+		auto detector = loadValidated<frontend::TLidarLandmarkDetectorOptions>(cfg, "detector");
+		detector.resolveRowSpacing(map.geometry());
+		m_detector = frontend::LidarLandmarkDetector(detector);
 		m_builder = frontend::SemanticScanBuilder(loadValidated<frontend::TSemanticScanBuilderOptions>(cfg, "labelling"));
 
 		frontend::MapClassifierOptions mc;

@@ -329,6 +329,8 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 		opt(stretchTruth > 0, stretchOdom / std::max(stretchTruth, 1e-9))});
 
 	// --- LiDAR (frames with a reliable track heading, not turning) ---
+	// The detector without its row filter (row spacing not taken from the map): with it the
+	// simulated clutter, off the row lines, is filtered more than rh_run1's (docs/simulator.md).
 	const frontend::LidarLandmarkDetector detector(opts.detector);
 	const frontend::LidarDetectionEvaluator evaluator(rec.map, detector, opts.lidar);
 	frontend::LidarFrameEvaluation fe;

@@ -70,8 +70,9 @@ TEST_CASE("spf frontend eval-lidar on a simulated dataset: exact reference, a kn
 	CHECK(err < 0.05);  // the simulated pose is exact: only the detector's own error
 	CHECK(numberAfter(log, "observable   : recall ") > 70);
 	CHECK_THAT(log, Catch::Contains("match error on the observable landmarks: mean"));
-	// Precision in the surveyed area leaves out only false positives, so it is at least the
-	// precision of all detections.
+	// The row filter takes the simulated survey's row spacing; precision in the surveyed area
+	// leaves out only false positives, so it is at least the precision of all detections.
+	CHECK(numberAfter(log, "row spacing ") > 1.0);
 	CHECK(numberAfter(log, "precision in the surveyed area: ") >= numberAfter(log, "precision    : "));
 	REQUIRE(runCli(base + " --survey-margin 100", log) == 0);
 	CHECK(numberAfter(log, "precision in the surveyed area: ") == numberAfter(log, "precision    : "));

@@ -2,10 +2,8 @@
 
 #include <cmath>
 #include <mrpt/config/CConfigFileMemory.h>
-#include <yaml-cpp/yaml.h>
 
 #include "libspf/core/Error.h"
-#include "libspf/core/YamlSection.h"
 #include "libspf/frontend/CircleFit.h"
 #include "libspf/frontend/DetectionEvaluation.h"
 #include "libspf/frontend/LidarLandmarkDetector.h"
@@ -80,55 +78,6 @@ TEST_CASE("A trunk right in front of a wall is not isolated and is rejected", "[
 	spec.circles = {{2.0, 0.0, 0.04, LandmarkClass::Trunk}};
 	spec.rangeNoise = 0.002;
 	CHECK(LidarLandmarkDetector().detectInSensorFrame(renderSyntheticScan(spec)).empty());
-}
-
-TEST_CASE("Isolation is an occlusion test: foliage behind a trunk does not reject it, a closer return beside it does",
-	"[frontend]")
-{
-	// A trunk at 1 m with a hedge 6 cm behind its back (14 cm behind its front), wider than the
-	// trunk: the returns on either side of the trunk are the hedge's, farther than the trunk,
-	// and the range jump to them separates the two clusters.
-	SyntheticScanSpec behind;
-	behind.circles = {{1.0, 0.0, 0.04, LandmarkClass::Trunk}};
-	behind.segments = {{1.10, -1.0, 1.10, 1.0}};
-	behind.rangeNoise = 0.002;
-	const auto det = LidarLandmarkDetector().detectInSensorFrame(renderSyntheticScan(behind));
-	REQUIRE(det.size() == 1);
-	CHECK(std::hypot(det[0].x - 1.0, det[0].y) < 0.03);
-	// A margin in range behind the cluster (0.15 m, the former default) rejects it.
-	TLidarLandmarkDetectorOptions margin;
-	margin.isolationMargin = 0.15;
-	CHECK(LidarLandmarkDetector(margin).detectInSensorFrame(renderSyntheticScan(behind)).empty());
-
-	// A closer object right beside the trunk (its edge hides part of the trunk): the trunk's
-	// extent is unknown, so it is no landmark; the closer object itself is found.
-	SyntheticScanSpec occluded;
-	occluded.circles = {{2.0, 0.0, 0.04, LandmarkClass::Trunk}, {1.5, -0.075, 0.03, LandmarkClass::Trunk}};
-	occluded.rangeNoise = 0.002;
-	const auto det2 = LidarLandmarkDetector().detectInSensorFrame(renderSyntheticScan(occluded));
-	REQUIRE(det2.size() == 1);
-	CHECK(std::hypot(det2[0].x - 1.5, det2[0].y + 0.075) < 0.03);
-}
-
-TEST_CASE("A trunk and its stake in one cluster are a landmark, though no circle fits them", "[frontend]")
-{
-	// An 8 cm trunk at 2.5 m with a 3 cm stake touching it on the near side: one cluster whose
-	// returns leave the 4 cm circle fitted behind them with more than 3 cm RMS (what the former
-	// residual test rejected); the landmark is still placed at the trunk.
-	SyntheticScanSpec spec;
-	spec.circles = {{2.5, 0.0, 0.04, LandmarkClass::Trunk}, {2.42, 0.09, 0.015, LandmarkClass::Trunk}};
-	spec.rangeNoise = 0.01;
-	spec.seed = 7;
-	const auto scan = renderSyntheticScan(spec);
-	std::vector<Point2> pts;
-	for (std::size_t i = 0; i < scan.size(); ++i)
-		if (scan.valid[i] && scan.ranges[i] < 3.5)
-			pts.push_back({scan.ranges[i] * std::cos(scan.angles[i]), scan.ranges[i] * std::sin(scan.angles[i])});
-	REQUIRE(pts.size() >= 5);
-	CHECK(fitCircleFixedRadius(pts, 0.04).rmsResidual > 0.03);
-	const auto det = LidarLandmarkDetector().detectInSensorFrame(scan);
-	REQUIRE(det.size() == 1);
-	CHECK(std::hypot(det[0].x - 2.5, det[0].y) < 0.05);
 }
 
 TEST_CASE("The sensor pose moves detections into the robot frame", "[frontend]")
@@ -240,17 +189,6 @@ TEST_CASE("Detector options: ini loading and bad values", "[frontend]")
 	CHECK_THROWS_AS(LidarLandmarkDetector().detect(bad), spf::Error);
 	bad.ranges = {1.f, std::nanf("")};
 	CHECK_THROWS_AS(LidarLandmarkDetector().detect(bad), spf::Error);
-}
-
-TEST_CASE("The removed row filter's keys are refused in a detector configuration", "[frontend]")
-{
-	for (const char* key : {"row_spacing", "row_tolerance"})
-	{
-		YamlSection cfg(YAML::Load(std::string("detector: {") + key + ": 2.5}"), "test.yaml");
-		TLidarLandmarkDetectorOptions o;
-		INFO(key);
-		CHECK_THROWS_WITH(cfg.options("detector", o), Catch::Contains(key));
-	}
 }
 
 TEST_CASE("Detection scoring: one-to-one matches, absorbed references, classes per reference class", "[frontend]")

@@ -16,8 +16,7 @@ TEST_CASE("Removed localiser keys appear in no config, doc or source", "[localiz
 		"corridor_share", "reverse_fraction", "heading_align_travel_m", "heading_align_sigma_deg",
 		"landmarks_after_heading", "along_log_weight", "max_corridors", "particles_min", "particles_max",
 		"kld_bin_xy", "odometry_scale", "recoveryCorridorShare", "aliasingFraction", "along_rows", "SemanticLocalizer",
-		"TLocalizerOptions", "row_tolerance", "rowTolerance", "RowFamily", "resolveRowSpacing", "kRowSpacingFromMap",
-		"detector.row_spacing"};
+		"TLocalizerOptions"};
 	std::size_t scanned = 0;
 	for (const char* dir : {"cfg", "docs", "libspf", "apps"})
 		for (const auto& e : fs::recursive_directory_iterator(fs::path(SPF_SOURCE_DIR) / dir))
