@@ -14,7 +14,7 @@ target_include_directories(spf_external INTERFACE ${PROJECT_SOURCE_DIR})
 target_include_directories(spf_external SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(spf_external INTERFACE
   mrpt::maps mrpt::obs mrpt::slam mrpt::topography
-  GDAL::GDAL ${OpenCV_LIBS} yaml-cpp Eigen3::Eigen ZLIB::ZLIB)
+  GDAL::GDAL ${OpenCV_LIBS} yaml-cpp Eigen3::Eigen ZLIB::ZLIB PkgConfig::LZ4)
 
 set(SPF_MODULE_GRAPH_FILE ${PROJECT_BINARY_DIR}/spf_module_graph.txt)
 file(WRITE ${SPF_MODULE_GRAPH_FILE} "# module: the modules it may include (generated from libspf/CMakeLists.txt)\n")

@@ -16,6 +16,7 @@ PACKAGES=(
   libeigen3-dev
   nlohmann-json3-dev
   zlib1g-dev
+  liblz4-dev
   python3
   python3-venv
   python3-matplotlib

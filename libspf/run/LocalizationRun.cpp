@@ -13,10 +13,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/resource.h>
+
 #include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlBase.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
+#include "libspf/io/CompressedFrames.h"
 #include "libspf/geometry/VineyardLayout.h"
 #include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/RawlogFrameReader.h"
@@ -35,6 +38,14 @@ using SteadyClock = std::chrono::steady_clock;
 double msSince(SteadyClock::time_point t0)
 {
 	return std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
+}
+
+// The peak resident memory of the process so far [MB].
+double peakRssMb()
+{
+	rusage u{};
+	getrusage(RUSAGE_SELF, &u);
+	return double(u.ru_maxrss) / 1024.0;  // kB on Linux
 }
 
 TimingStats statsOf(std::vector<double> v)
@@ -174,7 +185,7 @@ void evaluate(const std::string& gtPath, const std::vector<TumPose>& est, const 
 }
 
 /** The backward pass: the same filter over the frames in reverse order, with its own engine. */
-std::vector<std::optional<PoseGaussian>> backwardPass(const std::vector<RawlogFrame>& frames,
+std::vector<std::optional<PoseGaussian>> backwardPass(const CompressedFrames& frames,
 	std::shared_ptr<const CSemanticWallMap> map, const TLocalizerConfig& config, const std::string& where,
 	std::uint64_t seed)
 {
@@ -183,8 +194,9 @@ std::vector<std::optional<PoseGaussian>> backwardPass(const std::vector<RawlogFr
 	std::vector<std::optional<PoseGaussian>> out(frames.size());
 	for (std::size_t k = frames.size(); k-- > 0;)
 	{
-		const auto step = backward.step(frames[k], rng);
-		if (step.initialised) out[k] = gaussianOf(frames[k].stamp(), step.estimate);
+		const RawlogFrame frame = frames.at(k);
+		const auto step = backward.step(frame, rng);
+		if (step.initialised) out[k] = gaussianOf(frame.stamp(), step.estimate);
 	}
 	return out;
 }
@@ -271,7 +283,7 @@ void finishReading(const LocalizationRunSetup& setup, const RawlogFrameReader& r
 }
 
 /** The two-filter smoother: a backward pass over the kept frames fused with the forward estimates. */
-void smoothTrajectory(const LocalizationRunSetup& setup, const std::vector<RawlogFrame>& kept,
+void smoothTrajectory(const LocalizationRunSetup& setup, const CompressedFrames& kept,
 	const std::vector<std::optional<PoseGaussian>>& forward, std::shared_ptr<const CSemanticWallMap> map,
 	const TLocalizerConfig& config, LocalizationRunResult& result)
 {
@@ -288,6 +300,7 @@ void smoothTrajectory(const LocalizationRunSetup& setup, const std::vector<Rawlo
 	result.smoothedTrajectory = toTum(fuseTwoFilter(f, b, TSmootherOptions{}));
 	result.backwardTrajectory = toTum(b);
 	result.smoothWallTimeS = msSince(s0) / 1000.0;
+	result.smootherCameraHeldMb = double(kept.compressedCameraBytes()) / (1024.0 * 1024.0);
 }
 
 nlohmann::ordered_json summaryJson(
@@ -319,6 +332,8 @@ nlohmann::ordered_json summaryJson(
 		{"likelihood", timing(result.likelihoodTime)},
 		{"prediction_resampling", timing(result.predictionResamplingTime)}, {"wall_s", result.wallTimeS}};
 	if (setup.smooth) j["timing"]["smoother_wall_s"] = result.smoothWallTimeS;
+	j["memory"] = {{"max_rss_mb", result.maxRssMb}};
+	if (setup.smooth) j["memory"]["smoother_camera_held_mb"] = result.smootherCameraHeldMb;
 	if (result.apeRmse) j["ape_rmse_m"] = *result.apeRmse;
 	if (result.corridorCorrect) j["corridor_correct"] = *result.corridorCorrect;
 	if (result.smoothedApeRmse) j["smoothed_ape_rmse_m"] = *result.smoothedApeRmse;
@@ -370,7 +385,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	RawlogFrameReader reader(setup.rawlogPath, setup.strict);
 	StepTimes times;
 	std::size_t framesWithOdometry = 0, lastProgress = 0;
-	std::vector<RawlogFrame> kept;	// for the backward pass
+	CompressedFrames kept;	// for the backward pass: camera observations compressed
 	std::vector<std::optional<PoseGaussian>> forward;
 
 	RawlogFrame frame;
@@ -418,6 +433,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 				result.smoothedCorridorCorrect);
 	}
 
+	result.maxRssMb = peakRssMb();
 	if (!setup.outDir.empty()) writeOutputs(setup, result, reader);
 	// The outputs get their final names only once everything is written.
 	for (auto& sink : sinks) sink->finish();

@@ -46,6 +46,9 @@ struct LocalizationRunResult
 	std::vector<TumPose> backwardTrajectory;  //!< the backward pass alone (with setup.smooth)
 	std::string frontEnd;
 	double wallTimeS = 0, smoothWallTimeS = 0;
+	/** The process's peak resident memory at the end of the run [MB], and (with setup.smooth)
+	 * what the compressed camera observations of the frames held for the backward pass take [MB]. */
+	double maxRssMb = 0, smootherCameraHeldMb = 0;
 	TimingStats frontEndTime, filterTime, likelihoodTime, predictionResamplingTime;
 	double meanParticles = 0;
 	std::size_t maxParticles = 0;
