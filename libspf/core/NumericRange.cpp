@@ -35,6 +35,15 @@ NumericRange NumericRange::finite()
 	return {-big, big, false, false};
 }
 
+NumericRange NumericRange::atLeast(double lo) { return {lo, std::numeric_limits<double>::max(), false, false}; }
+
+NumericRange NumericRange::above(double lo) { return {lo, std::numeric_limits<double>::max(), true, false}; }
+
+void OptionCheck::operator()(bool ok, const std::string& what) const
+{
+	if (!ok) throw Error(m_prefix + what);
+}
+
 bool NumericRange::contains(double v) const
 {
 	if (!std::isfinite(v)) return false;

@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlSection.h"
 
 namespace spf::frontend
@@ -51,11 +52,11 @@ void TCameraProjectorOptions::dumpToTextStream(std::ostream& o) const
 
 void TCameraProjectorOptions::validate() const
 {
-	if (!(depthPercentile >= 0 && depthPercentile < 100))
-		throw Error("camera projector: depth_percentile must be in [0, 100) (0 = minimum)");
-	if (!(minDepth >= 0 && maxDepth > minDepth)) throw Error("camera projector: need 0 <= min_depth < max_depth");
-	if (minValidPixels < 1) throw Error("camera projector: min_valid_pixels must be >= 1");
-	if (!std::isfinite(surfaceToCentre) || surfaceToCentre < 0) throw Error("camera projector: surface_to_centre must be >= 0");
+	const OptionCheck require("camera projector");
+	require(depthPercentile, NumericRange::rightOpen(0, 100), "depth_percentile must be in [0, 100) (0 = minimum)");
+	require(minDepth >= 0 && maxDepth > minDepth, "need 0 <= min_depth < max_depth");
+	require(minValidPixels >= 1, "min_valid_pixels must be >= 1");
+	require(surfaceToCentre, NumericRange::atLeast(0), "surface_to_centre must be >= 0");
 }
 
 namespace

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlSection.h"
 #include "libspf/frontend/CircleFit.h"
 #include "libspf/frontend/RowFamily.h"
@@ -50,9 +51,7 @@ void TLidarLandmarkDetectorOptions::dumpToTextStream(std::ostream& o) const
 
 void TLidarLandmarkDetectorOptions::validate() const
 {
-	auto need = [](bool ok, const char* what) {
-		if (!ok) throw Error(std::string("LiDAR landmark detector options: ") + what);
-	};
+	const OptionCheck need("LiDAR landmark detector options");
 	need(minRange >= 0 && maxRange > minRange, "need 0 <= min_range < max_range");
 	need(breakpointLambdaDeg > 0 && breakpointLambdaDeg < 90, "breakpoint_lambda_deg must be in (0, 90)");
 	need(breakpointSigma >= 0, "breakpoint_sigma must be >= 0");

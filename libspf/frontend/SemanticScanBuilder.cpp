@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlSection.h"
 
 namespace spf::frontend
@@ -47,10 +48,10 @@ void TSemanticScanBuilderOptions::dumpToTextStream(std::ostream& o) const
 
 void TSemanticScanBuilderOptions::validate() const
 {
-	if (!(maxRange > 0) || !(minRange >= 0) || !(minRange < maxRange))
-		throw Error("semantic scan builder: need 0 <= min_range < max_range");
-	if (!(semanticRadius > 0)) throw Error("semantic scan builder: semantic_radius must be > 0");
-	if (onlyClass == LandmarkClass::Background) throw Error("semantic scan builder: classes must be all, pole or trunk");
+	const OptionCheck require("semantic scan builder");
+	require(maxRange > 0 && minRange >= 0 && minRange < maxRange, "need 0 <= min_range < max_range");
+	require(semanticRadius > 0, "semantic_radius must be > 0");
+	require(onlyClass != LandmarkClass::Background, "classes must be all, pole or trunk");
 }
 
 namespace

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 
 namespace spf
 {
@@ -69,9 +70,7 @@ constexpr double kMaxSigmaM = 1000;
 
 void validate(const GpsNoiseParams& p)
 {
-	auto require = [&](bool ok, const std::string& what) {
-		if (!ok) throw Error("GPS noise '" + p.describe() + "': " + what);
-	};
+	const OptionCheck require("GPS noise '" + p.describe() + "'");
 	require(std::isfinite(p.statedSigma) && p.statedSigma <= kMaxSigmaM, "stated sigma must be finite and <= 1000 m");
 	require(p.noneStatedSigma > 0 && p.noneStatedSigma <= kMaxSigmaM, "RTK stated sigma must be > 0 and <= 1000 m");
 	if (p.kind == GpsNoiseParams::Kind::Iid)

@@ -12,34 +12,32 @@
 #include <vector>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlSection.h"
 
 namespace spf
 {
 void TSemanticLikelihoodOptions::validate() const
 {
-	auto require = [](bool ok, const char* what) {
-		if (!ok) throw Error(std::string("semantic likelihood options: ") + what);
-	};
-	require(std::isfinite(sigma_obs) && sigma_obs > 0, "sigma_obs must be > 0");
-	require(std::isfinite(lambda_h) && lambda_h >= 0, "lambda_h must be >= 0");
-	require(std::isfinite(lambda_m) && lambda_m >= 0, "lambda_m must be >= 0");
-	require(std::isfinite(max_range) && max_range > 0, "max_range must be > 0");
-	require(std::isfinite(landmark_weight) && landmark_weight >= 0, "landmark_weight must be >= 0");
-	require(std::isfinite(landmark_sigma) && landmark_sigma > 0, "landmark_sigma must be > 0");
-	require(std::isfinite(landmark_gate) && landmark_gate > 0, "landmark_gate must be > 0");
-	require(std::isfinite(range_error_cap) && range_error_cap >= 0, "range_error_cap must be >= 0");
-	require(std::isfinite(weight_pole) && weight_pole >= 0, "weight_pole must be >= 0");
-	require(std::isfinite(weight_trunk) && weight_trunk >= 0, "weight_trunk must be >= 0");
-	require(std::isfinite(weight_background) && weight_background >= 0,
-			"weight_background must be >= 0");
+	const OptionCheck require("semantic likelihood options");
+	const NumericRange positive = NumericRange::above(0), nonNegative = NumericRange::atLeast(0);
+	require(sigma_obs, positive, "sigma_obs must be > 0");
+	require(lambda_h, nonNegative, "lambda_h must be >= 0");
+	require(lambda_m, nonNegative, "lambda_m must be >= 0");
+	require(max_range, positive, "max_range must be > 0");
+	require(landmark_weight, nonNegative, "landmark_weight must be >= 0");
+	require(landmark_sigma, positive, "landmark_sigma must be > 0");
+	require(landmark_gate, positive, "landmark_gate must be > 0");
+	require(range_error_cap, nonNegative, "range_error_cap must be >= 0");
+	require(weight_pole, nonNegative, "weight_pole must be >= 0");
+	require(weight_trunk, nonNegative, "weight_trunk must be >= 0");
+	require(weight_background, nonNegative, "weight_background must be >= 0");
 	require(!std::isnan(gps_sigma), "gps_sigma must be a number");
-	require(std::isfinite(gps_outlier_k) && gps_outlier_k >= 0, "gps_outlier_k must be >= 0");
-	require(std::isfinite(obs_scale) && obs_scale > 0, "obs_scale must be > 0");
-	require(std::isfinite(alpha_K) && alpha_K > 0, "alpha_K must be > 0");
-	require(alpha_min >= 0 && alpha_max <= 1 && alpha_min <= alpha_max,
-			"need 0 <= alpha_min <= alpha_max <= 1");
-	require(static_alpha >= 0 && static_alpha <= 1, "static_alpha must be in [0, 1]");
+	require(gps_outlier_k, nonNegative, "gps_outlier_k must be >= 0");
+	require(obs_scale, positive, "obs_scale must be > 0");
+	require(alpha_K, positive, "alpha_K must be > 0");
+	require(alpha_min >= 0 && alpha_max <= 1 && alpha_min <= alpha_max, "need 0 <= alpha_min <= alpha_max <= 1");
+	require(static_alpha, NumericRange::closed(0, 1), "static_alpha must be in [0, 1]");
 }
 
 double TSemanticLikelihoodOptions::classWeight(LandmarkClass c) const

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlSection.h"
 #include "libspf/geometry/VineyardLayout.h"
 #include "libspf/localization/GpsBiasModel.h"
@@ -37,8 +38,7 @@ bool hasRowStructure(const MapGeometry& map)
 
 void THypothesisOptions::validate() const
 {
-	if (!(std::isfinite(fraction) && fraction >= 0 && fraction <= 0.5))
-		throw Error("hypotheses: fraction must be in [0, 0.5]");
+	OptionCheck("hypotheses")(fraction, NumericRange::closed(0, 0.5), "fraction must be in [0, 0.5]");
 }
 
 void THypothesisOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)

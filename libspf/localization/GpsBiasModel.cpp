@@ -5,20 +5,19 @@
 #include <cmath>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlSection.h"
 
 namespace spf
 {
 void TGpsErrorOptions::validate() const
 {
-	auto require = [](bool ok, const char* what) {
-		if (!ok) throw Error(std::string("gps: ") + what);
-	};
+	const OptionCheck require("gps");
 	require(std::isfinite(white_sigma) && white_sigma < 1000, "white_sigma must be a number below 1000 m");
-	require(std::isfinite(bias_sigma) && bias_sigma >= 0 && bias_sigma < 1000, "bias_sigma must be in [0, 1000) m");
-	require(std::isfinite(bias_tau_s) && bias_tau_s > 0 && bias_tau_s < 1e6, "bias_tau_s must be in (0, 1e6) s");
-	require(std::isfinite(outlier_sigmas) && outlier_sigmas > 1, "outlier_sigmas must be > 1");
-	require(std::isfinite(uere_m) && uere_m > 0 && uere_m < 1000, "uere_m must be in (0, 1000) m");
+	require(bias_sigma, NumericRange::rightOpen(0, 1000), "bias_sigma must be in [0, 1000) m");
+	require(bias_tau_s, NumericRange::open(0, 1e6), "bias_tau_s must be in (0, 1e6) s");
+	require(outlier_sigmas, NumericRange::above(1), "outlier_sigmas must be > 1");
+	require(uere_m, NumericRange::open(0, 1000), "uere_m must be in (0, 1000) m");
 }
 
 void TGpsErrorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)

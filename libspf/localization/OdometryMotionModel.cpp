@@ -7,45 +7,31 @@
 #include <cmath>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlSection.h"
 
 namespace spf
 {
-namespace
-{
-void require(bool ok, const char* what)
-{
-	if (!ok) throw Error(std::string("motion: ") + what);
-}
-bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0; }
-}  // namespace
-
 void TOdometryMotionOptions::validate() const
 {
-	require(finiteNonNegative(translation_sigma_per_m) && translation_sigma_per_m < 1,
-		"translation_sigma_per_m must be in [0, 1)");
-	require(finiteNonNegative(lateral_sigma_per_m) && lateral_sigma_per_m < 1, "lateral_sigma_per_m must be in [0, 1)");
-	require(std::isfinite(translation_sigma_min) && translation_sigma_min > 0 && translation_sigma_min < 1,
-		"translation_sigma_min must be in (0, 1) m");
-	require(finiteNonNegative(rotation_sigma_per_rad) && rotation_sigma_per_rad < 1,
-		"rotation_sigma_per_rad must be in [0, 1)");
-	require(finiteNonNegative(rotation_sigma_per_sqrt_m_deg) && rotation_sigma_per_sqrt_m_deg < 45,
+	const OptionCheck require("motion");
+	require(translation_sigma_per_m, NumericRange::rightOpen(0, 1), "translation_sigma_per_m must be in [0, 1)");
+	require(lateral_sigma_per_m, NumericRange::rightOpen(0, 1), "lateral_sigma_per_m must be in [0, 1)");
+	require(translation_sigma_min, NumericRange::open(0, 1), "translation_sigma_min must be in (0, 1) m");
+	require(rotation_sigma_per_rad, NumericRange::rightOpen(0, 1), "rotation_sigma_per_rad must be in [0, 1)");
+	require(rotation_sigma_per_sqrt_m_deg, NumericRange::rightOpen(0, 45),
 		"rotation_sigma_per_sqrt_m_deg must be in [0, 45)");
-	require(std::isfinite(rotation_sigma_min_deg) && rotation_sigma_min_deg > 0 && rotation_sigma_min_deg < 45,
-		"rotation_sigma_min_deg must be in (0, 45)");
+	require(rotation_sigma_min_deg, NumericRange::open(0, 45), "rotation_sigma_min_deg must be in (0, 45)");
 	require(std::isfinite(rotation_scale_min) && std::isfinite(rotation_scale_max) && rotation_scale_min > 0 &&
 				rotation_scale_min <= rotation_scale_max && rotation_scale_max <= 10,
 		"need 0 < rotation_scale_min <= rotation_scale_max <= 10");
-	require(std::isfinite(rotation_scale_prior) && rotation_scale_prior >= rotation_scale_min &&
-				rotation_scale_prior <= rotation_scale_max,
+	require(rotation_scale_prior, NumericRange::closed(rotation_scale_min, rotation_scale_max),
 		"rotation_scale_prior must lie in [rotation_scale_min, rotation_scale_max]");
-	require(finiteNonNegative(rotation_scale_prior_sigma) && rotation_scale_prior_sigma <= 1,
-		"rotation_scale_prior_sigma must be in [0, 1]");
-	require(finiteNonNegative(rotation_scale_walk) && rotation_scale_walk <= 1, "rotation_scale_walk must be in [0, 1]");
-	require(finiteNonNegative(translation_scale_prior_sigma) && translation_scale_prior_sigma <= 0.2,
+	require(rotation_scale_prior_sigma, NumericRange::closed(0, 1), "rotation_scale_prior_sigma must be in [0, 1]");
+	require(rotation_scale_walk, NumericRange::closed(0, 1), "rotation_scale_walk must be in [0, 1]");
+	require(translation_scale_prior_sigma, NumericRange::closed(0, 0.2),
 		"translation_scale_prior_sigma must be in [0, 0.2]");
-	require(finiteNonNegative(translation_scale_walk) && translation_scale_walk <= 0.1,
-		"translation_scale_walk must be in [0, 0.1]");
+	require(translation_scale_walk, NumericRange::closed(0, 0.1), "translation_scale_walk must be in [0, 0.1]");
 }
 
 void TOdometryMotionOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)

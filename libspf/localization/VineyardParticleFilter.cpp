@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/NumericRange.h"
 #include "libspf/core/YamlSection.h"
 #include "libspf/map/CSemanticWallMap.h"
 
@@ -20,17 +21,13 @@ double wrapPi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 void TVineyardFilterOptions::validate() const
 {
-	auto require = [](bool ok, const char* what) {
-		if (!ok) throw Error(std::string("filter: ") + what);
-	};
+	const OptionCheck require("filter");
 	require(particles >= 10 && particles <= 100000, "particles must be in [10, 100000]");
 	require(init_particles >= 10 && init_particles <= 1000000, "init_particles must be in [10, 1000000]");
-	require(std::isfinite(init_sigma_scale) && init_sigma_scale > 0 && init_sigma_scale <= 100,
-		"init_sigma_scale must be in (0, 100]");
-	require(std::isfinite(resample_ess) && resample_ess > 0 && resample_ess <= 1, "resample_ess must be in (0, 1]");
-	require(std::isfinite(update_min_d) && update_min_d >= 0 && update_min_d < 100, "update_min_d must be in [0, 100) m");
-	require(std::isfinite(update_min_a_deg) && update_min_a_deg >= 0 && update_min_a_deg <= 360,
-		"update_min_a_deg must be in [0, 360]");
+	require(init_sigma_scale, NumericRange::leftOpen(0, 100), "init_sigma_scale must be in (0, 100]");
+	require(resample_ess, NumericRange::leftOpen(0, 1), "resample_ess must be in (0, 1]");
+	require(update_min_d, NumericRange::rightOpen(0, 100), "update_min_d must be in [0, 100) m");
+	require(update_min_a_deg, NumericRange::closed(0, 360), "update_min_a_deg must be in [0, 360]");
 }
 
 void TVineyardFilterOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section)
