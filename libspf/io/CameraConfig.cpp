@@ -27,12 +27,7 @@ void readArray(YamlSection& y, const std::string& key, double* out, std::size_t 
 
 void readIntrinsics(YamlSection y, CameraIntrinsics& c)
 {
-	c.width = y.getInt("width", c.width);
-	c.height = y.getInt("height", c.height);
-	c.fx = y.getDouble("fx", c.fx);
-	c.fy = y.getDouble("fy", c.fy);
-	c.cx = y.getDouble("cx", c.cx);
-	c.cy = y.getDouble("cy", c.cy);
+	readPinholeIntrinsics(y, c);
 	readArray(y, "dist", c.dist, 5);
 	y.finish();
 	if (c.width <= 0 || c.height <= 0 || c.width > kMaxSide || c.height > kMaxSide)
@@ -52,6 +47,16 @@ void checkPose(const YamlSection& y, const std::string& key, const double p[6])
 		if (!(std::abs(p[i]) <= 360)) y.fail("'" + key + "': yaw, pitch, roll must be in [-360, 360] deg");
 }
 }  // namespace
+
+void readPinholeIntrinsics(YamlSection& y, CameraIntrinsics& c)
+{
+	c.width = y.getInt("width", c.width);
+	c.height = y.getInt("height", c.height);
+	c.fx = y.getDouble("fx", c.fx);
+	c.fy = y.getDouble("fy", c.fy);
+	c.cx = y.getDouble("cx", c.cx);
+	c.cy = y.getDouble("cy", c.cy);
+}
 
 mrpt::img::TCamera CameraIntrinsics::toMrpt() const
 {

@@ -39,6 +39,13 @@ struct CameraConfig
 	mrpt::poses::CPose3D intensityWrtDepth() const;
 };
 
+class YamlSection;
+
+/** Reads the pinhole keys width, height, fx, fy, cx, cy of a camera section into `c` (the
+ * values it holds are the defaults); the keys are the same in a camera YAML and in a simulator
+ * scenario's camera. The caller checks them. */
+void readPinholeIntrinsics(YamlSection& y, CameraIntrinsics& c);
+
 /** Reads a camera YAML (keys: name, depth/color {width, height, fx, fy, cx, cy, dist},
  * color_from_depth, sensor_pose [x,y,z,yaw,pitch,roll], depth_units_m, max_depth_m; absent
  * keys keep the defaults). Throws spf::Error naming the file and key on bad input. */

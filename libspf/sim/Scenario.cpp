@@ -4,6 +4,7 @@
 
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlSection.h"
+#include "libspf/io/CameraConfig.h"
 
 namespace spf::sim
 {
@@ -115,12 +116,10 @@ void readCamera(YamlSection y, CameraParams& c)
 {
 	c.enabled = y.getBool("enabled", c.enabled);
 	c.every = y.getInt("every", c.every);
-	c.width = y.getInt("width", c.width);
-	c.height = y.getInt("height", c.height);
-	c.fx = y.getDouble("fx", c.fx);
-	c.fy = y.getDouble("fy", c.fy);
-	c.cx = y.getDouble("cx", c.cx);
-	c.cy = y.getDouble("cy", c.cy);
+	CameraIntrinsics pinhole{c.width, c.height, c.fx, c.fy, c.cx, c.cy, {0, 0, 0, 0, 0}};
+	readPinholeIntrinsics(y, pinhole);
+	c.width = pinhole.width, c.height = pinhole.height;
+	c.fx = pinhole.fx, c.fy = pinhole.fy, c.cx = pinhole.cx, c.cy = pinhole.cy;
 	c.x = y.getDouble("x", c.x);
 	c.y = y.getDouble("y", c.y);
 	c.z = y.getDouble("z", c.z);

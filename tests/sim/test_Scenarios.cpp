@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <initializer_list>
+#include <utility>
 
 #include "libspf/sim/Scenario.h"
 #include "libspf/sim/Site.h"
@@ -14,6 +16,40 @@ namespace
 Scenario scenario(const std::string& name)
 {
 	return loadScenario(std::string(SPF_SOURCE_DIR) + "/cfg/sim/" + name + ".yaml");
+}
+
+// Two parameter sets agree on these fields (a failure names the field).
+template <typename T, typename V>
+void checkSame(const T& a, const T& b, std::initializer_list<std::pair<const char*, V T::*>> fields)
+{
+	for (const auto& [name, field] : fields)
+	{
+		INFO(name);
+		CHECK(a.*field == b.*field);
+	}
+}
+
+// What riseholme-lidar models of the real traverse: the odometry's errors, the LiDAR (mount,
+// noise, dropouts) and the clutter of the world.
+void checkRealTraverseErrors(const Scenario& s, const Scenario& real)
+{
+	checkSame<OdometryParams, double>(s.odometry, real.odometry,
+		{{"scale_error", &OdometryParams::scaleError}, {"slip_sigma", &OdometryParams::slipSigma},
+			{"lateral_slip_sigma", &OdometryParams::lateralSlipSigma},
+			{"heading_drift_deg_per_m", &OdometryParams::headingDriftDegPerM},
+			{"heading_noise_deg_per_sqrt_m", &OdometryParams::headingNoiseDegPerSqrtM},
+			{"heading_scale_error", &OdometryParams::headingScaleError},
+			{"turn_noise_deg_per_sqrt_rad", &OdometryParams::turnNoiseDegPerSqrtRad}});
+	checkSame<LidarParams, double>(s.lidar, real.lidar,
+		{{"x", &LidarParams::x}, {"range_sigma", &LidarParams::rangeSigma}, {"dropout", &LidarParams::dropout}});
+	CHECK(s.lidar.mountKnown == real.lidar.mountKnown);
+	checkSame<WorldParams, double>(s.world, real.world,
+		{{"weeds_per_m2", &WorldParams::weedsPerM2}, {"foliage_per_m", &WorldParams::foliagePerM},
+			{"foliage_half_width", &WorldParams::foliageHalfWidth},
+			{"foliage_radius min", &WorldParams::foliageRadiusMin},
+			{"foliage_radius max", &WorldParams::foliageRadiusMax}, {"headland_depth", &WorldParams::headlandDepth},
+			{"missing_vines", &WorldParams::missingVines}});
+	CHECK(s.world.headlandObjects == real.world.headlandObjects);
 }
 }  // namespace
 
@@ -96,9 +132,7 @@ TEST_CASE("cfg/sim: riseholme-lidar is the real traverse's vineyard and route, L
 	// The twin differs in the direction only.
 	CHECK(rev.layoutFile == fwd.layoutFile);
 	CHECK(rev.trajectory.route == fwd.trajectory.route);
-	CHECK(rev.odometry.headingScaleError == fwd.odometry.headingScaleError);
-	CHECK(rev.world.foliagePerM == fwd.world.foliagePerM);
-	CHECK(rev.lidar.x == fwd.lidar.x);
+	checkRealTraverseErrors(rev, fwd);
 	CHECK(rev.survey.noiseSigma == fwd.survey.noiseSigma);
 }
 
@@ -116,29 +150,7 @@ TEST_CASE("cfg/sim: paper-realistic is the paper-like traverse with riseholme-li
 		CHECK(s.camera.enabled);
 		CHECK(s.gps.model == paper.gps.model);
 		// The real traverse's odometry, LiDAR, clutter and survey, as riseholme-lidar has them.
-		const auto& o = s.odometry;
-		const auto& r = real.odometry;
-		CHECK(o.scaleError == r.scaleError);
-		CHECK(o.slipSigma == r.slipSigma);
-		CHECK(o.lateralSlipSigma == r.lateralSlipSigma);
-		CHECK(o.headingDriftDegPerM == r.headingDriftDegPerM);
-		CHECK(o.headingNoiseDegPerSqrtM == r.headingNoiseDegPerSqrtM);
-		CHECK(o.headingScaleError == r.headingScaleError);
-		CHECK(o.turnNoiseDegPerSqrtRad == r.turnNoiseDegPerSqrtRad);
-		CHECK(s.lidar.x == real.lidar.x);
-		CHECK(s.lidar.mountKnown == real.lidar.mountKnown);
-		CHECK(s.lidar.rangeSigma == real.lidar.rangeSigma);
-		CHECK(s.lidar.dropout == real.lidar.dropout);
-		const auto& w = s.world;
-		const auto& rw = real.world;
-		CHECK(w.weedsPerM2 == rw.weedsPerM2);
-		CHECK(w.foliagePerM == rw.foliagePerM);
-		CHECK(w.foliageHalfWidth == rw.foliageHalfWidth);
-		CHECK(w.foliageRadiusMin == rw.foliageRadiusMin);
-		CHECK(w.foliageRadiusMax == rw.foliageRadiusMax);
-		CHECK(w.headlandObjects == rw.headlandObjects);
-		CHECK(w.headlandDepth == rw.headlandDepth);
-		CHECK(w.missingVines == rw.missingVines);
+		checkRealTraverseErrors(s, real);
 		CHECK(s.survey.noiseSigma == real.survey.noiseSigma);
 	}
 }
