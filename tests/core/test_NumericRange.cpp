@@ -36,3 +36,23 @@ TEST_CASE("NumericRange: texts that are numbers but not finite ones", "[core]")
 	CHECK(v == 1.25);
 	for (const char* t : {"0x10", "nan", "inf", "1e400", "1,5", ""}) CHECK_FALSE(spf::parseDecimal(t, v));
 }
+
+TEST_CASE("OptionCheck: the component's name before the message; a value outside its range, NaN or inf fails", "[core]")
+{
+	const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+	const spf::OptionCheck require("gps");
+	CHECK_NOTHROW(require(true, "never"));
+	CHECK(spf::test::errorOf([&] { require(false, "need a <= b"); }) == "gps: need a <= b");
+	CHECK_NOTHROW(require(0.5, NumericRange::open(0, 1), "x must be in (0, 1)"));
+	for (const double bad : {0.0, 1.0, nan, inf, -inf})
+		CHECK(spf::test::errorOf([&] { require(bad, NumericRange::open(0, 1), "x must be in (0, 1)"); }) ==
+			  "gps: x must be in (0, 1)");
+	// atLeast / above: no upper bound but the largest finite value.
+	CHECK(NumericRange::atLeast(0).contains(0));
+	CHECK(NumericRange::atLeast(0).contains(1e308));
+	CHECK_FALSE(NumericRange::atLeast(0).contains(inf));
+	CHECK_FALSE(NumericRange::above(1).contains(1));
+	CHECK(NumericRange::above(1).contains(1.0000001));
+	CHECK_FALSE(NumericRange::above(1).contains(nan));
+	CHECK(NumericRange::above(1).text() == "(1, inf)");
+}
