@@ -124,12 +124,9 @@ std::string startDescription(const spf::AmclOptions& o, const spf::AmclResult& r
 	return buf;
 }
 
-void runAmclCommand(AmclArgs& a)
+// The AMCL options from the command line: the defaults' preset, the options given, the start.
+spf::AmclOptions amclOptionsFrom(const AmclArgs& a, const spf::GridInfo& info)
 {
-	spf::GridInfo info;
-	auto grid = spf::loadGridDirectory(a.grid, &info);
-	if (a.defaults != "nav2" && a.defaults != "ros1")
-		throw spf::Error("baseline amcl: --defaults is nav2 or ros1, not '" + a.defaults + "'");
 	spf::AmclOptions o = a.defaults == "ros1" ? spf::AmclOptions::ros1() : spf::AmclOptions{};
 	for (const auto& p : a.params)
 		if (p.option->count() > 0) p.apply(o, *p.value);
@@ -164,23 +161,13 @@ void runAmclCommand(AmclArgs& a)
 				"baseline amcl: the GPS start and --gnss need the map frame: --map, --origin, or a grid built with one");
 	}
 
-	const auto frames = readFrames(a.rawlog);
-	const auto gridShare = spf::shareOfScansInGrid(frames, info);
-	const auto r = spf::runAmcl(*grid, frames, o, &amclProgress);
-	std::fprintf(stderr, "\n");
-	makeOutputDir(a.out);
+	return o;
+}
+
+nlohmann::json amclSummary(const AmclArgs& a, const spf::AmclOptions& o, const spf::AmclResult& r,
+	const spf::GridInfo& info, const std::string& start, const std::string& mapping, std::optional<double> gridShare)
+{
 	const std::string method = o.gnss ? "amcl+gnss" : "amcl";
-	const std::string start = startDescription(o, r);
-	const std::string mapping = !gridShare ? "unknown (grid without scan fingerprints)"
-								: *gridShare > 0.5
-									? "the same recording (" + std::to_string(int(std::lround(100 * *gridShare))) +
-										  " % of its scans are in the grid)"
-									: "a different recording";
-	const std::string tum = a.out + "/trajectory.tum";
-	spf::writeTum(
-		tum, r.trajectory,
-		{"spf baseline " + method + " on " + a.rawlog + " with grid " + a.grid + ", seed " + std::to_string(o.seed),
-		 "start: " + start, "grid mapped from " + mapping});
 	nlohmann::json j = {
 		{"method", method},
 		{"defaults", a.defaults},
@@ -239,7 +226,19 @@ void runAmclCommand(AmclArgs& a)
 		j["init"]["yaw_sigma_deg"] = *r.initYawSigmaDeg;
 	}
 	if (o.init == spf::AmclOptions::Init::Box) j["init"]["box"] = {o.boxX0, o.boxX1, o.boxY0, o.boxY1};
-	writeJson(a.out + "/summary.json", j);
+	if (gridShare) j["grid_share_of_scans"] = *gridShare;
+	if (r.initYawDeg)
+	{
+		j["init"]["yaw_deg"] = *r.initYawDeg;
+		j["init"]["yaw_sigma_deg"] = *r.initYawSigmaDeg;
+	}
+	if (o.init == spf::AmclOptions::Init::Box) j["init"]["box"] = {o.boxX0, o.boxX1, o.boxY0, o.boxY1};
+	return j;
+}
+
+void printAmclReport(const AmclArgs& a, const spf::AmclOptions& o, const spf::AmclResult& r, const std::string& start,
+	const std::string& mapping, const std::string& tum)
+{
 	std::printf(
 		"AMCL baseline%s (%s defaults): %zu poses, %zu filter updates (%zu with a GPS fix), particles %zu..%zu "
 		"(mean %.0f), %.2f s (%.2f s CPU, %.0f particle updates/s)\n"
@@ -252,6 +251,34 @@ void runAmclCommand(AmclArgs& a)
 			: "",
 		tum.c_str(),
 		a.out.c_str());
+}
+
+void runAmclCommand(AmclArgs& a)
+{
+	spf::GridInfo info;
+	auto grid = spf::loadGridDirectory(a.grid, &info);
+	if (a.defaults != "nav2" && a.defaults != "ros1")
+		throw spf::Error("baseline amcl: --defaults is nav2 or ros1, not '" + a.defaults + "'");
+	const spf::AmclOptions o = amclOptionsFrom(a, info);
+	const auto frames = readFrames(a.rawlog);
+	const auto gridShare = spf::shareOfScansInGrid(frames, info);
+	const auto r = spf::runAmcl(*grid, frames, o, &amclProgress);
+	std::fprintf(stderr, "\n");
+	makeOutputDir(a.out);
+	const std::string method = o.gnss ? "amcl+gnss" : "amcl";
+	const std::string start = startDescription(o, r);
+	const std::string mapping = !gridShare ? "unknown (grid without scan fingerprints)"
+								: *gridShare > 0.5
+									? "the same recording (" + std::to_string(int(std::lround(100 * *gridShare))) +
+										  " % of its scans are in the grid)"
+									: "a different recording";
+	const std::string tum = a.out + "/trajectory.tum";
+	spf::writeTum(
+		tum, r.trajectory,
+		{"spf baseline " + method + " on " + a.rawlog + " with grid " + a.grid + ", seed " + std::to_string(o.seed),
+		 "start: " + start, "grid mapped from " + mapping});
+	writeJson(a.out + "/summary.json", amclSummary(a, o, r, info, start, mapping, gridShare));
+	printAmclReport(a, o, r, start, mapping, tum);
 }
 
 void addAmclParam(
