@@ -4,6 +4,7 @@
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -33,7 +34,7 @@ std::string odometryProblem(const mrpt::obs::CObservationOdometry& o)
 	return {};
 }
 
-std::string gpsProblem(const mrpt::obs::CObservationGPS& g)
+std::string geodeticProblem(const mrpt::obs::CObservationGPS& g)
 {
 	const auto fix = readGpsFix(g, 1.0);
 	if (!fix) return {};  // no fix: nothing the localiser would use
@@ -45,7 +46,35 @@ std::string gpsProblem(const mrpt::obs::CObservationGPS& g)
 	if (!std::isfinite(fix->sigma_m) || !(fix->sigma_m > 0)) return "GPS sigma " + std::to_string(fix->sigma_m);
 	return {};
 }
+std::string fixed(double v, int digits)
+{
+	char buf[64];
+	std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+	return buf;
+}
 }  // namespace
+
+std::string RawlogFrameReader::gpsProblem(const mrpt::obs::CObservationGPS& g) const
+{
+	if (auto problem = geodeticProblem(g); !problem.empty() || !m_gpsRegion) return problem;
+	const auto fix = readGpsFix(g, 1.0);
+	if (!fix) return {};
+	const auto& r = *m_gpsRegion;
+	const auto p = r.origin.toLocal(fix->position);
+	const double dx = std::max({r.xmin - p.x, 0.0, p.x - r.xmax}), dy = std::max({r.ymin - p.y, 0.0, p.y - r.ymax});
+	const double off = std::hypot(dx, dy);
+	if (!(off <= kMaxGpsOffMapM))
+	{
+		// The distance along the Earth's surface from the map's origin, for the message.
+		constexpr double kEarthRadiusM = 6371e3;
+		const double chord = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+		const double arc = 2 * kEarthRadiusM * std::asin(std::min(1.0, chord / (2 * kEarthRadiusM)));
+		return "GPS fix (lat " + fixed(fix->position.lat_deg, 7) + ", lon " + fixed(fix->position.lon_deg, 7) + ") " +
+			   fixed(arc / 1000, 1) + " km from the map's origin, more than " + fixed(kMaxGpsOffMapM / 1000, 0) +
+			   " km outside the map's extent (beyond a GPS receiver's gross error)";
+	}
+	return {};
+}
 
 RawlogFrameReader::RawlogFrameReader(const std::string& path, bool strict) : m_path(path), m_strict(strict)
 {

@@ -9,8 +9,9 @@
 // Integrity: the file is read through CCheckedInputStream (corrupt gzip data and length fields
 // larger than the file are errors naming the byte offset). A file that ends inside an object
 // is a truncation: an error in strict mode, otherwise reading stops there and warnings() says
-// where. Odometry and GPS observations with non-finite or impossible values are dropped from
-// their frame, one by one, and counted (rejected()).
+// where. Odometry and GPS observations with non-finite or impossible values (and, given the
+// map's extent, GPS fixes far from it) are dropped from their frame, one by one, and counted
+// (rejected()).
 
 #include <mrpt/core/Clock.h>
 #include <mrpt/obs/CObservation.h>
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "libspf/core/CCheckedInputStream.h"
+#include "libspf/geo/GeoOrigin.h"
 
 namespace spf
 {
@@ -52,6 +54,20 @@ class RawlogFrameReader
 	 * and the entry for a corrupt or truncated file or an observation without a timestamp. */
 	bool next(RawlogFrame& frame);
 
+	/** Where the robot can be: the bounding box [m] of a map in its local ENU frame. A GPS fix
+	 * farther than kMaxGpsOffMapM from it is rejected like a non-finite one (rejected()). */
+	struct GpsRegion
+	{
+		GeoOrigin origin;
+		double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+	};
+	/** A fix this far from the map's bounding box is not the robot on the map: the largest
+	 * errors of fixes a receiver reports as valid (multipath, a datum mix-up such as OSGB36
+	 * taken for WGS84, about 120 m) are a few hundred metres; 1 km is beyond them and far
+	 * less than the distance to another site (a rawlog recorded elsewhere, or the wrong map). */
+	static constexpr double kMaxGpsOffMapM = 1000;
+	void setGpsRegion(const GpsRegion& region) { m_gpsRegion = region; }
+
 	const std::string& path() const { return m_path; }
 	std::size_t entriesRead() const { return m_entry; }
 	std::size_t framesRead() const { return m_frames; }
@@ -70,6 +86,7 @@ class RawlogFrameReader
    private:
 	bool readObservation(mrpt::obs::CObservation::Ptr& obs);
 	void reject(std::size_t& count, const std::string& problem);
+	std::string gpsProblem(const mrpt::obs::CObservationGPS& g) const;
 
 	std::string m_path;
 	bool m_strict = false;
@@ -81,6 +98,7 @@ class RawlogFrameReader
 	std::string m_truncatedAt;	//!< where the file ended inside an object
 	std::optional<std::string> m_truncation;
 	Rejected m_rejected;
+	std::optional<GpsRegion> m_gpsRegion;
 };
 
 /** Reads a whole rawlog into frames (convenience for tools that need random access); the

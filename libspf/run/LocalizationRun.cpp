@@ -266,9 +266,27 @@ void recordStep(double t, const LocalizerStep& step, LocalizationRunResult& resu
 	result.finalTranslationScaleStd = e.translationScaleStd;
 }
 
+/** The map's bounding box, where the robot's GPS fixes can be. */
+RawlogFrameReader::GpsRegion gpsRegionOf(const MapGeometry& g)
+{
+	RawlogFrameReader::GpsRegion r;
+	r.origin = g.origin;
+	if (g.landmarks.empty()) return r;
+	r.xmin = r.xmax = g.landmarks.front().x;
+	r.ymin = r.ymax = g.landmarks.front().y;
+	for (const auto& l : g.landmarks)
+	{
+		r.xmin = std::min(r.xmin, l.x);
+		r.xmax = std::max(r.xmax, l.x);
+		r.ymin = std::min(r.ymin, l.y);
+		r.ymax = std::max(r.ymax, l.y);
+	}
+	return r;
+}
+
 /** The reader's integrity report; an error when the rawlog gave no observation or no GPS fix. */
 void finishReading(const LocalizationRunSetup& setup, const RawlogFrameReader& reader,
-	std::size_t framesWithOdometry, LocalizationRunResult& result)
+	std::size_t framesWithOdometry, std::size_t framesWithGps, LocalizationRunResult& result)
 {
 	result.truncation = reader.truncation();
 	result.rejectedOdometry = reader.rejected().odometry;
@@ -276,6 +294,10 @@ void finishReading(const LocalizationRunSetup& setup, const RawlogFrameReader& r
 	result.warnings = reader.warnings();
 	for (const auto& w : result.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 	if (result.frames == 0) throw Error(setup.rawlogPath + ": rawlog has no observations");
+	if (result.steps == 0 && framesWithGps == 0 && reader.rejected().gps > 0)
+		throw Error(
+			setup.rawlogPath + ": every GPS fix of the rawlog was rejected (" + std::to_string(reader.rejected().gps) +
+			"; first: " + reader.rejected().first + "): the filter cannot be initialised");
 	if (result.steps == 0)
 		throw Error(setup.rawlogPath + ": no GPS fix in the rawlog: the filter cannot be initialised");
 	if (framesWithOdometry == 0)
@@ -383,8 +405,9 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	LocalizationRunResult result;
 	result.frontEnd = localizer.frontEndName();
 	RawlogFrameReader reader(setup.rawlogPath, setup.strict);
+	reader.setGpsRegion(gpsRegionOf(map->geometry()));
 	StepTimes times;
-	std::size_t framesWithOdometry = 0, lastProgress = 0;
+	std::size_t framesWithOdometry = 0, framesWithGps = 0, lastProgress = 0;
 	CompressedFrames kept;	// for the backward pass: camera observations compressed
 	std::vector<std::optional<PoseGaussian>> forward;
 
@@ -395,6 +418,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		++result.frames;
 		const double t = frame.stamp();
 		if (frame.odometry) ++framesWithOdometry;
+		if (frame.gps) ++framesWithGps;
 		const LocalizerStep step = localizer.step(frame, rng);
 		if (setup.smooth)
 		{
@@ -414,7 +438,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		}
 	}
 	if (setup.progress) std::fprintf(stderr, "\n");
-	finishReading(setup, reader, framesWithOdometry, result);
+	finishReading(setup, reader, framesWithOdometry, framesWithGps, result);
 
 	result.frontEndTime = statsOf(times.front);
 	result.filterTime = statsOf(times.filter);

@@ -363,45 +363,59 @@ TEST_CASE("localize: an unknown top-level key is an error naming it", "[localiza
 	requireCleanError(localize(path), {path, "unknown top-level key 'foo'"});
 }
 
+namespace
+{
+// The small scenario rewritten with edits: editOdometry(k, odometry) and editGps(k, gps) may
+// change the observation of frame k and return whether they did; the counts of edits.
+template <typename EditOdometry, typename EditGps>
+std::pair<std::size_t, std::size_t> editedScenario(const std::string& path, EditOdometry&& editOdometry, EditGps&& editGps)
+{
+	std::size_t odometry = 0, gps = 0;
+	mrpt::io::CFileGZOutputStream out(path);
+	auto arch = mrpt::serialization::archiveFrom(out);
+	spf::RawlogFrameReader reader(smallScenario(1).rawlog);
+	spf::RawlogFrame f;
+	for (std::size_t k = 0; reader.next(f); ++k)
+	{
+		if (f.scan) arch << *f.scan;
+		if (f.odometry)
+		{
+			auto o = *f.odometry;
+			odometry += editOdometry(k, o) ? 1 : 0;
+			arch << o;
+		}
+		if (f.gps)
+		{
+			auto g = *f.gps;
+			gps += editGps(k, g) ? 1 : 0;
+			arch << g;
+		}
+		if (f.camera) arch << *f.camera;
+	}
+	return {odometry, gps};
+}
+bool unchanged(std::size_t, const mrpt::obs::CObservation&) { return false; }
+}  // namespace
+
 TEST_CASE("localize: non-finite odometry and GPS are dropped per observation and counted", "[localization]")
 {
 	// The small scenario with every 5th odometry set to NaN and every 7th fix to an infinite
 	// latitude (as a corrupt or badly converted recording has them).
 	const std::string path = scratchDir("rawlog-nonfinite") + "/nonfinite.rawlog";
-	std::size_t odometry = 0, gps = 0;
-	{
-		mrpt::io::CFileGZOutputStream out(path);
-		auto arch = mrpt::serialization::archiveFrom(out);
-		spf::RawlogFrameReader reader(smallScenario(1).rawlog);
-		spf::RawlogFrame f;
-		for (std::size_t k = 0; reader.next(f); ++k)
-		{
-			if (f.scan) arch << *f.scan;
-			if (f.odometry)
-			{
-				auto o = *f.odometry;
-				if (k % 5 == 4)
-				{
-					o.odometry.x(std::numeric_limits<double>::quiet_NaN());
-					++odometry;
-				}
-				arch << o;
-			}
-			if (f.gps)
-			{
-				auto g = *f.gps;
-				if (k % 7 == 6 && g.hasMsgClass<mrpt::obs::gnss::Message_NMEA_GGA>())
-				{
-					auto gga = g.getMsgByClass<mrpt::obs::gnss::Message_NMEA_GGA>();
-					gga.fields.latitude_degrees = std::numeric_limits<double>::infinity();
-					g.setMsg(gga);
-					++gps;
-				}
-				arch << g;
-			}
-			if (f.camera) arch << *f.camera;
-		}
-	}
+	const auto [odometry, gps] = editedScenario(
+		path,
+		[](std::size_t k, mrpt::obs::CObservationOdometry& o) {
+			if (k % 5 != 4) return false;
+			o.odometry.x(std::numeric_limits<double>::quiet_NaN());
+			return true;
+		},
+		[](std::size_t k, mrpt::obs::CObservationGPS& g) {
+			if (k % 7 != 6 || !g.hasMsgClass<mrpt::obs::gnss::Message_NMEA_GGA>()) return false;
+			auto gga = g.getMsgByClass<mrpt::obs::gnss::Message_NMEA_GGA>();
+			gga.fields.latitude_degrees = std::numeric_limits<double>::infinity();
+			g.setMsg(gga);
+			return true;
+		});
 	REQUIRE(odometry > 0);
 	REQUIRE(gps > 0);
 	const std::string out = scratchDir("nonfinite-out");
@@ -415,6 +429,54 @@ TEST_CASE("localize: non-finite odometry and GPS are dropped per observation and
 	CHECK(summary["rawlog_integrity"]["rejected_gps"] == gps);
 	// Nothing non-finite reaches the trajectory.
 	for (const auto& p : spf::readTum(out + "/trajectory.tum")) CHECK(std::isfinite(p.x + p.y));
+}
+
+namespace
+{
+// The small scenario with the GPS fixes of the frames `move` selects shifted 53 degrees south
+// (5893 km from the map: a rawlog recorded elsewhere, or the wrong map); their count.
+template <typename Move>
+std::size_t rawlogWithFarFixes(const std::string& path, Move&& move)
+{
+	return editedScenario(path, unchanged, [&](std::size_t k, mrpt::obs::CObservationGPS& g) {
+		if (!move(k)) return false;
+		auto gga = g.getMsgByClass<mrpt::obs::gnss::Message_NMEA_GGA>();
+		gga.fields.latitude_degrees -= 53;
+		g.setMsg(gga);
+		if (g.hasMsgClass<mrpt::obs::gnss::Message_NV_OEM6_BESTPOS>())
+		{
+			auto best = g.getMsgByClass<mrpt::obs::gnss::Message_NV_OEM6_BESTPOS>();
+			best.fields.lat -= 53;
+			g.setMsg(best);
+		}
+		return true;
+	}).second;
+}
+}  // namespace
+
+TEST_CASE("localize: GPS fixes thousands of km from the map are rejected per observation and counted", "[localization]")
+{
+	const std::string dir = scratchDir("rawlog-far-gps");
+	const std::string some = dir + "/some_far.rawlog";
+	const auto moved = rawlogWithFarFixes(some, [](std::size_t k) { return k % 4 == 3; });
+	REQUIRE(moved > 0);
+	const std::string out = scratchDir("far-gps-out");
+	const auto r = runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + some + " --config " +
+		sourcePath("cfg/camera.yaml") + " -o " + out);
+	INFO(r.output);
+	REQUIRE(r.exitCode == 0);
+	// The warning names the first one: its entry, position and distance.
+	CHECK(contains(r.output, "warning: " + some + ": rejected 0 odometry and " + std::to_string(moved) + " GPS"));
+	CHECK(contains(r.output, "km from the map's origin, more than 1 km outside the map's extent"));
+	const auto summary = nlohmann::json::parse(readFile(out + "/summary.json"));
+	CHECK(summary["rawlog_integrity"]["rejected_gps"] == moved);
+
+	// Every fix far away: nothing to initialise the filter with, and the error says why.
+	const std::string all = dir + "/all_far.rawlog";
+	REQUIRE(rawlogWithFarFixes(all, [](std::size_t) { return true; }) > 0);
+	const auto none = runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + all + " --config " +
+		sourcePath("cfg/camera.yaml") + " -o " + scratchDir("far-gps-out-all"));
+	requireCleanError(none, {all, "every GPS fix of the rawlog was rejected", "km outside the map's extent"});
 }
 
 TEST_CASE("localize: a beam count far beyond the file is an error, not a crash or 24 GB", "[localization]")
