@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "libspf/core/Error.h"
+#include "libspf/core/YamlSection.h"
 
 namespace spf
 {
@@ -42,6 +43,7 @@ YAML::Node loadChain(const std::filesystem::path& path, std::vector<std::filesys
 	}
 	if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);  // an empty file: all defaults
 	if (!node.IsMap()) throw Error(name + ": configuration must be a YAML mapping");
+	for (const auto& kv : node) keyText(kv.first, name);  // the merge below needs text keys
 	const YAML::Node baseKey = node["base"];
 	if (!baseKey) return node;
 	if (!baseKey.IsScalar() || baseKey.Scalar().empty())

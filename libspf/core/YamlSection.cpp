@@ -19,12 +19,6 @@ namespace
 {
 /** A mapping key as text: a key that is itself a list or mapping (YAML's "? " form) is an error,
  * not a yaml-cpp conversion exception. */
-std::string keyText(const YAML::Node& key, const std::string& where)
-{
-	if (!key.IsScalar()) throw Error(where + ": a key must be plain text, not a list or mapping");
-	return key.Scalar();
-}
-
 std::string unknownKey(const std::string& where, const std::string& key, const char* what)
 {
 	std::string msg = where + ": unknown " + what + " '" + key + "'";
@@ -75,6 +69,12 @@ bool convert(const YAML::Node& n, T& out)
 	}
 }
 }  // namespace
+
+std::string keyText(const YAML::Node& key, const std::string& where)
+{
+	if (!key.IsScalar()) throw Error(where + ": a key must be plain text, not a list or mapping");
+	return key.Scalar();
+}
 
 std::string toSnakeCase(const std::string& key)
 {

@@ -81,6 +81,10 @@ class YamlSection
 /** Loads MRPT options from a YAML mapping of scalars (null/absent: nothing happens), rejecting
  * keys the options never read; `where` names file and section in errors. The values reach the
  * options' loadFromConfigFile as ini text, where the strict reads below check them. */
+/** The text of a mapping key; a key that is a list or mapping (YAML's '? ' form) is an error
+ * naming `where`. */
+std::string keyText(const YAML::Node& key, const std::string& where);
+
 void loadOptionsFromYaml(mrpt::config::CLoadableOptions& options, const YAML::Node& section, const std::string& where);
 
 // Strict reads for T...Options::loadFromConfigFile, whether the section is an MRPT ini's (the

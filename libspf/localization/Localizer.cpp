@@ -38,8 +38,8 @@ void TLocalizerConfig::loadFromYaml(const YAML::Node& root, const std::string& w
 	if (!root || !root.IsMap()) throw Error(where + ": a localiser config must be a YAML mapping");
 	static const std::set<std::string> sections = {"frontend", "likelihood", "filter", "motion", "gps", "hypotheses"};
 	for (const auto& kv : root)
-		if (!sections.count(kv.first.as<std::string>()))
-			throw Error(where + ": unknown top-level key '" + kv.first.as<std::string>() +
+		if (const auto key = keyText(kv.first, where); !sections.count(key))
+			throw Error(where + ": unknown top-level key '" + key +
 				"' (sections: frontend, likelihood, filter, motion, gps, hypotheses)");
 	if (!root["frontend"]) throw Error(where + ": no 'frontend' section (type: lidar or camera, docs/frontend.md)");
 	frontend = root["frontend"];

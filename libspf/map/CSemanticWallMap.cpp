@@ -277,27 +277,30 @@ void readPayload(mrpt::serialization::CArchive& in, mrpt::maps::TMapGenericParam
 	double lat = 0, lon = 0, h = 0;
 	in >> lat >> lon >> h;
 	g.origin = GeoOrigin(lat, lon, h);
-	g.rowNames.resize(readCount(in, "row"));
-	for (std::size_t i = 0; i < g.rowNames.size(); ++i) g.rowNames[i] = readString(in, "row name", i);
+	// The records are appended as they are read, not sized from the counts: memory grows only
+	// with records that are really there (a corrupt count of 5e7 rows would otherwise allocate
+	// 1.6 GB before the read fails).
+	const std::size_t rows = readCount(in, "row");
+	for (std::size_t i = 0; i < rows; ++i) g.rowNames.push_back(readString(in, "row name", i));
 	auto checkRow = [&](int row, const char* what, std::size_t i) {
 		if (row < 0 || std::size_t(row) >= g.rowNames.size())
 			throw Error(std::string("semantic wall map: ") + what + " " + std::to_string(i) + " has row " +
 						std::to_string(row) + " of " + std::to_string(g.rowNames.size()));
 	};
-	g.landmarks.resize(readCount(in, "landmark"));
-	for (std::size_t i = 0; i < g.landmarks.size(); ++i)
+	const std::size_t landmarks = readCount(in, "landmark");
+	for (std::size_t i = 0; i < landmarks; ++i)
 	{
-		Landmark& m = g.landmarks[i];
+		Landmark& m = g.landmarks.emplace_back();
 		in >> m.x >> m.y;
 		m.cls = readClass(in, "landmark", i);
 		m.row = in.ReadAs<std::int32_t>();
 		checkRow(m.row, "landmark", i);
 		m.id = readString(in, "landmark id", i);
 	}
-	g.walls.resize(readCount(in, "wall"));
-	for (std::size_t i = 0; i < g.walls.size(); ++i)
+	const std::size_t walls = readCount(in, "wall");
+	for (std::size_t i = 0; i < walls; ++i)
 	{
-		Wall& w = g.walls[i];
+		Wall& w = g.walls.emplace_back();
 		in >> w.x0 >> w.y0 >> w.x1 >> w.y1;
 		w.cls = readClass(in, "wall", i);
 		w.row = in.ReadAs<std::int32_t>();

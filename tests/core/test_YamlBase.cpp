@@ -63,6 +63,10 @@ TEST_CASE("base: missing files, cycles and bad values are errors naming the file
 	CHECK_THROWS_AS(spf::loadYamlWithBase(notMap), spf::Error);
 	const std::string broken = writeFile("bad/broken.yaml", "a: [1,\n");
 	CHECK_THROWS_WITH(spf::loadYamlWithBase(broken), Contains("invalid YAML"));
+	// A top-level key that is a mapping (YAML's '? ' form, found by fuzz_localizer_config), in
+	// a file with a base and in the localiser's own check of its sections.
+	const std::string complexKey = writeFile("bad/complex.yaml", "base: ../cfg/base.yaml\n?  hold_s: 0.5\n");
+	CHECK_THROWS_WITH(spf::loadYamlWithBase(complexKey), Contains("complex.yaml") && Contains("a key must be plain text"));
 }
 
 TEST_CASE("The ablation configs of the repository resolve onto their bases", "[core]")

@@ -11,6 +11,8 @@
 #include <mrpt/opengl/CSetOfObjects.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -386,4 +388,16 @@ TEST_CASE("CSemanticWallMap: CSV representation and visualization", "[map]")
 	CHECK(poles->size() == 18);
 	CHECK(trunks->size() == 27);
 	CHECK(points->size() == 48);
+}
+
+TEST_CASE("CSemanticWallMap: a corrupt record count allocates nothing for records that are not there", "[map]")
+{
+	// Found by fuzz_map: a version-0 map whose row count is corrupt (within the 5e7 bound) and
+	// whose third row name has a corrupt length. Sizing the rows from the count took 1.6 GB.
+	const std::string path = std::string(SPF_SOURCE_DIR) + "/tests/fuzz/corpus/map/regression_row_count.spfmap";
+	rusage before{}, after{};
+	getrusage(RUSAGE_SELF, &before);
+	CHECK_THROWS_WITH(spf::CSemanticWallMap::loadFromFile(path), Catch::Contains("row name 2 has a corrupt length"));
+	getrusage(RUSAGE_SELF, &after);
+	CHECK(after.ru_maxrss - before.ru_maxrss < 200 * 1024);	 // kB: the peak did not grow by the rows' 1.6 GB
 }
