@@ -46,9 +46,11 @@ AmclLikelihoodField::AmclLikelihoodField(const mrpt::maps::COccupancyGridMap2D& 
 			if (m_cells[static_cast<std::size_t>(cx + cy * m_sx)] != Cell::Occupied) continue;
 			for (int y = std::max(0, cy - r); y <= std::min(m_sy - 1, cy + r); ++y)
 			{
-				const float* k = &kernel[static_cast<std::size_t>((y - cy + r) * (2 * r + 1) + r - cx)];
+				// The kernel row, indexed by x - cx + r: an origin shifted by -cx would point outside it.
+				const float* k = &kernel[static_cast<std::size_t>((y - cy + r) * (2 * r + 1))];
 				float* d = &m_dist[static_cast<std::size_t>(y * m_sx)];
-				for (int x = std::max(0, cx - r); x <= std::min(m_sx - 1, cx + r); ++x) d[x] = std::min(d[x], k[x]);
+				for (int x = std::max(0, cx - r); x <= std::min(m_sx - 1, cx + r); ++x)
+					d[x] = std::min(d[x], k[x - cx + r]);
 			}
 		}
 }
