@@ -165,9 +165,9 @@ spf::AmclOptions amclOptionsFrom(const AmclArgs& a, const spf::GridInfo& info)
 }
 
 nlohmann::json amclSummary(const AmclArgs& a, const spf::AmclOptions& o, const spf::AmclResult& r,
-	const spf::GridInfo& info, const std::string& start, const std::string& mapping, std::optional<double> gridShare)
+	const spf::GridInfo& info, const std::string& method, const std::string& start, const std::string& mapping,
+	std::optional<double> gridShare)
 {
-	const std::string method = o.gnss ? "amcl+gnss" : "amcl";
 	nlohmann::json j = {
 		{"method", method},
 		{"defaults", a.defaults},
@@ -277,7 +277,7 @@ void runAmclCommand(AmclArgs& a)
 		tum, r.trajectory,
 		{"spf baseline " + method + " on " + a.rawlog + " with grid " + a.grid + ", seed " + std::to_string(o.seed),
 		 "start: " + start, "grid mapped from " + mapping});
-	writeJson(a.out + "/summary.json", amclSummary(a, o, r, info, start, mapping, gridShare));
+	writeJson(a.out + "/summary.json", amclSummary(a, o, r, info, method, start, mapping, gridShare));
 	printAmclReport(a, o, r, start, mapping, tum);
 }
 

@@ -39,6 +39,13 @@ CliResult localize(const std::string& config, const std::string& map = "", const
 		" --config " + config + " -o " + out + " --max-frames 20");
 }
 
+// The whole of `rawlog` localised on the small scenario's map with cfg/camera.yaml into `out`.
+CliResult localizeWhole(const std::string& rawlog, const std::string& out)
+{
+	return runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + rawlog + " --config " +
+		sourcePath("cfg/camera.yaml") + " -o " + out);
+}
+
 // A copy of cfg/camera.yaml with `edit` applied, written to a scratch file.
 template <typename Edit>
 std::string editedConfig(const std::string& name, Edit&& edit)
@@ -419,8 +426,7 @@ TEST_CASE("localize: non-finite odometry and GPS are dropped per observation and
 	REQUIRE(odometry > 0);
 	REQUIRE(gps > 0);
 	const std::string out = scratchDir("nonfinite-out");
-	const auto r = runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + path + " --config " +
-		sourcePath("cfg/camera.yaml") + " -o " + out);
+	const auto r = localizeWhole(path, out);
 	INFO(r.output);
 	REQUIRE(r.exitCode == 0);
 	CHECK(contains(r.output, "warning: " + path + ": rejected"));
@@ -461,8 +467,7 @@ TEST_CASE("localize: GPS fixes thousands of km from the map are rejected per obs
 	const auto moved = rawlogWithFarFixes(some, [](std::size_t k) { return k % 4 == 3; });
 	REQUIRE(moved > 0);
 	const std::string out = scratchDir("far-gps-out");
-	const auto r = runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + some + " --config " +
-		sourcePath("cfg/camera.yaml") + " -o " + out);
+	const auto r = localizeWhole(some, out);
 	INFO(r.output);
 	REQUIRE(r.exitCode == 0);
 	// The warning names the first one: its entry, position and distance.
@@ -474,8 +479,7 @@ TEST_CASE("localize: GPS fixes thousands of km from the map are rejected per obs
 	// Every fix far away: nothing to initialise the filter with, and the error says why.
 	const std::string all = dir + "/all_far.rawlog";
 	REQUIRE(rawlogWithFarFixes(all, [](std::size_t) { return true; }) > 0);
-	const auto none = runCli("localize -q --map " + smallScenario(1).map + " --rawlog " + all + " --config " +
-		sourcePath("cfg/camera.yaml") + " -o " + scratchDir("far-gps-out-all"));
+	const auto none = localizeWhole(all, scratchDir("far-gps-out-all"));
 	requireCleanError(none, {all, "every GPS fix of the rawlog was rejected", "km outside the map's extent"});
 }
 
