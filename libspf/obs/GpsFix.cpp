@@ -3,6 +3,7 @@
 #include <mrpt/obs/gnss_messages.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "libspf/core/Error.h"
 
@@ -78,7 +79,12 @@ std::optional<GpsFix> readGpsFix(const mrpt::obs::CObservationGPS& obs, double u
 	fix.position = {gga.latitude_degrees, gga.longitude_degrees, gga.altitude_meters};
 	fix.fixQuality = gga.fix_quality;
 	fix.satellites = static_cast<int>(gga.satellitesUsed);
-	fix.hdop = gga.thereis_HDOP ? gga.HDOP : 0.0;
+	// MRPT reads the GGA fields as raw bytes: a corrupt file can hold any byte in this bool,
+	// and loading it as a bool is undefined, so its byte is tested instead.
+	unsigned char hdopFlag = 0;
+	std::memcpy(&hdopFlag, &gga.thereis_HDOP, 1);
+	const bool hasHdop = hdopFlag != 0;
+	fix.hdop = hasHdop ? gga.HDOP : 0.0;
 
 	double sigma = -1;
 	if (obs.hasMsgClass<Message_NV_OEM6_BESTPOS>())
@@ -87,7 +93,7 @@ std::optional<GpsFix> readGpsFix(const mrpt::obs::CObservationGPS& obs, double u
 		if (b.lat_sigma > 0 && b.lon_sigma > 0 && std::isfinite(b.lat_sigma) && std::isfinite(b.lon_sigma))
 			sigma = std::sqrt(0.5 * (double(b.lat_sigma) * b.lat_sigma + double(b.lon_sigma) * b.lon_sigma));
 	}
-	if (sigma < 0) sigma = (gga.thereis_HDOP && gga.HDOP > 0 ? gga.HDOP : 1.0) * uereIfNoSigma;
+	if (sigma < 0) sigma = (hasHdop && gga.HDOP > 0 ? gga.HDOP : 1.0) * uereIfNoSigma;
 	fix.sigma_m = sigma;
 	return fix;
 }
