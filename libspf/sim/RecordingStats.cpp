@@ -195,58 +195,79 @@ const StatValue* RecordingStats::find(const std::string& key) const
 	return nullptr;
 }
 
-RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingStatsOptions& opts)
+namespace
 {
-	const std::size_t n = rec.size();
-	if (n < 2) throw Error(rec.name + ": fewer than 2 frames");
-	RecordingStats out;
-	TrackHeading track = computeTrackHeading(rec.t, rec.x, rec.y);
-	if (rec.yaw.size() == n) track.yaw = rec.yaw;  // the ground truth's own heading
-	const std::vector<double> th = unwrap(track.yaw), oh = unwrap(rec.odomYaw);
-	std::vector<double> dts;
-	for (std::size_t i = 1; i < n; ++i) dts.push_back(rec.t[i] - rec.t[i - 1]);
-	const double dt = std::max(1e-6, median(dts));
+using FrameSpan = std::pair<std::size_t, std::size_t>;	// first and last frame, both included
 
-	// --- odometry ---
+std::optional<double> valueIf(bool ok, double v) { return ok ? std::optional<double>(v) : std::nullopt; }
+
+double medianInterval(const std::vector<double>& t)
+{
+	std::vector<double> dts;
+	for (std::size_t i = 1; i < t.size(); ++i) dts.push_back(t[i] - t[i - 1]);
+	return std::max(1e-6, median(dts));
+}
+
+/** Distance travelled along the track up to each frame [m]. */
+std::vector<double> distanceAlong(const std::vector<double>& x, const std::vector<double>& y)
+{
+	double len = 0;
+	std::vector<double> along(x.size(), 0.0);
+	for (std::size_t i = 1; i < x.size(); ++i)
+	{
+		len += std::hypot(x[i] - x[i - 1], y[i] - y[i - 1]);
+		along[i] = len;
+	}
+	return along;
+}
+
+/** The stretches: runs of frames outside the U-turn windows. */
+std::vector<FrameSpan> runsOutside(const std::vector<char>& inTurn)
+{
+	std::vector<FrameSpan> stretches;
+	for (std::size_t a = 0; a < inTurn.size(); ++a)
+		if (!inTurn[a])
+		{
+			std::size_t b = a;
+			while (b + 1 < inTurn.size() && !inTurn[b + 1]) ++b;
+			stretches.emplace_back(a, b);
+			a = b;
+		}
+	return stretches;
+}
+
+/** The U-turns of the truth's heading th (with the odometry's oh over the same windows),
+ * appended to `turns` and their frames marked in inTurn; returns their ratios. */
+std::vector<double> measureTurns(const std::vector<double>& th, const std::vector<double>& oh, double dt,
+	const RecordingStatsOptions& opts, std::vector<TurnStat>& turns, std::vector<char>& inTurn)
+{
 	const auto window = std::size_t(std::lround(opts.turnWindowSeconds / dt));
-	std::vector<char> inTurn(n, 0);
 	std::vector<double> ratios;
 	for (const auto& [b, e] : findTurns(th, window, opts.minTurnDeg * kDeg))
 	{
 		TurnStat t{b, e, (th[e] - th[b]) / kDeg, (oh[e] - oh[b]) / kDeg};
-		out.turns.push_back(t);
+		turns.push_back(t);
 		ratios.push_back(t.ratio());
 		for (std::size_t k = b; k <= e; ++k) inTurn[k] = 1;
 	}
-	// Heading drift: per stretch between U-turns (at least minStretch long), the least-squares
-	// slope over distance of the odometry's heading error, beyond what the turn ratio makes of
-	// the truth's heading changes (the stretches still bend by +-10 degrees). The headings are
-	// the directions of motion of the two tracks over the same chords, driftChord m long,
-	// inside the stretch (never reaching into a turn), each placed at its chord's middle: an
-	// RTK track's per-frame heading jitters by +-10 degrees where its fixes update
-	// irregularly, which at a stretch's two ends alone would be the whole figure. The figure
-	// is the stretches' pooled slope (the sums of the per-stretch regressions: a stretch
-	// counts by the spread of its chord positions).
-	const double turnRatio = ratios.empty() ? 1.0 : median(ratios);
-	double truthLen = 0;
-	std::vector<double> along(n, 0.0);
-	for (std::size_t i = 1; i < n; ++i)
-	{
-		const double d = std::hypot(rec.x[i] - rec.x[i - 1], rec.y[i] - rec.y[i - 1]);
-		truthLen += d;
-		along[i] = truthLen;
-	}
-	// The stretches: runs of frames outside the U-turn windows.
-	std::vector<std::pair<std::size_t, std::size_t>> stretches;
-	for (std::size_t a = 0; a < n; ++a)
-		if (!inTurn[a])
-		{
-			std::size_t b = a;
-			while (b + 1 < n && !inTurn[b + 1]) ++b;
-			stretches.emplace_back(a, b);
-			a = b;
-		}
-	double driftSxy = 0, driftSxx = 0;
+	return ratios;
+}
+
+/** Heading drift: per stretch between U-turns (at least minStretch long), the least-squares
+ * slope over distance of the odometry's heading error, beyond what the turn ratio makes of
+ * the truth's heading changes (the stretches still bend by +-10 degrees). The headings are
+ * the directions of motion of the two tracks over the same chords, driftChord m long,
+ * inside the stretch (never reaching into a turn), each placed at its chord's middle: an
+ * RTK track's per-frame heading jitters by +-10 degrees where its fixes update
+ * irregularly, which at a stretch's two ends alone would be the whole figure. The figure
+ * is the stretches' pooled slope (the sums of the per-stretch regressions: a stretch
+ * counts by the spread of its chord positions); each stretch measured is appended to
+ * `measured`. */
+LineFit headingDrift(const StatsRecording& rec, const std::vector<double>& along,
+	const std::vector<FrameSpan>& stretches, double turnRatio, const RecordingStatsOptions& opts,
+	std::vector<StretchStat>& measured)
+{
+	LineFit pooled;
 	for (const auto& [a, b] : stretches)
 	{
 		if (along[b] - along[a] < opts.minStretch) continue;
@@ -265,28 +286,23 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 		}
 		const LineFit fit = leastSquares(s, e);
 		if (fit.sxx <= 0) continue;
-		out.stretches.push_back({a, b, along[b] - along[a], s.back() - s.front(), fit.sxy / fit.sxx});
-		driftSxy += fit.sxy, driftSxx += fit.sxx;
+		measured.push_back({a, b, along[b] - along[a], s.back() - s.front(), fit.sxy / fit.sxx});
+		pooled.sxy += fit.sxy, pooled.sxx += fit.sxx;
 	}
-	auto opt = [](bool ok, double v) { return ok ? std::optional<double>(v) : std::nullopt; };
-	auto& v = out.values;
-	v.push_back({"turns", "U-turns found", "", double(out.turns.size())});
-	v.push_back({"turn_ratio_median", "odometry / true heading change per U-turn, median", "",
-		opt(!ratios.empty(), ratios.empty() ? 0 : median(ratios))});
-	v.push_back({"turn_ratio_min", "  ... smallest", "",
-		opt(!ratios.empty(), ratios.empty() ? 0 : *std::min_element(ratios.begin(), ratios.end()))});
-	v.push_back({"turn_ratio_max", "  ... largest", "",
-		opt(!ratios.empty(), ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end()))});
-	v.push_back({"heading_drift_deg_per_m", "odometry heading drift between U-turns (beyond the turn ratio)", "deg/m",
-		opt(driftSxx > 0, driftSxy / std::max(driftSxx, 1e-12))});
-	// The random walk of the odometry's heading between U-turns, from the scatter of the
-	// stretches' drifts, with smoother headings: both tracks' directions over walkChord-m
-	// chords of the whole track (computeTrackHeading; near a stretch's ends they reach into the
-	// turns, which shifts a stretch's slope, but alike on a real and a simulated traverse of
-	// one route). Over a stretch of length L a random walk of sigma deg/sqrt(m) gives the
-	// least-squares slope a variance of 6 sigma^2 / (5 L): each stretch's deviation from their
-	// length-weighted mean, times sqrt(5 L / 6), is a draw of sigma; their RMS. (On a real
-	// track the ground truth's own heading error adds to it: an upper bound.)
+	return pooled;
+}
+
+/** The random walk of the odometry's heading between U-turns, from the scatter of the
+ * stretches' drifts, with smoother headings: both tracks' directions over walkChord-m
+ * chords of the whole track (computeTrackHeading; near a stretch's ends they reach into the
+ * turns, which shifts a stretch's slope, but alike on a real and a simulated traverse of
+ * one route). Over a stretch of length L a random walk of sigma deg/sqrt(m) gives the
+ * least-squares slope a variance of 6 sigma^2 / (5 L): each stretch's deviation from their
+ * length-weighted mean, times sqrt(5 L / 6), is a draw of sigma; their RMS. (On a real
+ * track the ground truth's own heading error adds to it: an upper bound.) */
+std::optional<double> headingWalk(const StatsRecording& rec, const std::vector<double>& along,
+	const std::vector<FrameSpan>& stretches, double turnRatio, const RecordingStatsOptions& opts)
+{
 	TrackHeadingOptions chord;
 	chord.window = opts.walkChord;
 	chord.maxGap = opts.walkChordMaxGap;
@@ -311,13 +327,15 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 	}
 	double walk2 = 0;
 	for (const auto& [L, slope] : walkSlopes) walk2 += (slope - walkMean / walkLen) * (slope - walkMean / walkLen) * 5 * L / 6;
-	v.push_back({"heading_walk_deg_per_sqrt_m", "odometry heading random walk between U-turns (scatter of the stretches' drift)",
-		"deg/sqrt(m)", opt(walkSlopes.size() >= 3, std::sqrt(walk2 / double(std::max<std::size_t>(1, walkSlopes.size()))))});
-	v.push_back({"heading_error_end_deg", "odometry heading error at the end", "deg",
-		((oh[n - 1] - oh[0]) - (th[n - 1] - th[0])) / kDeg});
-	// Distance scale from the stretches' net displacements: summed |step| lengths of an RTK
-	// track grow with its jitter (rh_run1: 267.1 m of track against 264.9 m of odometry, while
-	// in every row the odometry reports 1.05 m per metre driven).
+	return valueIf(walkSlopes.size() >= 3, std::sqrt(walk2 / double(std::max<std::size_t>(1, walkSlopes.size()))));
+}
+
+/** Distance scale from the stretches' net displacements: summed |step| lengths of an RTK
+ * track grow with its jitter (rh_run1: 267.1 m of track against 264.9 m of odometry, while
+ * in every row the odometry reports 1.05 m per metre driven). */
+std::optional<double> translationScale(const StatsRecording& rec, const std::vector<double>& along,
+	const std::vector<FrameSpan>& stretches, const RecordingStatsOptions& opts)
+{
 	double stretchTruth = 0, stretchOdom = 0;
 	for (const auto& [a, b] : stretches)
 	{
@@ -325,12 +343,45 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 		stretchTruth += std::hypot(rec.x[b] - rec.x[a], rec.y[b] - rec.y[a]);
 		stretchOdom += std::hypot(rec.odomX[b] - rec.odomX[a], rec.odomY[b] - rec.odomY[a]);
 	}
-	v.push_back({"translation_scale", "odometry / true net displacement over the stretches between U-turns", "",
-		opt(stretchTruth > 0, stretchOdom / std::max(stretchTruth, 1e-9))});
+	return valueIf(stretchTruth > 0, stretchOdom / std::max(stretchTruth, 1e-9));
+}
 
-	// --- LiDAR (frames with a reliable track heading, not turning) ---
-	// The detector without its row filter (row spacing not taken from the map): with it the
-	// simulated clutter, off the row lines, is filtered more than rh_run1's (docs/simulator.md).
+/** The odometry's figures: U-turn ratios, drift and random walk between them, scale. */
+void addOdometryStats(const StatsRecording& rec, const std::vector<double>& th, const std::vector<double>& oh,
+	double dt, const RecordingStatsOptions& opts, RecordingStats& out)
+{
+	const std::size_t n = rec.size();
+	std::vector<char> inTurn(n, 0);
+	const std::vector<double> ratios = measureTurns(th, oh, dt, opts, out.turns, inTurn);
+	const double turnRatio = ratios.empty() ? 1.0 : median(ratios);
+	const std::vector<double> along = distanceAlong(rec.x, rec.y);
+	const std::vector<FrameSpan> stretches = runsOutside(inTurn);
+	const LineFit drift = headingDrift(rec, along, stretches, turnRatio, opts, out.stretches);
+	auto& v = out.values;
+	v.push_back({"turns", "U-turns found", "", double(out.turns.size())});
+	v.push_back({"turn_ratio_median", "odometry / true heading change per U-turn, median", "",
+		valueIf(!ratios.empty(), ratios.empty() ? 0 : median(ratios))});
+	v.push_back({"turn_ratio_min", "  ... smallest", "",
+		valueIf(!ratios.empty(), ratios.empty() ? 0 : *std::min_element(ratios.begin(), ratios.end()))});
+	v.push_back({"turn_ratio_max", "  ... largest", "",
+		valueIf(!ratios.empty(), ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end()))});
+	v.push_back({"heading_drift_deg_per_m", "odometry heading drift between U-turns (beyond the turn ratio)", "deg/m",
+		valueIf(drift.sxx > 0, drift.sxy / std::max(drift.sxx, 1e-12))});
+	v.push_back({"heading_walk_deg_per_sqrt_m", "odometry heading random walk between U-turns (scatter of the stretches' drift)",
+		"deg/sqrt(m)", headingWalk(rec, along, stretches, turnRatio, opts)});
+	v.push_back({"heading_error_end_deg", "odometry heading error at the end", "deg",
+		((oh[n - 1] - oh[0]) - (th[n - 1] - th[0])) / kDeg});
+	v.push_back({"translation_scale", "odometry / true net displacement over the stretches between U-turns", "",
+		translationScale(rec, along, stretches, opts)});
+}
+
+/** The LiDAR figures on frames with a reliable track heading, not turning. The detector runs
+ * without its row filter (row spacing not taken from the map): with it the simulated
+ * clutter, off the row lines, is filtered more than rh_run1's (docs/simulator.md). */
+void addLidarStats(const StatsRecording& rec, const TrackHeading& track, const std::vector<double>& th,
+	const RecordingStatsOptions& opts, RecordingStats& out)
+{
+	const std::size_t n = rec.size();
 	const frontend::LidarLandmarkDetector detector(opts.detector);
 	const frontend::LidarDetectionEvaluator evaluator(rec.map, detector, opts.lidar);
 	frontend::LidarFrameEvaluation fe;
@@ -355,20 +406,26 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 	const auto& L = out.lidar;
 	const bool haveLidar = L.frames > 0;
 	const double frames = std::max(1, L.frames);
+	auto& v = out.values;
 	v.push_back({"lidar_frames", "LiDAR frames evaluated", "", double(L.frames)});
-	v.push_back({"valid_beam_fraction", "valid LiDAR beams", "", opt(haveLidar, double(L.validBeams) / std::max(1L, L.beams))});
+	v.push_back({"valid_beam_fraction", "valid LiDAR beams", "", valueIf(haveLidar, double(L.validBeams) / std::max(1L, L.beams))});
 	v.push_back({"observable_fraction", "in-range landmarks with >= 2 returns within 0.12 m", "",
-		opt(haveLidar, L.observableFraction())});
-	v.push_back({"recall", "detector recall, all in range", "", opt(haveLidar, L.all.recall())});
-	v.push_back({"precision", "detector precision", "", opt(haveLidar, L.unoccluded.precision())});
-	v.push_back({"match_error_m", "detector mean match error", "m", opt(haveLidar, L.unoccluded.meanMatchError())});
+		valueIf(haveLidar, L.observableFraction())});
+	v.push_back({"recall", "detector recall, all in range", "", valueIf(haveLidar, L.all.recall())});
+	v.push_back({"precision", "detector precision", "", valueIf(haveLidar, L.unoccluded.precision())});
+	v.push_back({"match_error_m", "detector mean match error", "m", valueIf(haveLidar, L.unoccluded.meanMatchError())});
 	v.push_back({"on_wall_fraction", "detections within 0.30 m of a semantic wall", "",
-		opt(L.detections > 0, double(L.onWall) / std::max(1L, L.detections))});
-	v.push_back({"clusters_per_frame", "scan clusters per frame (detector segmentation)", "", opt(haveLidar, L.clusters.clusters / frames)});
+		valueIf(L.detections > 0, double(L.onWall) / std::max(1L, L.detections))});
+	v.push_back({"clusters_per_frame", "scan clusters per frame (detector segmentation)", "",
+		valueIf(haveLidar, L.clusters.clusters / frames)});
 	v.push_back({"false_detections_per_frame", "clutter detections per frame (no landmark within the gate)", "",
-		opt(haveLidar, L.unoccluded.falsePositives / frames)});
+		valueIf(haveLidar, L.unoccluded.falsePositives / frames)});
+}
 
-	// --- GPS ---
+/** The GPS error against the truth: RMS and correlation time (from 8 fixes on). */
+void addGpsStats(const StatsRecording& rec, double dt, std::vector<StatValue>& v)
+{
+	const std::size_t n = rec.size();
 	std::vector<double> ex, ey, err2;
 	for (std::size_t i = 0; i < n; ++i)
 		if (rec.hasGps[i])
@@ -380,10 +437,25 @@ RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingS
 	double ms = 0;
 	for (double e : err2) ms += e;
 	const bool haveGps = err2.size() >= 8;
-	v.push_back({"gps_rms_m", "GPS horizontal error RMS", "m", opt(haveGps, haveGps ? std::sqrt(ms / double(err2.size())) : 0)});
+	v.push_back({"gps_rms_m", "GPS horizontal error RMS", "m", valueIf(haveGps, haveGps ? std::sqrt(ms / double(err2.size())) : 0)});
 	std::optional<double> tau;
 	if (haveGps) tau = correlationTime({ex, ey}, dt * double(n) / double(err2.size()));
 	v.push_back({"gps_correlation_s", "GPS error correlation time (1/e of lag-1)", "s", tau});
+}
+}  // namespace
+
+RecordingStats computeRecordingStats(const StatsRecording& rec, const RecordingStatsOptions& opts)
+{
+	const std::size_t n = rec.size();
+	if (n < 2) throw Error(rec.name + ": fewer than 2 frames");
+	RecordingStats out;
+	TrackHeading track = computeTrackHeading(rec.t, rec.x, rec.y);
+	if (rec.yaw.size() == n) track.yaw = rec.yaw;  // the ground truth's own heading
+	const std::vector<double> th = unwrap(track.yaw), oh = unwrap(rec.odomYaw);
+	const double dt = medianInterval(rec.t);
+	addOdometryStats(rec, th, oh, dt, opts, out);
+	addLidarStats(rec, track, th, opts, out);
+	addGpsStats(rec, dt, out.values);
 	return out;
 }
 }  // namespace spf::sim
