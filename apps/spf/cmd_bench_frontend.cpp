@@ -101,17 +101,13 @@ void renderCylinders(const mrpt::img::TCamera& K, const std::vector<SyntheticCir
 	for (auto& m : masks.masks) m.bounds = cv::boundingRect(m.mask);  // as the mask sources provide
 }
 
-void runBench(const BenchFrontendOptions& o)
+/** LiDAR path on synthetic vineyard scans (1083 beams over 360 deg): detection, map-matching
+ * classification, beam labelling with and without the background cap, and all of it. */
+void benchSyntheticLidar(const BenchFrontendOptions& o, const LidarLandmarkDetector& detector, const SemanticScanBuilder& builder)
 {
-	cv::setNumThreads(1);  // one core, as the localiser's budget assumes
-	std::printf("front-end timing per frame, best of %d runs, one thread\n", o.repeats);
-	const LidarLandmarkDetector detector;
-	const SemanticScanBuilder builder;
 	TSemanticScanBuilderOptions noCapOpts;
 	noCapOpts.maxBackgroundBeams = 0;
 	const SemanticScanBuilder builderNoCap(noCapOpts);
-
-	// --- LiDAR path on synthetic vineyard scans (1083 beams over 360 deg) ---
 	std::vector<PlanarScan> synth;
 	for (int i = 0; i < o.frames; ++i) synth.push_back(renderSyntheticScan(vineyardScene(o.seed + std::uint64_t(i))));
 	std::vector<std::vector<BevLandmark>> dets(synth.size());
@@ -138,29 +134,49 @@ void runBench(const BenchFrontendOptions& o)
 		CObservationSemanticScan obs;
 		builder.build(synth[std::size_t(i)], d).fillObservation(obs);
 	});
+}
 
-	// --- real scans ---
-	if (!o.dataset.empty())
+/** Detection and beam labelling on the first --frames real scans of --dataset. */
+void benchRealLidar(const BenchFrontendOptions& o, const LidarLandmarkDetector& detector, const SemanticScanBuilder& builder)
+{
+	const DatasetReader ds(o.dataset, true);
+	std::vector<PlanarScan> real;
+	for (const auto& f : ds.frames())
 	{
-		const DatasetReader ds(o.dataset, true);
-		std::vector<PlanarScan> real;
-		for (const auto& f : ds.frames())
-		{
-			if (int(real.size()) >= o.frames) break;
-			real.push_back(toPlanarScan(readLidarCsv(f.lidarPath)));
-		}
-		std::printf("real scans of %s (%zu beams):\n", o.dataset.c_str(), real.empty() ? 0 : real[0].size());
-		std::vector<std::vector<BevLandmark>> rd(real.size());
-		timeCase("LiDAR landmark detection", int(real.size()), o.repeats,
-			[&](int i) { rd[std::size_t(i)] = detector.detect(real[std::size_t(i)]); });
-		for (auto& d : rd)
-			for (auto& l : d) l.cls = LandmarkClass::Trunk;
-		timeCase("beam labelling (<= 120 background beams)", int(real.size()), o.repeats,
-			[&](int i) { builder.build(real[std::size_t(i)], rd[std::size_t(i)]); });
+		if (int(real.size()) >= o.frames) break;
+		real.push_back(toPlanarScan(readLidarCsv(f.lidarPath)));
 	}
+	std::printf("real scans of %s (%zu beams):\n", o.dataset.c_str(), real.empty() ? 0 : real[0].size());
+	std::vector<std::vector<BevLandmark>> rd(real.size());
+	timeCase("LiDAR landmark detection", int(real.size()), o.repeats,
+		[&](int i) { rd[std::size_t(i)] = detector.detect(real[std::size_t(i)]); });
+	for (auto& d : rd)
+		for (auto& l : d) l.cls = LandmarkClass::Trunk;
+	timeCase("beam labelling (<= 120 background beams)", int(real.size()), o.repeats,
+		[&](int i) { builder.build(real[std::size_t(i)], rd[std::size_t(i)]); });
+}
 
-	// --- camera path ---
-	std::mt19937_64 rng(o.seed);
+/** The same masks seen by a coincident 1280x720 colour camera: registration + colour intrinsics. */
+void toColourCamera(const CameraFrame& frame, const InstanceMaskSet& masks, CameraFrame& colourFrame, InstanceMaskSet& colourMasks)
+{
+	colourFrame = frame;
+	colourFrame.colourCamera.ncols = 1280;
+	colourFrame.colourCamera.nrows = 720;
+	colourFrame.colourCamera.setIntrinsicParamsFromValues(633.9, 633.9, 639.6, 361.9);
+	colourMasks.space = MaskImageSpace::Colour;
+	for (const auto& m : masks.masks)
+	{
+		InstanceMask c = m;
+		cv::resize(m.mask, c.mask, cv::Size(1280, 720), 0, 0, cv::INTER_NEAREST);
+		c.bounds = cv::boundingRect(c.mask);
+		colourMasks.masks.push_back(c);
+	}
+}
+
+/** Camera path on an 848x480 RGB-D frame of 8 trunks: masks to BEV landmarks (minimum and
+ * 10th-percentile depth, depth-image and colour-image masks). */
+void benchCamera(const BenchFrontendOptions& o, int camFrames, std::mt19937_64& rng)
+{
 	std::uniform_real_distribution<double> u(-1, 1);
 	std::vector<SyntheticCircle> cyl;
 	for (int k = 0; k < 8; ++k) cyl.push_back({1.5 + k * 0.7, (k % 2 ? 1.25 : -1.25) + 0.1 * u(rng), 0.05, LandmarkClass::Trunk});
@@ -171,7 +187,6 @@ void runBench(const BenchFrontendOptions& o)
 	CameraFrame frame;
 	InstanceMaskSet masks;
 	renderCylinders(K, cyl, frame, masks);
-	const int camFrames = std::max(1, o.frames / 4);
 	std::printf("RGB-D frame 848x480, %zu instance masks:\n", masks.masks.size());
 	const CameraLandmarkProjector projector;
 	timeCase("mask -> min depth -> BEV (depth-image masks)", camFrames, o.repeats, [&](int) { projector.project(frame, masks); });
@@ -179,24 +194,17 @@ void runBench(const BenchFrontendOptions& o)
 	p10.depthPercentile = 10;
 	const CameraLandmarkProjector projector10(p10);
 	timeCase("mask -> 10th-percentile depth -> BEV", camFrames, o.repeats, [&](int) { projector10.project(frame, masks); });
-	// The same masks seen by a coincident 1280x720 colour camera: registration + colour intrinsics.
-	CameraFrame colourFrame = frame;
-	colourFrame.colourCamera.ncols = 1280;
-	colourFrame.colourCamera.nrows = 720;
-	colourFrame.colourCamera.setIntrinsicParamsFromValues(633.9, 633.9, 639.6, 361.9);
+	CameraFrame colourFrame;
 	InstanceMaskSet colourMasks;
-	colourMasks.space = MaskImageSpace::Colour;
-	for (const auto& m : masks.masks)
-	{
-		InstanceMask c = m;
-		cv::resize(m.mask, c.mask, cv::Size(1280, 720), 0, 0, cv::INTER_NEAREST);
-		c.bounds = cv::boundingRect(c.mask);
-		colourMasks.masks.push_back(c);
-	}
+	toColourCamera(frame, masks, colourFrame, colourMasks);
 	timeCase("colour masks 1280x720 (depth registration + BEV)", camFrames, o.repeats,
 		[&](int) { projector.project(colourFrame, colourMasks); });
+}
 
-	// --- YOLO-seg output decoding (no network: a [1,38,8400] + [1,32,160,160] output) ---
+/** YOLO-seg output decoding (no network: a [1,38,8400] + [1,32,160,160] output). */
+void benchYoloDecoding(const BenchFrontendOptions& o, int camFrames, std::mt19937_64& rng)
+{
+	std::uniform_real_distribution<double> u(-1, 1);
 	const int nm = 32, nc = 2, C = 4 + nc + nm, N = 8400;
 	int dsz[] = {1, C, N}, psz[] = {1, nm, 160, 160};
 	cv::Mat det(3, dsz, CV_32F, cv::Scalar(0)), protos(4, psz, CV_32F);
@@ -216,6 +224,21 @@ void runBench(const BenchFrontendOptions& o)
 	std::printf("YOLO-seg output decoding (8400 candidates, 32 prototypes, 1280x720 masks):\n");
 	timeCase("threshold + NMS + prototype masks", camFrames, o.repeats,
 		[&](int) { decodeYoloSeg(det, protos, lb, YoloSegOptions{}); });
+}
+
+void runBench(const BenchFrontendOptions& o)
+{
+	cv::setNumThreads(1);  // one core, as the localiser's budget assumes
+	std::printf("front-end timing per frame, best of %d runs, one thread\n", o.repeats);
+	const LidarLandmarkDetector detector;
+	const SemanticScanBuilder builder;
+	benchSyntheticLidar(o, detector, builder);
+	if (!o.dataset.empty()) benchRealLidar(o, detector, builder);
+	// One engine for the camera scene and the YOLO output, drawn in that order.
+	std::mt19937_64 rng(o.seed);
+	const int camFrames = std::max(1, o.frames / 4);
+	benchCamera(o, camFrames, rng);
+	benchYoloDecoding(o, camFrames, rng);
 }
 
 void setupBenchFrontend(CLI::App& app)

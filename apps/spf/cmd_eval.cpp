@@ -120,7 +120,7 @@ std::string alignmentName(const EvalArgs& a)
 	return a.correctScale ? "Sim(3) Umeyama" : "SE(3) Umeyama";
 }
 
-void runEval(const EvalArgs& a)
+EvaluationOptions evaluationOptions(const EvalArgs& a)
 {
 	EvaluationOptions opts;
 	opts.association.tMaxDiff = a.tMaxDiff;
@@ -137,13 +137,18 @@ void runEval(const EvalArgs& a)
 		throw spf::Error("--delta-unit must be 'f' (frames) or 'm' (metres), not '" + a.deltaUnit + "'");
 	if (opts.rpeUnit == DeltaUnit::Frames && a.rpeDelta != std::floor(a.rpeDelta))
 		throw spf::Error("--rpe-delta: " + std::to_string(a.rpeDelta) + " frames is not a whole number");
+	return opts;
+}
 
-	const auto ref = spf::readTum(a.ref);
-	if (ref.empty()) throw spf::Error(a.ref + ": no poses");
-	const auto est = spf::readTum(a.est);
-	if (est.empty()) throw spf::Error(a.est + ": no poses");
-	const EvaluationResult r = evaluateTrajectories(ref, est, opts);
+std::vector<spf::TumPose> readPoses(const std::string& path)
+{
+	auto poses = spf::readTum(path);
+	if (poses.empty()) throw spf::Error(path + ": no poses");
+	return poses;
+}
 
+void printEvaluation(const EvalArgs& a, const EvaluationResult& r)
+{
 	std::printf("reference : %s (%zu poses)\n", a.ref.c_str(), r.refPoses);
 	std::printf("estimate  : %s (%zu poses)\n", a.est.c_str(), r.estPoses);
 	std::printf(
@@ -166,6 +171,84 @@ void runEval(const EvalArgs& a)
 	printRow("RPE rotation [deg]", r.rpeRotationDeg);
 	printRow("RPE world-frame trans. [m]", r.rpeTranslationWorld);
 	std::printf("RPE pairs: %zu, delta %g %s\n", r.rpePairs.size(), a.rpeDelta, a.deltaUnit == "f" ? "frames" : "m");
+}
+
+/** The recovery after --recovery-from (with the vineyard metrics, in the right corridor too). */
+RecoveryResult recoveryOf(const EvalArgs& a, double refStart, const EvaluationResult& r,
+	const std::vector<Eigen::Vector2d>& gtXy, const std::vector<Eigen::Vector2d>& estXy,
+	const std::optional<VineyardMetrics>& vineyard)
+{
+	std::vector<bool> corridorOk;
+	if (vineyard)
+		for (std::size_t i = 0; i < r.ref.size(); ++i)
+			corridorOk.push_back(vineyard->headland[i] || vineyard->gtCorridor[i] == vineyard->estCorridor[i]);
+	RecoveryOptions ro;
+	ro.fromS = refStart + *a.recoveryFrom;	// relative to the reference's first pose
+	ro.tolerance = a.recoveryTolerance;
+	ro.holdS = a.recoveryHold;
+	const RecoveryResult recovery = measureRecovery(r.stamps, gtXy, estXy, corridorOk, ro);
+	std::printf("\nrecovery from t0 + %g s (error <= %g m%s for %g s):", *a.recoveryFrom, ro.tolerance,
+		vineyard ? " and right corridor" : "", ro.holdS);
+	if (recovery.distance)
+		std::printf(" after %.2f m of travel (%.1f s)\n", *recovery.distance, *recovery.time);
+	else
+		std::printf(" not recovered in the remaining %.2f m\n", recovery.pathAfterStart);
+	return recovery;
+}
+
+nlohmann::json evaluationJson(const EvalArgs& a, const EvaluationResult& r,
+	const std::optional<VineyardMetrics>& vineyard, const std::optional<RecoveryResult>& recovery)
+{
+	nlohmann::json j;
+	j["reference"] = {{"file", a.ref}, {"poses", r.refPoses}};
+	j["estimate"] = {{"file", a.est}, {"poses", r.estPoses}};
+	j["association"] = {
+		{"pairs", r.association.size()},
+		{"t_max_diff", a.tMaxDiff},
+		{"t_offset", a.tOffset},
+		{"matched_from", r.association.estimateIsShort ? "estimate" : "reference"}};
+	j["planar"] = a.planar;
+	j["alignment"] = {{"method", alignmentName(a)}};
+	if (r.alignment)
+	{
+		const auto& T = *r.alignment;
+		j["alignment"]["rotation"] = {
+			{T.R(0, 0), T.R(0, 1), T.R(0, 2)}, {T.R(1, 0), T.R(1, 1), T.R(1, 2)}, {T.R(2, 0), T.R(2, 1), T.R(2, 2)}};
+		j["alignment"]["translation"] = {T.t.x(), T.t.y(), T.t.z()};
+		j["alignment"]["scale"] = T.scale;
+	}
+	j["ape"] = {{"translation_m", toJson(r.apeTranslation)}, {"rotation_deg", toJson(r.apeRotationDeg)}};
+	j["rpe"] = {
+		{"delta", a.rpeDelta},
+		{"delta_unit", a.deltaUnit == "f" ? "frames" : "m"},
+		{"pairs", r.rpePairs.size()},
+		{"translation_m", toJson(r.rpeTranslation)},
+		{"rotation_deg", toJson(r.rpeRotationDeg)},
+		{"translation_world_m", toJson(r.rpeTranslationWorld)}};
+	if (vineyard)
+	{
+		j["vineyard"] = vineyardJson(*vineyard);
+		j["vineyard"]["map"] = a.map;
+		j["vineyard"]["headland_margin_m"] = a.headlandMargin;
+	}
+	if (recovery)
+	{
+		j["recovery"] = {{"from_s", *a.recoveryFrom}, {"tolerance_m", a.recoveryTolerance},
+			{"hold_s", a.recoveryHold}, {"corridor_checked", vineyard.has_value()},
+			{"path_after_start_m", recovery->pathAfterStart}};
+		j["recovery"]["distance_m"] = recovery->distance ? nlohmann::json(*recovery->distance) : nlohmann::json();
+		j["recovery"]["time_s"] = recovery->time ? nlohmann::json(*recovery->time) : nlohmann::json();
+	}
+	return j;
+}
+
+void runEval(const EvalArgs& a)
+{
+	const EvaluationOptions opts = evaluationOptions(a);
+	const auto ref = readPoses(a.ref);
+	const auto est = readPoses(a.est);
+	const EvaluationResult r = evaluateTrajectories(ref, est, opts);
+	printEvaluation(a, r);
 
 	const std::vector<Eigen::Vector2d> gtXy = planarPositions(r.ref), estXy = planarPositions(r.est);
 	std::optional<VineyardMetrics> vineyard;
@@ -178,72 +261,15 @@ void runEval(const EvalArgs& a)
 		printVineyard(*vineyard, layout.rows().size());
 	}
 	std::optional<RecoveryResult> recovery;
-	if (a.recoveryFrom)
-	{
-		std::vector<bool> corridorOk;
-		if (vineyard)
-			for (std::size_t i = 0; i < r.ref.size(); ++i)
-				corridorOk.push_back(vineyard->headland[i] || vineyard->gtCorridor[i] == vineyard->estCorridor[i]);
-		RecoveryOptions ro;
-		ro.fromS = ref.front().t + *a.recoveryFrom;  // relative to the reference's first pose
-		ro.tolerance = a.recoveryTolerance;
-		ro.holdS = a.recoveryHold;
-		recovery = measureRecovery(r.stamps, gtXy, estXy, corridorOk, ro);
-		std::printf("\nrecovery from t0 + %g s (error <= %g m%s for %g s):", *a.recoveryFrom, ro.tolerance,
-			vineyard ? " and right corridor" : "", ro.holdS);
-		if (recovery->distance)
-			std::printf(" after %.2f m of travel (%.1f s)\n", *recovery->distance, *recovery->time);
-		else
-			std::printf(" not recovered in the remaining %.2f m\n", recovery->pathAfterStart);
-	}
+	if (a.recoveryFrom) recovery = recoveryOf(a, ref.front().t, r, gtXy, estXy, vineyard);
 	if (!a.csv.empty())
 	{
 		writeCsv(a.csv, r, vineyard ? &*vineyard : nullptr);
 		std::printf("written: %s\n", a.csv.c_str());
 	}
-
 	if (!a.json.empty())
 	{
-		nlohmann::json j;
-		j["reference"] = {{"file", a.ref}, {"poses", r.refPoses}};
-		j["estimate"] = {{"file", a.est}, {"poses", r.estPoses}};
-		j["association"] = {
-			{"pairs", r.association.size()},
-			{"t_max_diff", a.tMaxDiff},
-			{"t_offset", a.tOffset},
-			{"matched_from", r.association.estimateIsShort ? "estimate" : "reference"}};
-		j["planar"] = a.planar;
-		j["alignment"] = {{"method", alignmentName(a)}};
-		if (r.alignment)
-		{
-			const auto& T = *r.alignment;
-			j["alignment"]["rotation"] = {
-				{T.R(0, 0), T.R(0, 1), T.R(0, 2)}, {T.R(1, 0), T.R(1, 1), T.R(1, 2)}, {T.R(2, 0), T.R(2, 1), T.R(2, 2)}};
-			j["alignment"]["translation"] = {T.t.x(), T.t.y(), T.t.z()};
-			j["alignment"]["scale"] = T.scale;
-		}
-		j["ape"] = {{"translation_m", toJson(r.apeTranslation)}, {"rotation_deg", toJson(r.apeRotationDeg)}};
-		j["rpe"] = {
-			{"delta", a.rpeDelta},
-			{"delta_unit", a.deltaUnit == "f" ? "frames" : "m"},
-			{"pairs", r.rpePairs.size()},
-			{"translation_m", toJson(r.rpeTranslation)},
-			{"rotation_deg", toJson(r.rpeRotationDeg)},
-			{"translation_world_m", toJson(r.rpeTranslationWorld)}};
-		if (vineyard)
-		{
-			j["vineyard"] = vineyardJson(*vineyard);
-			j["vineyard"]["map"] = a.map;
-			j["vineyard"]["headland_margin_m"] = a.headlandMargin;
-		}
-		if (recovery)
-		{
-			j["recovery"] = {{"from_s", *a.recoveryFrom}, {"tolerance_m", a.recoveryTolerance},
-				{"hold_s", a.recoveryHold}, {"corridor_checked", vineyard.has_value()},
-				{"path_after_start_m", recovery->pathAfterStart}};
-			j["recovery"]["distance_m"] = recovery->distance ? nlohmann::json(*recovery->distance) : nlohmann::json();
-			j["recovery"]["time_s"] = recovery->time ? nlohmann::json(*recovery->time) : nlohmann::json();
-		}
+		const nlohmann::json j = evaluationJson(a, r, vineyard, recovery);
 		spf::writeFileAtomically(a.json, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 		std::printf("written: %s\n", a.json.c_str());
 	}

@@ -80,53 +80,54 @@ struct ScratchDir
 	}
 };
 
-void runImport(const ImportArgs& a)
+/** x,y,z [m], yaw,pitch,roll [deg] */
+mrpt::poses::CPose3D poseFromDegrees(const std::vector<double>& v)
 {
-	spf::ImportOptions o;
-	o.datasetDir = a.dataset;
-	std::optional<spf::BagConversion> bag;
-	ScratchDir scratch;
-	if (spf::isRosBag(a.dataset))
-	{
-		auto b = spf::defaultBagTool(SPF_SOURCE_DIR);
-		b.bag = a.dataset;
-		scratch.keep = !a.bagDataset.empty();
-		scratch.path = scratch.keep ? std::filesystem::path(a.bagDataset) : std::filesystem::path(a.output + ".bag.d");
-		if (scratch.keep && std::filesystem::exists(scratch.path))
-			throw spf::Error("--bag-dataset " + a.bagDataset + ": exists; give a new folder for the converted bag");
-		std::filesystem::remove_all(scratch.path);
-		b.outDir = scratch.path.string();
-		b.topics = a.topics;
-		b.baseFrame = a.baseFrame;
-		b.maxAge = a.maxAge;
-		std::cerr << "import: converting the bag " << a.dataset << " (rosbags)\n";
-		bag = spf::convertBag(b);
-		o.datasetDir = b.outDir;
-		if (!bag->groundTruth && !a.gt.empty())
-			throw spf::Error(a.dataset + ": --gt: the bag has no RTK fix topic (" + bag->topics.gps +
-							 " is a plain GPS fix), so there is no ground truth; name one with --rtk-topic");
-		if (bag->lidarPose && a.lidarPose.empty())
-		{
-			const auto& v = *bag->lidarPose;
-			const double d = M_PI / 180.0;
-			o.lidarPose = mrpt::poses::CPose3D(v[0], v[1], v[2], v[3] * d, v[4] * d, v[5] * d);
-		}
-		if (bag->cameraYaml && a.camera.empty()) o.camera = spf::loadCameraConfig(*bag->cameraYaml);
-	}
-	else
-	{
-		for (const auto* t : {&a.topics.lidar, &a.topics.odom, &a.topics.rtk, &a.topics.gps, &a.topics.depth,
-							  &a.topics.color, &a.topics.mask, &a.topics.depthInfo, &a.topics.colorInfo})
-			if (!t->empty()) throw spf::Error(a.dataset + ": the --*-topic options apply to ROS bags only");
-	}
-	o.rawlogPath = a.output;
-	o.gtTumPath = a.gt;
-	o.noisyGpsTumPath = a.noisyTum;
+	const double d = M_PI / 180.0;
+	return mrpt::poses::CPose3D(v[0], v[1], v[2], v[3] * d, v[4] * d, v[5] * d);
+}
+
+/** Converts a ROS bag to a dataset folder (kept with --bag-dataset, else removed by `scratch`)
+ * and takes its LiDAR mount and camera unless given on the command line. */
+spf::BagConversion convertBagInto(const ImportArgs& a, spf::ImportOptions& o, ScratchDir& scratch)
+{
+	auto b = spf::defaultBagTool(SPF_SOURCE_DIR);
+	b.bag = a.dataset;
+	scratch.keep = !a.bagDataset.empty();
+	scratch.path = scratch.keep ? std::filesystem::path(a.bagDataset) : std::filesystem::path(a.output + ".bag.d");
+	if (scratch.keep && std::filesystem::exists(scratch.path))
+		throw spf::Error("--bag-dataset " + a.bagDataset + ": exists; give a new folder for the converted bag");
+	std::filesystem::remove_all(scratch.path);
+	b.outDir = scratch.path.string();
+	b.topics = a.topics;
+	b.baseFrame = a.baseFrame;
+	b.maxAge = a.maxAge;
+	std::cerr << "import: converting the bag " << a.dataset << " (rosbags)\n";
+	spf::BagConversion bag = spf::convertBag(b);
+	o.datasetDir = b.outDir;
+	if (!bag.groundTruth && !a.gt.empty())
+		throw spf::Error(a.dataset + ": --gt: the bag has no RTK fix topic (" + bag.topics.gps +
+						 " is a plain GPS fix), so there is no ground truth; name one with --rtk-topic");
+	if (bag.lidarPose && a.lidarPose.empty()) o.lidarPose = poseFromDegrees(*bag.lidarPose);
+	if (bag.cameraYaml && a.camera.empty()) o.camera = spf::loadCameraConfig(*bag.cameraYaml);
+	return bag;
+}
+
+void rejectBagTopics(const ImportArgs& a)
+{
+	for (const auto* t : {&a.topics.lidar, &a.topics.odom, &a.topics.rtk, &a.topics.gps, &a.topics.depth,
+						  &a.topics.color, &a.topics.mask, &a.topics.depthInfo, &a.topics.colorInfo})
+		if (!t->empty()) throw spf::Error(a.dataset + ": the --*-topic options apply to ROS bags only");
+}
+
+/** The local frame: the map's own georeference (so that ground truth, GPS and map share one
+ * frame) or --origin; neither: the importer's default. */
+void setLocalFrame(const ImportArgs& a, spf::ImportOptions& o)
+{
 	if (!a.map.empty() && !a.origin.empty())
 		throw spf::Error("give --map or --origin, not both (the map's georeference is the frame)");
 	if (!a.map.empty())
 	{
-		// The map's own georeference, so that ground truth, GPS and map share one frame.
 		o.origin = spf::CSemanticWallMap::loadFromFile(a.map)->geometry().origin;
 		o.originSource = "map " + a.map;
 	}
@@ -135,43 +136,67 @@ void runImport(const ImportArgs& a)
 		o.origin = spf::cli::parseOrigin(a.origin);
 		o.originSource = "--origin";
 	}
+}
+
+/** --frames A:B, either bound may be empty. */
+void setFrameRange(const std::string& frames, spf::ImportOptions& o)
+{
+	const auto colon = frames.find(':');
+	if (colon == std::string::npos) throw spf::Error("--frames needs A:B (frame index range [A, B))");
+	auto bound = [&](const std::string& s) -> std::optional<long long> {
+		if (s.empty()) return std::nullopt;
+		char* end = nullptr;
+		const long long v = std::strtoll(s.c_str(), &end, 10);
+		if (*end != '\0') throw spf::Error("--frames '" + frames + "': not an integer: '" + s + "'");
+		return v;
+	};
+	o.firstIndex = bound(frames.substr(0, colon));
+	o.endIndex = bound(frames.substr(colon + 1));
+}
+
+/** --odom-yaw-offset: auto or one angle within [-360, 360] deg. */
+void setOdomYawOffset(const std::string& text, spf::ImportOptions& o)
+{
+	if (text == "auto")
+	{
+		o.odomYawAuto = true;
+		return;
+	}
+	const auto v = parseNumbers(text, "--odom-yaw-offset");
+	if (v.size() != 1) throw spf::Error("--odom-yaw-offset '" + text + "': expected auto or one angle [deg]");
+	if (std::abs(v[0]) > 360) throw spf::Error("--odom-yaw-offset: " + text + " deg is outside [-360, 360]");
+	o.odomYawOffset = v[0] * M_PI / 180.0;
+}
+
+void runImport(const ImportArgs& a)
+{
+	spf::ImportOptions o;
+	o.datasetDir = a.dataset;
+	std::optional<spf::BagConversion> bag;
+	ScratchDir scratch;
+	if (spf::isRosBag(a.dataset))
+		bag = convertBagInto(a, o, scratch);
+	else
+		rejectBagTopics(a);
+	o.rawlogPath = a.output;
+	o.gtTumPath = a.gt;
+	o.noisyGpsTumPath = a.noisyTum;
+	setLocalFrame(a, o);
 	o.gpsNoise = spf::parseGpsNoiseSpec(a.noise);
 	applyNoiseOverrides(a, o.gpsNoise);
 	o.seed = a.seed;
 	o.rate = a.rate;
 	o.every = a.every;
-	if (!a.frames.empty())
-	{
-		const auto colon = a.frames.find(':');
-		if (colon == std::string::npos) throw spf::Error("--frames needs A:B (frame index range [A, B))");
-		auto bound = [&](const std::string& s) -> std::optional<long long> {
-			if (s.empty()) return std::nullopt;
-			char* end = nullptr;
-			const long long v = std::strtoll(s.c_str(), &end, 10);
-			if (*end != '\0') throw spf::Error("--frames '" + a.frames + "': not an integer: '" + s + "'");
-			return v;
-		};
-		o.firstIndex = bound(a.frames.substr(0, colon));
-		o.endIndex = bound(a.frames.substr(colon + 1));
-	}
+	if (!a.frames.empty()) setFrameRange(a.frames, o);
 	if (!a.lidarPose.empty())
 	{
 		const auto v = parseNumbers(a.lidarPose, "--lidar-pose");
 		if (v.size() != 6) throw spf::Error("--lidar-pose needs x,y,z,yaw,pitch,roll (m, degrees)");
-		const double d = M_PI / 180.0;
-		o.lidarPose = mrpt::poses::CPose3D(v[0], v[1], v[2], v[3] * d, v[4] * d, v[5] * d);
+		o.lidarPose = poseFromDegrees(v);
 	}
 	if (!a.camera.empty()) o.camera = spf::loadCameraConfig(a.camera);
 	o.skipBad = a.skipBad;
-	if (a.odomYawOffset == "auto")
-		o.odomYawAuto = true;
-	else
-	{
-		const auto v = parseNumbers(a.odomYawOffset, "--odom-yaw-offset");
-		if (v.size() != 1) throw spf::Error("--odom-yaw-offset '" + a.odomYawOffset + "': expected auto or one angle [deg]");
-		if (std::abs(v[0]) > 360) throw spf::Error("--odom-yaw-offset: " + a.odomYawOffset + " deg is outside [-360, 360]");
-		o.odomYawOffset = v[0] * M_PI / 180.0;
-	}
+	setOdomYawOffset(a.odomYawOffset, o);
 	o.heading.window = a.headingWindow;
 	o.progress = &std::cerr;
 

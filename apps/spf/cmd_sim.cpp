@@ -116,53 +116,60 @@ nlohmann::json statsJson(const std::string& name, const RecordingStats& s)
 	return j;
 }
 
-void runStats(const StatsOptions& o)
-{
-	if (o.sims.empty() && o.scenario.empty()) throw Error("sim stats: give --sim OUTDIR... or --scenario S.yaml");
-	const RecordingStatsOptions opts;
-	std::vector<std::pair<std::string, RecordingStats>> reals;
-	for (const auto& r : o.reals)
-	{
-		std::fprintf(stderr, "sim stats: measuring %s\n", r.c_str());
-		reals.emplace_back(r, computeRecordingStats(loadRecording(r, o.realGt, o.survey, o.stride), opts));
-	}
-	std::vector<std::pair<std::string, RecordingStats>> sims;
-	for (const auto& d : o.sims)
-	{
-		std::fprintf(stderr, "sim stats: measuring %s\n", d.c_str());
-		sims.emplace_back(d, computeRecordingStats(loadRecording(d, "", "", o.stride), opts));
-	}
-	if (!o.scenario.empty())
-	{
-		const Scenario sc = loadScenario(o.scenario);
-		std::string from;
-		const Site site = cli::simulationSite(sc, "", "", "", from);
-		const cli::ScratchFolder scratch("spf_sim_stats_");
-		for (unsigned long long seed : parseSeeds(o.seeds))
-		{
-			std::fprintf(stderr, "sim stats: simulating '%s' seed %llu\n", sc.name.c_str(), seed);
-			const std::string dir = (scratch.path / ("s" + std::to_string(seed))).string();
-			runSimulation(site, sc, seed, dir);
-			sims.emplace_back(sc.name + " seed " + std::to_string(seed), computeRecordingStats(loadRecording(dir, "", "", o.stride), opts));
-			fs::remove_all(dir);
-		}
-	}
+using MeasuredRuns = std::vector<std::pair<std::string, RecordingStats>>;
 
-	// Several real recordings are draws of the same traverse (its GPS degraded with different
-	// seeds): the real value is their mean, like the simulated one.
-	const auto meanStd = [](const std::vector<double>& x, double& mean, double& std) {
-		mean = std = 0;
-		for (double v : x) mean += v;
-		mean /= double(x.size());
-		for (double v : x) std += (v - mean) * (v - mean);
-		std = std::sqrt(std / double(x.size()));
-	};
-	const auto valuesOf = [](const std::vector<std::pair<std::string, RecordingStats>>& runs, const std::string& key) {
-		std::vector<double> x;
-		for (const auto& [name, s] : runs)
-			if (const StatValue* sv = s.find(key); sv && sv->value) x.push_back(*sv->value);
-		return x;
-	};
+/** Measures each recording given (real ones with the real ground truth and survey). */
+MeasuredRuns measureRecordings(const std::vector<std::string>& paths, const std::string& gt, const std::string& survey,
+	int stride, const RecordingStatsOptions& opts)
+{
+	MeasuredRuns runs;
+	for (const auto& path : paths)
+	{
+		std::fprintf(stderr, "sim stats: measuring %s\n", path.c_str());
+		runs.emplace_back(path, computeRecordingStats(loadRecording(path, gt, survey, stride), opts));
+	}
+	return runs;
+}
+
+/** Simulates --scenario once per seed in a scratch folder and measures each run. */
+void measureScenario(const StatsOptions& o, const RecordingStatsOptions& opts, MeasuredRuns& sims)
+{
+	const Scenario sc = loadScenario(o.scenario);
+	std::string from;
+	const Site site = cli::simulationSite(sc, "", "", "", from);
+	const cli::ScratchFolder scratch("spf_sim_stats_");
+	for (unsigned long long seed : parseSeeds(o.seeds))
+	{
+		std::fprintf(stderr, "sim stats: simulating '%s' seed %llu\n", sc.name.c_str(), seed);
+		const std::string dir = (scratch.path / ("s" + std::to_string(seed))).string();
+		runSimulation(site, sc, seed, dir);
+		sims.emplace_back(sc.name + " seed " + std::to_string(seed), computeRecordingStats(loadRecording(dir, "", "", o.stride), opts));
+		fs::remove_all(dir);
+	}
+}
+
+void meanStd(const std::vector<double>& x, double& mean, double& std)
+{
+	mean = std = 0;
+	for (double v : x) mean += v;
+	mean /= double(x.size());
+	for (double v : x) std += (v - mean) * (v - mean);
+	std = std::sqrt(std / double(x.size()));
+}
+
+std::vector<double> valuesOf(const MeasuredRuns& runs, const std::string& key)
+{
+	std::vector<double> x;
+	for (const auto& [name, s] : runs)
+		if (const StatValue* sv = s.find(key); sv && sv->value) x.push_back(*sv->value);
+	return x;
+}
+
+/** One row per statistic of the first real recording. Several real recordings are draws of the
+ * same traverse (its GPS degraded with different seeds): the real value is their mean, like the
+ * simulated one. */
+std::vector<Row> compareStats(const MeasuredRuns& reals, const MeasuredRuns& sims)
+{
 	std::vector<Row> rows;
 	for (const auto& v : reals.front().second.values)
 	{
@@ -180,55 +187,80 @@ void runStats(const StatsOptions& o)
 		}
 		rows.push_back(r);
 	}
-	const auto realText = [](const Row& r) {
-		return !r.real ? std::string("-") : r.realStd > 1e-9 * std::abs(*r.real) ? fmt(*r.real) + " ± " + fmt(r.realStd) : fmt(*r.real);
-	};
-	// Counts (turns, frames) describe the recordings; they are not statistics to match.
-	const auto compared = [](const Row& r) { return r.key != "turns" && r.key != "lidar_frames"; };
+	return rows;
+}
+
+std::string realText(const Row& r)
+{
+	return !r.real ? std::string("-") : r.realStd > 1e-9 * std::abs(*r.real) ? fmt(*r.real) + " ± " + fmt(r.realStd) : fmt(*r.real);
+}
+
+// Counts (turns, frames) describe the recordings; they are not statistics to match.
+bool compared(const Row& r) { return r.key != "turns" && r.key != "lidar_frames"; }
+
+/** Prints the side-by-side table; returns how many compared statistics are outside the tolerance. */
+int printComparison(const std::vector<Row>& rows, double tolerance, std::size_t reals, std::size_t sims)
+{
 	int outside = 0;
 	std::printf("%-62s %20s %20s %9s\n", "statistic", "real", "simulated (mean ± std)", "sim/real");
 	for (const auto& r : rows)
 	{
 		const std::string label = r.label + (r.unit.empty() ? "" : " [" + r.unit + "]");
-		const bool bad = compared(r) && r.relative && std::abs(*r.relative) > o.tolerance;
+		const bool bad = compared(r) && r.relative && std::abs(*r.relative) > tolerance;
 		outside += bad;
 		std::printf("%-62s %20s %20s %9s%s\n", label.c_str(), realText(r).c_str(),
 			r.sim.empty() ? "-" : (fmt(r.mean) + " ± " + fmt(r.std)).c_str(),
 			r.relative ? fmt(1 + *r.relative).c_str() : "-", bad ? "  outside" : "");
 	}
-	std::printf("%zu real and %zu simulated recording(s); %d statistic(s) outside ±%.0f %% of the real value\n", reals.size(), sims.size(), outside,
-		100 * o.tolerance);
+	std::printf("%zu real and %zu simulated recording(s); %d statistic(s) outside ±%.0f %% of the real value\n", reals, sims, outside,
+		100 * tolerance);
+	return outside;
+}
 
-	if (!o.json.empty())
+void writeStatsJson(const std::string& path, double tolerance, const MeasuredRuns& reals, const MeasuredRuns& sims,
+	const std::vector<Row>& rows, int outside)
+{
+	nlohmann::json j;
+	j["tolerance"] = tolerance;
+	for (const auto& [name, s] : reals) j["real"].push_back(statsJson(name, s));
+	for (const auto& [name, s] : sims) j["simulated"].push_back(statsJson(name, s));
+	for (const auto& r : rows)
 	{
-		nlohmann::json j;
-		j["tolerance"] = o.tolerance;
-		for (const auto& [name, s] : reals) j["real"].push_back(statsJson(name, s));
-		for (const auto& [name, s] : sims) j["simulated"].push_back(statsJson(name, s));
-		for (const auto& r : rows)
-		{
-			nlohmann::json jr{{"key", r.key}, {"label", r.label}, {"unit", r.unit}, {"compared", compared(r)}};
-			jr["real"] = r.real ? nlohmann::json(*r.real) : nlohmann::json(nullptr);
-			if (!r.reals.empty()) jr["real_values"] = r.reals;
-			if (!r.sim.empty()) jr["sim_mean"] = r.mean, jr["sim_std"] = r.std, jr["sim_values"] = r.sim;
-			jr["relative"] = r.relative ? nlohmann::json(*r.relative) : nlohmann::json(nullptr);
-			j["rows"].push_back(jr);
-		}
-		j["outside"] = outside;
-		spf::writeFileAtomically(o.json, j.dump(2) + "\n");
+		nlohmann::json jr{{"key", r.key}, {"label", r.label}, {"unit", r.unit}, {"compared", compared(r)}};
+		jr["real"] = r.real ? nlohmann::json(*r.real) : nlohmann::json(nullptr);
+		if (!r.reals.empty()) jr["real_values"] = r.reals;
+		if (!r.sim.empty()) jr["sim_mean"] = r.mean, jr["sim_std"] = r.std, jr["sim_values"] = r.sim;
+		jr["relative"] = r.relative ? nlohmann::json(*r.relative) : nlohmann::json(nullptr);
+		j["rows"].push_back(jr);
 	}
-	if (!o.markdown.empty())
-	{
-		spf::AtomicFile file(o.markdown);
-		std::ostream& f = file.stream();
-		f << "| statistic | real" << (reals.size() > 1 ? " (mean ± std, " + std::to_string(reals.size()) + " recordings)" : "")
-		  << " | simulated (mean ± std, " << sims.size() << " runs) | sim / real |\n|---|---:|---:|---:|\n";
-		for (const auto& r : rows)
-			f << "| " << r.label << (r.unit.empty() ? "" : " [" + r.unit + "]") << " | " << (r.real ? realText(r) : "–")
-			  << " | " << (r.sim.empty() ? "–" : fmt(r.mean) + " ± " + fmt(r.std)) << " | "
-			  << (r.relative && compared(r) ? fmt(1 + *r.relative) : "") << " |\n";
-		file.commit();
-	}
+	j["outside"] = outside;
+	spf::writeFileAtomically(path, j.dump(2) + "\n");
+}
+
+void writeStatsMarkdown(const std::string& path, std::size_t reals, std::size_t sims, const std::vector<Row>& rows)
+{
+	spf::AtomicFile file(path);
+	std::ostream& f = file.stream();
+	f << "| statistic | real" << (reals > 1 ? " (mean ± std, " + std::to_string(reals) + " recordings)" : "")
+	  << " | simulated (mean ± std, " << sims << " runs) | sim / real |\n|---|---:|---:|---:|\n";
+	for (const auto& r : rows)
+		f << "| " << r.label << (r.unit.empty() ? "" : " [" + r.unit + "]") << " | " << (r.real ? realText(r) : "–")
+		  << " | " << (r.sim.empty() ? "–" : fmt(r.mean) + " ± " + fmt(r.std)) << " | "
+		  << (r.relative && compared(r) ? fmt(1 + *r.relative) : "") << " |\n";
+	file.commit();
+}
+
+void runStats(const StatsOptions& o)
+{
+	if (o.sims.empty() && o.scenario.empty()) throw Error("sim stats: give --sim OUTDIR... or --scenario S.yaml");
+	const RecordingStatsOptions opts;
+	const MeasuredRuns reals = measureRecordings(o.reals, o.realGt, o.survey, o.stride, opts);
+	MeasuredRuns sims = measureRecordings(o.sims, "", "", o.stride, opts);
+	if (!o.scenario.empty()) measureScenario(o, opts, sims);
+	const std::vector<Row> rows = compareStats(reals, sims);
+	const int outside = printComparison(rows, o.tolerance, reals.size(), sims.size());
+	if (!o.json.empty()) writeStatsJson(o.json, o.tolerance, reals, sims, rows, outside);
+	if (!o.markdown.empty()) writeStatsMarkdown(o.markdown, reals.size(), sims.size(), rows);
 	if (o.check && outside > 0)
 		throw Error("sim stats: " + std::to_string(outside) + " statistic(s) outside the tolerance");
 }
