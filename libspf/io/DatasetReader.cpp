@@ -153,15 +153,15 @@ CsvColumns readHeader(std::istream& in, const std::string& csvPath, std::size_t&
 	return h;
 }
 
-// One data row (the monotonic index and time are the caller's checks). Throws RowError.
-DatasetFrame parseRow(const std::vector<std::string>& fields, const CsvColumns& h, const std::string& where,
-	std::size_t lineNo, const std::string& dir)
+// The fields of one data row, read by column; a bad value throws a RowError of its category.
+struct RowFields
 {
-	if (fields.size() != h.count())
-		throw RowError{
-			SkipReason::MalformedLine, where + ": expected " + std::to_string(h.count()) + " fields, found " +
-										   std::to_string(fields.size())};
-	auto num = [&](std::size_t c) {
+	const std::vector<std::string>& fields;
+	const CsvColumns& h;
+	const std::string& where;
+
+	double num(std::size_t c) const
+	{
 		try
 		{
 			return csv::parseDouble(fields[c], where + ": column '" + h.names[c] + "'");
@@ -174,57 +174,74 @@ DatasetFrame parseRow(const std::vector<std::string>& fields, const CsvColumns& 
 		{
 			throw RowError{SkipReason::MalformedLine, e.what()};
 		}
-	};
-	auto named = [&](const char* name) { return num(h.col.at(name)); };
-	DatasetFrame f;
-	f.line = lineNo;
-	const double index = named("index");
-	// (an index beyond 10^12 frames overflows the synthesised timestamps)
-	if (index != std::floor(index) || index < 0 || index > 1e12)
-		throw RowError{SkipReason::InvalidValue, where + ": index must be an integer in [0, 10^12]"};
-	f.index = static_cast<long long>(index);
-	if (h.timestamp >= 0)
-	{
-		f.timestamp = num(std::size_t(h.timestamp));
-		if (*f.timestamp <= 0)
-			throw RowError{SkipReason::InvalidValue, where + ": timestamp must be > 0 s"};
 	}
-	f.rtk.lat_deg = named("latitude");
-	f.rtk.lon_deg = named("longitude");
-	if (std::abs(f.rtk.lat_deg) > 90 || std::abs(f.rtk.lon_deg) > 180)
-		throw RowError{SkipReason::InvalidValue, where + ": latitude/longitude out of range"};
+	double num(long c) const { return num(std::size_t(c)); }
+	double named(const char* name) const { return num(h.col.at(name)); }
+	[[noreturn]] void invalid(const std::string& what) const { throw RowError{SkipReason::InvalidValue, where + ": " + what}; }
+};
+
+void readIndexAndTime(const RowFields& r, DatasetFrame& f)
+{
+	const double index = r.named("index");
+	// (an index beyond 10^12 frames overflows the synthesised timestamps)
+	if (index != std::floor(index) || index < 0 || index > 1e12) r.invalid("index must be an integer in [0, 10^12]");
+	f.index = static_cast<long long>(index);
+	if (r.h.timestamp >= 0)
+	{
+		f.timestamp = r.num(r.h.timestamp);
+		if (*f.timestamp <= 0) r.invalid("timestamp must be > 0 s");
+	}
+}
+
+/** The RTK position (the ground truth) and, if data.csv has its columns, the recorded GPS fix. */
+void readFixes(const RowFields& r, DatasetFrame& f)
+{
+	const CsvColumns& h = r.h;
+	f.rtk.lat_deg = r.named("latitude");
+	f.rtk.lon_deg = r.named("longitude");
+	if (std::abs(f.rtk.lat_deg) > 90 || std::abs(f.rtk.lon_deg) > 180) r.invalid("latitude/longitude out of range");
 	if (h.alt >= 0)
 	{
-		f.rtk.height_m = num(std::size_t(h.alt));
+		f.rtk.height_m = r.num(h.alt);
 		f.hasAltitude = true;
 	}
 	if (h.recordedGps())
 	{
-		GeodeticPoint g{num(std::size_t(h.gpsLat)), num(std::size_t(h.gpsLon)), num(std::size_t(h.gpsAlt))};
-		if (std::abs(g.lat_deg) > 90 || std::abs(g.lon_deg) > 180)
-			throw RowError{SkipReason::InvalidValue, where + ": gps_latitude/gps_longitude out of range"};
+		GeodeticPoint g{r.num(h.gpsLat), r.num(h.gpsLon), r.num(h.gpsAlt)};
+		if (std::abs(g.lat_deg) > 90 || std::abs(g.lon_deg) > 180) r.invalid("gps_latitude/gps_longitude out of range");
 		f.recordedGps = g;
-		f.recordedGpsSigma = num(std::size_t(h.gpsSigma));
+		f.recordedGpsSigma = r.num(h.gpsSigma);
 	}
-	f.odomX = named("odom_pos_x");
-	f.odomY = named("odom_pos_y");
-	if (h.z >= 0) f.odomZ = num(std::size_t(h.z));
+}
+
+/** The odometry's position, checked with the RTK altitude (that order: the first problem of a
+ * row is the one reported), then its orientation. */
+void readOdometry(const RowFields& r, DatasetFrame& f)
+{
+	f.odomX = r.named("odom_pos_x");
+	f.odomY = r.named("odom_pos_y");
+	if (r.h.z >= 0) f.odomZ = r.num(r.h.z);
 	// Dead-reckoned metres: a robot never drives 1000 km in one recording.
 	if (std::abs(f.odomX) > 1e6 || std::abs(f.odomY) > 1e6 || std::abs(f.odomZ) > 1e6)
-		throw RowError{SkipReason::InvalidValue, where + ": odometry position beyond 1000 km"};
-	if (h.alt >= 0 && (f.rtk.height_m < -1000 || f.rtk.height_m > 10000))
-		throw RowError{SkipReason::InvalidValue, where + ": altitude " + std::to_string(f.rtk.height_m) +
-													 " m out of range [-1000, 10000]"};
-	f.odomQx = named("odom_orient_x");
-	f.odomQy = named("odom_orient_y");
-	f.odomQz = named("odom_orient_z");
-	f.odomQw = named("odom_orient_w");
+		r.invalid("odometry position beyond 1000 km");
+	if (r.h.alt >= 0 && (f.rtk.height_m < -1000 || f.rtk.height_m > 10000))
+		r.invalid("altitude " + std::to_string(f.rtk.height_m) + " m out of range [-1000, 10000]");
+	f.odomQx = r.named("odom_orient_x");
+	f.odomQy = r.named("odom_orient_y");
+	f.odomQz = r.named("odom_orient_z");
+	f.odomQw = r.named("odom_orient_w");
 	const double qn = std::sqrt(f.odomQx * f.odomQx + f.odomQy * f.odomQy + f.odomQz * f.odomQz + f.odomQw * f.odomQw);
-	if (std::abs(qn - 1.0) > 1e-3)
-		throw RowError{SkipReason::InvalidValue, where + ": odometry quaternion not normalised (norm " +
-													 std::to_string(qn) + ")"};
+	if (std::abs(qn - 1.0) > 1e-3) r.invalid("odometry quaternion not normalised (norm " + std::to_string(qn) + ")");
+}
+
+/** The LiDAR file (required) and the optional images, relative to the dataset folder; the mask
+ * defaults to masks/mask_<index>.png. */
+void readFilePaths(const RowFields& r, const std::string& dir, DatasetFrame& f)
+{
+	const CsvColumns& h = r.h;
+	const auto& fields = r.fields;
 	const std::string lidar = csv::trim(fields[h.col.at("lidar_csv")]);
-	if (lidar.empty()) throw RowError{SkipReason::MalformedLine, where + ": empty lidar_csv"};
+	if (lidar.empty()) throw RowError{SkipReason::MalformedLine, r.where + ": empty lidar_csv"};
 	f.lidarPath = resolve(dir, lidar);
 	if (h.rgb >= 0 && !csv::trim(fields[h.rgb]).empty()) f.rgbPath = resolve(dir, csv::trim(fields[h.rgb]));
 	if (h.depth >= 0 && !csv::trim(fields[h.depth]).empty())
@@ -237,6 +254,23 @@ DatasetFrame parseRow(const std::vector<std::string>& fields, const CsvColumns& 
 		std::snprintf(name, sizeof(name), "masks/mask_%05lld.png", f.index);
 		f.maskPath = resolve(dir, name);
 	}
+}
+
+// One data row (the monotonic index and time are the caller's checks). Throws RowError.
+DatasetFrame parseRow(const std::vector<std::string>& fields, const CsvColumns& h, const std::string& where,
+	std::size_t lineNo, const std::string& dir)
+{
+	if (fields.size() != h.count())
+		throw RowError{
+			SkipReason::MalformedLine, where + ": expected " + std::to_string(h.count()) + " fields, found " +
+										   std::to_string(fields.size())};
+	const RowFields r{fields, h, where};
+	DatasetFrame f;
+	f.line = lineNo;
+	readIndexAndTime(r, f);
+	readFixes(r, f);
+	readOdometry(r, f);
+	readFilePaths(r, dir, f);
 	return f;
 }
 }  // namespace
