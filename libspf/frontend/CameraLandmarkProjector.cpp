@@ -1,6 +1,7 @@
 #include "libspf/frontend/CameraLandmarkProjector.h"
 
 #include <mrpt/config/CConfigFileBase.h>
+#include <mrpt/math/TPoint2D.h>
 #include <opencv2/core.hpp>
 
 #include <algorithm>
@@ -141,89 +142,136 @@ CameraLandmarkProjector::CameraLandmarkProjector(TCameraProjectorOptions opts) :
 	m_opts.validate();
 }
 
+namespace
+{
+/** The image the masks are drawn on: the depth image, or the depth registered to the colour
+ * image for colour-space masks, with that camera and its pose on the robot. */
+struct MaskImage
+{
+	bool colour = false;
+	cv::Mat1f registered;
+	const cv::Mat1f* depth = nullptr;
+	const mrpt::img::TCamera* cam = nullptr;
+	mrpt::poses::CPose3D camOnRobot;
+
+	MaskImage(const CameraFrame& frame, const InstanceMaskSet& set) : colour(set.space == MaskImageSpace::Colour)
+	{
+		if (colour && !set.masks.empty()) registered = registerDepthToColour(frame);
+		else requirePositiveIntrinsics(frame.depthCamera, "depth");
+		depth = colour ? &registered : &frame.depth;
+		cam = colour ? &frame.colourCamera : &frame.depthCamera;
+		camOnRobot = colour ? frame.depthOnRobot + frame.colourWrtDepth : frame.depthOnRobot;
+	}
+	MaskImage(const MaskImage&) = delete;  // `depth` may point at its own `registered`
+	MaskImage& operator=(const MaskImage&) = delete;
+};
+
+struct DepthSample
+{
+	float d;
+	int u, v;
+};
+
+/** The mask's pixels (within its bounds, if set) into `pix`. */
+void maskPixels(const InstanceMask& m, std::vector<cv::Point>& pix)
+{
+	pix.clear();
+	cv::Rect area(0, 0, m.mask.cols, m.mask.rows);
+	if (!m.bounds.empty()) area &= m.bounds;
+	const cv::Mat1b part = m.mask(area);
+	if (cv::countNonZero(part) > 0) cv::findNonZero(part, pix);
+	for (auto& p : pix) p += area.tl();
+}
+
+/** The pixels' depths within [minDepth, maxDepth] into `samples`; (su, sv) sums all pixels'
+ * coordinates (for the mask's centroid). */
+void depthSamples(const std::vector<cv::Point>& pix, const cv::Mat1f& depth, const TCameraProjectorOptions& o,
+	std::vector<DepthSample>& samples, double& su, double& sv)
+{
+	samples.clear();
+	su = 0, sv = 0;
+	for (const auto& p : pix)
+	{
+		su += p.x, sv += p.y;
+		const float d = depth(p.y, p.x);
+		if (d >= o.minDepth && d <= o.maxDepth) samples.push_back({d, p.x, p.y});
+	}
+}
+
+/** The statistic: minimum, or the p-th percentile (nearest rank); reorders `samples`. */
+DepthSample selectDepth(std::vector<DepthSample>& samples, double percentile)
+{
+	std::size_t k = 0;
+	if (percentile > 0) k = std::min(samples.size() - 1, std::size_t(std::floor(percentile / 100.0 * samples.size())));
+	std::nth_element(samples.begin(), samples.begin() + long(k), samples.end(),
+		[](const DepthSample& a, const DepthSample& b) { return a.d < b.d; });
+	return samples[k];
+}
+
+/** Pixel (u, v) at depth d: a point in the camera's own frame (colour: optical, z forward;
+ * depth: MRPT's, x forward), then on the robot, pushed surfaceToCentre further from the camera
+ * (the mask sees the landmark's surface, the map holds its centre). */
+mrpt::math::TPoint2D onRobot(const MaskImage& img, double u, double v, double d, double surfaceToCentre)
+{
+	const mrpt::img::TCamera& cam = *img.cam;
+	double px, py, pz;
+	if (img.colour)
+	{
+		const double xo = (u - cam.cx()) * d / cam.fx(), yo = (v - cam.cy()) * d / cam.fy();
+		img.camOnRobot.composePoint(xo, yo, d, px, py, pz);
+	}
+	else
+		img.camOnRobot.composePoint(d, (cam.cx() - u) * d / cam.fx(), (cam.cy() - v) * d / cam.fy(), px, py, pz);
+	if (surfaceToCentre > 0)
+	{
+		const double ox = img.camOnRobot.x(), oy = img.camOnRobot.y();
+		const double n = std::hypot(px - ox, py - oy);
+		if (n > 1e-9)
+		{
+			px += surfaceToCentre * (px - ox) / n;
+			py += surfaceToCentre * (py - oy) / n;
+		}
+	}
+	return {px, py};
+}
+}  // namespace
+
 std::vector<BevLandmark> CameraLandmarkProjector::project(
 	const CameraFrame& frame, const InstanceMaskSet& set, CameraProjectionStats* statsOut) const
 {
 	CameraProjectionStats stats;
 	std::vector<BevLandmark> out;
-	const bool colour = set.space == MaskImageSpace::Colour;
-	cv::Mat1f registered;
-	if (colour && !set.masks.empty()) registered = registerDepthToColour(frame);
-	else requirePositiveIntrinsics(frame.depthCamera, "depth");
-	const cv::Mat1f& depth = colour ? registered : frame.depth;
-	const mrpt::img::TCamera& cam = colour ? frame.colourCamera : frame.depthCamera;
-	const mrpt::poses::CPose3D camOnRobot = colour ? frame.depthOnRobot + frame.colourWrtDepth : frame.depthOnRobot;
-
-	struct Sample
-	{
-		float d;
-		int u, v;
-	};
-	std::vector<Sample> samples;
+	const MaskImage img(frame, set);
+	const cv::Mat1f& depth = *img.depth;
+	std::vector<DepthSample> samples;
 	std::vector<cv::Point> pix;
 	for (const auto& m : set.masks)
 	{
 		++stats.masks;
 		if (m.mask.rows != depth.rows || m.mask.cols != depth.cols)
 			throw Error("instance mask " + std::to_string(m.id) + " is " + std::to_string(m.mask.cols) + "x" +
-						std::to_string(m.mask.rows) + " but the " + (colour ? "colour" : "depth") + " image is " +
+						std::to_string(m.mask.rows) + " but the " + (img.colour ? "colour" : "depth") + " image is " +
 						std::to_string(depth.cols) + "x" + std::to_string(depth.rows));
 		if (m.score < m_opts.minScore)
 		{
 			++stats.lowScore;
 			continue;
 		}
-		pix.clear();
-		cv::Rect area(0, 0, m.mask.cols, m.mask.rows);
-		if (!m.bounds.empty()) area &= m.bounds;
-		const cv::Mat1b part = m.mask(area);
-		if (cv::countNonZero(part) > 0) cv::findNonZero(part, pix);
-		for (auto& p : pix) p += area.tl();
-		samples.clear();
+		maskPixels(m, pix);
 		double su = 0, sv = 0;
-		for (const auto& p : pix)
-		{
-			su += p.x, sv += p.y;
-			const float d = depth(p.y, p.x);
-			if (d >= m_opts.minDepth && d <= m_opts.maxDepth) samples.push_back({d, p.x, p.y});
-		}
+		depthSamples(pix, depth, m_opts, samples, su, sv);
 		if (int(samples.size()) < m_opts.minValidPixels)
 		{
 			++stats.tooFewDepthPixels;
 			continue;
 		}
-		// The statistic: minimum, or the p-th percentile (nearest rank).
-		std::size_t k = 0;
-		if (m_opts.depthPercentile > 0)
-			k = std::min(samples.size() - 1, std::size_t(std::floor(m_opts.depthPercentile / 100.0 * samples.size())));
-		std::nth_element(samples.begin(), samples.begin() + long(k), samples.end(),
-			[](const Sample& a, const Sample& b) { return a.d < b.d; });
-		const Sample sel = samples[k];
-		const double u = m_opts.bearingPixel == BearingPixel::MaskCentroid ? su / pix.size() : sel.u;
-		const double v = m_opts.bearingPixel == BearingPixel::MaskCentroid ? sv / pix.size() : sel.v;
-		const double d = sel.d;
-		// Point in the camera's own frame, then on the robot.
-		double px, py, pz;
-		if (colour)
-		{
-			const double xo = (u - cam.cx()) * d / cam.fx(), yo = (v - cam.cy()) * d / cam.fy();
-			camOnRobot.composePoint(xo, yo, d, px, py, pz);
-		}
-		else
-			camOnRobot.composePoint(d, (cam.cx() - u) * d / cam.fx(), (cam.cy() - v) * d / cam.fy(), px, py, pz);
-		if (m_opts.surfaceToCentre > 0)
-		{
-			const double ox = camOnRobot.x(), oy = camOnRobot.y();
-			const double n = std::hypot(px - ox, py - oy);
-			if (n > 1e-9)
-			{
-				px += m_opts.surfaceToCentre * (px - ox) / n;
-				py += m_opts.surfaceToCentre * (py - oy) / n;
-			}
-		}
+		const DepthSample sel = selectDepth(samples, m_opts.depthPercentile);
+		const bool centroid = m_opts.bearingPixel == BearingPixel::MaskCentroid;
+		const double u = centroid ? su / pix.size() : sel.u, v = centroid ? sv / pix.size() : sel.v;
+		const mrpt::math::TPoint2D p = onRobot(img, u, v, sel.d, m_opts.surfaceToCentre);
 		BevLandmark lm;
-		lm.x = px;
-		lm.y = py;
+		lm.x = p.x;
+		lm.y = p.y;
 		lm.cls = m.cls;
 		lm.score = m.score;
 		lm.numPoints = int(samples.size());
