@@ -182,17 +182,30 @@ std::vector<TruthSample> simulateMotion(
 	return out;
 }
 
-std::vector<TruthSample> routeMotion(const std::vector<TumPose>& route, const TrajectoryParams& p, double rate)
+namespace
 {
-	if (!(rate > 0)) throw Error("trajectory: the frame rate must be positive");
-	if (route.size() < 2) throw Error("trajectory: route " + p.route + ": needs at least 2 poses");
+void checkRoute(const std::vector<TumPose>& route, const std::string& name)
+{
+	if (route.size() < 2) throw Error("trajectory: route " + name + ": needs at least 2 poses");
 	for (std::size_t i = 1; i < route.size(); ++i)
 		if (!(route[i].t > route[i - 1].t))
-			throw Error("trajectory: route " + p.route + ": timestamps must increase (pose " + std::to_string(i + 1) + ")");
+			throw Error("trajectory: route " + name + ": timestamps must increase (pose " + std::to_string(i + 1) + ")");
+}
+
+/** A planar track sampled at the frames: time from the start [s], position [m]. */
+struct Track
+{
+	std::vector<double> t, x, y;
+};
+
+/** The route's positions, linearly interpolated, at every frame of its duration (driven
+ * backwards for a reverse drive). */
+Track sampleRoute(const std::vector<TumPose>& route, bool reverse, double rate)
+{
 	const double t0 = route.front().t, duration = route.back().t - t0;
 	// Route time of simulated time t (backwards for a reverse drive).
-	const auto routeTime = [&](double t) { return p.reverse ? route.back().t - t : t0 + t; };
-	std::vector<double> ts, xs, ys;
+	const auto routeTime = [&](double t) { return reverse ? route.back().t - t : t0 + t; };
+	Track tr;
 	std::size_t k = 0;
 	for (long i = 0;; ++i)
 	{
@@ -203,68 +216,90 @@ std::vector<TruthSample> routeMotion(const std::vector<TumPose>& route, const Tr
 		while (k > 0 && route[k].t > rt) --k;
 		const TumPose &a = route[k], &b = route[k + 1];
 		const double w = std::clamp((rt - a.t) / (b.t - a.t), 0.0, 1.0);
-		ts.push_back(t);
-		xs.push_back(a.x + w * (b.x - a.x));
-		ys.push_back(a.y + w * (b.y - a.y));
+		tr.t.push_back(t);
+		tr.x.push_back(a.x + w * (b.x - a.x));
+		tr.y.push_back(a.y + w * (b.y - a.y));
 	}
-	// The recorded track carries its receiver's jitter (a centimetre-grade RTK fix still
-	// wobbles the heading of a 1 m chord by about a degree a frame): positions are averaged
-	// over +-kSmooth metres of path, so that the robot drives the route, not the jitter.
+	return tr;
+}
+
+/** Path length up to each sample [m]. */
+std::vector<double> arcLength(const Track& tr)
+{
+	std::vector<double> arc(tr.t.size(), 0.0);
+	for (std::size_t i = 1; i < tr.t.size(); ++i) arc[i] = arc[i - 1] + std::hypot(tr.x[i] - tr.x[i - 1], tr.y[i] - tr.y[i - 1]);
+	return arc;
+}
+
+/** The recorded track carries its receiver's jitter (a centimetre-grade RTK fix still
+ * wobbles the heading of a 1 m chord by about a degree a frame): positions are averaged
+ * over +-kSmooth metres of path, so that the robot drives the route, not the jitter. */
+void smoothAlongPath(Track& tr)
+{
 	constexpr double kSmooth = 0.5;
+	const std::size_t n = tr.t.size();
+	const std::vector<double> along = arcLength(tr);
+	std::vector<double> cx(n + 1, 0.0), cy(n + 1, 0.0);
+	for (std::size_t i = 0; i < n; ++i) cx[i + 1] = cx[i] + tr.x[i], cy[i + 1] = cy[i] + tr.y[i];
+	std::vector<double> sx(n), sy(n);
+	for (std::size_t i = 0; i < n; ++i)
 	{
-		std::vector<double> along(ts.size(), 0.0), cx(ts.size() + 1, 0.0), cy(ts.size() + 1, 0.0);
-		for (std::size_t i = 1; i < ts.size(); ++i) along[i] = along[i - 1] + std::hypot(xs[i] - xs[i - 1], ys[i] - ys[i - 1]);
-		for (std::size_t i = 0; i < ts.size(); ++i) cx[i + 1] = cx[i] + xs[i], cy[i + 1] = cy[i] + ys[i];
-		std::vector<double> sx(ts.size()), sy(ts.size());
-		for (std::size_t i = 0; i < ts.size(); ++i)
-		{
-			// Symmetric window, narrowed at the route's ends so that they stay where they are.
-			const double w = std::min({kSmooth, along[i], along.back() - along[i]});
-			const std::size_t lo = std::size_t(std::lower_bound(along.begin(), along.end(), along[i] - w) - along.begin());
-			const std::size_t hi = std::size_t(std::upper_bound(along.begin(), along.end(), along[i] + w) - along.begin());
-			sx[i] = (cx[hi] - cx[lo]) / double(hi - lo);
-			sy[i] = (cy[hi] - cy[lo]) / double(hi - lo);
-		}
-		xs.swap(sx);
-		ys.swap(sy);
+		// Symmetric window, narrowed at the route's ends so that they stay where they are.
+		const double w = std::min({kSmooth, along[i], along.back() - along[i]});
+		const std::size_t lo = std::size_t(std::lower_bound(along.begin(), along.end(), along[i] - w) - along.begin());
+		const std::size_t hi = std::size_t(std::upper_bound(along.begin(), along.end(), along[i] + w) - along.begin());
+		sx[i] = (cx[hi] - cx[lo]) / double(hi - lo);
+		sy[i] = (cy[hi] - cy[lo]) / double(hi - lo);
 	}
-	// Heading: direction of the chord between the points of the smoothed track 1 m of path
-	// before and after (interpolated by arc length, so it turns continuously and holds while the
-	// robot stands still).
-	std::vector<double> arc(ts.size(), 0.0);
-	for (std::size_t i = 1; i < ts.size(); ++i) arc[i] = arc[i - 1] + std::hypot(xs[i] - xs[i - 1], ys[i] - ys[i - 1]);
+	tr.x.swap(sx);
+	tr.y.swap(sy);
+}
+
+/** Heading: direction of the chord between the points of the track 1 m of path before and
+ * after (interpolated by arc length, so it turns continuously and holds while the robot
+ * stands still). */
+std::vector<double> chordHeadings(const Track& tr, const std::vector<double>& arc)
+{
+	const auto& xs = tr.x;
+	const auto& ys = tr.y;
 	const auto at = [&](double d, double& x, double& y) {
 		d = std::clamp(d, 0.0, arc.back());
 		const std::size_t k = std::min<std::size_t>(
-			ts.size() - 2, std::size_t(std::upper_bound(arc.begin(), arc.end(), d) - arc.begin()) - (d > 0 ? 1 : 0));
+			tr.t.size() - 2, std::size_t(std::upper_bound(arc.begin(), arc.end(), d) - arc.begin()) - (d > 0 ? 1 : 0));
 		const double len = arc[k + 1] - arc[k], w = len > 0 ? std::clamp((d - arc[k]) / len, 0.0, 1.0) : 0.0;
 		x = xs[k] + w * (xs[k + 1] - xs[k]);
 		y = ys[k] + w * (ys[k + 1] - ys[k]);
 	};
-	std::vector<double> yaw(ts.size(), 0.0);
-	std::optional<double> held = arc.back() > 0.1 ? std::optional<double>(0.0) : std::nullopt;
-	for (std::size_t i = 0; held && i < ts.size(); ++i)
+	std::vector<double> yaw(tr.t.size(), 0.0);
+	for (std::size_t i = 0; i < tr.t.size(); ++i)
 	{
 		double x0, y0, x1, y1;
 		at(arc[i] - 1.0, x0, y0);
 		at(arc[i] + 1.0, x1, y1);
 		yaw[i] = std::atan2(y1 - y0, x1 - x0);
 	}
-	if (!held) throw Error("trajectory: route " + p.route + ": the route never moves");
+	return yaw;
+}
+
+/** The samples from startAt metres of path on, for at most maxDuration, time restarting at 0;
+ * a sample turning faster than 10 deg/s is in a turn. */
+std::vector<TruthSample> truthSamples(const Track& tr, const std::vector<double>& yaw, const TrajectoryParams& p)
+{
+	const auto& ts = tr.t;
 	std::vector<TruthSample> out;
 	double along = 0;
 	const double maxT = p.maxDuration > 0 ? p.maxDuration : 1e300;
 	double tStart = -1;
 	for (std::size_t i = 0; i < ts.size(); ++i)
 	{
-		if (i > 0) along += std::hypot(xs[i] - xs[i - 1], ys[i] - ys[i - 1]);
+		if (i > 0) along += std::hypot(tr.x[i] - tr.x[i - 1], tr.y[i] - tr.y[i - 1]);
 		if (along < p.startAt) continue;
 		if (tStart < 0) tStart = ts[i];
 		if (ts[i] - tStart > maxT + 1e-9) break;
 		TruthSample s;
 		s.t = ts[i] - tStart;
-		s.x = xs[i];
-		s.y = ys[i];
+		s.x = tr.x[i];
+		s.y = tr.y[i];
 		s.yaw = yaw[i];
 		s.pathPos = along;
 		const std::size_t j = i + 1 < ts.size() ? i + 1 : i, h = i > 0 ? i - 1 : i;
@@ -273,8 +308,21 @@ std::vector<TruthSample> routeMotion(const std::vector<TumPose>& route, const Tr
 		s.inTurn = turnRate > 10 * M_PI / 180;
 		out.push_back(s);
 	}
-	if (out.empty()) throw Error("trajectory: 'start_at' beyond the end of the route " + p.route);
 	return out;
+}
+}  // namespace
+
+std::vector<TruthSample> routeMotion(const std::vector<TumPose>& route, const TrajectoryParams& p, double rate)
+{
+	if (!(rate > 0)) throw Error("trajectory: the frame rate must be positive");
+	checkRoute(route, p.route);
+	Track tr = sampleRoute(route, p.reverse, rate);
+	smoothAlongPath(tr);
+	const std::vector<double> arc = arcLength(tr);
+	if (!(arc.back() > 0.1)) throw Error("trajectory: route " + p.route + ": the route never moves");
+	std::vector<TruthSample> samples = truthSamples(tr, chordHeadings(tr, arc), p);
+	if (samples.empty()) throw Error("trajectory: 'start_at' beyond the end of the route " + p.route);
+	return samples;
 }
 
 }  // namespace spf::sim

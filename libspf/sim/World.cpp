@@ -30,16 +30,11 @@ Bounds blockBounds(const Site& site)
 	}
 	return b;
 }
-}  // namespace
 
-World buildWorld(
-	const Site& site, const WorldParams& p, std::mt19937_64& rng, const std::function<bool(double, double, double)>& nearPath)
+/** The landmarks as posts and trunks of random sizes; a trunk is missing with probability
+ * missingVines (its flag in landmarkPresent cleared). */
+void plantLandmarks(const Site& site, const WorldParams& p, std::mt19937_64& rng, World& w)
 {
-	if (p.missingVines < 0 || p.missingVines > 1) throw Error("world: missing_vines must be in [0, 1]");
-	if (p.weedsPerM2 < 0 || p.foliagePerM < 0 || p.headlandObjects < 0)
-		throw Error("world: clutter densities and counts must be non-negative");
-	World w;
-	w.site = site;
 	w.landmarkPresent.assign(site.landmarks.size(), true);
 	for (std::size_t i = 0; i < site.landmarks.size(); ++i)
 	{
@@ -68,40 +63,55 @@ World buildWorld(
 		}
 		w.cylinders.push_back(c);
 	}
-	const std::size_t numLandmarkCylinders = w.cylinders.size();
-	auto clearOfLandmarks = [&](double x, double y, double r) {
-		for (std::size_t i = 0; i < numLandmarkCylinders; ++i)
+}
+
+/** Where clutter may stand: off the driven path and clear of the landmark cylinders (the
+ * first `landmarks` of the world's). */
+struct Placement
+{
+	const World& w;
+	std::size_t landmarks;
+	const std::function<bool(double, double, double)>& nearPath;
+
+	bool clearOfLandmarks(double x, double y, double r) const
+	{
+		for (std::size_t i = 0; i < landmarks; ++i)
 		{
 			const auto& c = w.cylinders[i];
 			if (std::hypot(x - c.x, y - c.y) < c.r + r + 0.01) return false;
 		}
 		return true;
-	};
-	auto placeable = [&](double x, double y, double r) {
-		return !(nearPath && nearPath(x, y, r)) && clearOfLandmarks(x, y, r);
-	};
-	const Bounds b = blockBounds(site);
-	const double spacing = site.rows.size() > 1 ? (b.l1 - b.l0) / (site.rows.size() - 1) : 2.5;
-
-	// Weeds and grass over the block and the headlands.
-	{
-		const double s0 = b.s0 - p.headlandDepth, s1 = b.s1 + p.headlandDepth;
-		const double l0 = b.l0 - spacing, l1 = b.l1 + spacing;
-		const double area = (s1 - s0) * (l1 - l0);
-		const int n = p.weedsPerM2 > 0 ? std::poisson_distribution<int>(p.weedsPerM2 * area)(rng) : 0;
-		for (int k = 0; k < n; ++k)
-		{
-			const double s = uniform(rng, s0, s1), l = uniform(rng, l0, l1);
-			Cylinder c;
-			c.kind = CylinderKind::Weed;
-			c.r = uniform(rng, p.weedRadiusMin, p.weedRadiusMax);
-			c.z0 = 0;
-			c.z1 = uniform(rng, p.weedHeightMin, p.weedHeightMax);
-			site.frame.toLocal(s, l, c.x, c.y);
-			if (placeable(c.x, c.y, c.r)) w.cylinders.push_back(c);
-		}
 	}
-	// Foliage band along each row.
+	bool operator()(double x, double y, double r) const
+	{
+		return !(nearPath && nearPath(x, y, r)) && clearOfLandmarks(x, y, r);
+	}
+};
+
+/** Weeds and grass over the block and the headlands. */
+void addWeeds(const Site& site, const WorldParams& p, const Bounds& b, double spacing, std::mt19937_64& rng,
+	const Placement& placeable, World& w)
+{
+	const double s0 = b.s0 - p.headlandDepth, s1 = b.s1 + p.headlandDepth;
+	const double l0 = b.l0 - spacing, l1 = b.l1 + spacing;
+	const double area = (s1 - s0) * (l1 - l0);
+	const int n = p.weedsPerM2 > 0 ? std::poisson_distribution<int>(p.weedsPerM2 * area)(rng) : 0;
+	for (int k = 0; k < n; ++k)
+	{
+		const double s = uniform(rng, s0, s1), l = uniform(rng, l0, l1);
+		Cylinder c;
+		c.kind = CylinderKind::Weed;
+		c.r = uniform(rng, p.weedRadiusMin, p.weedRadiusMax);
+		c.z0 = 0;
+		c.z1 = uniform(rng, p.weedHeightMin, p.weedHeightMax);
+		site.frame.toLocal(s, l, c.x, c.y);
+		if (placeable(c.x, c.y, c.r)) w.cylinders.push_back(c);
+	}
+}
+
+/** Foliage band along each row. */
+void addFoliage(const Site& site, const WorldParams& p, std::mt19937_64& rng, const Placement& placeable, World& w)
+{
 	for (const auto& row : site.rows)
 	{
 		const double len = row.sEnd - row.sBegin;
@@ -122,7 +132,12 @@ World buildWorld(
 			if (placeable(c.x, c.y, c.r)) w.cylinders.push_back(c);
 		}
 	}
-	// Unmapped objects in the headlands, beyond the turning area.
+}
+
+/** Unmapped objects in the headlands, beyond the turning area. */
+void addHeadlandObjects(const Site& site, const WorldParams& p, const Bounds& b, double spacing, std::mt19937_64& rng,
+	const Placement& placeable, World& w)
+{
 	for (int k = 0, tries = 0; k < p.headlandObjects && tries < 1000 * (p.headlandObjects + 1); ++tries)
 	{
 		const bool atEnd = uniform(rng, 0, 1) < 0.5;
@@ -138,6 +153,25 @@ World buildWorld(
 		w.cylinders.push_back(c);
 		++k;
 	}
+}
+}  // namespace
+
+World buildWorld(
+	const Site& site, const WorldParams& p, std::mt19937_64& rng, const std::function<bool(double, double, double)>& nearPath)
+{
+	if (p.missingVines < 0 || p.missingVines > 1) throw Error("world: missing_vines must be in [0, 1]");
+	if (p.weedsPerM2 < 0 || p.foliagePerM < 0 || p.headlandObjects < 0)
+		throw Error("world: clutter densities and counts must be non-negative");
+	World w;
+	w.site = site;
+	plantLandmarks(site, p, rng, w);
+	const Placement placeable{w, w.cylinders.size(), nearPath};
+	const Bounds b = blockBounds(site);
+	const double spacing = site.rows.size() > 1 ? (b.l1 - b.l0) / (site.rows.size() - 1) : 2.5;
+	// One engine for all three, in this order: reordering them changes every seeded world.
+	addWeeds(site, p, b, spacing, rng, placeable, w);
+	addFoliage(site, p, rng, placeable, w);
+	addHeadlandObjects(site, p, b, spacing, rng, placeable, w);
 	return w;
 }
 }  // namespace spf::sim
