@@ -137,14 +137,14 @@ Site siteFromLayout(const LayoutParams& p)
 	return site;
 }
 
-Site siteFromGeometry(const MapGeometry& map)
+namespace
 {
-	if (map.landmarks.size() < 2) throw Error("simulator: the surveyed map has fewer than 2 landmarks");
-	Site site;
-	site.origin = map.origin;
-	// Common row direction: average of each row's principal axis (sign-aligned).
-	std::map<int, std::vector<const Landmark*>> byRow;
-	for (const auto& lm : map.landmarks) byRow[lm.row].push_back(&lm);
+using RowMembers = std::map<int, std::vector<const Landmark*>>;	 // map row -> its landmarks
+
+/** The common row direction: the principal axis of the landmarks' scatter about their own
+ * row's centroid, pooled over the rows; origin at the centroid of all landmarks. */
+RowFrame surveyRowFrame(const MapGeometry& map, const RowMembers& byRow)
+{
 	double sxx = 0, sxy = 0, syy = 0;
 	double mx = 0, my = 0;
 	for (const auto& lm : map.landmarks) mx += lm.x, my += lm.y;
@@ -163,28 +163,35 @@ Site siteFromGeometry(const MapGeometry& map)
 		}
 	}
 	const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
-	site.frame.ux = std::cos(angle);
-	site.frame.uy = std::sin(angle);
-	site.frame.nx = site.frame.uy;
-	site.frame.ny = -site.frame.ux;
-	site.frame.ox = mx;
-	site.frame.oy = my;
+	RowFrame f;
+	f.ux = std::cos(angle);
+	f.uy = std::sin(angle);
+	f.nx = f.uy;
+	f.ny = -f.ux;
+	f.ox = mx;
+	f.oy = my;
+	return f;
+}
 
-	struct RowStat
-	{
-		int mapRow;
-		RowLine line;
-	};
-	std::vector<RowStat> stats;
+/** A surveyed row as a line of the row frame (mean offset, extent along), with its map row. */
+struct SurveyedRow
+{
+	int mapRow;
+	RowLine line;
+};
+
+/** The rows sorted by their offset across the frame (left to right), named in that order. */
+std::vector<SurveyedRow> rowLines(const RowMembers& byRow, const RowFrame& frame)
+{
+	std::vector<SurveyedRow> rows;
 	for (const auto& [row, lms] : byRow)
 	{
-		RowStat st{row, {}};
-		st.line.name = row < static_cast<int>(map.rowNames.size()) ? map.rowNames[row] : rowName(row);
+		SurveyedRow st{row, {}};
 		double lsum = 0, smin = 1e300, smax = -1e300;
 		for (const auto* lm : lms)
 		{
 			double s, l;
-			site.frame.toRowFrame(lm->x, lm->y, s, l);
+			frame.toRowFrame(lm->x, lm->y, s, l);
 			lsum += l;
 			smin = std::min(smin, s);
 			smax = std::max(smax, s);
@@ -192,18 +199,18 @@ Site siteFromGeometry(const MapGeometry& map)
 		st.line.l = lsum / lms.size();
 		st.line.sBegin = smin;
 		st.line.sEnd = smax;
-		stats.push_back(st);
+		rows.push_back(st);
 	}
-	std::sort(stats.begin(), stats.end(), [](const RowStat& a, const RowStat& b) { return a.line.l < b.line.l; });
-	std::map<int, int> rowIndex;
-	for (std::size_t i = 0; i < stats.size(); ++i)
-	{
-		rowIndex[stats[i].mapRow] = static_cast<int>(i);
-		site.rows.push_back(stats[i].line);
-	}
+	std::sort(rows.begin(), rows.end(), [](const SurveyedRow& a, const SurveyedRow& b) { return a.line.l < b.line.l; });
 	// Names follow the Riseholme schema whatever the source survey used, so the survey the
 	// simulator writes is read back by the default survey configuration.
-	for (std::size_t i = 0; i < site.rows.size(); ++i) site.rows[i].name = rowName(static_cast<int>(i));
+	for (std::size_t i = 0; i < rows.size(); ++i) rows[i].line.name = rowName(static_cast<int>(i));
+	return rows;
+}
+
+/** The map's landmarks in their sorted rows, numbered and named as siteFromLayout does. */
+void plantSurveyedLandmarks(const MapGeometry& map, const std::map<int, int>& rowIndex, Site& site)
+{
 	std::map<std::pair<int, int>, int> counts;
 	for (const auto& lm : map.landmarks)
 	{
@@ -218,6 +225,24 @@ Site siteFromGeometry(const MapGeometry& map)
 												 : vineName(p.row, p.numberInRow);
 		site.landmarks.push_back(p);
 	}
+}
+}  // namespace
+
+Site siteFromGeometry(const MapGeometry& map)
+{
+	if (map.landmarks.size() < 2) throw Error("simulator: the surveyed map has fewer than 2 landmarks");
+	Site site;
+	site.origin = map.origin;
+	RowMembers byRow;
+	for (const auto& lm : map.landmarks) byRow[lm.row].push_back(&lm);
+	site.frame = surveyRowFrame(map, byRow);
+	std::map<int, int> rowIndex;  // map row -> site row
+	for (const SurveyedRow& r : rowLines(byRow, site.frame))
+	{
+		rowIndex[r.mapRow] = static_cast<int>(site.rows.size());
+		site.rows.push_back(r.line);
+	}
+	plantSurveyedLandmarks(map, rowIndex, site);
 	return site;
 }
 }  // namespace spf::sim
