@@ -351,6 +351,78 @@ std::string rawCoordinateValues(const SurveyFeature& f, const SurveyReadOptions&
 	add(opt.csvGeometryColumns);
 	return out;
 }
+
+/** The transformation of the source CRS to WGS84 lon/lat; none (null) if it is WGS84 already. */
+TransformPtr toWgs84(OGRSpatialReference& src, const std::string& path, const Survey& survey, GdalErrorCapture& gdal)
+{
+	OGRSpatialReference wgs84;
+	wgs84.importFromEPSG(4326);
+	wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+	TransformPtr ct;
+	const bool alreadyWgs84 = src.IsSame(&wgs84) == TRUE;
+	if (!alreadyWgs84)
+	{
+		if (!src.IsGeographic() && !src.IsProjected())
+			throw Error(path + ": CRS '" + survey.sourceCrs + "' is neither geographic nor projected: cannot georeference it");
+		ct.reset(OGRCreateCoordinateTransformation(&src, &wgs84));
+		if (!ct)
+			throw Error(
+				path + ": cannot transform CRS '" + survey.sourceCrs + "' to WGS84" +
+				(gdal.failures().empty() ? std::string() : ": " + gdal.failureText()));
+	}
+	gdal.throwIfFailed(path + ": CRS '" + survey.sourceCrs + "'");
+	return ct;
+}
+
+void applyWhereFilter(OGRLayer& layer, const std::string& path, const std::string& where, GdalErrorCapture& gdal)
+{
+	if (layer.SetAttributeFilter(where.c_str()) != OGRERR_NONE || !gdal.failures().empty())
+		throw Error(
+			path + ": invalid where filter \"" + where + "\"" +
+			(gdal.failures().empty() ? std::string() : ": " + gdal.failureText()));
+}
+
+/** Every selected feature with a Point or LineString geometry into survey.features; the
+ * others counted by geometry type (or an error, unless skipOtherGeometries). */
+void readFeatures(OGRLayer& layer, const FeatureConverter& converter, const std::string& path,
+	const SurveyReadOptions& opt, GdalErrorCapture& gdal, Survey& survey)
+{
+	layer.ResetReading();
+	for (;;)
+	{
+		std::unique_ptr<OGRFeature> feat(layer.GetNextFeature());
+		gdal.throwIfFailed(path + ": error while reading features");
+		if (!feat) break;
+		SurveyFeature f;
+		f.fid = feat->GetFID();
+		collectAttributes(*feat, f);
+		if (!opt.nameAttribute.empty())
+			if (auto n = f.attribute(opt.nameAttribute)) f.name = *n;
+		++survey.selectedFeatures;
+		if (converter.convertGeometry(feat->GetGeometryRef(), f, rawCoordinateValues(f, opt), opt.skipOtherGeometries))
+			survey.features.push_back(std::move(f));
+		else
+			++survey.skippedGeometries[OGRGeometryTypeToName(feat->GetGeometryRef()->getGeometryType())];
+	}
+}
+
+/** Why a survey has no usable feature: the filter selected none, all were other geometries, or
+ * the layer is empty. */
+[[noreturn]] void throwNoFeatures(const std::string& path, const SurveyReadOptions& opt, const Survey& survey)
+{
+	if (survey.selectedFeatures == 0 && !opt.where.empty())
+		throw Error(
+			path + ": the where filter \"" + opt.where + "\" selects none of the " +
+			std::to_string(survey.layerFeatures) + " features of layer '" + survey.layerName + "'");
+	if (!survey.skippedGeometries.empty())
+	{
+		std::string skipped;
+		for (const auto& [type, n] : survey.skippedGeometries)
+			skipped += (skipped.empty() ? "" : ", ") + std::to_string(n) + " " + type;
+		throw Error(path + ": no Point or LineString feature (skipped: " + skipped + ")");
+	}
+	throw Error(path + ": empty survey (layer '" + survey.layerName + "' has no features)");
+}
 }  // namespace
 
 Survey readSurvey(const std::string& path, const SurveyReadOptions& opt)
@@ -373,23 +445,7 @@ Survey readSurvey(const std::string& path, const SurveyReadOptions& opt)
 
 	OGRSpatialReference src = sourceCrs(*layer, path, opt, survey.crsDeclared);
 	survey.sourceCrs = src.GetName() ? src.GetName() : "(unnamed CRS)";
-	OGRSpatialReference wgs84;
-	wgs84.importFromEPSG(4326);
-	wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-
-	TransformPtr ct;
-	const bool alreadyWgs84 = src.IsSame(&wgs84) == TRUE;
-	if (!alreadyWgs84)
-	{
-		if (!src.IsGeographic() && !src.IsProjected())
-			throw Error(path + ": CRS '" + survey.sourceCrs + "' is neither geographic nor projected: cannot georeference it");
-		ct.reset(OGRCreateCoordinateTransformation(&src, &wgs84));
-		if (!ct)
-			throw Error(
-				path + ": cannot transform CRS '" + survey.sourceCrs + "' to WGS84" +
-				(gdal.failures().empty() ? std::string() : ": " + gdal.failureText()));
-	}
-	gdal.throwIfFailed(path + ": CRS '" + survey.sourceCrs + "'");
+	const TransformPtr ct = toWgs84(src, path, survey, gdal);
 
 	// Without a declared or assumed CRS the data must look like lon/lat: UTM metres read as
 	// degrees would otherwise pass unnoticed on a lucky range check.
@@ -400,43 +456,10 @@ Survey readSurvey(const std::string& path, const SurveyReadOptions& opt)
 	if (!opt.where.empty())
 	{
 		survey.where = opt.where;
-		if (layer->SetAttributeFilter(opt.where.c_str()) != OGRERR_NONE || !gdal.failures().empty())
-			throw Error(
-				path + ": invalid where filter \"" + opt.where + "\"" +
-				(gdal.failures().empty() ? std::string() : ": " + gdal.failureText()));
+		applyWhereFilter(*layer, path, opt.where, gdal);
 	}
-	layer->ResetReading();
-	for (;;)
-	{
-		std::unique_ptr<OGRFeature> feat(layer->GetNextFeature());
-		gdal.throwIfFailed(path + ": error while reading features");
-		if (!feat) break;
-		SurveyFeature f;
-		f.fid = feat->GetFID();
-		collectAttributes(*feat, f);
-		if (!opt.nameAttribute.empty())
-			if (auto n = f.attribute(opt.nameAttribute)) f.name = *n;
-		++survey.selectedFeatures;
-		if (converter.convertGeometry(feat->GetGeometryRef(), f, rawCoordinateValues(f, opt), opt.skipOtherGeometries))
-			survey.features.push_back(std::move(f));
-		else
-			++survey.skippedGeometries[OGRGeometryTypeToName(feat->GetGeometryRef()->getGeometryType())];
-	}
-	if (survey.features.empty())
-	{
-		if (survey.selectedFeatures == 0 && !opt.where.empty())
-			throw Error(
-				path + ": the where filter \"" + opt.where + "\" selects none of the " +
-				std::to_string(survey.layerFeatures) + " features of layer '" + survey.layerName + "'");
-		if (!survey.skippedGeometries.empty())
-		{
-			std::string skipped;
-			for (const auto& [type, n] : survey.skippedGeometries)
-				skipped += (skipped.empty() ? "" : ", ") + std::to_string(n) + " " + type;
-			throw Error(path + ": no Point or LineString feature (skipped: " + skipped + ")");
-		}
-		throw Error(path + ": empty survey (layer '" + survey.layerName + "' has no features)");
-	}
+	readFeatures(*layer, converter, path, opt, gdal, survey);
+	if (survey.features.empty()) throwNoFeatures(path, opt, survey);
 	survey.warnings = gdal.warnings();
 	return survey;
 }
