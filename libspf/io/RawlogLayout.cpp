@@ -20,13 +20,23 @@ constexpr std::string_view kOdometry = "\x9Fmrpt::obs::CObservationOdometry"sv;
 constexpr std::string_view kGps = "\x9Amrpt::obs::CObservationGPS"sv;
 constexpr std::string_view kSensoryFrame = "\x98mrpt::obs::CSensoryFrame"sv;
 constexpr std::string_view kActions = "\x9Cmrpt::obs::CActionCollection"sv;
-const std::vector<std::string_view> kWalked = {k2DScan, k3DScan, kOdometry, kGps, kSensoryFrame, kActions};
+constexpr std::string_view kMove2D = "\xA1mrpt::obs::CActionRobotMovement2D"sv;
+constexpr std::string_view kMove3D = "\xA1mrpt::obs::CActionRobotMovement3D"sv;
+const std::vector<std::string_view> kWalked = {k2DScan, k3DScan,  kOdometry, kGps,
+											   kSensoryFrame, kActions, kMove2D, kMove3D};
 
 // The largest values a real recording has (a 2D LiDAR has a few thousand beams, a depth
 // camera a few million pixels). A larger value that the file holds is read as it is; one
 // that runs past the end of the file is refused.
 constexpr std::uint64_t kMaxBeams = 1u << 20, kMaxString = 1u << 12, kMaxCount = 1u << 12;
 constexpr std::uint64_t kMaxPixels = 1u << 26, kMaxImageBytes = 1u << 28;
+// A 2D odometry action with the Thrun motion model is expanded into this many particles when
+// it is read (MRPT's default is 300): the count is not followed by data, so a corrupt one
+// cannot be compared with the file; more than this is refused.
+constexpr std::uint32_t kMaxThrunParticles = 100000;
+// A pose grid of an action: 4 million cells (e.g. 200 x 200 cells x 100 headings).
+constexpr std::uint64_t kMaxGridCells = 1u << 22;
+constexpr std::uint32_t kOdometryEstimate = 0, kThrunModel = 1;  // CActionRobotMovement2D's enums
 // GPS messages: NMEA GGA and NovAtel BESTPOS (mrpt::obs::gnss::gnss_message_type_t).
 constexpr std::uint32_t kGgaType = 10, kBestPosType = 1042;
 constexpr std::uint8_t kEndFlag = 0x88;
@@ -67,6 +77,8 @@ class Walker
 		else if (is(h, kGps)) gps(h);
 		else if (is(h, k3DScan)) scan3D(h);
 		else if (is(h, kSensoryFrame) || is(h, kActions)) collection(h);
+		else if (is(h, kMove2D)) move2D(h);
+		else if (is(h, kMove3D)) move3D(h);
 		else throw Lost{};
 		end();
 	}
@@ -277,6 +289,87 @@ class Walker
 			string("3D range scan layer name");
 			matrix("3D range scan layer size", 2);
 		}
+	}
+
+	// The motion estimate of a 2D action: a polymorphic CPosePDF, read by its class name.
+	void posePdf2D()
+	{
+		const Header h = header();
+		if (h.name == "mrpt::poses::CPosePDFGaussian")
+		{
+			version(h, 2, "odometry action pose estimate (CPosePDFGaussian)");
+			pose2D("odometry action pose estimate mean");
+			skip(6 * 8);  // covariance, upper triangle
+		}
+		else if (h.name == "mrpt::poses::CPosePDFGaussianInf")
+		{
+			version(h, 0, "odometry action pose estimate (CPosePDFGaussianInf)");
+			skip(3 * 8 + 6 * 8);  // mean, inverse covariance
+		}
+		else if (h.name == "mrpt::poses::CPosePDFParticles")
+		{
+			version(h, 1, "odometry action pose estimate (CPosePDFParticles)");
+			skip(times(32, count("odometry action pose estimate particle count", 32, kMaxCount)));  // log-weight, x, y, phi
+		}
+		else if (h.name == "mrpt::poses::CPosePDFSOG")
+		{
+			version(h, 2, "odometry action pose estimate (CPosePDFSOG)");
+			// A mode: log-weight, a CPose2D member (a header of at least 2 bytes, 3 doubles, the
+			// end flag), the covariance's upper triangle.
+			const auto n = count("odometry action pose estimate mode count", 8 + 2 + 24 + 1 + 48, kMaxCount);
+			for (std::uint32_t i = 0; i < n; ++i)
+			{
+				skip(8);
+				pose2D("odometry action pose estimate mode mean");
+				skip(6 * 8);
+			}
+		}
+		else if (h.name == "mrpt::poses::CPosePDFGrid")
+		{
+			version(h, 0, "odometry action pose estimate (CPosePDFGrid)");
+			skip(8 * 8 + 4 * 4 + 3 * 4);  // limits and resolutions, sizes, left indices
+			skip(times(8, count("odometry action pose estimate grid cell count", 8, kMaxGridCells)));
+		}
+		else
+			throw Lost{};  // not a pose PDF: MRPT refuses it
+		end();
+	}
+
+	void move2D(const Header& h)
+	{
+		version(h, 7, "odometry action (CActionRobotMovement2D)");
+		if (u32() == kOdometryEstimate)	 // the raw increment and the motion model that MRPT applies on reading
+		{
+			pose2D("odometry action increment");
+			const auto model = u32();
+			skip(6 * 4);  // Gaussian model
+			const auto at = m_c.position();
+			const auto particles = u32();
+			if (model == kThrunModel && particles > kMaxThrunParticles)
+				refuse(
+					at, "odometry action Thrun motion model particle count " + std::to_string(particles) +
+							" is more than " + std::to_string(kMaxThrunParticles));
+			skip(6 * 4);  // Thrun model
+		}
+		else
+			posePdf2D();
+		if (u8()) skip(3 * 8);	// velocities
+		if (u8()) skip(2 * 4);	// encoder ticks
+		skip(8);  // timestamp
+	}
+
+	void move3D(const Header& h)
+	{
+		version(h, 1, "3D odometry action (CActionRobotMovement3D)");
+		skip(4);  // estimation method
+		const Header pdf = header();  // CPose3DPDFGaussian, a member
+		version(pdf, 1, "3D odometry action pose estimate");
+		pose3D("3D odometry action pose estimate mean");
+		skip(21 * 8);  // covariance, upper triangle
+		end();
+		skip(count("3D odometry action velocity flag count", 1, kMaxCount));
+		skip(times(4, count("3D odometry action velocity count", 4, kMaxCount)));
+		skip(8);  // timestamp
 	}
 
 	void collection(const Header& h)

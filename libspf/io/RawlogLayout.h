@@ -10,12 +10,16 @@
 //    images (CImage 9: size and data length; external file names), the camera models (TCamera
 //    6: name), sensor label, external file names, the pixel-label matrix, type names and
 //    label names, the extra range layers;
-//  - CSensoryFrame (2) and CActionCollection (0): their object counts, then each object.
+//  - CSensoryFrame (2) and CActionCollection (0): their object counts, then each object;
+//  - CActionRobotMovement2D (7): the pose estimate (CPosePDFParticles, CPosePDFSOG: counts;
+//    CPosePDFGrid: cell count; CPosePDFGaussian(Inf)), or the odometry increment and its motion
+//    model, whose Thrun particle count MRPT samples on reading (bounded, not in the file);
+//  - CActionRobotMovement3D (1): its velocity flag and velocity vectors.
 // Member objects (poses, cameras, images) are followed by their own header, as MRPT does (it
 // reads a member by the member's type, whatever class name the file gives). A version other
 // than the one MRPT 2.5 writes is refused (the check could not follow it). Objects of other
-// classes (e.g. the actions inside an action collection, spf's own semantic scans, which check
-// their own counts) are not walked: the walk resumes at the next object of a class above.
+// classes (e.g. spf's own semantic scans, which check their own counts) are not walked: the
+// walk resumes at the next object of a class above.
 
 #include "libspf/core/CCheckedInputStream.h"
 

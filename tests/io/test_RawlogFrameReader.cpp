@@ -6,7 +6,12 @@
 #include <mrpt/serialization/CArchive.h>
 
 #include <mrpt/io/CFileOutputStream.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CActionRobotMovement3D.h>
 #include <mrpt/obs/TPixelLabelInfo.h>
+#include <mrpt/poses/CPosePDFGrid.h>
+#include <mrpt/poses/CPosePDFParticles.h>
+#include <mrpt/poses/CPosePDFSOG.h>
 
 #include <opencv2/core.hpp>
 
@@ -382,6 +387,17 @@ namespace
 void putU32(std::string& s, std::size_t at, std::uint32_t v) { setU32(s, at, v); }
 std::string u32Bytes(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
 
+// The reader's error for `bytes` with the u32 at `fieldAt` set to `value`, written as `name`.
+std::string errorWithField(const std::string& bytes, std::size_t fieldAt, std::uint32_t value, const std::string& name)
+{
+	REQUIRE(fieldAt != std::string::npos);
+	auto bad = bytes;
+	putU32(bad, fieldAt, value);
+	const auto path = tempPath(name);
+	writeBytes(path, bad);
+	return errorOf(path);
+}
+
 // A plain rawlog of two frames with a 2D scan, odometry, GPS and an RGB-D observation (range
 // image, colour image, one-byte pixel labels), as spf import writes them.
 std::string rgbdRawlog(const std::string& name)
@@ -432,12 +448,7 @@ TEST_CASE("rawlog integrity: RGB-D observations and GPS messages: corrupt length
 	REQUIRE(cam != std::string::npos);
 	REQUIRE(gps != std::string::npos);
 	auto check = [&](std::size_t fieldAt, std::uint32_t value, const std::string& expected) {
-		REQUIRE(fieldAt != std::string::npos);
-		auto bad = bytes;
-		putU32(bad, fieldAt, value);
-		const auto path = tempPath("rgbd_bad.rawlog");
-		writeBytes(path, bad);
-		const auto msg = errorOf(path);
+		const auto msg = errorWithField(bytes, fieldAt, value, "rgbd_bad.rawlog");
 		CAPTURE(expected, msg);
 		CHECK(msg.find("rgbd_bad.rawlog: entry " + std::to_string(fieldAt > cam ? 7 : 6)) != std::string::npos);
 		CHECK(msg.find(expected) != std::string::npos);
@@ -454,4 +465,122 @@ TEST_CASE("rawlog integrity: RGB-D observations and GPS messages: corrupt length
 	const auto gga = bytes.find(u32Bytes(10) + u32Bytes(68), gps);  // NMEA GGA, 68 bytes
 	check(gga == std::string::npos ? gga : gga + 4, 0x7FFFFFFFu, "GPS message length 2147483647");
 	check(gga, 13, "GPS message type 13: this reader checks NMEA GGA (10) and NovAtel BESTPOS (1042)");
+}
+
+namespace
+{
+// A plain rawlog of two action / sensory-frame pairs; each action collection holds `action`.
+std::string actionRawlog(const std::string& name, const mrpt::obs::CAction& action)
+{
+	const auto path = tempPath(name);
+	mrpt::io::CFileOutputStream out(path);
+	auto arch = mrpt::serialization::archiveFrom(out);
+	for (int k = 0; k < 2; ++k)
+	{
+		mrpt::obs::CActionCollection acts;
+		acts.insert(action);
+		mrpt::obs::CSensoryFrame sf;
+		sf.insert(scanAt(10 + k));
+		sf.insert(odoAt(10 + k, k));
+		arch << acts << sf;
+	}
+	return path;
+}
+
+// Reads every frame of `path`; the frame count.
+int frameCount(const std::string& path)
+{
+	spf::RawlogFrameReader reader(path, true);
+	spf::RawlogFrame f;
+	int frames = 0;
+	while (reader.next(f)) ++frames;
+	return frames;
+}
+
+// `bytes` with the u32 at `fieldAt` set to `value`: the reader's error must name the first
+// entry and `expected`.
+void checkCorruptField(const std::string& bytes, std::size_t fieldAt, std::uint32_t value, const std::string& expected)
+{
+	const auto msg = errorWithField(bytes, fieldAt, value, "action_bad.rawlog");
+	CAPTURE(expected, msg);
+	CHECK(msg.find("action_bad.rawlog: entry 0 (byte 0 of ") != std::string::npos);
+	CHECK(msg.find(expected) != std::string::npos);
+}
+}  // namespace
+
+// MRPT reads the actions of an action collection (which spf ignores) in full: their counts
+// are walked like the observations', and the Thrun motion model's particle count, which MRPT
+// samples on reading although no particle is in the file, is bounded.
+TEST_CASE("rawlog integrity: odometry actions: corrupt counts name the field", "[io]")
+{
+	using mrpt::obs::CActionRobotMovement2D;
+	const std::string move2D = "\xA1mrpt::obs::CActionRobotMovement2D";
+	SECTION("the Thrun motion model's particle count")
+	{
+		CActionRobotMovement2D move;
+		CActionRobotMovement2D::TMotionModelOptions model;
+		model.modelSelection = CActionRobotMovement2D::mmThrun;
+		model.thrunModel.nParticlesCount = 300;
+		move.computeFromOdometry(mrpt::poses::CPose2D(0.5, 0, 0.1), model);
+		const auto good = actionRawlog("action_thrun.rawlog", move);
+		CHECK(frameCount(good) == 2);
+		const auto bytes = readBytes(good);
+		// The increment (a CPose2D member), the model selection and the Gaussian model's six
+		// floats precede the particle count.
+		const auto pose = bytes.find("mrpt::poses::CPose2D", bytes.find(move2D));
+		REQUIRE(pose != std::string::npos);
+		const auto count = pose + 20 + 1 + 3 * 8 + 1 + 4 + 6 * 4;
+		REQUIRE(bytes.substr(count, 4) == u32Bytes(300));
+		// Refused although it is not a length: 2 million particles (64 MB) would be sampled.
+		checkCorruptField(bytes, count, 2000000,
+						  "odometry action Thrun motion model particle count 2000000 is more than 100000 (at byte " +
+							  std::to_string(count) + ")");
+		// The Gaussian model does not use the count.
+		auto gaussian = bytes;
+		putU32(gaussian, count - 4 - 6 * 4, CActionRobotMovement2D::mmGaussian);
+		putU32(gaussian, count, 2000000);
+		const auto path = tempPath("action_gaussian.rawlog");
+		writeBytes(path, gaussian);
+		CHECK(frameCount(path) == 2);
+	}
+	SECTION("pose estimates: particles, sum of Gaussians, grid")
+	{
+		// `fieldAfter`: the count's offset after the PDF's version byte.
+		auto check = [&](auto pdf, std::size_t fieldAfter, std::uint32_t bad, const std::string& expected) {
+			CActionRobotMovement2D move;
+			move.estimationMethod = CActionRobotMovement2D::emScan2DMatching;
+			move.poseChange = std::make_shared<decltype(pdf)>(pdf);
+			const auto good = actionRawlog("action_pdf.rawlog", move);
+			CHECK(frameCount(good) == 2);
+			const auto bytes = readBytes(good);
+			const std::string name = pdf.GetRuntimeClass()->className;
+			const auto header = bytes.find(name, bytes.find(move2D));
+			REQUIRE(header != std::string::npos);
+			checkCorruptField(bytes, header + name.size() + 1 + fieldAfter, bad, expected + " " + std::to_string(bad) + " (at byte");
+		};
+		// A million particles or modes, 16 million cells: more than the file holds, more than a
+		// recording has.
+		check(mrpt::poses::CPosePDFParticles(3), 0, 1u << 20, "odometry action pose estimate particle count");
+		check(mrpt::poses::CPosePDFSOG(3), 0, 1u << 20, "odometry action pose estimate mode count");
+		// Limits and resolutions (8 doubles), sizes (4), left indices (3), then the cells.
+		check(mrpt::poses::CPosePDFGrid(-0.5, 1, 0, 0.5, 0.5, 2 * M_PI), 8 * 8 + 4 * 4 + 3 * 4, 1u << 24,
+			  "odometry action pose estimate grid cell count");
+	}
+	SECTION("3D actions: the velocity vectors")
+	{
+		mrpt::obs::CActionRobotMovement3D move;
+		const auto good = actionRawlog("action_3d.rawlog", move);
+		CHECK(frameCount(good) == 2);
+		const auto bytes = readBytes(good);
+		const auto at = bytes.find("mrpt::obs::CActionRobotMovement3D");
+		REQUIRE(at != std::string::npos);
+		// After the pose estimate (a CPose3DPDFGaussian: version, a CPose3D member, the
+		// covariance's upper triangle, the end flag): 6 velocity flags, then 6 velocities.
+		const std::string pdf = "mrpt::poses::CPose3DPDFGaussian";
+		const auto flags = bytes.find(pdf, at) + pdf.size() + 1 + (1 + 20 + 1 + 12 * 8 + 1) + 21 * 8 + 1;
+		REQUIRE(bytes.substr(flags, 4) == u32Bytes(6));
+		checkCorruptField(bytes, flags, 1u << 24, "3D odometry action velocity flag count 16777216 (at byte");
+		checkCorruptField(bytes, flags + 4 + 6, 1u << 24,
+						  "3D odometry action velocity count 16777216 (at byte");
+	}
 }
