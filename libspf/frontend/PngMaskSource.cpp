@@ -67,6 +67,52 @@ PngMaskSource::PngMaskSource(std::string directory, PngMaskSourceOptions opts)
 	if (fs::exists(shared)) m_shared = readClassTable(shared);
 }
 
+namespace
+{
+std::vector<std::string> csvCells(const std::string& line)
+{
+	std::vector<std::string> c;
+	std::stringstream ss(line);
+	for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+	return c;
+}
+
+/** An instance id in [1, 65535] (0 is "no instance" in the PNG). */
+int parseInstanceId(const std::string& cell, const std::string& where)
+{
+	int id = 0;
+	try
+	{
+		std::size_t used = 0;
+		id = std::stoi(cell, &used);
+		if (used != cell.size()) throw std::invalid_argument(cell);
+	}
+	catch (const std::exception&)
+	{
+		throw Error(where + ": bad instance id '" + cell + "'");
+	}
+	if (id <= 0 || id > 65535) throw Error(where + ": instance id must be in [1, 65535] (0 = no instance)");
+	return id;
+}
+
+/** The optional third cell, a finite score; 1 when absent or empty. */
+float parseScore(const std::vector<std::string>& c, const std::string& where)
+{
+	if (c.size() < 3 || c[2].empty()) return 1;
+	float score = 1;
+	try
+	{
+		score = std::stof(c[2]);
+	}
+	catch (const std::exception&)
+	{
+		throw Error(where + ": bad score '" + c[2] + "'");
+	}
+	if (!std::isfinite(score)) throw Error(where + ": bad score '" + c[2] + "'");
+	return score;
+}
+}  // namespace
+
 PngMaskSource::ClassTable PngMaskSource::readClassTable(const std::string& path)
 {
 	std::ifstream in(path);
@@ -80,9 +126,7 @@ PngMaskSource::ClassTable PngMaskSource::readClassTable(const std::string& path)
 		++lineNo;
 		if (!line.empty() && line.back() == '\r') line.pop_back();
 		if (line.empty() || line[0] == '#') continue;
-		std::vector<std::string> c;
-		std::stringstream ss(line);
-		for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+		const std::vector<std::string> c = csvCells(line);
 		if (!header)
 		{
 			header = true;
@@ -92,33 +136,10 @@ PngMaskSource::ClassTable PngMaskSource::readClassTable(const std::string& path)
 		}
 		const std::string where = path + ":" + std::to_string(lineNo);
 		if (c.size() < 2) throw Error(where + ": expected id,class[,score]");
-		int id = 0;
-		try
-		{
-			std::size_t used = 0;
-			id = std::stoi(c[0], &used);
-			if (used != c[0].size()) throw std::invalid_argument(c[0]);
-		}
-		catch (const std::exception&)
-		{
-			throw Error(where + ": bad instance id '" + c[0] + "'");
-		}
-		if (id <= 0 || id > 65535) throw Error(where + ": instance id must be in [1, 65535] (0 = no instance)");
+		const int id = parseInstanceId(c[0], where);
 		const auto cls = parseClassName(c[1]);
 		if (!cls || *cls == LandmarkClass::Background) throw Error(where + ": unknown class '" + c[1] + "'");
-		float score = 1;
-		if (c.size() >= 3 && !c[2].empty())
-		{
-			try
-			{
-				score = std::stof(c[2]);
-			}
-			catch (const std::exception&)
-			{
-				throw Error(where + ": bad score '" + c[2] + "'");
-			}
-			if (!std::isfinite(score)) throw Error(where + ": bad score '" + c[2] + "'");
-		}
+		const float score = parseScore(c, where);
 		if (!t.emplace(id, Entry{*cls, score}).second) throw Error(where + ": instance id " + c[0] + " listed twice");
 	}
 	if (!header) throw Error(path + ": empty class table");
