@@ -46,6 +46,13 @@ struct MaskRequest
 	cv::Mat colour;	 //!< colour image (BGR) if the caller has it outside `obs`
 };
 
+/** Frames a mask source looked for a file of and found none: they have no masks. */
+struct MissingMaskFiles
+{
+	std::size_t frames = 0;
+	std::string first;	//!< the first file looked for and not found
+};
+
 class IMaskSource
 {
    public:
@@ -54,6 +61,8 @@ class IMaskSource
 	 * frames without images or detections are normal). Malformed inputs throw spf::Error. */
 	virtual InstanceMaskSet masksFor(const MaskRequest& request) = 0;
 	virtual std::string describe() const = 0;
+	/** Frames without a mask file so far (sources that read no per-frame files: none). */
+	virtual MissingMaskFiles missingFiles() const { return {}; }
 };
 
 /** "trunk", "Trunk#3", "pole_12", "post 2" -> class; other names -> nullopt. */

@@ -160,7 +160,7 @@ InstanceMaskSet PngMaskSource::masksFor(const MaskRequest& req)
 	const std::string png = m_dir + "/" + key + ".png";
 	if (!fs::exists(png))
 	{
-		++m_missing;
+		if (m_missing.frames++ == 0) m_missing.first = png;
 		return set;
 	}
 	const cv::Mat img = decodeMaskPng(png);

@@ -8,7 +8,8 @@
 //              class = trunk | pole (post accepted).
 // A directory-wide "classes.csv" (same format) is used for frames without their own table
 // (ids that mean the same class in every frame). <key> is the request's frameKey, or its
-// frameIndex zero-padded to `indexDigits`. A frame without a PNG has no masks (counted).
+// frameIndex zero-padded to `indexDigits`. A frame without a PNG has no masks (counted,
+// missingFiles()).
 
 #include <map>
 #include <optional>
@@ -29,7 +30,7 @@ class PngMaskSource : public IMaskSource
 	explicit PngMaskSource(std::string directory, PngMaskSourceOptions opts = {});
 	InstanceMaskSet masksFor(const MaskRequest& request) override;
 	std::string describe() const override { return "mask PNGs in " + m_dir; }
-	std::size_t framesWithoutMasks() const { return m_missing; }
+	MissingMaskFiles missingFiles() const override { return m_missing; }
 
    private:
 	struct Entry
@@ -43,7 +44,7 @@ class PngMaskSource : public IMaskSource
 	std::string m_dir;
 	PngMaskSourceOptions m_opts;
 	std::optional<ClassTable> m_shared;	 // classes.csv
-	std::size_t m_missing = 0;
+	MissingMaskFiles m_missing;
 };
 
 }  // namespace spf::frontend

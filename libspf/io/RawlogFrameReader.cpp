@@ -189,7 +189,7 @@ bool RawlogFrameReader::next(RawlogFrame& frame)
 		else
 			frame.others.push_back(obs);
 	}
-	if (any) ++m_frames;
+	if (any) frame.index = m_frames++;
 	// The frame the file ended in is returned with what it has; the count includes it.
 	if (!m_truncatedAt.empty() && !m_truncation)
 		m_truncation = m_truncatedAt + ", after " + std::to_string(m_frames) + " frames";

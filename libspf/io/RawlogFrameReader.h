@@ -33,6 +33,9 @@ namespace spf
 {
 struct RawlogFrame
 {
+	/** The frame's position in its rawlog, from 0: what names the frame's own files (e.g. the
+	 * camera front end's mask PNGs), whatever order the frames are processed in. */
+	std::size_t index = 0;
 	mrpt::Clock::time_point timestamp{};
 	mrpt::obs::CObservation2DRangeScan::Ptr scan;
 	mrpt::obs::CObservationOdometry::Ptr odometry;

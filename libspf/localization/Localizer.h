@@ -63,6 +63,7 @@ class Localizer
 
 	const VineyardParticleFilter& filter() const { return m_filter; }
 	std::string frontEndName() const { return m_frontEnd->name(); }
+	frontend::MissingMaskFiles missingMaskFiles() const { return m_frontEnd->missingMaskFiles(); }
 
    private:
 	std::shared_ptr<const CSemanticWallMap> m_map;

@@ -110,12 +110,11 @@ class CameraFrontEnd : public ISemanticFrontEnd
 		if (frame.camera)
 		{
 			frontend::MaskRequest request;
-			request.frameIndex = static_cast<long>(m_frameIndex);
+			request.frameIndex = static_cast<long>(frame.index);
 			m_landmarks = frontend::cameraLandmarks(*frame.camera, *m_masks, m_projector, request);
 			m_landmarksTime = t;
 			m_landmarksOdometry = frame.odometry ? std::optional(frame.odometry->odometry) : std::nullopt;
 		}
-		++m_frameIndex;
 		if (!frame.scan) return CObservationSemanticScan::Create();
 
 		std::vector<frontend::BevLandmark> current;
@@ -124,6 +123,7 @@ class CameraFrontEnd : public ISemanticFrontEnd
 	}
 
 	std::string name() const override { return "camera"; }
+	frontend::MissingMaskFiles missingMaskFiles() const override { return m_masks->missingFiles(); }
 
    private:
 	// The held landmarks in the current robot frame: p_now = (odom_now - odom_then) (+) p_then.
@@ -145,7 +145,6 @@ class CameraFrontEnd : public ISemanticFrontEnd
 	frontend::CameraLandmarkProjector m_projector;
 	frontend::SemanticScanBuilder m_builder;
 	double m_holdS = 0.5;
-	std::size_t m_frameIndex = 0;
 	std::vector<frontend::BevLandmark> m_landmarks;
 	std::optional<double> m_landmarksTime;
 	std::optional<mrpt::poses::CPose2D> m_landmarksOdometry;

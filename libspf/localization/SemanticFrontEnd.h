@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "libspf/frontend/InstanceMask.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/obs/CObservationSemanticScan.h"
 
@@ -34,6 +35,10 @@ class ISemanticFrontEnd
 
 	/** "lidar" or "camera". */
 	virtual std::string name() const = 0;
+
+	/** Camera frames whose mask file was not found so far (none for front-ends that read no
+	 * mask files). */
+	virtual frontend::MissingMaskFiles missingMaskFiles() const { return {}; }
 };
 
 /** Builds the front-end described by the `frontend` section of a localiser config

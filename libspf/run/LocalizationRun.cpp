@@ -185,20 +185,35 @@ void evaluate(const std::string& gtPath, const std::vector<TumPose>& est, const 
 }
 
 /** The backward pass: the same filter over the frames in reverse order, with its own engine. */
-std::vector<std::optional<PoseGaussian>> backwardPass(const CompressedFrames& frames,
-	std::shared_ptr<const CSemanticWallMap> map, const TLocalizerConfig& config, const std::string& where,
-	std::uint64_t seed)
+struct BackwardPass
+{
+	std::vector<std::optional<PoseGaussian>> poses;	 //!< per frame, in the frames' order
+	frontend::MissingMaskFiles missingMasks;
+};
+
+BackwardPass backwardPass(const CompressedFrames& frames, std::shared_ptr<const CSemanticWallMap> map,
+	const TLocalizerConfig& config, const std::string& where, std::uint64_t seed)
 {
 	Localizer backward(map, config, where);
 	mrpt::random::CRandomGenerator rng(static_cast<uint32_t>(seed ^ 0xb5ad4eceu));
-	std::vector<std::optional<PoseGaussian>> out(frames.size());
+	BackwardPass out;
+	out.poses.resize(frames.size());
 	for (std::size_t k = frames.size(); k-- > 0;)
 	{
 		const RawlogFrame frame = frames.at(k);
 		const auto step = backward.step(frame, rng);
-		if (step.initialised) out[k] = gaussianOf(frame.stamp(), step.estimate);
+		if (step.initialised) out.poses[k] = gaussianOf(frame.stamp(), step.estimate);
 	}
+	out.missingMasks = backward.missingMaskFiles();
 	return out;
+}
+
+/** A warning for camera frames whose mask file was missing (empty when none was). */
+std::string missingMasksWarning(const frontend::MissingMaskFiles& missing, std::size_t cameraFrames, const char* pass)
+{
+	if (missing.frames == 0) return {};
+	return std::to_string(missing.frames) + " of " + std::to_string(cameraFrames) + " camera frames of the " + pass +
+		   " pass found no mask file (first: " + missing.first + "): they ran without camera landmarks";
 }
 
 std::vector<TumPose> toTum(const std::vector<PoseGaussian>& poses)
@@ -311,7 +326,11 @@ void smoothTrajectory(const LocalizationRunSetup& setup, const CompressedFrames&
 {
 	const auto s0 = SteadyClock::now();
 	if (setup.progress) std::fprintf(stderr, "localize: backward pass for smoothing\n");
-	const auto backward = backwardPass(kept, std::move(map), config, setup.configPath, setup.seed);
+	const auto pass = backwardPass(kept, std::move(map), config, setup.configPath, setup.seed);
+	const auto& backward = pass.poses;
+	result.backwardFramesWithoutMasks = pass.missingMasks.frames;
+	if (const auto w = missingMasksWarning(pass.missingMasks, result.cameraFrames, "backward"); !w.empty())
+		std::fprintf(stderr, "warning: %s\n", w.c_str());
 	std::vector<PoseGaussian> f, b;
 	for (std::size_t k = 0; k < kept.size(); ++k)
 		if (forward[k])
@@ -360,6 +379,9 @@ nlohmann::ordered_json summaryJson(
 	if (result.corridorCorrect) j["corridor_correct"] = *result.corridorCorrect;
 	if (result.smoothedApeRmse) j["smoothed_ape_rmse_m"] = *result.smoothedApeRmse;
 	if (result.smoothedCorridorCorrect) j["smoothed_corridor_correct"] = *result.smoothedCorridorCorrect;
+	j["camera_frames"] = result.cameraFrames;
+	j["frames_without_masks"] = result.framesWithoutMasks;
+	if (setup.smooth) j["backward_frames_without_masks"] = result.backwardFramesWithoutMasks;
 	j["rawlog_integrity"] = {{"frames_read", reader.framesRead()}, {"truncated", result.truncation.has_value()},
 		{"rejected_odometry", result.rejectedOdometry}, {"rejected_gps", result.rejectedGps},
 		{"warnings", result.warnings}};
@@ -419,6 +441,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		const double t = frame.stamp();
 		if (frame.odometry) ++framesWithOdometry;
 		if (frame.gps) ++framesWithGps;
+		if (frame.camera) ++result.cameraFrames;
 		const LocalizerStep step = localizer.step(frame, rng);
 		if (setup.smooth)
 		{
@@ -439,6 +462,10 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	}
 	if (setup.progress) std::fprintf(stderr, "\n");
 	finishReading(setup, reader, framesWithOdometry, framesWithGps, result);
+	const auto missingMasks = localizer.missingMaskFiles();
+	result.framesWithoutMasks = missingMasks.frames;
+	if (const auto w = missingMasksWarning(missingMasks, result.cameraFrames, "forward"); !w.empty())
+		std::fprintf(stderr, "warning: %s\n", w.c_str());
 
 	result.frontEndTime = statsOf(times.front);
 	result.filterTime = statsOf(times.filter);

@@ -62,6 +62,10 @@ struct LocalizationRunResult
 	std::optional<std::string> truncation;	//!< where a truncated rawlog stopped
 	std::size_t rejectedOdometry = 0, rejectedGps = 0;	//!< observations dropped for invalid values
 	std::vector<std::string> warnings;	//!< also printed to stderr
+	/** Frames with a camera observation, and those of them whose mask file was not found (the
+	 * camera front end's PNG source): they ran without camera landmarks. In the forward pass and
+	 * (with setup.smooth) in the backward pass, which asks for the same files. */
+	std::size_t cameraFrames = 0, framesWithoutMasks = 0, backwardFramesWithoutMasks = 0;
 };
 
 /** Runs the localiser. Throws spf::Error for unreadable/malformed inputs or configs. */

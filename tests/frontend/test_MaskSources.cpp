@@ -166,7 +166,8 @@ TEST_CASE("Mask PNG source: 16-bit instance ids + class table", "[frontend]")
 	// A frame without a PNG has no masks.
 	req.frameIndex = 43;
 	CHECK(src.masksFor(req).masks.empty());
-	CHECK(src.framesWithoutMasks() == 1);
+	CHECK(src.missingFiles().frames == 1);
+	CHECK(src.missingFiles().first == dir.string() + "/00043.png");
 	// A shared classes.csv serves frames without their own table; keys can be names.
 	std::ofstream(dir / "classes.csv") << "id,class\n300,pole\n7,pole\n";
 	REQUIRE(cv::imwrite((dir / "rgb_00050.png").string(), ids));
