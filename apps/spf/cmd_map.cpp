@@ -62,6 +62,9 @@ void runBuild(const BuildArgs& a)
 	if (!report.where.empty())
 		std::printf("where: \"%s\" selected %zu of %zu features\n", report.where.c_str(), report.selectedFeatures,
 					report.layerFeatures);
+	if (report.endAssemblies > 0)
+		std::printf("row ends: %zu end-assembly landmarks added, %.2f m beyond the outermost landmark of each row (row_ends.assembly_length)\n",
+					report.endAssemblies, cfg.endAssemblyLength);
 	std::string skipped;
 	for (const auto& [type, n] : report.skippedGeometries)
 		skipped += (skipped.empty() ? "" : ", ") + std::to_string(n) + " " + type;

@@ -1,6 +1,6 @@
 # Survey -> semantic wall map configuration for the Riseholme schema
 # (maps/riseholme/riseholme_poles_trunk.geojson). These values are also the built-in
-# defaults. Every key is described in docs/survey.md.
+# defaults, except row_ends (default 0: the survey as it is). Every key is described in docs/survey.md.
 
 layer: ""                      # "" = the file's only non-empty layer
 id_attribute: feature_name     # names features in messages and exports
@@ -26,6 +26,11 @@ row_lines:                     # (Multi)LineString features: one row each, posts
   row: { attribute: row_id }
   trunk_spacing: 1.4           # m between trunks, centred within each post-to-post span
   post_clearance: 0.6          # m, no trunk closer than this to a post
+
+row_ends:                      # what the survey leaves out at the ends of the rows
+  assembly_length: 0.8         # m: end (anchor) assembly seen by the LiDAR beyond each row's
+                               # outermost post (rh_run1 scans at RTK poses: returns up to 0.8 m
+                               # beyond the surveyed end posts, docs/survey.md); default 0
 
 validation:
   duplicate: { distance: 0.10, policy: error }   # landmarks closer than this

@@ -102,6 +102,14 @@ void readRowLines(YamlSection rl, SurveyConfig& c)
 	rl.finish();
 }
 
+void readRowEnds(YamlSection re, SurveyConfig& c)
+{
+	c.endAssemblyLength = re.getDouble("assembly_length", c.endAssemblyLength);
+	// Anchor assemblies reach one to two metres beyond the end post; more is a unit mistake.
+	if (!(c.endAssemblyLength >= 0.0 && c.endAssemblyLength <= 5.0)) re.fail("'assembly_length' must be within [0, 5] m");
+	re.finish();
+}
+
 void readValidation(YamlSection v, SurveyConfig& c)
 {
 	c.duplicates = readDistanceCheck(v.section("duplicate"), c.duplicates);
@@ -161,6 +169,7 @@ SurveyConfig readSurveyConfig(const std::string& yamlPath)
 	readClasses(root.section("classes"), c);
 	readRows(root, c);
 	readRowLines(root.section("row_lines"), c);
+	readRowEnds(root.section("row_ends"), c);
 	readValidation(root.section("validation"), c);
 	readOrigin(root, c);
 	root.finish();

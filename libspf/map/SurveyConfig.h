@@ -58,6 +58,14 @@ struct SurveyConfig
 		double postClearance = 0.6;	 //!< [m] minimum distance of a trunk from a post
 	} rowLines;
 
+	// --- what a survey of trunks and posts leaves out at the ends of the rows
+	/** [m] Every trellis row ends in an end (anchor) assembly beyond its outermost post: a
+	 * leaning end post, anchor wires, a ground anchor. Surveys record the posts, not the
+	 * assembly, yet a 2D LiDAR sees it, along the row's line, up to this far beyond the
+	 * row's outermost landmark. > 0: the map continues each row by this much, with a pole
+	 * landmark at the far end (joined by a pole wall). 0: the survey as it is. */
+	double endAssemblyLength = 0.0;
+
 	// --- validation
 	struct DistanceCheck
 	{

@@ -106,17 +106,36 @@ class Builder
 		{
 			checkRow(names[r], m_rows[names[r]], ordered[r]);
 			g.rowNames.push_back(names[r]);
+			std::vector<Landmark> row;
 			for (auto i : ordered[r])
 			{
 				const Candidate& c = m_cands[i];
-				g.landmarks.push_back({c.p.x, c.p.y, c.cls, static_cast<int>(r), c.id});
+				row.push_back({c.p.x, c.p.y, c.cls, static_cast<int>(r), c.id});
 			}
+			addEndAssemblies(names[r], row);
+			g.landmarks.insert(g.landmarks.end(), row.begin(), row.end());
 		}
 		g.walls = wallsFromOrderedLandmarks(g.landmarks);
 		return g;
 	}
 
    private:
+	/** Continues an ordered row by the configured end-assembly length at both ends, along the
+	 * line through its outermost landmarks. Added after the origin is chosen: the assemblies
+	 * are not surveyed coordinates and must not move the local frame. */
+	void addEndAssemblies(const std::string& rowName, std::vector<Landmark>& row)
+	{
+		const double len = m_cfg.endAssemblyLength;
+		if (len <= 0.0 || row.size() < 2) return;
+		const Landmark first = row.front(), last = row.back();
+		const double span = std::hypot(last.x - first.x, last.y - first.y);
+		if (span <= 0.0) return;
+		const double ux = (last.x - first.x) / span, uy = (last.y - first.y) / span;
+		row.insert(row.begin(), {first.x - len * ux, first.y - len * uy, LandmarkClass::Pole, first.row, rowName + ":end_assembly_start"});
+		row.push_back({last.x + len * ux, last.y + len * uy, LandmarkClass::Pole, last.row, rowName + ":end_assembly_end"});
+		m_report.endAssemblies += 2;
+	}
+
 	[[noreturn]] void fail(const std::string& msg) const { throw Error(m_survey.path + ": " + msg); }
 
 	void problem(CheckPolicy policy, const std::string& msg)

@@ -27,6 +27,7 @@ struct BuildReport
 	std::size_t pointFeatures = 0, lineFeatures = 0, skippedFeatures = 0;
 	std::size_t linePosts = 0, interpolatedTrunks = 0;	//!< landmarks made from row lines
 	std::size_t droppedDuplicates = 0;
+	std::size_t endAssemblies = 0;	//!< landmarks added at row ends (`row_ends.assembly_length`)
 	std::string where;	//!< the survey's attribute filter ("" = none)
 	std::size_t layerFeatures = 0, selectedFeatures = 0;  //!< in the layer, selected by `where`
 	std::map<std::string, std::size_t> skippedGeometries;  //!< geometry type -> features skipped

@@ -320,11 +320,11 @@ TEST_CASE("CSemanticWallMap: ini paths relative to the ini file; survey_file", "
 	CHECK(m->index().wallCount() == m->geometry().walls.size());
 	CHECK(m->geometry().walls.size() == 150);
 
-	// With an explicit survey configuration.
+	// With an explicit survey configuration: Riseholme's adds the rows' end assemblies.
 	const mrpt::config::CConfigFileMemory withConfig(iniFor(
 		"survey_file=" + survey + "\nsurvey_config=" + SPF_SOURCE_DIR + "/cfg/survey/riseholme.yaml"));
 	mrpt::maps::CMultiMetricMap multi3;
-	CHECK(mapFromIni(withConfig, multi3)->geometry().landmarks.size() == 160);
+	CHECK(mapFromIni(withConfig, multi3)->geometry().landmarks.size() == 160 + 20);
 }
 
 TEST_CASE("CSemanticWallMap: bad ini definitions", "[map]")

@@ -21,7 +21,7 @@ std::string writeYaml(const std::string& name, const std::string& text)
 }
 }  // namespace
 
-TEST_CASE("SurveyConfig: cfg/survey/riseholme.yaml spells out the defaults", "[map][config]")
+TEST_CASE("SurveyConfig: cfg/survey/riseholme.yaml spells out the defaults, and the measured row ends", "[map][config]")
 {
 	const SurveyConfig d;
 	const SurveyConfig c = loadSurveyConfig(std::string(SPF_SOURCE_DIR) + "/cfg/survey/riseholme.yaml");
@@ -51,6 +51,9 @@ TEST_CASE("SurveyConfig: cfg/survey/riseholme.yaml spells out the defaults", "[m
 	CHECK(c.minLandmarksPerRow == d.minLandmarksPerRow);
 	CHECK(c.shortRowPolicy == d.shortRowPolicy);
 	CHECK_FALSE(c.origin.has_value());
+	// The one value that is not the default: the vineyard's end assemblies (docs/survey.md).
+	CHECK(d.endAssemblyLength == 0.0);
+	CHECK(c.endAssemblyLength == 0.8);
 }
 
 TEST_CASE("SurveyConfig: values are read, others keep their defaults", "[map][config]")
@@ -107,6 +110,16 @@ TEST_CASE("SurveyConfig: mistakes are errors naming the file and key", "[map][co
 	{
 		const auto [p, e] = err("spacing.yaml", "row_lines:\n  trunk_spacing: -1\n");
 		CHECK(contains(e, p + " [row_lines]: 'trunk_spacing' must be > 0"));
+	}
+	for (const char* v : {"-0.1", "6"})
+	{
+		const auto [p, e] = err("row_ends.yaml", std::string("row_ends:\n  assembly_length: ") + v + "\n");
+		CHECK(contains(e, p + " [row_ends]: 'assembly_length' must be within [0, 5] m"));
+	}
+	for (const char* v : {".nan", ".inf"})
+	{
+		const auto [p, e] = err("row_ends.yaml", std::string("row_ends:\n  assembly_length: ") + v + "\n");
+		CHECK(contains(e, p + " [row_ends]: 'assembly_length' must be finite"));
 	}
 	{
 		const auto [p, e] = err("origin.yaml", "origin: {lat: 95, lon: 0}\n");

@@ -571,3 +571,44 @@ TEST_CASE("SurveyMapBuilder: a row given as a MultiLineString with a gap", "[map
 		gap |= w.cls == LandmarkClass::Pole && std::abs(std::hypot(w.x1 - w.x0, w.y1 - w.y0) - 6.0) < 1e-3;
 	CHECK(gap);
 }
+
+TEST_CASE("SurveyMapBuilder: row ends continued by their end assemblies", "[map][survey]")
+{
+	const MapGeometry plain = buildMapFromSurvey(kRiseholme, SurveyConfig{});
+	SurveyConfig cfg;
+	cfg.endAssemblyLength = 0.8;
+	BuildReport report;
+	const MapGeometry g = buildMapFromSurvey(kRiseholme, cfg, &report);
+
+	// The assemblies are not surveyed: the local frame stays where the survey puts it.
+	CHECK(g.origin == plain.origin);
+	CHECK(report.endAssemblies == 20);
+	REQUIRE(g.landmarks.size() == plain.landmarks.size() + 20);
+	checkWallsJoinConsecutiveLandmarks(g);
+	for (int r = 0; r < static_cast<int>(g.rowNames.size()); ++r)
+	{
+		const auto before = rowOf(plain, r);
+		const auto after = rowOf(g, r);
+		REQUIRE(after.size() == before.size() + 2);
+		// The surveyed landmarks keep their order and positions between the two assemblies.
+		for (std::size_t i = 0; i < before.size(); ++i) CHECK(after[i + 1]->id == before[i]->id);
+		const Landmark& first = *before.front();
+		const Landmark& last = *before.back();
+		const double span = std::hypot(last.x - first.x, last.y - first.y);
+		const double ux = (last.x - first.x) / span, uy = (last.y - first.y) / span;
+		const Landmark& start = *after.front();
+		const Landmark& end = *after.back();
+		CHECK(start.cls == LandmarkClass::Pole);
+		CHECK(end.cls == LandmarkClass::Pole);
+		CHECK(start.id == g.rowNames[r] + ":end_assembly_start");
+		CHECK(end.id == g.rowNames[r] + ":end_assembly_end");
+		// 0.8 m beyond the outermost landmark, on the line through the two outermost ones.
+		CHECK(start.x == Approx(first.x - 0.8 * ux).margin(1e-9));
+		CHECK(start.y == Approx(first.y - 0.8 * uy).margin(1e-9));
+		CHECK(end.x == Approx(last.x + 0.8 * ux).margin(1e-9));
+		CHECK(end.y == Approx(last.y + 0.8 * uy).margin(1e-9));
+	}
+	// The walls to the assemblies are pole walls: two more per row.
+	CHECK(countByClass(g.walls)[LandmarkClass::Pole] == countByClass(plain.walls)[LandmarkClass::Pole] + 20);
+	CHECK(countByClass(g.walls)[LandmarkClass::Trunk] == countByClass(plain.walls)[LandmarkClass::Trunk]);
+}

@@ -33,36 +33,38 @@ TEST_CASE("spf map build / info / export on the Riseholme survey", "[map][cli]")
 	CHECK(contains(build.output, "features: 160 points, 0 row lines"));
 	CHECK(contains(build.output, "warnings: 0"));
 	CHECK(contains(build.output, "rows: 10\n"));
-	CHECK(contains(build.output, "landmarks: 160 (trunk 120, pole 40)"));
-	CHECK(contains(build.output, "walls: 150 (trunk 90, pole 60)"));
+	// cfg/survey/riseholme.yaml continues each row by its end assemblies: two poles per row.
+	CHECK(contains(build.output, "row ends: 20 end-assembly landmarks added, 0.80 m beyond"));
+	CHECK(contains(build.output, "landmarks: 180 (trunk 120, pole 60)"));
+	CHECK(contains(build.output, "walls: 170 (trunk 90, pole 80)"));
 	CHECK(contains(build.output, "wrote " + map));
 
 	const auto info = runCli("map info " + map);
 	INFO(info.output);
 	REQUIRE(info.exitCode == 0);
-	CHECK(contains(info.output, "walls: 150 (trunk 90, pole 60)"));
-	CHECK(contains(info.output, "row row_10: 16 landmarks, 15 walls"));
+	CHECK(contains(info.output, "walls: 170 (trunk 90, pole 80)"));
+	CHECK(contains(info.output, "row row_10: 18 landmarks, 17 walls"));
 
 	const auto json = runCli("map info --json " + map, false);
 	REQUIRE(json.exitCode == 0);
 	const auto j = nlohmann::json::parse(json.output);
 	CHECK(j["rows"] == 10);
 	CHECK(j["landmarks"]["trunk"] == 120);
-	CHECK(j["landmarks"]["pole"] == 40);
+	CHECK(j["landmarks"]["pole"] == 60);
 	CHECK(j["walls"]["trunk"] == 90);
-	CHECK(j["walls"]["pole"] == 60);
-	CHECK(j["total_wall_length_m"].get<double>() == Approx(169).margin(3));
+	CHECK(j["walls"]["pole"] == 80);
+	CHECK(j["total_wall_length_m"].get<double>() == Approx(169 + 20 * 0.8).margin(3));
 
 	// The exported walls, read back with GDAL, are the map's walls.
 	const std::string geojson = tmp("walls.geojson");
 	const auto ex = runCli("map export " + map + " -o " + geojson);
 	INFO(ex.output);
 	REQUIRE(ex.exitCode == 0);
-	CHECK(contains(ex.output, "150 walls"));
+	CHECK(contains(ex.output, "170 walls"));
 	const auto loaded = CSemanticWallMap::loadFromFile(map);
 	const MapGeometry& g = loaded->geometry();
 	const Survey back = readSurvey(geojson);
-	REQUIRE(back.features.size() == 150);
+	REQUIRE(back.features.size() == 170);
 	for (const auto& f : back.features)
 	{
 		const Wall& w = g.walls.at(std::stoul(*f.attribute("wall_index")));
@@ -75,7 +77,7 @@ TEST_CASE("spf map build / info / export on the Riseholme survey", "[map][cli]")
 	}
 	const auto exl = runCli("map export " + map + " -o " + geojson + " --landmarks");
 	CHECK(exl.exitCode == 0);
-	CHECK(readSurvey(geojson).features.size() == 310);
+	CHECK(readSurvey(geojson).features.size() == 350);
 }
 
 TEST_CASE("spf map build: row-line survey and origin option", "[map][cli]")
@@ -146,7 +148,7 @@ TEST_CASE("The committed Riseholme map is the one the survey builds", "[map]")
 {
 	const auto committed = CSemanticWallMap::loadFromFile(std::string(SPF_SOURCE_DIR) + "/maps/riseholme/riseholme.spfmap");
 	const MapGeometry& a = committed->geometry();
-	const MapGeometry b = buildMapFromSurvey(kRiseholme, SurveyConfig{});
+	const MapGeometry b = buildMapFromSurvey(kRiseholme, loadSurveyConfig(std::string(SPF_SOURCE_DIR) + "/cfg/survey/riseholme.yaml"));
 	CHECK(a.origin == b.origin);
 	CHECK(a.rowNames == b.rowNames);
 	REQUIRE(a.landmarks.size() == b.landmarks.size());
