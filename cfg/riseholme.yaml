@@ -11,6 +11,7 @@ frontend:
     max_range: 4.0       # [m] returns used (the reference code's 4 m)
     semantic_radius: 0.5 # R_sem [m]
     max_background_beams: 120
+    free_beams: 240      # beams with no return within max_range: free space (docs/likelihood.md)
     unknown_class: drop
   map_classifier:
     enabled: true

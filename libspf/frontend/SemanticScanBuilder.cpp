@@ -1,5 +1,7 @@
 #include "libspf/frontend/SemanticScanBuilder.h"
 
+#include <limits>
+
 #include <mrpt/config/CConfigFileBase.h>
 
 #include <algorithm>
@@ -28,6 +30,9 @@ void TSemanticScanBuilderOptions::loadFromConfigFile(const mrpt::config::CConfig
 	const int cap = readInteger(c, s, "max_background_beams", int(maxBackgroundBeams));
 	if (cap < 0) throw Error("[" + s + "] max_background_beams must be >= 0 (0 = no cap)");
 	maxBackgroundBeams = unsigned(cap);
+	const int nFree = readInteger(c, s, "free_beams", int(freeBeams));
+	if (nFree < 0) throw Error("[" + s + "] free_beams must be >= 0 (0 = none)");
+	freeBeams = unsigned(nFree);
 	const std::string u = c.read_string(s, "unknown_class", "");
 	if (!u.empty()) unknownClass = parseUnknownClassPolicy(u);
 	const std::string k = c.read_string(s, "classes", "");
@@ -41,7 +46,7 @@ void TSemanticScanBuilderOptions::loadFromConfigFile(const mrpt::config::CConfig
 void TSemanticScanBuilderOptions::dumpToTextStream(std::ostream& o) const
 {
 	o << "maxRange=" << maxRange << " minRange=" << minRange << " semanticRadius=" << semanticRadius
-	  << " maxBackgroundBeams=" << maxBackgroundBeams << " unknownClass="
+	  << " maxBackgroundBeams=" << maxBackgroundBeams << " freeBeams=" << freeBeams << " unknownClass="
 	  << (unknownClass == UnknownClassPolicy::Drop ? "drop" : unknownClass == UnknownClassPolicy::Trunk ? "trunk" : "pole")
 	  << " classes=" << (!onlyClass ? "all" : *onlyClass == LandmarkClass::Pole ? "pole" : "trunk") << "\n";
 }
@@ -100,11 +105,14 @@ SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::v
 	}
 
 	const double r2max = m_opts.semanticRadius * m_opts.semanticRadius;
-	std::vector<SemanticBeam> background;
+	std::vector<SemanticBeam> background, freeSpace;
 	out.beams.reserve(scan.size());
 	for (std::size_t i = 0; i < scan.size(); ++i)
 	{
 		const double r = scan.ranges[i];
+		const bool farOrNone = !scan.valid[i] || (std::isfinite(r) && r > out.maxRange);
+		if (farOrNone && std::isfinite(scan.angles[i]))
+			freeSpace.push_back({std::numeric_limits<float>::infinity(), scan.angles[i], LandmarkClass::Background});
 		if (!scan.valid[i] || !(r >= m_opts.minRange) || !(r <= out.maxRange)) continue;
 		SemanticBeam b{float(r), scan.angles[i], LandmarkClass::Background};
 		if (!lms.empty())
@@ -121,16 +129,21 @@ SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::v
 		if (b.cls == LandmarkClass::Background) background.push_back(b);
 		else out.beams.push_back(b);
 	}
-	// Evenly spaced subset of the background beams (in scan order).
-	const std::size_t cap = m_opts.maxBackgroundBeams;
-	if (cap > 0 && background.size() > cap)
-	{
+	// Evenly spaced subsets of the background and free-space beams (in scan order).
+	const auto thin = [](std::vector<SemanticBeam>& beams, std::size_t cap) {
+		if (cap == 0 || beams.size() <= cap) return;
 		std::vector<SemanticBeam> kept;
 		kept.reserve(cap);
-		for (std::size_t k = 0; k < cap; ++k) kept.push_back(background[k * background.size() / cap]);
-		background.swap(kept);
-	}
+		for (std::size_t k = 0; k < cap; ++k) kept.push_back(beams[k * beams.size() / cap]);
+		beams.swap(kept);
+	};
+	thin(background, m_opts.maxBackgroundBeams);
 	out.beams.insert(out.beams.end(), background.begin(), background.end());
+	if (m_opts.freeBeams > 0)
+	{
+		thin(freeSpace, m_opts.freeBeams);
+		out.beams.insert(out.beams.end(), freeSpace.begin(), freeSpace.end());
+	}
 	// Scan order (by bearing) makes the result easy to read and to compare.
 	std::stable_sort(out.beams.begin(), out.beams.end(),
 		[](const SemanticBeam& a, const SemanticBeam& b) { return a.bearing < b.bearing; });

@@ -29,6 +29,10 @@ struct TSemanticScanBuilderOptions : public mrpt::config::CLoadableOptions
 	double semanticRadius = 0.5;  //!< R_sem [m]: beams ending this close to a landmark take its class
 	/** At most this many background beams, evenly spaced over the scan; 0 = keep all. */
 	unsigned maxBackgroundBeams = 120;
+	/** Beams with no return within max_range (none at all, or a farther one), evenly spaced,
+	 * at most this many, kept as free-space beams (range +inf): the likelihood then charges a
+	 * pose whose map puts a wall across them. 0: none kept. */
+	unsigned freeBeams = 0;
 	UnknownClassPolicy unknownClass = UnknownClassPolicy::Drop;
 	/** Ablation of one class (ini/YAML key `classes`: all | pole | trunk): only landmarks of
 	 * this class (after the unknown-class policy) are kept, as if the detector knew no other;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <cstring>
 #include <optional>
@@ -225,8 +226,10 @@ double beamLogSum(const WallIndex& index, const TSemanticLikelihoodOptions& opt,
 	{
 		const SemanticBeam& beam = obs.beams[i];
 		const double r = beam.range;
-		// Beams beyond the ray length, or unusable, are not part of N.
-		if (!(r >= 0.0 && r <= range) || !std::isfinite(cache.cosB[i])) continue;
+		// Free-space beams (no return within max_range: range +inf) are cast to the ray length;
+		// other beams beyond it, or unusable, are not part of N.
+		const bool freeSpace = r == std::numeric_limits<double>::infinity();
+		if (!(freeSpace || (r >= 0.0 && r <= range)) || !std::isfinite(cache.cosB[i])) continue;
 		if (beam.cls == LandmarkClass::Background && !opt.use_background) continue;
 		cache.rayBeam.push_back(std::uint32_t(i));
 		cache.rayDx.push_back(cs * cache.cosB[i] - ss * cache.sinB[i]);
@@ -243,6 +246,19 @@ double beamLogSum(const WallIndex& index, const TSemanticLikelihoodOptions& opt,
 		const bool background = beam.cls == LandmarkClass::Background;
 		const RayHit& hit = cache.rayHit[j];
 		double lp;
+		if (std::isinf(r))
+		{
+			// A beam that returned nothing before the ray length passed where this pose has a
+			// wall: its range error is at least the rest of the ray, so it costs what a
+			// background return that far behind the wall costs. Not part of N (eq. 4 averages
+			// the returns), so the balance of the returns is the same with or without them.
+			if (!hit.hit) continue;
+			const double dr = range - hit.range;
+			const double e = (opt.range_error_cap > 0 && dr > opt.range_error_cap) ? opt.range_error_cap : dr;
+			sum += weight[classIndex(LandmarkClass::Background)] * (-e * e * inv2s2);
+			++b.freeSpaceHits;
+			continue;
+		}
 		if (hit.hit && (background || hit.cls == beam.cls))
 		{
 			const double dr = std::abs(r - hit.range);

@@ -83,6 +83,7 @@ struct LikelihoodBreakdown
 	int wrongHits = 0;	//!< semantic beams hitting a wall of another class
 	int misses = 0;	 //!< semantic beams hitting nothing within range
 	int backgroundHits = 0, backgroundMisses = 0;
+	int freeSpaceHits = 0;	//!< free-space beams (no return within range) crossing a wall; not in N
 	int beamsUsed = 0;	//!< N of eq. (4)
 	int landmarksUsed = 0;  //!< detections scored by the point-landmark term
 	double logPLandmarks = 0;  //!< that term before its weight

@@ -83,25 +83,30 @@ class StepsCsvSink : public IStepSink
 	{
 		m_out << "t,x,y,yaw,std_x,std_y,std_yaw_deg,particles,ess,resampled,rotation_scale,rotation_scale_std,"
 				 "translation_scale,translation_scale_std,gps_bias_x,gps_bias_y,gps_used,gps_outlier,beams_pole,beams_trunk,beams_background,"
-				 "correct_hits,wrong_hits,misses,background_hits,background_misses,landmarks,gps_residual,"
+				 "correct_hits,wrong_hits,misses,background_hits,background_misses,beams_free,free_space_hits,landmarks,gps_residual,"
 				 "frontend_ms,likelihood_ms,prediction_resampling_ms\n";
 	}
 	void onStep(double t, const LocalizerStep& s) override
 	{
-		std::size_t byClass[kNumClasses] = {0, 0, 0};
-		for (const auto& b : s.scan->beams) ++byClass[classIndex(b.cls)];
+		std::size_t byClass[kNumClasses] = {0, 0, 0}, freeBeams = 0;
+		for (const auto& b : s.scan->beams)
+		{
+			// Free-space beams (no return, range +inf) are counted apart from the background returns.
+			if (std::isinf(b.range)) ++freeBeams;
+			else ++byClass[classIndex(b.cls)];
+		}
 		const auto& e = s.estimate;
 		const auto& b = s.atEstimate;
 		char line[640];
 		std::snprintf(line, sizeof(line),
-			"%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.3f,%zu,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%zu,%zu,%zu,%d,%d,%d,%d,%d,%d,%s,%.3f,"
+			"%.6f,%.4f,%.4f,%.5f,%.4f,%.4f,%.3f,%zu,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%zu,%zu,%zu,%d,%d,%d,%d,%d,%zu,%d,%d,%s,%.3f,"
 			"%.3f,%.3f\n",
 			t, e.pose.x, e.pose.y, e.pose.phi, std::sqrt(e.cov(0, 0)), std::sqrt(e.cov(1, 1)),
 			mrpt::RAD2DEG(std::sqrt(e.cov(2, 2))), e.particles, s.ess, s.resampled ? 1 : 0, e.rotationScale,
 			e.rotationScaleStd, e.translationScale, e.translationScaleStd, e.gpsBias.x, e.gpsBias.y, s.gpsUsed ? 1 : 0, s.gpsOutlier ? 1 : 0,
 			byClass[classIndex(LandmarkClass::Pole)], byClass[classIndex(LandmarkClass::Trunk)],
 			byClass[classIndex(LandmarkClass::Background)], b.correctHits, b.wrongHits, b.misses, b.backgroundHits,
-			b.backgroundMisses, b.landmarksUsed, s.gpsResidual ? fmt("%.4f", *s.gpsResidual).c_str() : "",
+			b.backgroundMisses, freeBeams, b.freeSpaceHits, b.landmarksUsed, s.gpsResidual ? fmt("%.4f", *s.gpsResidual).c_str() : "",
 			s.timeFrontEndMs, s.timeLikelihoodMs, s.timeFilterMs - s.timeLikelihoodMs);
 		m_out << line;
 	}
@@ -266,7 +271,7 @@ void recordStep(double t, const LocalizerStep& step, LocalizationRunResult& resu
 	const auto& e = step.estimate;
 	result.trajectory.push_back(TumPose::planar(t, e.pose.x, e.pose.y, e.pose.phi));
 	for (const auto& b : step.scan->beams)
-		(b.cls == LandmarkClass::Background ? result.backgroundBeams : result.semanticBeams)++;
+		(std::isinf(b.range) ? result.freeBeams : b.cls == LandmarkClass::Background ? result.backgroundBeams : result.semanticBeams)++;
 	times.front.push_back(step.timeFrontEndMs);
 	times.filter.push_back(step.timeFilterMs);
 	times.likelihood.push_back(step.timeLikelihoodMs);
@@ -357,6 +362,7 @@ nlohmann::ordered_json summaryJson(
 	j["steps"] = result.steps;
 	j["semantic_beams"] = result.semanticBeams;
 	j["background_beams"] = result.backgroundBeams;
+	j["free_beams"] = result.freeBeams;
 	j["mean_particles"] = result.meanParticles;
 	j["max_particles"] = result.maxParticles;
 	j["resamplings"] = result.resamplings;

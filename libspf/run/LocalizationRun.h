@@ -56,6 +56,7 @@ struct LocalizationRunResult
 	double finalRotationScale = 1, finalRotationScaleStd = 0;
 	double finalTranslationScale = 1, finalTranslationScaleStd = 0;
 	std::size_t semanticBeams = 0, backgroundBeams = 0;
+	std::size_t freeBeams = 0;	//!< free-space beams (no return within range) over all steps
 	std::optional<double> apeRmse;	//!< translation RMSE vs --gt, evo's definition (no alignment)
 	std::optional<double> corridorCorrect;	//!< share of in-row poses in the right corridor (needs --gt)
 	std::optional<double> smoothedApeRmse, smoothedCorridorCorrect;

@@ -187,3 +187,36 @@ TEST_CASE("classes keeps one class: the other's beams stay background and its la
 	cfg.write("s", "classes", "background");
 	CHECK_THROWS_AS(loaded.loadFromConfigFile(cfg, "s"), spf::Error);
 }
+
+TEST_CASE("Free-space beams: no return within range, evenly spaced, off by default", "[frontend]")
+{
+	// 360 beams: 0-89 return at 3 m, 90-179 at 20 m (beyond max_range 5), 180-359 none.
+	PlanarScan s = ringScan();
+	for (int i = 90; i < 180; ++i) s.ranges[i] = 20.f;
+	for (int i = 180; i < 360; ++i) s.valid[i] = 0;
+	TSemanticScanBuilderOptions o;
+	o.maxBackgroundBeams = 0;
+	const auto none = SemanticScanBuilder(o).build(s, {});
+	CHECK(none.beams.size() == 90);	 // only the returns within range
+	for (const auto& b : none.beams) CHECK(std::isfinite(b.range));
+
+	o.freeBeams = 27;
+	const auto out = SemanticScanBuilder(o).build(s, {});
+	std::vector<float> freeBearings;
+	for (const auto& b : out.beams)
+		if (std::isinf(b.range))
+		{
+			CHECK(b.range > 0);
+			CHECK(b.cls == LandmarkClass::Background);
+			freeBearings.push_back(b.bearing);
+		}
+	CHECK(out.beams.size() == 90 + 27);
+	REQUIRE(freeBearings.size() == 27);
+	// Every 10th of the 270 far or empty beams, in scan order: from beam 90 on, 10 degrees apart.
+	for (std::size_t k = 0; k < freeBearings.size(); ++k)
+		CHECK(freeBearings[k] == Approx(s.angles[90 + 10 * k]).margin(1e-6));
+
+	const mrpt::config::CConfigFileMemory bad("[l]\nfree_beams=-1\n");
+	TSemanticScanBuilderOptions b;
+	CHECK_THROWS_WITH(b.loadFromConfigFile(bad, "l"), Catch::Contains("free_beams must be >= 0"));
+}

@@ -3,6 +3,7 @@
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <cmath>
+#include <limits>
 
 #include "libspf/core/Error.h"
 #include "libspf/likelihood/SemanticLikelihood.h"
@@ -388,4 +389,77 @@ TEST_CASE("Likelihood: obs_scale multiplies log p_obs only", "[likelihood]")
 	CHECK(scaled.total == Approx(0.5 * 3.0 * plain.logPObs + 0.5 * plain.logPGps).epsilon(1e-12));
 	o.obs_scale = 0;
 	CHECK_THROWS_AS(o.validate(), spf::Error);
+}
+
+TEST_CASE("Likelihood: free-space beams cost only where the pose puts a wall across them", "[likelihood]")
+{
+	constexpr float kFree = std::numeric_limits<float>::infinity();
+	TSemanticLikelihoodOptions o;
+	o.range_error_cap = 0.5;
+	LikelihoodBreakdown b;
+	// One return on the pole wall ahead (exact: cost 0), and free beams: ahead (through the
+	// wall at 2 m), to the side (nothing within 5 m), behind (through the trunk wall at 2 m).
+	const auto s = scan({{2.0f, 0.0f, LandmarkClass::Pole},
+						 {kFree, 0.1f, LandmarkClass::Background},
+						 {kFree, float(M_PI / 2), LandmarkClass::Background},
+						 {kFree, float(M_PI), LandmarkClass::Background}});
+	const double v = eval(s, o, CPose2D(0, 0, 0), &b);
+	// Each crossing costs omega_bg * k * min(L - r_M, cap)^2 = 0.2 * 200 * 0.25; not part of N.
+	CHECK(b.beamsUsed == 1);
+	CHECK(b.freeSpaceHits == 2);
+	CHECK(v == Approx(2 * -0.2 * kInv2s2 * 0.25).epsilon(1e-9));
+
+	// A wall just inside the ray length costs the rest of the ray, below the cap: a pole wall
+	// 4.8 m ahead, 0.2 m short of L = 5 m (the return on it is exact).
+	const spf::WallIndex farWall(std::vector<spf::Wall>{{4.8, -1, 4.8, 1, LandmarkClass::Pole, 0}});
+	const auto nearEnd = scan({{4.8f, 0.0f, LandmarkClass::Pole}, {kFree, 0.0f, LandmarkClass::Background}});
+	const double exactPole = double(4.8f) - 4.8;
+	const double rest = 5.0 - 4.8;
+	CHECK(semanticLogLikelihood(farWall, o, kOrigin, nearEnd, CPose2D(0, 0, 0), &b) ==
+		  Approx(-exactPole * exactPole * kInv2s2 - 0.2 * kInv2s2 * rest * rest).epsilon(1e-6));
+	CHECK(b.freeSpaceHits == 1);
+
+	// Without background beams they are not used at all.
+	o.use_background = false;
+	CHECK(eval(s, o, CPose2D(0, 0, 0), &b) == Approx(0.0).margin(1e-12));
+	CHECK(b.freeSpaceHits == 0);
+}
+
+TEST_CASE("Likelihood: free space tells the side of the edge row the robot is on", "[likelihood]")
+{
+	// Two rows of trunk walls along x, at y = 0 (the edge row) and y = 2.5. The robot drives
+	// 1.25 m outside the edge row (y = -1.25): it sees the edge row on its left, the next row
+	// through it, and nothing on its right (open field). A pose one row spacing in
+	// (y = +1.25) explains every return with the next row and the edge row.
+	const std::vector<spf::Wall> rows = {{-20, 0, 20, 0, LandmarkClass::Trunk, 0}, {-20, 2.5, 20, 2.5, LandmarkClass::Trunk, 1},
+										 {-20, 5.0, 20, 5.0, LandmarkClass::Trunk, 2}};
+	const spf::WallIndex index(rows);
+	CObservationSemanticScan s;
+	for (int i = 0; i < 72; ++i)
+	{
+		const double a = -M_PI + (i + 0.5) * 2 * M_PI / 72;
+		const double sa = std::sin(a);
+		// Returns of the true pose: walls above it (y = 0 at 1.25 m, y = 2.5 at 3.75 m).
+		float r = std::numeric_limits<float>::infinity();
+		if (sa > 1e-6)
+		{
+			const double toEdge = 1.25 / sa;
+			if (toEdge <= 5.0) r = float(toEdge);
+		}
+		s.beams.push_back({r, float(a), LandmarkClass::Background});
+	}
+	TSemanticLikelihoodOptions o;
+	o.range_error_cap = 0.5;
+	const CPose2D truth(0, -1.25, 0), mirrored(0, 1.25, 0);
+	const double withTruth = semanticLogLikelihood(index, o, kOrigin, s, truth, nullptr);
+	const double withMirrored = semanticLogLikelihood(index, o, kOrigin, s, mirrored, nullptr);
+	// The returns alone cannot tell the two apart ...
+	CObservationSemanticScan returnsOnly;
+	for (const auto& b : s.beams)
+		if (std::isfinite(b.range)) returnsOnly.beams.push_back(b);
+	CHECK(semanticLogLikelihood(index, o, kOrigin, returnsOnly, truth, nullptr) ==
+		  Approx(semanticLogLikelihood(index, o, kOrigin, returnsOnly, mirrored, nullptr)).epsilon(1e-9));
+	// ... the beams into the open field can: the pose one row in has a row across them.
+	CHECK(withTruth == Approx(0.0).margin(1e-9));
+	CHECK(withMirrored < withTruth - 5.0);
 }

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -137,12 +138,20 @@ TEST_CASE("localize with the LiDAR-only front-end (cfg/riseholme.yaml) on the sm
 	CHECK(r.semanticBeams > 100);
 	const auto rows = lines(readFile(out + "/steps.csv"));
 	REQUIRE(rows.size() == r.steps + 1);
+	// Columns by name: steps.csv grows columns as the filter state does.
+	const auto header = split(rows[0]);
+	const auto column = [&](const std::string& name) {
+		const auto it = std::find(header.begin(), header.end(), name);
+		REQUIRE(it != header.end());
+		return std::size_t(it - header.begin());
+	};
+	const std::size_t correctCol = column("correct_hits"), wrongCol = column("wrong_hits");
 	long correct = 0, wrong = 0;
 	for (std::size_t i = 1; i < rows.size(); ++i)
 	{
 		const auto c = split(rows[i]);
-		correct += std::stol(c[19]);
-		wrong += std::stol(c[20]);
+		correct += std::stol(c[correctCol]);
+		wrong += std::stol(c[wrongCol]);
 	}
 	INFO("correct hits " << correct << ", wrong hits " << wrong);
 	CHECK(correct > wrong);
@@ -223,9 +232,12 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	const std::vector<std::string> expected = {"t", "x", "y", "yaw", "std_x", "std_y", "std_yaw_deg", "particles",
 		"ess", "resampled", "rotation_scale", "rotation_scale_std", "translation_scale", "translation_scale_std", "gps_bias_x", "gps_bias_y", "gps_used",
 		"gps_outlier", "beams_pole", "beams_trunk", "beams_background", "correct_hits", "wrong_hits", "misses",
-		"background_hits", "background_misses", "landmarks", "gps_residual", "frontend_ms", "likelihood_ms",
+		"background_hits", "background_misses", "beams_free", "free_space_hits", "landmarks", "gps_residual", "frontend_ms", "likelihood_ms",
 		"prediction_resampling_ms"};
 	CHECK(split(rows[0]) == expected);
+	const auto col = [&](const std::string& name) {
+		return std::size_t(std::find(expected.begin(), expected.end(), name) - expected.begin());
+	};
 	std::size_t withGps = 0, semanticRows = 0;
 	for (std::size_t i = 1; i < rows.size(); ++i)
 	{
@@ -243,8 +255,8 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 		const double scale = std::stod(c[10]);
 		CHECK(scale >= 0.5);  // motion.rotation_scale_min / _max
 		CHECK(scale <= 1.5);
-		if (!c[25].empty()) ++withGps;
-		if (std::stoul(c[16]) + std::stoul(c[17]) > 0) ++semanticRows;
+		if (!c[col("gps_residual")].empty()) ++withGps;
+		if (std::stoul(c[col("beams_pole")]) + std::stoul(c[col("beams_trunk")]) > 0) ++semanticRows;
 	}
 	CHECK(withGps > 0);
 	CHECK(semanticRows > 0);
@@ -252,7 +264,7 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	// summary.json: the documented keys, consistent with the run.
 	nlohmann::json j = nlohmann::json::parse(readFile(out + "/summary.json"));
 	for (const char* key : {"map", "rawlog", "config", "seed", "frontend", "frames", "steps", "semantic_beams",
-			 "background_beams", "mean_particles", "max_particles", "resamplings", "gps_outliers", "final_rotation_scale", "final_translation_scale",
+			 "background_beams", "free_beams", "mean_particles", "max_particles", "resamplings", "gps_outliers", "final_rotation_scale", "final_translation_scale",
 			 "timing", "ape_rmse_m"})
 		CHECK(j.contains(key));
 	for (const char* key : {"frontend", "filter", "likelihood", "prediction_resampling"})
