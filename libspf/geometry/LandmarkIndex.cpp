@@ -7,6 +7,14 @@
 
 namespace spf
 {
+namespace
+{
+// The grid has at most this many cells (64 MB of cell starts). Landmarks spread wider (a
+// corrupt map before its checks refuse it, e.g. one at x = 1e300) get larger cells: queries
+// stay exact, no cell index overflows.
+constexpr double kMaxCells = 1 << 24;
+}  // namespace
+
 LandmarkIndex::LandmarkIndex(const std::vector<Landmark>& landmarks, double cellSize) : m_cell(cellSize)
 {
 	if (!(cellSize > 0)) throw Error("LandmarkIndex: cell size must be > 0");
@@ -22,12 +30,17 @@ LandmarkIndex::LandmarkIndex(const std::vector<Landmark>& landmarks, double cell
 		x1 = std::max(x1, l.x);
 		y1 = std::max(y1, l.y);
 	}
-	m_nx = static_cast<long>(std::floor((x1 - m_x0) / m_cell)) + 1;
-	m_ny = static_cast<long>(std::floor((y1 - m_y0) / m_cell)) + 1;
+	const double spanX = x1 - m_x0, spanY = y1 - m_y0;
+	if (!std::isfinite(spanX) || !std::isfinite(spanY))
+		throw Error("LandmarkIndex: the landmarks' extent is not finite (coordinates near the largest double)");
+	auto cells = [&] { return (std::floor(spanX / m_cell) + 1) * (std::floor(spanY / m_cell) + 1); };
+	while (cells() > kMaxCells) m_cell *= 2;
+	m_nx = static_cast<long>(std::floor(spanX / m_cell)) + 1;
+	m_ny = static_cast<long>(std::floor(spanY / m_cell)) + 1;
 	std::vector<std::uint32_t> count(static_cast<std::size_t>(m_nx * m_ny) + 1, 0);
 	auto cellOf = [&](double x, double y) {
-		const long ix = std::clamp(static_cast<long>(std::floor((x - m_x0) / m_cell)), 0L, m_nx - 1);
-		const long iy = std::clamp(static_cast<long>(std::floor((y - m_y0) / m_cell)), 0L, m_ny - 1);
+		const auto ix = static_cast<long>(std::clamp(std::floor((x - m_x0) / m_cell), 0.0, double(m_nx - 1)));
+		const auto iy = static_cast<long>(std::clamp(std::floor((y - m_y0) / m_cell), 0.0, double(m_ny - 1)));
 		return static_cast<std::size_t>(iy * m_nx + ix);
 	};
 	for (const auto& l : landmarks) ++count[cellOf(l.x, l.y) + 1];
@@ -51,13 +64,16 @@ double LandmarkIndex::nearestSquaredDistance(
 	double x, double y, double radius, std::optional<LandmarkClass> cls) const
 {
 	double best = radius * radius;
-	if (m_x.empty() || !std::isfinite(x) || !std::isfinite(y)) return best;
-	const long ix0 = static_cast<long>(std::floor((x - radius - m_x0) / m_cell));
-	const long ix1 = static_cast<long>(std::floor((x + radius - m_x0) / m_cell));
-	const long iy0 = static_cast<long>(std::floor((y - radius - m_y0) / m_cell));
-	const long iy1 = static_cast<long>(std::floor((y + radius - m_y0) / m_cell));
-	for (long iy = std::max(iy0, 0L); iy <= std::min(iy1, m_ny - 1); ++iy)
-		for (long ix = std::max(ix0, 0L); ix <= std::min(ix1, m_nx - 1); ++ix)
+	if (m_x.empty() || !std::isfinite(x) || !std::isfinite(y) || std::isnan(radius)) return best;
+	// The cells the query disc touches, clipped to the grid in floating point (a query far
+	// outside the grid would overflow a cell index).
+	const double fx0 = std::floor((x - radius - m_x0) / m_cell), fx1 = std::floor((x + radius - m_x0) / m_cell);
+	const double fy0 = std::floor((y - radius - m_y0) / m_cell), fy1 = std::floor((y + radius - m_y0) / m_cell);
+	if (fx1 < 0 || fy1 < 0 || fx0 > double(m_nx - 1) || fy0 > double(m_ny - 1)) return best;
+	const auto ix0 = static_cast<long>(std::max(fx0, 0.0)), ix1 = static_cast<long>(std::min(fx1, double(m_nx - 1)));
+	const auto iy0 = static_cast<long>(std::max(fy0, 0.0)), iy1 = static_cast<long>(std::min(fy1, double(m_ny - 1)));
+	for (long iy = iy0; iy <= iy1; ++iy)
+		for (long ix = ix0; ix <= ix1; ++ix)
 		{
 			const std::size_t c = static_cast<std::size_t>(iy * m_nx + ix);
 			for (std::uint32_t k = m_cellStart[c]; k < m_cellStart[c + 1]; ++k)
