@@ -33,15 +33,20 @@ TEST_CASE("GpsFix: GGA + BESTPOS carry position and stated sigma", "[obs]")
 	CHECK(mrpt::Clock::toDouble(obs->timestamp) == Approx(1.0e9 + 12.5));
 	REQUIRE(obs->hasMsgClass<Message_NMEA_GGA>());
 	REQUIRE(obs->hasMsgClass<Message_NV_OEM6_BESTPOS>());
+	// MRPT's message structs are packed: their fields are read into values, as a CHECK would
+	// bind a reference to a misaligned double (UBSan).
 	const auto& gga = obs->getMsgByClass<Message_NMEA_GGA>().fields;
-	CHECK(gga.latitude_degrees == 53.2681234567);
-	CHECK(gga.longitude_degrees == -0.5245678901);
-	CHECK(gga.fix_quality == 1);
-	CHECK(gga.satellitesUsed == 9u);
-	CHECK(gga.UTCTime.sec == Approx(std::fmod(1.0e9 + 12.5, 60.0)));
+	const double lat = gga.latitude_degrees, lon = gga.longitude_degrees, sec = gga.UTCTime.sec;
+	const unsigned quality = gga.fix_quality, satellites = gga.satellitesUsed;
+	CHECK(lat == 53.2681234567);
+	CHECK(lon == -0.5245678901);
+	CHECK(quality == 1);
+	CHECK(satellites == 9u);
+	CHECK(sec == Approx(std::fmod(1.0e9 + 12.5, 60.0)));
 	const auto& best = obs->getMsgByClass<Message_NV_OEM6_BESTPOS>().fields;
-	CHECK(best.lat_sigma == Approx(1.414f));
-	CHECK(best.lon_sigma == Approx(1.414f));
+	const float latSigma = best.lat_sigma, lonSigma = best.lon_sigma;
+	CHECK(latSigma == Approx(1.414f));
+	CHECK(lonSigma == Approx(1.414f));
 
 	const auto back = spf::readGpsFix(*obs, 99.0);
 	REQUIRE(back.has_value());
