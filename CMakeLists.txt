@@ -43,6 +43,19 @@ endif()
 if(SPF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # The sanitizer runtime as shared libraries: a test that preloads libspf.so into a program
+  # built without sanitizers (MRPT's pf-localization) preloads them first.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(runtimes libclang_rt.asan-${CMAKE_SYSTEM_PROCESSOR}.so)  # UBSan's handlers included
+  else()
+    set(runtimes libasan.so libubsan.so)
+  endif()
+  set(SPF_SANITIZER_RUNTIME "")
+  foreach(rt ${runtimes})
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${rt}
+      OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+    string(APPEND SPF_SANITIZER_RUNTIME "${path} ")
+  endforeach()
 endif()
 
 add_subdirectory(libspf)

@@ -36,6 +36,13 @@ foreach(module_dir ${SPF_TEST_MODULES})
   endif()
 endforeach()
 
+# The sanitizer build's libspf.so, preloaded into MRPT's pf-localization, needs the sanitizer
+# runtime preloaded before it.
+if(SPF_SANITIZER_RUNTIME)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/run/test_StockApp.cpp PROPERTIES
+    COMPILE_DEFINITIONS "SPF_SANITIZER_RUNTIME=\"${SPF_SANITIZER_RUNTIME}\"")
+endif()
+
 # The layering of libspf/ (cmake/CheckLayering.cmake against the graph of libspf/CMakeLists.txt),
 # and that the check catches both kinds of violation (fixture: tests/layering/fixture).
 if(POLICY CMP0110)

@@ -69,7 +69,12 @@ StockRun runStockApp(const std::string& ini, bool preload)
 	const std::string lib = fs::absolute(fs::path(SPF_BINARY_DIR) / "libspf" / "libspf.so").string();
 	REQUIRE(fs::is_regular_file(lib));
 	const std::string logPath = ini + (preload ? ".preload.log" : ".plain.log");
-	const std::string cmd = (preload ? "LD_PRELOAD=" + quote(lib) + " " : std::string()) + "pf-localization " +
+#ifdef SPF_SANITIZER_RUNTIME
+	const std::string preloaded = std::string(SPF_SANITIZER_RUNTIME) + lib;  // the runtime first
+#else
+	const std::string preloaded = lib;
+#endif
+	const std::string cmd = (preload ? "LD_PRELOAD=" + quote(preloaded) + " " : std::string()) + "pf-localization " +
 		quote(ini) + " </dev/null >" + quote(logPath) + " 2>&1";
 	const int status = std::system(cmd.c_str());
 	r.log = readFile(logPath);
