@@ -84,7 +84,14 @@ class Walker
 	}
 
    private:
-	static bool is(const Header& h, std::string_view header) { return h.name == header.substr(1); }
+	// MRPT looks a class up by its full name and, failing that, by the part after the last
+	// "::" ("Xrpt::obs::CObservation2DRangeScan" is read as a 2D scan): so does the walk.
+	static std::string_view shortName(std::string_view name)
+	{
+		const auto at = name.rfind("::");
+		return at == std::string_view::npos ? name : name.substr(at + 2);
+	}
+	static bool is(const Header& h, std::string_view header) { return shortName(h.name) == shortName(header.substr(1)); }
 
 	std::uint8_t u8()
 	{
@@ -295,23 +302,24 @@ class Walker
 	void posePdf2D()
 	{
 		const Header h = header();
-		if (h.name == "mrpt::poses::CPosePDFGaussian")
+		const auto cls = shortName(h.name);
+		if (cls == "CPosePDFGaussian")
 		{
 			version(h, 2, "odometry action pose estimate (CPosePDFGaussian)");
 			pose2D("odometry action pose estimate mean");
 			skip(6 * 8);  // covariance, upper triangle
 		}
-		else if (h.name == "mrpt::poses::CPosePDFGaussianInf")
+		else if (cls == "CPosePDFGaussianInf")
 		{
 			version(h, 0, "odometry action pose estimate (CPosePDFGaussianInf)");
 			skip(3 * 8 + 6 * 8);  // mean, inverse covariance
 		}
-		else if (h.name == "mrpt::poses::CPosePDFParticles")
+		else if (cls == "CPosePDFParticles")
 		{
 			version(h, 1, "odometry action pose estimate (CPosePDFParticles)");
 			skip(times(32, count("odometry action pose estimate particle count", 32, kMaxCount)));  // log-weight, x, y, phi
 		}
-		else if (h.name == "mrpt::poses::CPosePDFSOG")
+		else if (cls == "CPosePDFSOG")
 		{
 			version(h, 2, "odometry action pose estimate (CPosePDFSOG)");
 			// A mode: log-weight, a CPose2D member (a header of at least 2 bytes, 3 doubles, the
@@ -324,7 +332,7 @@ class Walker
 				skip(6 * 8);
 			}
 		}
-		else if (h.name == "mrpt::poses::CPosePDFGrid")
+		else if (cls == "CPosePDFGrid")
 		{
 			version(h, 0, "odometry action pose estimate (CPosePDFGrid)");
 			skip(8 * 8 + 4 * 4 + 3 * 4);  // limits and resolutions, sizes, left indices

@@ -353,7 +353,7 @@ TEST_CASE("rawlog integrity: non-finite odometry and GPS are rejected per observ
 	CHECK(reader.warnings()[0].find("rejected 3 odometry and 3 GPS") != std::string::npos);
 }
 
-TEST_CASE("rawlog integrity: a member pose's class name or version does not hide the beam count", "[io]")
+TEST_CASE("rawlog integrity: a class name's namespace, a member pose's class name or version do not hide the beam count", "[io]")
 {
 	// The scan's sensor pose is a member object: MRPT reads it by the member's type, whatever
 	// class name the file gives, so the check must too (tests/fuzz/corpus/rawlog/
@@ -374,6 +374,13 @@ TEST_CASE("rawlog integrity: a member pose's class name or version does not hide
 	renamed[scan + 48] = '\x8e';  // "mr\x8et::poses::CPose3D"
 	setU32(renamed, scan + 164, 0xFFFFFFFFu);
 	check(renamed, "2D range scan beam count 4294967295 (at byte 164)");
+	// MRPT finds a class by the part of its name after the last "::" when the full name is not
+	// registered: "Xrpt::obs::CObservation2DRangeScan" is read as a 2D scan, and checked as one
+	// (regression_action_pdf_namespace.rawlog: a pose estimate "mrpt\x1a:poses::CPosePDFParticles").
+	auto renamedScan = bytes;
+	renamedScan[scan + 1] = 'X';
+	setU32(renamedScan, scan + 164, 0xFFFFFFFFu);
+	check(renamedScan, "2D range scan beam count 4294967295 (at byte 164)");
 	auto oldScan = bytes;
 	oldScan[scan + 35] = 6;
 	check(oldScan, "2D range scan in serialisation version 6, not the version 7");
