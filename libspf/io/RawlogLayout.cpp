@@ -36,10 +36,29 @@ constexpr std::uint64_t kMaxPixels = 1u << 26, kMaxImageBytes = 1u << 28;
 constexpr std::uint32_t kMaxThrunParticles = 100000;
 // A pose grid of an action: 4 million cells (e.g. 200 x 200 cells x 100 headings).
 constexpr std::uint64_t kMaxGridCells = 1u << 22;
-constexpr std::uint32_t kOdometryEstimate = 0, kThrunModel = 1;  // CActionRobotMovement2D's enums
+constexpr std::uint32_t kOdometryEstimate = 0, kGaussianModel = 0, kThrunModel = 1;  // CActionRobotMovement2D's enums
 // GPS messages: NMEA GGA and NovAtel BESTPOS (mrpt::obs::gnss::gnss_message_type_t).
 constexpr std::uint32_t kGgaType = 10, kBestPosType = 1042;
 constexpr std::uint8_t kEndFlag = 0x88;
+
+// A class name from the file for a message: bytes outside printable ASCII as \xNN.
+std::string printable(const std::string& name)
+{
+	std::string out;
+	for (const unsigned char c : name)
+	{
+		if (c >= 0x20 && c < 0x7F)
+			out += static_cast<char>(c);
+		else
+		{
+			static const char* hex = "0123456789abcdef";
+			out += "\\x";
+			out += hex[c >> 4];
+			out += hex[c & 15];
+		}
+	}
+	return out;
+}
 
 std::uint64_t times(std::uint64_t a, std::uint64_t b)
 {
@@ -338,8 +357,10 @@ class Walker
 			skip(8 * 8 + 4 * 4 + 3 * 4);  // limits and resolutions, sizes, left indices
 			skip(times(8, count("odometry action pose estimate grid cell count", 8, kMaxGridCells)));
 		}
-		else
-			throw Lost{};  // not a pose PDF: MRPT refuses it
+		else  // MRPT reads any object there and then uses it as a pose PDF (a null pointer for a CPose2D)
+			refuse(h.start, "odometry action pose estimate of class '" + printable(h.name) +
+								"': not a 2D pose PDF (CPosePDFGaussian, CPosePDFGaussianInf, CPosePDFParticles, "
+								"CPosePDFSOG or CPosePDFGrid)");
 		end();
 	}
 
@@ -349,7 +370,12 @@ class Walker
 		if (u32() == kOdometryEstimate)	 // the raw increment and the motion model that MRPT applies on reading
 		{
 			pose2D("odometry action increment");
+			const auto modelAt = m_c.position();
 			const auto model = u32();
+			if (model != kGaussianModel && model != kThrunModel)  // MRPT samples Thrun's model for any other value
+				refuse(
+					modelAt, "odometry action motion model " + std::to_string(model) + ", neither Gaussian (" +
+								 std::to_string(kGaussianModel) + ") nor Thrun (" + std::to_string(kThrunModel) + ")");
 			skip(6 * 4);  // Gaussian model
 			const auto at = m_c.position();
 			const auto particles = u32();

@@ -542,6 +542,11 @@ TEST_CASE("rawlog integrity: odometry actions: corrupt counts name the field", "
 		checkCorruptField(bytes, count, 2000000,
 						  "odometry action Thrun motion model particle count 2000000 is more than 100000 (at byte " +
 							  std::to_string(count) + ")");
+		// MRPT samples Thrun's model for any selection but the Gaussian one: another value is
+		// refused (regression_action_motion_model.rawlog: 0x4D746F00, 1.1e9 particles).
+		checkCorruptField(bytes, count - 4 - 6 * 4, 7,
+						  "odometry action motion model 7, neither Gaussian (0) nor Thrun (1) (at byte " +
+							  std::to_string(count - 4 - 6 * 4) + ")");
 		// The Gaussian model does not use the count.
 		auto gaussian = bytes;
 		putU32(gaussian, count - 4 - 6 * 4, CActionRobotMovement2D::mmGaussian);
@@ -572,6 +577,15 @@ TEST_CASE("rawlog integrity: odometry actions: corrupt counts name the field", "
 		// Limits and resolutions (8 doubles), sizes (4), left indices (3), then the cells.
 		check(mrpt::poses::CPosePDFGrid(-0.5, 1, 0, 0.5, 0.5, 2 * M_PI), 8 * 8 + 4 * 4 + 3 * 4, 1u << 24,
 			  "odometry action pose estimate grid cell count");
+		// An odometry action read as a scan-matching one: MRPT takes its increment (a CPose2D)
+		// for the pose estimate and dereferences a null PDF (regression_action_estimate_class.rawlog).
+		CActionRobotMovement2D odometry;
+		odometry.computeFromOdometry(mrpt::poses::CPose2D(0.5, 0, 0.1), CActionRobotMovement2D::TMotionModelOptions());
+		const auto bytes = readBytes(actionRawlog("action_odometry.rawlog", odometry));
+		const auto method = bytes.find(move2D) + move2D.size() + 1;
+		REQUIRE(bytes.substr(method, 4) == u32Bytes(CActionRobotMovement2D::emOdometry));
+		checkCorruptField(bytes, method, CActionRobotMovement2D::emScan2DMatching,
+						  "odometry action pose estimate of class 'mrpt::poses::CPose2D': not a 2D pose PDF");
 	}
 	SECTION("3D actions: the velocity vectors")
 	{
