@@ -88,9 +88,18 @@ class Walker
    public:
 	explicit Walker(CCheckCursor& c) : m_c(c) {}
 
-	void object()
+	/** An object; inside a sensory frame (`within` "observation") or an action collection
+	 * ("action") it must be of that kind: MRPT reads any object there and then dereferences it
+	 * as one (a null pointer for another class). */
+	void object(std::string_view within = {})
 	{
 		const Header h = header();
+		const auto cls = shortName(h.name);
+		const bool ofKind = within == "observation" ? cls.substr(0, 12) == "CObservation"
+												   : is(h, kMove2D) || is(h, kMove3D);
+		if (!within.empty() && !ofKind)
+			refuse(h.start, std::string(within == "observation" ? "sensory frame" : "action collection") +
+								" element of class '" + printable(std::string(cls)) + "': not an " + std::string(within));
 		if (is(h, k2DScan)) scan2D(h);
 		else if (is(h, kOdometry)) odometry(h);
 		else if (is(h, kGps)) gps(h);
@@ -103,10 +112,12 @@ class Walker
 	}
 
    private:
-	// MRPT looks a class up by its full name and, failing that, by the part after the last
-	// "::" ("Xrpt::obs::CObservation2DRangeScan" is read as a 2D scan): so does the walk.
+	// MRPT looks a class up by its name up to the first NUL byte, in full and, failing that,
+	// by the part after the last "::" ("Xrpt::obs::CObservation2DRangeScan" is read as a 2D
+	// scan): so does the walk.
 	static std::string_view shortName(std::string_view name)
 	{
+		name = name.substr(0, name.find('\0'));
 		const auto at = name.rfind("::");
 		return at == std::string_view::npos ? name : name.substr(at + 2);
 	}
@@ -411,7 +422,7 @@ class Walker
 		const bool frame = is(h, kSensoryFrame);
 		version(h, frame ? 2 : 0, frame ? "sensory frame" : "action collection");
 		const auto n = count(frame ? "sensory frame observation count" : "action collection action count", 2, kMaxCount);
-		for (std::uint32_t i = 0; i < n; ++i) object();
+		for (std::uint32_t i = 0; i < n; ++i) object(frame ? "observation" : "action");
 	}
 
 	CCheckCursor& m_c;

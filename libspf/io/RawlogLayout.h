@@ -15,8 +15,8 @@
 //    CPosePDFGrid: cell count; CPosePDFGaussian(Inf)), or the odometry increment and its motion
 //    model, whose Thrun particle count MRPT samples on reading (bounded, not in the file);
 //  - CActionRobotMovement3D (1): its velocity flag and velocity vectors.
-// A class is recognised as MRPT recognises it: by its full name or by the part after the last
-// "::" (MRPT reads "Xrpt::obs::CObservation2DRangeScan" as a 2D scan).
+// A class is recognised as MRPT recognises it: by its name up to the first NUL byte, in full or
+// the part after the last "::" (MRPT reads "Xrpt::obs::CObservation2DRangeScan" as a 2D scan).
 // Member objects (poses, cameras, images) are followed by their own header, as MRPT does (it
 // reads a member by the member's type, whatever class name the file gives). A version other
 // than the one MRPT 2.5 writes is refused (the check could not follow it). Objects of other

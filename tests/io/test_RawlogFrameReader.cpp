@@ -381,6 +381,16 @@ TEST_CASE("rawlog integrity: a class name's namespace, a member pose's class nam
 	renamedScan[scan + 1] = 'X';
 	setU32(renamedScan, scan + 164, 0xFFFFFFFFu);
 	check(renamedScan, "2D range scan beam count 4294967295 (at byte 164)");
+	// The name ends at a NUL byte for MRPT (regression_action_collection_name.rawlog:
+	// "mrpmrpt::obs::CActionCollection\0\x01" read as an action collection).
+	const auto nulName = bytes.substr(0, scan) + "\xA4" + kScanHeader.substr(1) + std::string("\0X", 2) +
+						 bytes.substr(scan + kScanHeader.size());
+	const auto nulPath = tempPath("nul_name.rawlog");
+	writeBytes(nulPath, nulName);
+	CHECK(errorOf(nulPath, true).empty());	// read as a scan
+	auto nulBad = nulName;
+	setU32(nulBad, scan + 166, 0xFFFFFFFFu);
+	check(nulBad, "2D range scan beam count 4294967295 (at byte 166)");
 	auto oldScan = bytes;
 	oldScan[scan + 35] = 6;
 	check(oldScan, "2D range scan in serialisation version 6, not the version 7");
@@ -586,6 +596,40 @@ TEST_CASE("rawlog integrity: odometry actions: corrupt counts name the field", "
 		REQUIRE(bytes.substr(method, 4) == u32Bytes(CActionRobotMovement2D::emOdometry));
 		checkCorruptField(bytes, method, CActionRobotMovement2D::emScan2DMatching,
 						  "odometry action pose estimate of class 'mrpt::poses::CPose2D': not a 2D pose PDF");
+	}
+	SECTION("an action collection holds actions only, a sensory frame observations only")
+	{
+		// MRPT reads any object there, then dereferences a null action or observation
+		// (regression_action_collection_scan.rawlog: a 2D scan in an action collection).
+		mrpt::obs::CActionCollection acts;
+		acts.insert(CActionRobotMovement2D());
+		mrpt::obs::CSensoryFrame sf;
+		sf.insert(scanAt(10));
+		const auto path = tempPath("elements.rawlog");
+		{
+			mrpt::io::CFileOutputStream out(path);
+			auto arch = mrpt::serialization::archiveFrom(out);
+			arch << acts << sf;
+		}
+		CHECK(frameCount(path) == 1);
+		const auto bytes = readBytes(path);
+		const auto action = bytes.find(move2D), scan = bytes.find(kScanHeader);
+		REQUIRE(action != std::string::npos);
+		REQUIRE(scan != std::string::npos);
+		// Swap the two objects' places (same lengths are not needed: each is a whole object).
+		const auto sfStart = bytes.find("\x98mrpt::obs::CSensoryFrame");
+		const std::string actionObj = bytes.substr(action, sfStart - 1 - action);  // up to the collection's end flag
+		const auto scanEnd = bytes.size() - 1;	// the sensory frame's end flag
+		const std::string scanObj = bytes.substr(scan, scanEnd - scan);
+		const auto swapped = bytes.substr(0, action) + scanObj + bytes.substr(sfStart - 1, scan - (sfStart - 1)) +
+							 actionObj + bytes.substr(scanEnd);
+		const auto swappedPath = tempPath("elements_swapped.rawlog");
+		writeBytes(swappedPath, swapped);
+		const auto msg = errorOf(swappedPath);
+		CAPTURE(msg);
+		CHECK(msg.find("elements_swapped.rawlog: entry 0 (byte 0 of") != std::string::npos);
+		CHECK(msg.find("action collection element of class 'CObservation2DRangeScan': not an action (at byte " +
+					   std::to_string(action) + ")") != std::string::npos);
 	}
 	SECTION("3D actions: the velocity vectors")
 	{
