@@ -90,16 +90,26 @@ class Walker
 
 	/** An object; inside a sensory frame (`within` "observation") or an action collection
 	 * ("action") it must be of that kind: MRPT reads any object there and then dereferences it
-	 * as one (a null pointer for another class). */
-	void object(std::string_view within = {})
+	 * as one (a null pointer for another class). An entry of the file ("entry") must be an
+	 * observation, a sensory frame or an action collection: MRPT would read any class (e.g. a
+	 * camera model with its name's length) before the reader finds it unexpected. True if it
+	 * was a sensory frame or an action collection (the walk is then at an entry again). */
+	bool object(std::string_view within = {})
 	{
 		const Header h = header();
 		const auto cls = shortName(h.name);
-		const bool ofKind = within == "observation" ? cls.substr(0, 12) == "CObservation"
-												   : is(h, kMove2D) || is(h, kMove3D);
+		const bool observation = cls.substr(0, 12) == "CObservation";
+		const bool container = is(h, kSensoryFrame) || is(h, kActions);
+		const bool ofKind = within == "observation" ? observation
+							: within == "action"	? is(h, kMove2D) || is(h, kMove3D)
+												: observation || container;
 		if (!within.empty() && !ofKind)
-			refuse(h.start, std::string(within == "observation" ? "sensory frame" : "action collection") +
-								" element of class '" + printable(std::string(cls)) + "': not an " + std::string(within));
+			refuse(h.start, (within == "entry"		 ? std::string("an entry")
+							 : within == "observation" ? std::string("sensory frame element")
+													   : std::string("action collection element")) +
+								" of class '" + printable(std::string(cls)) + "': not " +
+								(within == "entry" ? "an observation, a sensory frame or an action collection"
+												   : "an " + std::string(within)));
 		if (is(h, k2DScan)) scan2D(h);
 		else if (is(h, kOdometry)) odometry(h);
 		else if (is(h, kGps)) gps(h);
@@ -109,6 +119,7 @@ class Walker
 		else if (is(h, kMove3D)) move3D(h);
 		else throw Lost{};
 		end();
+		return container;
 	}
 
    private:
@@ -432,18 +443,22 @@ class Walker
 void checkRawlogLayout(CCheckCursor& cursor)
 {
 	Walker walker(cursor);
+	// True while the walk is at an entry of the file (false after it resumed at a header it
+	// found, which may be nested), until it has walked a sensory frame or action collection.
+	bool atEntry = true;
 	while (!cursor.atEnd())
 	{
 		const auto start = cursor.position();
 		try
 		{
-			walker.object();
+			atEntry = walker.object(atEntry ? "entry" : "") || atEntry;
 		}
 		catch (const Lost&)
 		{
 			// MRPT reads an object of another class unchecked, or refuses it (a corrupt header or
 			// end flag): the walk goes on at the next object of a class it knows.
 			if (cursor.position() == start) cursor.skip(1);
+			atEntry = false;
 			if (cursor.find(kWalked) < 0) return;
 		}
 		catch (const DataEnded&)

@@ -5,6 +5,7 @@
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <mrpt/img/TCamera.h>
 #include <mrpt/io/CFileOutputStream.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CActionRobotMovement3D.h>
@@ -630,6 +631,22 @@ TEST_CASE("rawlog integrity: odometry actions: corrupt counts name the field", "
 		CHECK(msg.find("elements_swapped.rawlog: entry 0 (byte 0 of") != std::string::npos);
 		CHECK(msg.find("action collection element of class 'CObservation2DRangeScan': not an action (at byte " +
 					   std::to_string(action) + ")") != std::string::npos);
+	}
+	SECTION("an entry of the file is an observation, a sensory frame or an action collection")
+	{
+		// MRPT reads any class as an entry before the reader finds it unexpected: a camera
+		// model's name length of 4 GB was allocated (regression_entry_camera_name.rawlog).
+		const auto path = tempPath("entry_camera.rawlog");
+		{
+			mrpt::io::CFileOutputStream out(path);
+			auto arch = mrpt::serialization::archiveFrom(out);
+			arch << *scanAt(10) << mrpt::img::TCamera();
+		}
+		const auto msg = errorOf(path);
+		CAPTURE(msg);
+		CHECK(msg.find("entry_camera.rawlog: entry 1 (byte ") != std::string::npos);
+		CHECK(msg.find("an entry of class 'TCamera': not an observation, a sensory frame or an action collection") !=
+			  std::string::npos);
 	}
 	SECTION("3D actions: the velocity vectors")
 	{
