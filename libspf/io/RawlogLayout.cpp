@@ -181,7 +181,10 @@ class Walker
 		Header h;
 		h.start = m_c.position();
 		const auto b = u8();
-		if (!(b & 0x80)) throw Lost{};	// the pre-2005 header: no class of ours
+		// MRPT 2.5 writes 0x80 | the name's length; without that bit MRPT reads an old header
+		// format (a 32-bit name length) that this check does not follow (fuzz_rawlog: a pose
+		// member so written hid an odometry action's Thrun particle count).
+		if (!(b & 0x80)) refuse(h.start, "object header in MRPT's old format (a 32-bit class name length)");
 		h.name.resize(b & 0x7F);
 		if (!m_c.read(h.name.data(), h.name.size())) throw DataEnded{};
 		h.versionAt = m_c.position();
