@@ -123,62 +123,82 @@ inline int cellOf(double v, double gridMin, double invCell, int n)
 }
 }  // namespace
 
+namespace
+{
+/** The bounding box of the walls and the longest wall's length; non-finite walls are errors. */
+struct WallExtent
+{
+	double minX = std::numeric_limits<double>::infinity(), minY = minX;
+	double maxX = -minX, maxY = -minX, maxLen = 0.0;
+};
+
+WallExtent measureWalls(const std::vector<Wall>& walls)
+{
+	WallExtent e;
+	for (std::size_t i = 0; i < walls.size(); ++i)
+	{
+		const Wall& w = walls[i];
+		if (!finite(w.x0) || !finite(w.y0) || !finite(w.x1) || !finite(w.y1))
+			throw Error("WallIndex: wall " + std::to_string(i) + " has a non-finite coordinate");
+		e.minX = std::min({e.minX, w.x0, w.x1});
+		e.maxX = std::max({e.maxX, w.x0, w.x1});
+		e.minY = std::min({e.minY, w.y0, w.y1});
+		e.maxY = std::max({e.maxY, w.y0, w.y1});
+		e.maxLen = std::max(e.maxLen, std::hypot(w.x1 - w.x0, w.y1 - w.y0));
+	}
+	return e;
+}
+}  // namespace
+
 WallIndex::WallIndex(const std::vector<Wall>& walls, double cellSize)
 {
 	if (!(cellSize > 0.0) || !std::isfinite(cellSize))
 		throw Error("WallIndex: the cell size must be a positive number of metres");
 	if (walls.size() > std::size_t(std::numeric_limits<std::int32_t>::max()))
 		throw Error("WallIndex: too many walls");
+	const WallExtent e = measureWalls(walls);
 	m_wallClass.reserve(walls.size());
-	double minX = std::numeric_limits<double>::infinity(), minY = minX;
-	double maxX = -minX, maxY = -minX, maxLen = 0.0;
-	for (std::size_t i = 0; i < walls.size(); ++i)
-	{
-		const Wall& w = walls[i];
-		if (!finite(w.x0) || !finite(w.y0) || !finite(w.x1) || !finite(w.y1))
-			throw Error("WallIndex: wall " + std::to_string(i) + " has a non-finite coordinate");
-		m_wallClass.push_back(w.cls);
-		minX = std::min({minX, w.x0, w.x1});
-		maxX = std::max({maxX, w.x0, w.x1});
-		minY = std::min({minY, w.y0, w.y1});
-		maxY = std::max({maxY, w.y0, w.y1});
-		maxLen = std::max(maxLen, std::hypot(w.x1 - w.x0, w.y1 - w.y0));
-	}
+	for (const Wall& w : walls) m_wallClass.push_back(w.cls);
 	if (walls.empty()) return;
 
 	// Registration margin: covers the kernel's endpoint tolerance on the longest wall, its
 	// collinearity tolerance and rounding, with a wide safety factor.
-	const double margin = kBaseMargin + 4.0 * raykernel::kEndpointTol * maxLen;
-	m_margin = margin;
-	m_maxLen = maxLen;
-	// The grid box leaves half a cell (at least 2 margins) around the walls, so that no hit
-	// can lie outside it.
-	double cell = cellSize;
-	const double width = maxX - minX, height = maxY - minY;
-	for (;;)
-	{
-		const double pad = std::max(0.5 * cell, 2.0 * margin);
-		const double nx = std::ceil((width + 2 * pad) / cell), ny = std::ceil((height + 2 * pad) / cell);
-		if (nx * ny <= double(kMaxCells))
-		{
-			m_cell = cell;
-			m_invCell = 1.0 / cell;
-			m_nx = std::max(1, int(nx));
-			m_ny = std::max(1, int(ny));
-			m_minX = minX - pad;
-			m_minY = minY - pad;
-			m_maxX = m_minX + m_nx * cell;
-			m_maxY = m_minY + m_ny * cell;
-			break;
-		}
-		cell *= 2.0;
-	}
+	m_margin = kBaseMargin + 4.0 * raykernel::kEndpointTol * e.maxLen;
+	m_maxLen = e.maxLen;
+	chooseGrid(e.minX, e.minY, e.maxX - e.minX, e.maxY - e.minY, cellSize);
+	registerWalls(walls);
+}
 
+void WallIndex::chooseGrid(double minX, double minY, double width, double height, double cellSize)
+{
+	// The grid box leaves half a cell (at least 2 margins) around the walls, so that no hit
+	// can lie outside it; the cell doubles until the grid fits kMaxCells.
+	for (double cell = cellSize;; cell *= 2.0)
+	{
+		const double pad = std::max(0.5 * cell, 2.0 * m_margin);
+		const double nx = std::ceil((width + 2 * pad) / cell), ny = std::ceil((height + 2 * pad) / cell);
+		if (nx * ny > double(kMaxCells)) continue;
+		m_cell = cell;
+		m_invCell = 1.0 / cell;
+		m_nx = std::max(1, int(nx));
+		m_ny = std::max(1, int(ny));
+		m_minX = minX - pad;
+		m_minY = minY - pad;
+		m_maxX = m_minX + m_nx * cell;
+		m_maxY = m_minY + m_ny * cell;
+		return;
+	}
+}
+
+void WallIndex::registerWalls(const std::vector<Wall>& walls)
+{
+	const double margin = m_margin;
 	auto cellRange = [&](double lo, double hi, double origin, int n) {
 		const int a = std::clamp(int(std::floor((lo - margin - origin) * m_invCell)), 0, n - 1);
 		const int b = std::clamp(int(std::floor((hi + margin - origin) * m_invCell)), 0, n - 1);
 		return std::pair<int, int>(a, b);
 	};
+	// Every cell whose box, grown by the margin, the wall touches.
 	auto forEachCell = [&](const Wall& w, auto&& fn) {
 		const auto [ix0, ix1] = cellRange(std::min(w.x0, w.x1), std::max(w.x0, w.x1), m_minX, m_nx);
 		const auto [iy0, iy1] = cellRange(std::min(w.y0, w.y1), std::max(w.y0, w.y1), m_minY, m_ny);

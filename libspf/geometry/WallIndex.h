@@ -75,6 +75,11 @@ class WallIndex
 	std::size_t entryCount() const { return m_entries.size(); }
 
    private:
+	/** Cell size (doubled from cellSize until the grid fits) and the grid box around the walls. */
+	void chooseGrid(double minX, double minY, double width, double height, double cellSize);
+	/** Each wall's id in every cell within the margin of it (counting pass, then fill). */
+	void registerWalls(const std::vector<Wall>& walls);
+
 	/** The result of a cast: the nearest wall found (`wall` < 0: none) at range `t`. */
 	RayHit hitOf(int wall, double t, double maxRange) const;
 

@@ -200,6 +200,85 @@ struct PlanarPose
 	double x, y, phi, c, s;
 };
 
+// The constants of eq. (3) for one call: the Gaussian's 1/(2 sigma^2), the penalties, the
+// range error cap, the ray length and the class weights.
+struct BeamCosts
+{
+	double range, inv2s2, penaltyHit, penaltyMiss, cap;
+	double weight[kNumClasses];
+
+	BeamCosts(const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs)
+		: range(std::min(opt.max_range, double(obs.maxRange))),
+		  inv2s2(1.0 / (2.0 * opt.sigma_obs * opt.sigma_obs)),
+		  penaltyHit(-opt.lambda_h * opt.lambda_h * inv2s2),
+		  penaltyMiss(-opt.lambda_m * opt.lambda_m * inv2s2),
+		  cap(opt.range_error_cap),
+		  weight{opt.weight_background, opt.weight_trunk, opt.weight_pole}
+	{
+	}
+	double capped(double dr) const { return (cap > 0 && dr > cap) ? cap : dr; }
+};
+
+// The world directions of the beams that are cast, into the cache: the returns within the ray
+// length and the free-space beams (range +inf: no return within max_range, cast to the ray
+// length); other beams beyond it, or unusable, are not part of N.
+void collectRays(const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs, double range, double cs,
+	double ss, ScanCache& cache)
+{
+	cache.updateBearings(obs.beams);
+	cache.rayBeam.clear();
+	cache.rayDx.clear();
+	cache.rayDy.clear();
+	for (std::size_t i = 0; i < obs.beams.size(); ++i)
+	{
+		const SemanticBeam& beam = obs.beams[i];
+		const double r = beam.range;
+		const bool freeSpace = r == std::numeric_limits<double>::infinity();
+		if (!(freeSpace || (r >= 0.0 && r <= range)) || !std::isfinite(cache.cosB[i])) continue;
+		if (beam.cls == LandmarkClass::Background && !opt.use_background) continue;
+		cache.rayBeam.push_back(std::uint32_t(i));
+		cache.rayDx.push_back(cs * cache.cosB[i] - ss * cache.sinB[i]);
+		cache.rayDy.push_back(ss * cache.cosB[i] + cs * cache.sinB[i]);
+	}
+}
+
+// Eq. (3) for one return against the wall its ray hit, weighted by its class; counts it in `b`.
+inline double scoreReturn(const SemanticBeam& beam, const RayHit& hit, const BeamCosts& c, LikelihoodBreakdown& b)
+{
+	const bool background = beam.cls == LandmarkClass::Background;
+	double lp;
+	if (hit.hit && (background || hit.cls == beam.cls))
+	{
+		const double e = c.capped(std::abs(double(beam.range) - hit.range));
+		lp = -e * e * c.inv2s2;
+		++(background ? b.backgroundHits : b.correctHits);
+	}
+	else if (hit.hit)
+	{
+		lp = c.penaltyHit;
+		++b.wrongHits;
+	}
+	else
+	{
+		lp = c.penaltyMiss;
+		++(background ? b.backgroundMisses : b.misses);
+	}
+	++b.beamsUsed;
+	return c.weight[classIndex(beam.cls)] * lp;
+}
+
+// A beam that returned nothing before the ray length but passes where this pose has a wall:
+// its range error is at least the rest of the ray, so it costs what a background return that
+// far behind the wall costs. Not part of N (eq. 4 averages the returns), so the balance of the
+// returns is the same with or without free-space beams.
+inline double scoreFreeSpace(const RayHit& hit, const BeamCosts& c, LikelihoodBreakdown& b)
+{
+	if (!hit.hit) return 0.0;
+	const double e = c.capped(c.range - hit.range);
+	++b.freeSpaceHits;
+	return c.weight[classIndex(LandmarkClass::Background)] * (-e * e * c.inv2s2);
+}
+
 // Eqs. (3)-(4) before the division by N: the usable beams cast together from the sensor pose
 // (one origin: castFan), each scored against the wall it hits. Returns the sum of
 // omega_c log p(o_i); fills the hit and miss counters and beamsUsed of `b`.
@@ -210,80 +289,17 @@ double beamLogSum(const WallIndex& index, const TSemanticLikelihoodOptions& opt,
 	const double sx = obs.sensorPose.x(), sy = obs.sensorPose.y(), syaw = obs.sensorPose.yaw();
 	const double ox = p.x + p.c * sx - p.s * sy, oy = p.y + p.s * sx + p.c * sy;
 	const double cs = std::cos(p.phi + syaw), ss = std::sin(p.phi + syaw);
+	const BeamCosts costs(opt, obs);
 
-	const double range = std::min(opt.max_range, double(obs.maxRange));
-	const double inv2s2 = 1.0 / (2.0 * opt.sigma_obs * opt.sigma_obs);
-	const double penaltyHit = -opt.lambda_h * opt.lambda_h * inv2s2;
-	const double penaltyMiss = -opt.lambda_m * opt.lambda_m * inv2s2;
-	const double weight[kNumClasses] = {opt.weight_background, opt.weight_trunk, opt.weight_pole};
-
-	cache.updateBearings(obs.beams);
-	const std::size_t n = obs.beams.size();
-	cache.rayBeam.clear();
-	cache.rayDx.clear();
-	cache.rayDy.clear();
-	for (std::size_t i = 0; i < n; ++i)
-	{
-		const SemanticBeam& beam = obs.beams[i];
-		const double r = beam.range;
-		// Free-space beams (no return within max_range: range +inf) are cast to the ray length;
-		// other beams beyond it, or unusable, are not part of N.
-		const bool freeSpace = r == std::numeric_limits<double>::infinity();
-		if (!(freeSpace || (r >= 0.0 && r <= range)) || !std::isfinite(cache.cosB[i])) continue;
-		if (beam.cls == LandmarkClass::Background && !opt.use_background) continue;
-		cache.rayBeam.push_back(std::uint32_t(i));
-		cache.rayDx.push_back(cs * cache.cosB[i] - ss * cache.sinB[i]);
-		cache.rayDy.push_back(ss * cache.cosB[i] + cs * cache.sinB[i]);
-	}
+	collectRays(opt, obs, costs.range, cs, ss, cache);
 	const std::size_t nRays = cache.rayBeam.size();
 	cache.rayHit.resize(nRays);
-	index.castFan(ox, oy, cache.rayDx.data(), cache.rayDy.data(), nRays, range, cache.rayHit.data(), cache.fan);
+	index.castFan(ox, oy, cache.rayDx.data(), cache.rayDy.data(), nRays, costs.range, cache.rayHit.data(), cache.fan);
 	double sum = 0;
 	for (std::size_t j = 0; j < nRays; ++j)
 	{
 		const SemanticBeam& beam = obs.beams[cache.rayBeam[j]];
-		const double r = beam.range;
-		const bool background = beam.cls == LandmarkClass::Background;
-		const RayHit& hit = cache.rayHit[j];
-		double lp;
-		if (std::isinf(r))
-		{
-			// A beam that returned nothing before the ray length passed where this pose has a
-			// wall: its range error is at least the rest of the ray, so it costs what a
-			// background return that far behind the wall costs. Not part of N (eq. 4 averages
-			// the returns), so the balance of the returns is the same with or without them.
-			if (!hit.hit) continue;
-			const double dr = range - hit.range;
-			const double e = (opt.range_error_cap > 0 && dr > opt.range_error_cap) ? opt.range_error_cap : dr;
-			sum += weight[classIndex(LandmarkClass::Background)] * (-e * e * inv2s2);
-			++b.freeSpaceHits;
-			continue;
-		}
-		if (hit.hit && (background || hit.cls == beam.cls))
-		{
-			const double dr = std::abs(r - hit.range);
-			const double e = (opt.range_error_cap > 0 && dr > opt.range_error_cap) ? opt.range_error_cap : dr;
-			lp = -e * e * inv2s2;
-			if (background)
-				++b.backgroundHits;
-			else
-				++b.correctHits;
-		}
-		else if (hit.hit)
-		{
-			lp = penaltyHit;
-			++b.wrongHits;
-		}
-		else
-		{
-			lp = penaltyMiss;
-			if (background)
-				++b.backgroundMisses;
-			else
-				++b.misses;
-		}
-		sum += weight[classIndex(beam.cls)] * lp;
-		++b.beamsUsed;
+		sum += std::isinf(beam.range) ? scoreFreeSpace(cache.rayHit[j], costs, b) : scoreReturn(beam, cache.rayHit[j], costs, b);
 	}
 	return sum;
 }
