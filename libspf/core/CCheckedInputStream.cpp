@@ -179,11 +179,18 @@ size_t CCheckedInputStream::Read(void* buf, size_t count)
 		m_defectReached = true;
 		throw Error(m_defect->what);
 	}
-	count = static_cast<size_t>(std::min<std::uint64_t>(count, m_size - m_pos));
-	if (count == 0) return 0;
-	const int n = gzread(static_cast<gzFile>(m_gz), buf, static_cast<unsigned>(count));
+	const std::uint64_t left = m_size - m_pos;
+	if (left == 0) return 0;  // the end, e.g. between two objects: the caller decides
+	// A read that the data ends inside is a cut object. MRPT's archive accepts a short read
+	// as long as it got a byte, and would use a length field of which only some bytes exist:
+	// the rest of the data is consumed (so the caller sees the end) and the read refused.
+	const bool cut = count > left;
+	const auto n = gzread(static_cast<gzFile>(m_gz), buf, static_cast<unsigned>(std::min<std::uint64_t>(count, left)));
 	if (n < 0) throw Error("read error: " + gzErrorText(static_cast<gzFile>(m_gz)));
 	m_pos += static_cast<std::uint64_t>(n);
+	if (cut)
+		throw Error("the data ends inside a field of " + std::to_string(count) + " bytes (at byte " +
+					std::to_string(m_pos - static_cast<std::uint64_t>(n)) + ", " + std::to_string(left) + " left)");
 	return static_cast<size_t>(n);
 }
 

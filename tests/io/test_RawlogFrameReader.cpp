@@ -666,3 +666,31 @@ TEST_CASE("rawlog integrity: odometry actions: corrupt counts name the field", "
 						  "3D odometry action velocity count 16777216 (at byte");
 	}
 }
+
+TEST_CASE("rawlog integrity: a file cut inside a length field is a truncation, not a length", "[io]")
+{
+	// An action collection whose object count holds 2 of its 4 bytes: MRPT's archive accepts the
+	// short read and allocated for the half-read count until the memory ran out
+	// (regression_action_collection_cut_count.rawlog, found by fuzz_rawlog).
+	const std::string path = std::string(SPF_SOURCE_DIR) + "/tests/fuzz/corpus/rawlog/regression_action_collection_cut_count.rawlog";
+	spf::RawlogFrameReader reader(path);
+	spf::RawlogFrame f;
+	std::size_t frames = 0;
+	while (reader.next(f)) ++frames;
+	CHECK(frames == 0);
+	REQUIRE(reader.truncation());
+	CHECK(reader.truncation()->find("the file ends inside entry 0 (byte 0 of 32)") != std::string::npos);
+	CHECK(errorOf(path, true).find("rawlog truncated") != std::string::npos);
+
+	// The same cut after two whole frames: both are read, then the truncation is reported.
+	const auto bytes = readBytes(plainRawlog("cut_count_good.rawlog", 2)) +
+					   std::string("\x9c" "mrpt::obs::CActionCollection\x00\x41\x00", 32);
+	const auto cut = tempPath("cut_count.rawlog");
+	writeBytes(cut, bytes);
+	spf::RawlogFrameReader r2(cut);
+	frames = 0;
+	while (r2.next(f)) ++frames;
+	CHECK(frames == 2);
+	REQUIRE(r2.truncation());
+	CHECK(r2.truncation()->find("after 2 frames") != std::string::npos);
+}
