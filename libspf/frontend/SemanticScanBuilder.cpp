@@ -83,26 +83,62 @@ SemanticScanBuilder::SemanticScanBuilder(TSemanticScanBuilderOptions opts) : m_o
 	m_opts.validate();
 }
 
+namespace
+{
+/** A detected landmark of a usable class, in the robot frame. */
+struct ClassedPoint
+{
+	double x, y;
+	LandmarkClass cls;
+};
+
+std::vector<ClassedPoint> usableLandmarks(const std::vector<BevLandmark>& landmarks, const TSemanticScanBuilderOptions& o)
+{
+	std::vector<ClassedPoint> lms;
+	for (const auto& l : landmarks)
+	{
+		if (!std::isfinite(l.x) || !std::isfinite(l.y)) throw Error("semantic scan builder: landmark with non-finite position");
+		const std::optional<LandmarkClass> c = resolvedClass(l, o.unknownClass);
+		if (!c || *c == LandmarkClass::Background || (o.onlyClass && *c != *o.onlyClass)) continue;
+		lms.push_back({l.x, l.y, *c});
+	}
+	return lms;
+}
+
+/** The class of the nearest landmark within R_sem of the return's end point, else background. */
+LandmarkClass classOfReturn(const PlanarScan& scan, double r, float bearing, const std::vector<ClassedPoint>& lms, double r2max)
+{
+	LandmarkClass cls = LandmarkClass::Background;
+	if (lms.empty()) return cls;
+	double gx, gy, gz;
+	scan.sensorPose.composePoint(r * std::cos(double(bearing)), r * std::sin(double(bearing)), 0.0, gx, gy, gz);
+	double best = r2max;
+	for (const auto& l : lms)
+	{
+		const double d2 = (gx - l.x) * (gx - l.x) + (gy - l.y) * (gy - l.y);
+		if (d2 <= best) best = d2, cls = l.cls;
+	}
+	return cls;
+}
+
+/** An evenly spaced subset (in scan order) of at most `cap` beams; 0: all. */
+void thinEvenly(std::vector<SemanticBeam>& beams, std::size_t cap)
+{
+	if (cap == 0 || beams.size() <= cap) return;
+	std::vector<SemanticBeam> kept;
+	kept.reserve(cap);
+	for (std::size_t k = 0; k < cap; ++k) kept.push_back(beams[k * beams.size() / cap]);
+	beams.swap(kept);
+}
+}  // namespace
+
 SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::vector<BevLandmark>& landmarks) const
 {
 	scan.validate("semantic scan builder");
 	SemanticScanData out;
 	out.sensorPose = scan.sensorPose;
 	out.maxRange = float(scan.maxRange > 0 ? std::min<double>(m_opts.maxRange, scan.maxRange) : m_opts.maxRange);
-
-	struct Lm
-	{
-		double x, y;
-		LandmarkClass cls;
-	};
-	std::vector<Lm> lms;
-	for (const auto& l : landmarks)
-	{
-		if (!std::isfinite(l.x) || !std::isfinite(l.y)) throw Error("semantic scan builder: landmark with non-finite position");
-		const std::optional<LandmarkClass> c = resolvedClass(l, m_opts.unknownClass);
-		if (!c || *c == LandmarkClass::Background || (m_opts.onlyClass && *c != *m_opts.onlyClass)) continue;
-		lms.push_back({l.x, l.y, *c});
-	}
+	const std::vector<ClassedPoint> lms = usableLandmarks(landmarks, m_opts);
 
 	const double r2max = m_opts.semanticRadius * m_opts.semanticRadius;
 	std::vector<SemanticBeam> background, freeSpace;
@@ -110,38 +146,19 @@ SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::v
 	for (std::size_t i = 0; i < scan.size(); ++i)
 	{
 		const double r = scan.ranges[i];
+		// No return within range (none at all, or a farther one): a free-space beam.
 		const bool farOrNone = !scan.valid[i] || (std::isfinite(r) && r > out.maxRange);
 		if (farOrNone && std::isfinite(scan.angles[i]))
 			freeSpace.push_back({std::numeric_limits<float>::infinity(), scan.angles[i], LandmarkClass::Background});
 		if (!scan.valid[i] || !(r >= m_opts.minRange) || !(r <= out.maxRange)) continue;
-		SemanticBeam b{float(r), scan.angles[i], LandmarkClass::Background};
-		if (!lms.empty())
-		{
-			double gx, gy, gz;
-			scan.sensorPose.composePoint(r * std::cos(double(b.bearing)), r * std::sin(double(b.bearing)), 0.0, gx, gy, gz);
-			double best = r2max;
-			for (const auto& l : lms)
-			{
-				const double d2 = (gx - l.x) * (gx - l.x) + (gy - l.y) * (gy - l.y);
-				if (d2 <= best) best = d2, b.cls = l.cls;
-			}
-		}
-		if (b.cls == LandmarkClass::Background) background.push_back(b);
-		else out.beams.push_back(b);
+		const SemanticBeam b{float(r), scan.angles[i], classOfReturn(scan, r, scan.angles[i], lms, r2max)};
+		(b.cls == LandmarkClass::Background ? background : out.beams).push_back(b);
 	}
-	// Evenly spaced subsets of the background and free-space beams (in scan order).
-	const auto thin = [](std::vector<SemanticBeam>& beams, std::size_t cap) {
-		if (cap == 0 || beams.size() <= cap) return;
-		std::vector<SemanticBeam> kept;
-		kept.reserve(cap);
-		for (std::size_t k = 0; k < cap; ++k) kept.push_back(beams[k * beams.size() / cap]);
-		beams.swap(kept);
-	};
-	thin(background, m_opts.maxBackgroundBeams);
+	thinEvenly(background, m_opts.maxBackgroundBeams);
 	out.beams.insert(out.beams.end(), background.begin(), background.end());
 	if (m_opts.freeBeams > 0)
 	{
-		thin(freeSpace, m_opts.freeBeams);
+		thinEvenly(freeSpace, m_opts.freeBeams);
 		out.beams.insert(out.beams.end(), freeSpace.begin(), freeSpace.end());
 	}
 	// Scan order (by bearing) makes the result easy to read and to compare.
