@@ -1,5 +1,7 @@
 #include "libspf/io/RawlogLayout.h"
 
+#include <mrpt/obs/CObservationIMU.h>
+
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -18,12 +20,14 @@ constexpr std::string_view k2DScan = "\xA2mrpt::obs::CObservation2DRangeScan"sv;
 constexpr std::string_view k3DScan = "\xA2mrpt::obs::CObservation3DRangeScan"sv;
 constexpr std::string_view kOdometry = "\x9Fmrpt::obs::CObservationOdometry"sv;
 constexpr std::string_view kGps = "\x9Amrpt::obs::CObservationGPS"sv;
+constexpr std::string_view kImu = "\x9Amrpt::obs::CObservationIMU"sv;
+constexpr std::string_view kImage = "\x9Cmrpt::obs::CObservationImage"sv;
 constexpr std::string_view kSensoryFrame = "\x98mrpt::obs::CSensoryFrame"sv;
 constexpr std::string_view kActions = "\x9Cmrpt::obs::CActionCollection"sv;
 constexpr std::string_view kMove2D = "\xA1mrpt::obs::CActionRobotMovement2D"sv;
 constexpr std::string_view kMove3D = "\xA1mrpt::obs::CActionRobotMovement3D"sv;
-const std::vector<std::string_view> kWalked = {k2DScan, k3DScan,  kOdometry, kGps,
-											   kSensoryFrame, kActions, kMove2D, kMove3D};
+const std::vector<std::string_view> kWalked = {k2DScan, k3DScan, kOdometry, kGps, kImu,
+											   kImage, kSensoryFrame, kActions, kMove2D, kMove3D};
 
 // The largest values a real recording has (a 2D LiDAR has a few thousand beams, a depth
 // camera a few million pixels). A larger value that the file holds is read as it is; one
@@ -40,6 +44,8 @@ constexpr std::uint32_t kOdometryEstimate = 0, kGaussianModel = 0, kThrunModel =
 // GPS messages: NMEA GGA and NovAtel BESTPOS (mrpt::obs::gnss::gnss_message_type_t).
 constexpr std::uint32_t kGgaType = 10, kBestPosType = 1042;
 constexpr std::uint8_t kEndFlag = 0x88;
+// CObservationIMU's fixed arrays: a presence flag and a value per field.
+constexpr std::uint64_t kImuFields = mrpt::obs::COUNT_IMU_DATA_FIELDS;
 
 // A class name from the file for a message: bytes outside printable ASCII as \xNN.
 std::string printable(const std::string& name)
@@ -114,6 +120,8 @@ class Walker
 		else if (is(h, kOdometry)) odometry(h);
 		else if (is(h, kGps)) gps(h);
 		else if (is(h, k3DScan)) scan3D(h);
+		else if (is(h, kImu)) imu(h);
+		else if (is(h, kImage)) cameraImage(h);
 		else if (is(h, kSensoryFrame) || is(h, kActions)) collection(h);
 		else if (is(h, kMove2D)) move2D(h);
 		else if (is(h, kMove3D)) move3D(h);
@@ -340,6 +348,24 @@ class Walker
 			string("3D range scan layer name");
 			matrix("3D range scan layer size", 2);
 		}
+	}
+
+	void imu(const Header& h)
+	{
+		version(h, 4, "IMU observation");
+		pose3D("IMU sensor pose");
+		skip(kImuFields + 8 + kImuFields * 8);  // presence flags, timestamp, values
+		string("IMU sensor label");
+	}
+
+	void cameraImage(const Header& h)
+	{
+		version(h, 4, "image observation");
+		pose3D("image observation camera pose");
+		camera("image observation camera");
+		image("image observation image");
+		skip(8);  // timestamp
+		string("image observation sensor label");
 	}
 
 	// The motion estimate of a 2D action: a polymorphic CPosePDF, read by its class name.

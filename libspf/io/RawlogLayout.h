@@ -10,6 +10,9 @@
 //    images (CImage 9: size and data length; external file names), the camera models (TCamera
 //    6: name), sensor label, external file names, the pixel-label matrix, type names and
 //    label names, the extra range layers;
+//  - CObservationIMU (4): sensor label;
+//  - CObservationImage (4): the camera model (TCamera 6: name), the image (CImage 9), sensor
+//    label;
 //  - CSensoryFrame (2) and CActionCollection (0): their object counts, then each object;
 //  - CActionRobotMovement2D (7): the pose estimate (CPosePDFParticles, CPosePDFSOG: counts;
 //    CPosePDFGrid: cell count; CPosePDFGaussian(Inf)), or the odometry increment and its motion
@@ -20,8 +23,9 @@
 // Member objects (poses, cameras, images) are followed by their own header, as MRPT does (it
 // reads a member by the member's type, whatever class name the file gives). A version other
 // than the one MRPT 2.5 writes is refused (the check could not follow it). Objects of other
-// classes (e.g. spf's own semantic scans, which check their own counts) are not walked: the
-// walk resumes at the next header naming a class above in full.
+// classes are not walked: spf's own semantic scans check their own counts, while MRPT's other
+// observations (e.g. point clouds, stereo images) are read unchecked. The walk resumes at the
+// next header naming a class above in full.
 
 #include "libspf/core/CCheckedInputStream.h"
 

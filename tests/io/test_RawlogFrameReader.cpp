@@ -9,6 +9,8 @@
 #include <mrpt/io/CFileOutputStream.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
 #include <mrpt/obs/CActionRobotMovement3D.h>
+#include <mrpt/obs/CObservationIMU.h>
+#include <mrpt/obs/CObservationImage.h>
 #include <mrpt/obs/TPixelLabelInfo.h>
 #include <mrpt/poses/CPosePDFGrid.h>
 #include <mrpt/poses/CPosePDFParticles.h>
@@ -77,6 +79,17 @@ std::string readBytes(const std::string& path)
 void writeBytes(const std::string& path, const std::string& bytes)
 {
 	std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// A plain rawlog of two frames (at 1e9 s and 1e9 + 0.1 s), each written by write(archive, t).
+template <typename Write>
+std::string twoFrameRawlog(const std::string& name, Write write)
+{
+	const auto path = tempPath(name);
+	mrpt::io::CFileOutputStream out(path);
+	auto arch = mrpt::serialization::archiveFrom(out);
+	for (int k = 0; k < 2; ++k) write(arch, 1e9 + 0.1 * k);
+	return path;
 }
 
 // A plain (uncompressed) rawlog of `frames` frames: scan, odometry, GPS.
@@ -420,12 +433,7 @@ std::string errorWithField(const std::string& bytes, std::size_t fieldAt, std::u
 // image, colour image, one-byte pixel labels), as spf import writes them.
 std::string rgbdRawlog(const std::string& name)
 {
-	const auto path = tempPath(name);
-	mrpt::io::CFileOutputStream out(path);
-	auto arch = mrpt::serialization::archiveFrom(out);
-	for (int k = 0; k < 2; ++k)
-	{
-		const double t = 1e9 + 0.1 * k;
+	return twoFrameRawlog(name, [](auto& arch, double t) {
 		auto cam = mrpt::obs::CObservation3DRangeScan::Create();
 		cam->sensorLabel = "CAMLABEL";
 		cam->timestamp = at(t);
@@ -439,9 +447,8 @@ std::string rgbdRawlog(const std::string& name)
 		labels->setSize(37, 41);
 		labels->setLabelName(0, "TRUNKLABEL");
 		cam->pixelLabels = labels;
-		arch << *scanAt(t, 10) << *odoAt(t, 0.1 * k) << *gpsAt(t, 53.27) << *cam;
-	}
-	return path;
+		arch << *scanAt(t, 10) << *odoAt(t, t - 1e9) << *gpsAt(t, 53.27) << *cam;
+	});
 }
 }  // namespace
 
@@ -515,13 +522,15 @@ int frameCount(const std::string& path)
 	return frames;
 }
 
-// `bytes` with the u32 at `fieldAt` set to `value`: the reader's error must name the first
-// entry and `expected`.
-void checkCorruptField(const std::string& bytes, std::size_t fieldAt, std::uint32_t value, const std::string& expected)
+// `bytes` with the u32 at `fieldAt` set to `value`: the reader's error must name the entry
+// (the first by default) and `expected`.
+void checkCorruptField(
+	const std::string& bytes, std::size_t fieldAt, std::uint32_t value, const std::string& expected, int entry = 0)
 {
-	const auto msg = errorWithField(bytes, fieldAt, value, "action_bad.rawlog");
+	const auto msg = errorWithField(bytes, fieldAt, value, "corrupt_field.rawlog");
 	CAPTURE(expected, msg);
-	CHECK(msg.find("action_bad.rawlog: entry 0 (byte 0 of ") != std::string::npos);
+	const auto where = "corrupt_field.rawlog: entry " + std::to_string(entry) + " (byte ";
+	CHECK(msg.find(entry == 0 ? where + "0 of " : where) != std::string::npos);
 	CHECK(msg.find(expected) != std::string::npos);
 }
 }  // namespace
@@ -693,4 +702,55 @@ TEST_CASE("rawlog integrity: a file cut inside a length field is a truncation, n
 	CHECK(frames == 2);
 	REQUIRE(r2.truncation());
 	CHECK(r2.truncation()->find("after 2 frames") != std::string::npos);
+}
+
+namespace
+{
+// A plain rawlog of two sensory frames, each with a 2D scan, an IMU observation and a colour
+// image observation (classes spf does not use but MRPT reads in full, as rosbag2rawlog writes them).
+std::string imuImageRawlog(const std::string& name)
+{
+	return twoFrameRawlog(name, [](auto& arch, double t) {
+		auto imu = mrpt::obs::CObservationIMU::Create();
+		imu->sensorLabel = "IMULABEL";
+		imu->timestamp = at(t);
+		imu->set(mrpt::obs::IMU_WZ, 0.5);
+		auto img = mrpt::obs::CObservationImage::Create();
+		img->sensorLabel = "IMGLABEL";
+		img->timestamp = at(t);
+		img->cameraParams.cameraName = "CAMNAME";
+		img->image = mrpt::img::CImage(cv::Mat(2, 3, CV_8UC3, cv::Scalar(1, 2, 3)), mrpt::img::DEEP_COPY);
+		mrpt::obs::CSensoryFrame sf;
+		sf.insert(scanAt(t, 10));
+		sf.insert(imu);
+		sf.insert(img);
+		arch << sf;
+	});
+}
+}  // namespace
+
+// MRPT reads an IMU or image observation in full before the reader can ignore it: its
+// lengths are walked like the others' (an IMU label length of 0xFFFFFFF0 took 4.2 GB and
+// was then read as the end of a cut file, "rawlog has no observations").
+TEST_CASE("rawlog integrity: IMU and image observations: corrupt lengths name the field", "[io]")
+{
+	const auto good = imuImageRawlog("imu_image_good.rawlog");
+	const auto frames = spf::readRawlogFrames(good, true);
+	REQUIRE(frames.size() == 2);
+	for (const auto& f : frames)
+	{
+		CHECK(f.scan);
+		CHECK(f.others.size() == 2);  // the IMU and the image
+	}
+	const auto bytes = readBytes(good);
+	const auto second = bytes.rfind("\x98mrpt::obs::CSensoryFrame");
+	REQUIRE(second != std::string::npos);
+	checkCorruptField(bytes, bytes.find(u32Bytes(8) + "IMULABEL"), 0xFFFFFFF0u, "IMU sensor label length 4294967280 (at byte");
+	checkCorruptField(bytes, bytes.find(u32Bytes(8) + "IMULABEL", second), 0xFFFFFFF0u, "IMU sensor label length", 1);
+	checkCorruptField(bytes, bytes.find(u32Bytes(8) + "IMGLABEL"), 0xFFFFFFF0u, "image observation sensor label length 4294967280");
+	checkCorruptField(bytes, bytes.find(u32Bytes(7) + "CAMNAME"), 0xFFFFFFF0u, "image observation camera name length 4294967280");
+	checkCorruptField(bytes, bytes.find(u32Bytes(std::uint32_t(-3)) + u32Bytes(std::uint32_t(-2))), 0x80000001u,
+					  "image observation image size 2147483647 x 2");
+	// A version the walk does not follow is refused, not read unchecked.
+	checkCorruptField(bytes, bytes.find("CObservationIMU") + 15 - 3, 0x05554D49u, "IMU observation in serialisation version 5");
 }
