@@ -6,6 +6,7 @@
 #include <mrpt/io/CMemoryStream.h>
 #include <mrpt/maps/CMultiMetricMap.h>
 #include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/opengl/CPointCloud.h>
 #include <mrpt/opengl/CSetOfLines.h>
 #include <mrpt/opengl/CSetOfObjects.h>
@@ -13,8 +14,10 @@
 
 #include <sys/resource.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "libspf/core/Error.h"
@@ -66,12 +69,12 @@ spf::TSemanticLikelihoodOptions sampleOptions()
 	return o;
 }
 
-/** The map as MRPT serializes it (object header, version, data, end flag). */
-std::vector<unsigned char> serializedBytes(const CSemanticWallMap& map)
+/** The object (a map, a sensory frame) as MRPT serializes it (object header, version, data, end flag). */
+std::vector<unsigned char> serializedBytes(const mrpt::serialization::CSerializable& object)
 {
 	mrpt::io::CMemoryStream buf;
 	auto out = mrpt::serialization::archiveFrom(buf);
-	out << map;
+	out << object;
 	const auto* p = static_cast<const unsigned char*>(buf.getRawBufferData());
 	return {p, p + buf.getTotalBytesCount()};
 }
@@ -297,6 +300,43 @@ TEST_CASE("CSemanticWallMap: created from an ini [MetricMap] section with map_fi
 	CHECK(multi.computeObservationLikelihood(odo, mrpt::poses::CPose3D(6, 1.25, 0, 0, 0, 0)) == 0.0);
 	CHECK_FALSE(map->canComputeObservationLikelihood(odo));
 	CHECK(map->canComputeObservationLikelihood(scan));
+}
+
+// MRPT's pf-localization scores the scans of the exported semantic rawlog (one per sensory
+// frame) through CMultiMetricMap: the free-space beams (range +inf) must come back from the
+// stream and cost there what they cost in spf localize.
+TEST_CASE("CSemanticWallMap: free-space beams read back from a sensory frame score the same through CMultiMetricMap", "[map]")
+{
+	const CSemanticWallMap saved(sampleGeometry());
+	const std::string path = tempPath("free-space.smap.gz");
+	saved.saveToFile(path);
+	const mrpt::config::CConfigFileMemory ini(iniFor("map_file=" + path));
+	mrpt::maps::CMultiMetricMap multi;
+	const auto map = mapFromIni(ini, multi);
+
+	auto scan = sampleScan(saved.geometry().origin);
+	const std::size_t returns = scan.beams.size();
+	constexpr float kFree = std::numeric_limits<float>::infinity();
+	scan.beams.push_back({kFree, 0.0f, LandmarkClass::Background});  // along the corridor: no wall within range
+	scan.beams.push_back({kFree, float(M_PI / 2), LandmarkClass::Background});	// across: row 1 at 1.25 m
+	mrpt::obs::CSensoryFrame sf;
+	sf.insert(CObservationSemanticScan::Create(scan));
+	const auto back = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(deserialize(serializedBytes(sf)));
+	REQUIRE(back);
+	const auto read = back->getObservationByClass<CObservationSemanticScan>();
+	REQUIRE(read);
+	REQUIRE(read->beams.size() == returns + 2);
+	CHECK(std::isinf(read->beams[returns].range));
+	CHECK(std::isinf(read->beams[returns + 1].range));
+
+	CObservationSemanticScan returnsOnly = *read;
+	returnsOnly.beams.resize(returns);
+	const CPose2D p(6, 1.25, 0.1);
+	spf::LikelihoodBreakdown b;
+	const double withFree = map->evaluate(*read, p, &b);
+	CHECK(b.freeSpaceHits == 1);
+	CHECK(multi.computeObservationLikelihood(*read, mrpt::poses::CPose3D(p)) == withFree);
+	CHECK(withFree < map->evaluate(returnsOnly, p));
 }
 
 TEST_CASE("CSemanticWallMap: ini paths relative to the ini file; survey_file", "[map]")
