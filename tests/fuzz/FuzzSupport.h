@@ -41,6 +41,14 @@ struct Finding : std::runtime_error
 	using std::runtime_error::runtime_error;
 };
 
+/** The inputs that a parser accepted (f() returned) in this process: the corpus test checks
+ * that each harness's seeds get through, so a harness that never reaches its parser fails. */
+inline std::size_t& acceptedInputs()
+{
+	static std::size_t n = 0;
+	return n;
+}
+
 /** Runs f(); spf::Error is the expected way to refuse an input, anything else is a finding. */
 template <typename F>
 int expectOnlySpfErrors(F&& f)
@@ -48,6 +56,7 @@ int expectOnlySpfErrors(F&& f)
 	try
 	{
 		f();
+		++acceptedInputs();
 	}
 	catch (const spf::Error&)
 	{

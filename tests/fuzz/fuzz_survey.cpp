@@ -1,17 +1,12 @@
-// Survey files read through GDAL (here GeoJSON, from an in-memory file) and built into a map.
-#include <cpl_vsi.h>
-
+// Survey files read through GDAL (here GeoJSON, from a scratch file) and built into a map.
+// The input is a file as a user gives it: readSurvey checks that the path exists before GDAL
+// opens it, so a GDAL in-memory path (/vsimem/) would be refused before any parsing.
 #include "FuzzSupport.h"
 #include "libspf/map/SurveyConfig.h"
 #include "libspf/map/SurveyMapBuilder.h"
 
 SPF_FUZZ_TARGET(survey)
 {
-	static const std::string path = "/vsimem/spf-fuzz-" + std::to_string(::getpid()) + ".geojson";
-	VSILFILE* f = VSIFileFromMemBuffer(path.c_str(), const_cast<GByte*>(data), vsi_l_offset(size), FALSE);
-	if (!f) return 0;
-	VSIFCloseL(f);
-	spf::fuzz::expectOnlySpfErrors([&] { spf::buildMapFromSurvey(path, spf::SurveyConfig{}); });
-	VSIUnlink(path.c_str());
-	return 0;
+	const auto path = spf::fuzz::asFile(data, size, ".geojson");
+	return spf::fuzz::expectOnlySpfErrors([&] { spf::buildMapFromSurvey(path, spf::SurveyConfig{}); });
 }

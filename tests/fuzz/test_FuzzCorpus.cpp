@@ -25,6 +25,7 @@ TEST_CASE("fuzz corpus: every harness has seeds, and every seed and regression i
 			const fs::path dir = corpus / name;
 			REQUIRE(fs::is_directory(dir));
 			std::size_t inputs = 0;
+			const auto acceptedBefore = spf::fuzz::acceptedInputs();
 			for (const auto& entry : fs::directory_iterator(dir))
 			{
 				if (!entry.is_regular_file()) continue;
@@ -36,6 +37,8 @@ TEST_CASE("fuzz corpus: every harness has seeds, and every seed and regression i
 				++inputs;
 			}
 			CHECK(inputs >= 2);
+			// At least one seed is a valid file that the parser reads through.
+			CHECK(spf::fuzz::acceptedInputs() > acceptedBefore);
 		}
 	}
 }

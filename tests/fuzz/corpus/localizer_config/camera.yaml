@@ -1,7 +1,7 @@
 # spf localize with camera semantics (RGB-D instance masks + depth -> BEV landmarks -> labelled
 # LiDAR beams), tuned on the simulated paper-like traverse with the paper's GPS (i.i.d., 2 m
 # CEP); the paper's own values are cfg/paper.yaml, a GPS biased over tens of seconds wants
-# cfg/camera-gps-bias.yaml. The simulated rawlogs (spf simulate) carry the masks. Every key is
+# cfg/camera-gps-bias.yaml (the GPS bias modelled). The simulated rawlogs (spf simulate) carry the masks. Every key is
 # documented in docs/localization.md.
 
 frontend:
@@ -9,12 +9,12 @@ frontend:
   masks:
     source: rawlog      # masks in the rawlog (CObservation3DRangeScan::pixelLabels); png | yolo
   projection:           # pinhole bearing of the mask centroid (docs/frontend.md)
-    depthPercentile: 50 # median depth under the mask: the minimum is the front surface minus noise
-    surfaceToCentre: 0.03 # [m] median depth of a cylinder ~0.87 r in front of its centre (r ~ 0.035 m)
+    depth_percentile: 50 # median depth under the mask: the minimum is the front surface minus noise
+    surface_to_centre: 0.03 # [m] median depth of a cylinder ~0.87 r in front of its centre (r ~ 0.035 m)
   labelling:
-    maxRange: 5.0       # [m] the paper's 5 m
-    semanticRadius: 0.5 # R_sem [m]
-    maxBackgroundBeams: 120
+    max_range: 5.0       # [m] the paper's 5 m
+    semantic_radius: 0.5 # R_sem [m]
+    max_background_beams: 120
   hold_s: 0.5           # [s] camera landmarks carried forward by odometry between camera frames
 
 likelihood:             # eqs. (3)-(7)
@@ -32,23 +32,8 @@ likelihood:             # eqs. (3)-(7)
   landmark_weight: 1.0  # detected trunk/post centres against the surveyed points (along-track)
   landmark_match_class: true # posts against posts, trunks against trunks: no vine-spacing aliasing
   obs_scale: 2          # a scan weighs like two beams (eq. 4: one): the walls hold the heading
-
-filter:
-  particles_min: 80     # the paper: KLD between 80 and 500 particles
-  particles_max: 500
-
+filter: {}
 motion: {}
-init:
-  landmarks_after_heading: true # point matches from random headings lock onto an along-row alias
-aliasing:
-  fraction: 0.05
-  across_rows: false    # copies only along the rows: copies across leak into the neighbouring corridor
-  corridor_switch: true # corridors change when forgotten GPS evidence says so (docs/localization.md)
-  switch_memory_s: 30
-  switch_threshold: 5   # [nats] of GPS evidence, fixes taken as independent (the paper's GPS)
-recovery:
-  window_s: 15          # judge the disagreement over 15 s (a biased GPS drifts over ~30 s)
-  median: true          # a few outlying fixes alone must not trigger a re-seeding
-  threshold: 4          # median |estimate - fix|^2 / sigma^2 (1.39 when in place)
-  corridor_share: 0.5   # half of the re-seeded particles: the set moved by whole corridors
-  reverse_fraction: 0.5 # half the re-seeded particles drive the other way (kidnap past a turn)
+gps:
+  bias_sigma: 0         # the paper's GPS: independent fixes (i.i.d. noise of 2.0 m CEP)
+hypotheses: {}

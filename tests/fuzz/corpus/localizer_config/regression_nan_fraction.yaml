@@ -1,1 +1,2 @@
-aliasing: {fraction: .nan}
+frontend: {type: lidar}
+hypotheses: {fraction: .nan}

@@ -1,2 +1,2 @@
-motion: {a1: .nan}
-likelihood: {gps_sigma: nan}
+frontend: {type: lidar}
+motion: {translation_sigma_per_m: .nan}

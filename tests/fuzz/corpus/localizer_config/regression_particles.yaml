@@ -1,1 +1,2 @@
-filter: {particles_max: 100000000}
+frontend: {type: lidar}
+filter: {particles: 100000000}

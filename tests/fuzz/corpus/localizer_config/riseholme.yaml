@@ -1,16 +1,18 @@
 # spf localize: the real Riseholme traverse (2D LiDAR, odometry, degraded GPS; no camera).
 # Semantics come from the LiDAR itself: trunks and posts detected in each scan, their class
 # resolved against the surveyed map around the filter's estimate.
+# The filter estimates the odometry's rotation scale and the GPS bias (docs/localization.md).
 # Every key is documented in docs/localization.md; omitted keys keep their defaults.
 
 frontend:
   type: lidar
   detector: {}          # TLidarLandmarkDetectorOptions (docs/frontend.md)
   labelling:
-    maxRange: 4.0       # [m] returns used (the reference code's 4 m)
-    semanticRadius: 0.5 # R_sem [m]
-    maxBackgroundBeams: 120
-    unknownClass: drop
+    max_range: 4.0       # [m] returns used (the reference code's 4 m)
+    semantic_radius: 0.5 # R_sem [m]
+    max_background_beams: 120
+    free_beams: 240      # beams with no return within max_range: free space (docs/likelihood.md)
+    unknown_class: drop
   map_classifier:
     enabled: true
     gate: 0.5
@@ -21,22 +23,11 @@ likelihood:
   lambda_m: 0.5
   range_error_cap: 0.5  # a hit far off in range costs no more than a miss
   max_range: 5.0
-  alpha_K: 60           # more GPS weight than the paper's K = 4: LiDAR-only classes are weak
-  alpha_per_particle: false
+  adaptive_alpha: false
+  static_alpha: 0.5
   landmark_weight: 6.0  # detected trunk/post centres against the surveyed points
+  obs_scale: 0.25      # chosen on the first half of rh_run1 (docs/localization.md, "Parameters")
 
-filter:
-  particles_min: 80
-  particles_max: 500
-
+filter: {}
 motion: {}
-init:
-  heading_align_travel_m: 2.0  # rows look the same both ways: fix the heading from motion early
-aliasing:
-  log_weight: -10       # corridor copies: only the (drifting) GPS tells corridors apart
-  along_log_weight: -3  # along-row copies: row ends and gaps tell them apart
-recovery:
-  window_s: 15          # the GPS bias drifts over ~30 s: judge the disagreement over longer
-  median: true          # heavy-tailed GPS outliers alone must not trigger a re-seeding
-  threshold: 4          # median |estimate - fix|^2 / sigma^2 (1.39 when in place)
-  corridor_share: 0.5   # half of the re-seeded particles: the set moved by whole corridors
+gps: {}                 # white noise + Gauss-Markov bias (paper 2's model), docs/localization.md

@@ -1,3 +1,4 @@
-filter: {particles_min: 10, particles_max: 20}
-aliasing: {fraction: 0.1}
+frontend: {type: lidar}
+filter: {particles: 20, init_particles: 40}
+hypotheses: {fraction: 0.1}
 likelihood: {sigma_obs: 0.1, gps_sigma: 2}
