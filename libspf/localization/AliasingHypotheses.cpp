@@ -122,6 +122,8 @@ std::size_t AliasingHypotheses::inject(std::vector<VineyardParticle>& parts, std
 		VineyardParticle p = parts[src];
 		p.x += shift.x;
 		p.y += shift.y;
+		p.pastShiftX += shift.x;  // the copy's claim: its source's past was off by the shift
+		p.pastShiftY += shift.y;
 		double lw = logW[src];
 		if (priced)
 		{

@@ -62,6 +62,8 @@ class Localizer
 	LocalizerStep step(const RawlogFrame& frame, mrpt::random::CRandomGenerator& rng);
 
 	const VineyardParticleFilter& filter() const { return m_filter; }
+	/** Keep the particles' ancestry for the smoothed trajectory (recorded data). */
+	void keepGenealogy() { m_filter.keepGenealogy(); }
 	std::string frontEndName() const { return m_frontEnd->name(); }
 	frontend::MissingMaskFiles missingMaskFiles() const { return m_frontEnd->missingMaskFiles(); }
 

@@ -6,13 +6,20 @@
 // - the mean of the GPS bias (a Gauss-Markov process, Rao-Blackwellised: its covariance is
 //   the same for every particle and lives in GpsBiasModel, only the mean is per particle).
 
+#include <cstdint>
+
 namespace spf
 {
+constexpr std::uint32_t kNoLineage = 0xFFFFFFFFu;
+
 struct VineyardParticle
 {
 	double x = 0, y = 0, phi = 0;  //!< robot pose in the map frame [m, m, rad]
 	double rotationScale = 1;  //!< true heading change / odometry heading change
 	double translationScale = 1;  //!< true distance / odometry distance
 	double biasX = 0, biasY = 0;  //!< mean of the GPS bias given this particle's past [m]
+	// Bookkeeping for the smoother (ParticleGenealogy), not part of the state:
+	std::uint32_t lineage = kNoLineage;	 //!< the node of this particle's last recorded pose
+	double pastShiftX = 0, pastShiftY = 0;	//!< shift a hypothesis move gave it since then [m]
 };
 }  // namespace spf

@@ -95,6 +95,8 @@ void VineyardParticleFilter::initialise(const LocalFix& fix, mrpt::random::CRand
 		m_motion.drawRotationScale(p, rng);
 		m_motion.drawTranslationScale(p, rng);
 		p.biasX = p.biasY = 0;
+		p.lineage = kNoLineage;
+		p.pastShiftX = p.pastShiftY = 0;
 	}
 	m_gps.reset();
 	m_acrossRows.reset();
@@ -114,6 +116,7 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 {
 	UpdateStats stats;
 	if (scan && scan->hasGps) throw Error("filter: the semantic scan must not carry the GPS fix (it is scored with its bias)");
+	if (m_genealogy) m_genealogy->record(timeS, m_particles);
 	const auto t0 = std::chrono::steady_clock::now();
 	const std::size_t n = m_particles.size();
 	m_logObs.resize(n);
@@ -251,12 +254,25 @@ std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenera
 		{
 			p.x += move->shift.x, p.y += move->shift.y;
 			p.biasX += move->bias.x, p.biasY += move->bias.y;
+			p.pastShiftX += move->shift.x, p.pastShiftY += move->shift.y;	 // the track was one row off
 		}
 		return m_particles.size();
 	}
 	const double sb2 = m_gps.options().bias_sigma * m_gps.options().bias_sigma;
 	const double meanVariance = m_map->likelihoodOptions.use_gps ? std::max(0.0, sb2 - m_gps.biasVariance()) : 0.0;
 	return m_hypotheses.inject(m_particles, m_logW, meanVariance, rng);
+}
+
+void VineyardParticleFilter::keepGenealogy()
+{
+	// The copies' claims about their past reach as far back as their bias means remember.
+	m_genealogy.emplace(m_gps.options().bias_tau_s);
+}
+
+std::vector<PoseGaussian> VineyardParticleFilter::smoothedTrajectory() const
+{
+	if (!m_genealogy || m_genealogy->steps() == 0) return {};
+	return m_genealogy->smooth(m_particles, m_logW);
 }
 
 FilterEstimate VineyardParticleFilter::estimate() const

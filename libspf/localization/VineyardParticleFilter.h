@@ -17,6 +17,7 @@
 #include "libspf/localization/AliasingHypotheses.h"
 #include "libspf/localization/GpsBiasModel.h"
 #include "libspf/localization/OdometryMotionModel.h"
+#include "libspf/localization/ParticleGenealogy.h"
 #include "libspf/localization/VineyardParticle.h"
 
 namespace spf
@@ -95,6 +96,13 @@ class VineyardParticleFilter
 	std::size_t injectHypotheses(mrpt::random::CRandomGenerator& rng);
 
 	FilterEstimate estimate() const;
+
+	/** From now on every step records the particles' ancestry, for smoothedTrajectory(). */
+	void keepGenealogy();
+	/** Every step recorded since keepGenealogy(), each weighted by what the current particles
+	 * that descend from it weigh (empty without keepGenealogy()). */
+	std::vector<PoseGaussian> smoothedTrajectory() const;
+	double genealogyMegabytes() const { return m_genealogy ? m_genealogy->megabytes() : 0.0; }
 	const std::vector<VineyardParticle>& particles() const { return m_particles; }
 	const std::vector<double>& logWeights() const { return m_logW; }
 	const CSemanticWallMap& map() const { return *m_map; }
@@ -119,6 +127,7 @@ class VineyardParticleFilter
 	double m_movedSinceScan = 1e9, m_turnedSinceScan = 1e9;	 //!< the first scan is always scored
 	std::vector<VineyardParticle> m_particles;
 	std::vector<double> m_logW;
+	std::optional<ParticleGenealogy> m_genealogy;
 	// scratch, kept to avoid allocation per step
 	std::vector<double> m_scratchW, m_logObs;
 	std::vector<int> m_nSem;

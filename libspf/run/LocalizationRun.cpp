@@ -19,14 +19,12 @@
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlBase.h"
 #include "libspf/eval/TrajectoryEvaluation.h"
-#include "libspf/io/CompressedFrames.h"
 #include "libspf/geometry/VineyardLayout.h"
 #include "libspf/eval/VineyardMetrics.h"
 #include "libspf/io/RawlogFrameReader.h"
 #include "libspf/io/RawlogWriter.h"
 #include "libspf/localization/Localizer.h"
 #include "libspf/run/StockAppConfig.h"
-#include "libspf/localization/TwoFilterSmoother.h"
 #include "libspf/map/CSemanticWallMap.h"
 
 namespace spf
@@ -168,8 +166,6 @@ class SemanticRawlogSink : public IStepSink
 	RawlogWriter m_out;  // atomic: a partial file never carries the final name
 };
 
-PoseGaussian gaussianOf(double t, const FilterEstimate& e) { return {t, e.pose, e.cov}; }
-
 void evaluate(const std::string& gtPath, const std::vector<TumPose>& est, const MapGeometry& map,
 	std::optional<double>& ape, std::optional<double>& corridor)
 {
@@ -189,36 +185,12 @@ void evaluate(const std::string& gtPath, const std::vector<TumPose>& est, const 
 	}
 }
 
-/** The backward pass: the same filter over the frames in reverse order, with its own engine. */
-struct BackwardPass
-{
-	std::vector<std::optional<PoseGaussian>> poses;	 //!< per frame, in the frames' order
-	frontend::MissingMaskFiles missingMasks;
-};
-
-BackwardPass backwardPass(const CompressedFrames& frames, std::shared_ptr<const CSemanticWallMap> map,
-	const TLocalizerConfig& config, const std::string& where, std::uint64_t seed)
-{
-	Localizer backward(map, config, where);
-	mrpt::random::CRandomGenerator rng(static_cast<uint32_t>(seed ^ 0xb5ad4eceu));
-	BackwardPass out;
-	out.poses.resize(frames.size());
-	for (std::size_t k = frames.size(); k-- > 0;)
-	{
-		const RawlogFrame frame = frames.at(k);
-		const auto step = backward.step(frame, rng);
-		if (step.initialised) out.poses[k] = gaussianOf(frame.stamp(), step.estimate);
-	}
-	out.missingMasks = backward.missingMaskFiles();
-	return out;
-}
-
 /** A warning for camera frames whose mask file was missing (empty when none was). */
-std::string missingMasksWarning(const frontend::MissingMaskFiles& missing, std::size_t cameraFrames, const char* pass)
+std::string missingMasksWarning(const frontend::MissingMaskFiles& missing, std::size_t cameraFrames)
 {
 	if (missing.frames == 0) return {};
-	return std::to_string(missing.frames) + " of " + std::to_string(cameraFrames) + " camera frames of the " + pass +
-		   " pass found no mask file (first: " + missing.first + "): they ran without camera landmarks";
+	return std::to_string(missing.frames) + " of " + std::to_string(cameraFrames) +
+		   " camera frames found no mask file (first: " + missing.first + "): they ran without camera landmarks";
 }
 
 std::vector<TumPose> toTum(const std::vector<PoseGaussian>& poses)
@@ -324,29 +296,17 @@ void finishReading(const LocalizationRunSetup& setup, const RawlogFrameReader& r
 		std::fprintf(stderr, "warning: %s has no odometry: motion is noise only\n", setup.rawlogPath.c_str());
 }
 
-/** The two-filter smoother: a backward pass over the kept frames fused with the forward estimates. */
-void smoothTrajectory(const LocalizationRunSetup& setup, const CompressedFrames& kept,
-	const std::vector<std::optional<PoseGaussian>>& forward, std::shared_ptr<const CSemanticWallMap> map,
-	const TLocalizerConfig& config, LocalizationRunResult& result)
+/** The smoother: the filter's ancestry weighted by the final particles (ParticleGenealogy). */
+void smoothTrajectory(const Localizer& localizer, LocalizationRunResult& result)
 {
 	const auto s0 = SteadyClock::now();
-	if (setup.progress) std::fprintf(stderr, "localize: backward pass for smoothing\n");
-	const auto pass = backwardPass(kept, std::move(map), config, setup.configPath, setup.seed);
-	const auto& backward = pass.poses;
-	result.backwardFramesWithoutMasks = pass.missingMasks.frames;
-	if (const auto w = missingMasksWarning(pass.missingMasks, result.cameraFrames, "backward"); !w.empty())
-		std::fprintf(stderr, "warning: %s\n", w.c_str());
-	std::vector<PoseGaussian> f, b;
-	for (std::size_t k = 0; k < kept.size(); ++k)
-		if (forward[k])
-		{
-			f.push_back(*forward[k]);
-			b.push_back(backward[k] ? *backward[k] : *forward[k]);	// after the last fix: forward only
-		}
-	result.smoothedTrajectory = toTum(fuseTwoFilter(f, b, TSmootherOptions{}));
-	result.backwardTrajectory = toTum(b);
+	const auto smoothed = localizer.filter().smoothedTrajectory();
+	if (smoothed.size() != result.trajectory.size())
+		throw Error("smoother: " + std::to_string(smoothed.size()) + " smoothed poses for " +
+			std::to_string(result.trajectory.size()) + " filter steps");
+	result.smoothedTrajectory = toTum(smoothed);
 	result.smoothWallTimeS = msSince(s0) / 1000.0;
-	result.smootherCameraHeldMb = double(kept.compressedCameraBytes()) / (1024.0 * 1024.0);
+	result.smootherMb = localizer.filter().genealogyMegabytes();
 }
 
 nlohmann::ordered_json summaryJson(
@@ -380,14 +340,13 @@ nlohmann::ordered_json summaryJson(
 		{"prediction_resampling", timing(result.predictionResamplingTime)}, {"wall_s", result.wallTimeS}};
 	if (setup.smooth) j["timing"]["smoother_wall_s"] = result.smoothWallTimeS;
 	j["memory"] = {{"max_rss_mb", result.maxRssMb}};
-	if (setup.smooth) j["memory"]["smoother_camera_held_mb"] = result.smootherCameraHeldMb;
+	if (setup.smooth) j["memory"]["smoother_ancestry_mb"] = result.smootherMb;
 	if (result.apeRmse) j["ape_rmse_m"] = *result.apeRmse;
 	if (result.corridorCorrect) j["corridor_correct"] = *result.corridorCorrect;
 	if (result.smoothedApeRmse) j["smoothed_ape_rmse_m"] = *result.smoothedApeRmse;
 	if (result.smoothedCorridorCorrect) j["smoothed_corridor_correct"] = *result.smoothedCorridorCorrect;
 	j["camera_frames"] = result.cameraFrames;
 	j["frames_without_masks"] = result.framesWithoutMasks;
-	if (setup.smooth) j["backward_frames_without_masks"] = result.backwardFramesWithoutMasks;
 	j["rawlog_integrity"] = {{"frames_read", reader.framesRead()}, {"truncated", result.truncation.has_value()},
 		{"rejected_odometry", result.rejectedOdometry}, {"rejected_gps", result.rejectedGps},
 		{"warnings", result.warnings}};
@@ -403,10 +362,8 @@ void writeOutputs(const LocalizationRunSetup& setup, const LocalizationRunResult
 	if (setup.smooth)
 	{
 		auto h = header;
-		h.push_back("smoothed: forward and backward passes fused (two-filter smoother)");
+		h.push_back("smoothed: every step weighted by the final particles that descend from it");
 		writeTum(setup.outDir + "/trajectory_smoothed.tum", result.smoothedTrajectory, h);
-		h.back() = "backward pass: the filter run over the recording in reverse";
-		writeTum(setup.outDir + "/trajectory_backward.tum", result.backwardTrajectory, h);
 	}
 	writeFileAtomically(setup.outDir + "/summary.json",
 		summaryJson(setup, result, reader).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
@@ -427,6 +384,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	std::shared_ptr<const CSemanticWallMap> constMap = map;
 
 	Localizer localizer(constMap, config, setup.configPath);
+	if (setup.smooth) localizer.keepGenealogy();
 	mrpt::random::CRandomGenerator rng(static_cast<uint32_t>(setup.seed));
 	std::vector<std::unique_ptr<IStepSink>> sinks = openSinks(setup, config);
 
@@ -436,8 +394,6 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	reader.setGpsRegion(gpsRegionOf(map->geometry()));
 	StepTimes times;
 	std::size_t framesWithOdometry = 0, framesWithGps = 0, lastProgress = 0;
-	CompressedFrames kept;	// for the backward pass: camera observations compressed
-	std::vector<std::optional<PoseGaussian>> forward;
 
 	RawlogFrame frame;
 	while (reader.next(frame))
@@ -449,11 +405,6 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 		if (frame.gps) ++framesWithGps;
 		if (frame.camera) ++result.cameraFrames;
 		const LocalizerStep step = localizer.step(frame, rng);
-		if (setup.smooth)
-		{
-			kept.push_back(frame);
-			forward.push_back(step.initialised ? std::optional<PoseGaussian>(gaussianOf(t, step.estimate)) : std::nullopt);
-		}
 		if (!step.initialised) continue;
 		if (result.steps == 0 && !setup.stockAppIniPath.empty()) writeStockAppIniAt(setup, step, config);
 		recordStep(t, step, result, times);
@@ -470,7 +421,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	finishReading(setup, reader, framesWithOdometry, framesWithGps, result);
 	const auto missingMasks = localizer.missingMaskFiles();
 	result.framesWithoutMasks = missingMasks.frames;
-	if (const auto w = missingMasksWarning(missingMasks, result.cameraFrames, "forward"); !w.empty())
+	if (const auto w = missingMasksWarning(missingMasks, result.cameraFrames); !w.empty())
 		std::fprintf(stderr, "warning: %s\n", w.c_str());
 
 	result.frontEndTime = statsOf(times.front);
@@ -480,7 +431,7 @@ LocalizationRunResult runLocalization(const LocalizationRunSetup& setup)
 	result.meanParticles = times.sumParticles / static_cast<double>(result.steps);
 	result.wallTimeS = msSince(wall0) / 1000.0;
 
-	if (setup.smooth) smoothTrajectory(setup, kept, forward, constMap, config, result);
+	if (setup.smooth) smoothTrajectory(localizer, result);
 
 	if (!setup.gtPath.empty())
 	{
@@ -514,7 +465,7 @@ std::string formatRunSummary(const LocalizationRunResult& r)
 	s += buf;
 	if (!r.smoothedTrajectory.empty())
 	{
-		std::snprintf(buf, sizeof(buf), "smoother: backward pass and fusion %.2f s\n", r.smoothWallTimeS);
+		std::snprintf(buf, sizeof(buf), "smoother: %.2f s, ancestry %.1f MB\n", r.smoothWallTimeS, r.smootherMb);
 		s += buf;
 	}
 	if (r.apeRmse)

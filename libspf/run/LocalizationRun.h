@@ -2,7 +2,7 @@
 // One localisation run from files to files: what `spf localize` does, as a library call so
 // that tests and benchmarks run exactly the same code. The Localizer steps frame by frame;
 // the outputs (trajectory, steps.csv, semantic rawlog for the stock app, summary) are sinks
-// fed by the loop, and `--smooth` adds a backward pass fused with the forward one.
+// fed by the loop, and `--smooth` adds the smoothed trajectory from the filter's ancestry.
 
 #include <cstdint>
 #include <optional>
@@ -22,8 +22,8 @@ struct LocalizationRunSetup
 	std::size_t maxFrames = 0;	//!< 0: all
 	bool progress = false;	//!< progress line on stderr
 	bool strict = false;  //!< a truncated rawlog is an error (otherwise a warning)
-	/** Also run the filter backwards over the recording and fuse both passes
-	 * (trajectory_smoothed.tum); recorded data only. */
+	/** Also keep the particles' ancestry and write the smoothed trajectory
+	 * (trajectory_smoothed.tum): every step estimated with the later observations. */
 	bool smooth = false;
 	/** Optional: also write the semantic scans (with their GPS fixes) and the odometry
 	 * increments (corrected by the filter's rotation scale) as an action/sensory-frame
@@ -43,12 +43,11 @@ struct LocalizationRunResult
 	std::size_t frames = 0, steps = 0;
 	std::vector<TumPose> trajectory;
 	std::vector<TumPose> smoothedTrajectory;  //!< empty without setup.smooth
-	std::vector<TumPose> backwardTrajectory;  //!< the backward pass alone (with setup.smooth)
 	std::string frontEnd;
 	double wallTimeS = 0, smoothWallTimeS = 0;
 	/** The process's peak resident memory at the end of the run [MB], and (with setup.smooth)
-	 * what the compressed camera observations of the frames held for the backward pass take [MB]. */
-	double maxRssMb = 0, smootherCameraHeldMb = 0;
+	 * what the particles' ancestry held at the end [MB]. */
+	double maxRssMb = 0, smootherMb = 0;
 	TimingStats frontEndTime, filterTime, likelihoodTime, predictionResamplingTime;
 	double meanParticles = 0;
 	std::size_t maxParticles = 0;
@@ -64,9 +63,8 @@ struct LocalizationRunResult
 	std::size_t rejectedOdometry = 0, rejectedGps = 0;	//!< observations dropped for invalid values
 	std::vector<std::string> warnings;	//!< also printed to stderr
 	/** Frames with a camera observation, and those of them whose mask file was not found (the
-	 * camera front end's PNG source): they ran without camera landmarks. In the forward pass and
-	 * (with setup.smooth) in the backward pass, which asks for the same files. */
-	std::size_t cameraFrames = 0, framesWithoutMasks = 0, backwardFramesWithoutMasks = 0;
+	 * camera front end's PNG source): they ran without camera landmarks. */
+	std::size_t cameraFrames = 0, framesWithoutMasks = 0;
 };
 
 /** Runs the localiser. Throws spf::Error for unreadable/malformed inputs or configs. */

@@ -1,6 +1,5 @@
 // The camera front end with its masks as PNG files (frontend.masks.source: png) against the
-// same masks read from the rawlog: each frame must find its own file in the forward pass and
-// in the smoother's backward pass (which feeds the frames in reverse), and frames whose file
+// same masks read from the rawlog: each frame must find its own file, and frames whose file
 // is missing are counted.
 
 #include <catch2/catch.hpp>
@@ -91,7 +90,7 @@ void requireSamePoses(const std::vector<spf::TumPose>& a, const std::vector<spf:
 }
 }  // namespace
 
-TEST_CASE("localize with mask PNGs: forward, backward and smoothed as with the rawlog's masks", "[localization]")
+TEST_CASE("localize with mask PNGs: filtered and smoothed as with the rawlog's masks", "[localization]")
 {
 	const auto& s = smallScenario(1);
 	const std::string dir = scratchDir("png-masks");
@@ -103,17 +102,14 @@ TEST_CASE("localize with mask PNGs: forward, backward and smoothed as with the r
 	const auto pngMasks = localizeSmoothed(s, config);
 	CHECK(pngMasks.cameraFrames == cameraFrames);
 	CHECK(pngMasks.framesWithoutMasks == 0);
-	CHECK(pngMasks.backwardFramesWithoutMasks == 0);
 	requireSamePoses(pngMasks.trajectory, rawlogMasks.trajectory);
-	requireSamePoses(pngMasks.backwardTrajectory, rawlogMasks.backwardTrajectory);
 	requireSamePoses(pngMasks.smoothedTrajectory, rawlogMasks.smoothedTrajectory);
 
-	// A camera frame without its file: counted once in each pass, its file named.
+	// A camera frame without its file: counted once.
 	std::string last;
 	for (const auto& e : fs::directory_iterator(dir + "/masks"))
 		if (e.path().extension() == ".png" && e.path().string() > last) last = e.path().string();
 	fs::remove(last);
 	const auto missing = localizeSmoothed(s, config);
 	CHECK(missing.framesWithoutMasks == 1);
-	CHECK(missing.backwardFramesWithoutMasks == 1);
 }

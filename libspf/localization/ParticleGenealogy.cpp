@@ -1,0 +1,156 @@
+#include "libspf/localization/ParticleGenealogy.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "libspf/core/Error.h"
+
+namespace spf
+{
+namespace
+{
+double wrapPi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+}  // namespace
+
+ParticleGenealogy::ParticleGenealogy(double fadeTimeS) : m_fadeTimeS(fadeTimeS)
+{
+	if (!(fadeTimeS > 0)) throw Error("smoother: the fade time must be positive");
+}
+
+void ParticleGenealogy::record(double timeS, std::vector<VineyardParticle>& particles)
+{
+	if (m_nodes.size() + particles.size() >= kNoLineage) throw Error("smoother: too many particles to keep their ancestry");
+	m_stepBegin.push_back(static_cast<std::uint32_t>(m_nodes.size()));
+	m_stepTimes.push_back(timeS);
+	for (auto& p : particles)
+	{
+		const auto self = static_cast<std::uint32_t>(m_nodes.size());
+		m_nodes.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.phi), p.lineage,
+			static_cast<float>(p.pastShiftX), static_cast<float>(p.pastShiftY)});
+		p.lineage = self;
+		p.pastShiftX = p.pastShiftY = 0;
+	}
+	// Amortised: the ancestry is pruned when it has doubled since the last time.
+	if (m_nodes.size() > 2 * m_nodesAfterDrop + 64 * particles.size()) dropExtinctLineages(particles);
+}
+
+void ParticleGenealogy::dropExtinctLineages(std::vector<VineyardParticle>& particles)
+{
+	constexpr std::uint32_t kDead = kNoLineage;
+	m_newIndex.assign(m_nodes.size(), kDead);
+	// Mark: every ancestor of a living particle (a walk stops at a node already marked).
+	for (const auto& p : particles)
+		for (std::uint32_t n = p.lineage; n != kNoLineage && m_newIndex[n] == kDead; n = m_nodes[n].parent)
+			m_newIndex[n] = 0;
+	// Compact in order (parents stay before children), step by step.
+	std::uint32_t kept = 0;
+	std::size_t step = 0;
+	for (std::uint32_t n = 0; n < m_nodes.size(); ++n)
+	{
+		while (step < m_stepBegin.size() && m_stepBegin[step] == n) m_stepBegin[step++] = kept;
+		if (m_newIndex[n] == kDead) continue;
+		m_newIndex[n] = kept;
+		Node node = m_nodes[n];
+		if (node.parent != kNoLineage) node.parent = m_newIndex[node.parent];
+		m_nodes[kept++] = node;
+	}
+	for (; step < m_stepBegin.size(); ++step) m_stepBegin[step] = kept;
+	m_nodes.resize(kept);
+	for (auto& p : particles)
+		if (p.lineage != kNoLineage) p.lineage = m_newIndex[p.lineage];
+	m_nodesAfterDrop = kept;
+}
+
+double ParticleGenealogy::megabytes() const
+{
+	const double bytes = double(m_nodes.capacity() * sizeof(Node) + m_stepBegin.capacity() * sizeof(std::uint32_t) +
+		m_stepTimes.capacity() * sizeof(double) + m_newIndex.capacity() * sizeof(std::uint32_t));
+	return bytes / (1024.0 * 1024.0);
+}
+
+std::vector<PoseGaussian> ParticleGenealogy::smooth(
+	const std::vector<VineyardParticle>& finalParticles, const std::vector<double>& finalLogWeights) const
+{
+	if (finalParticles.size() != finalLogWeights.size()) throw Error("smoother: particles and weights differ in number");
+	std::vector<Descendants> d(m_nodes.size());
+	const double maxW = finalLogWeights.empty() ? 0.0 : *std::max_element(finalLogWeights.begin(), finalLogWeights.end());
+	for (std::size_t i = 0; i < finalParticles.size(); ++i)
+	{
+		const auto n = finalParticles[i].lineage;
+		if (n == kNoLineage || n >= m_nodes.size()) throw Error("smoother: a particle outside the recorded ancestry");
+		d[n].W += std::exp(finalLogWeights[i] - maxW);
+	}
+	// Parents are recorded in the step before their children: one backward sweep over the
+	// steps hands everything down. A shift s recorded with a node (taken between the two steps)
+	// reaches the parent whole and fades by exp(-dt/tau) per step further back, so an offset o
+	// a descendant sees a node through becomes o f + s at its parent.
+	std::vector<PoseGaussian> out(m_stepTimes.size());
+	for (std::size_t k = m_stepTimes.size(); k-- > 0;)
+	{
+		const std::uint32_t begin = m_stepBegin[k];
+		const std::uint32_t end = k + 1 < m_stepBegin.size() ? m_stepBegin[k + 1] : static_cast<std::uint32_t>(m_nodes.size());
+		out[k] = summarise(k, begin, end, d);
+		if (k == 0) continue;
+		const double f = std::exp(-(m_stepTimes[k] - m_stepTimes[k - 1]) / m_fadeTimeS);
+		for (std::uint32_t n = begin; n < end; ++n)
+		{
+			const auto& node = m_nodes[n];
+			const auto& c = d[n];
+			if (c.W <= 0 || node.parent == kNoLineage) continue;
+			auto& a = d[node.parent];
+			const double sx = node.shiftX, sy = node.shiftY;
+			a.W += c.W;
+			a.Sx += f * c.Sx + c.W * sx;
+			a.Sy += f * c.Sy + c.W * sy;
+			a.Qxx += f * f * c.Qxx + 2 * f * c.Sx * sx + c.W * sx * sx;
+			a.Qyy += f * f * c.Qyy + 2 * f * c.Sy * sy + c.W * sy * sy;
+			a.Qxy += f * f * c.Qxy + f * (c.Sx * sy + c.Sy * sx) + c.W * sx * sy;
+		}
+	}
+	return out;
+}
+
+PoseGaussian ParticleGenealogy::summarise(
+	std::size_t step, std::uint32_t begin, std::uint32_t end, const std::vector<Descendants>& d) const
+{
+	double sw = 0, sx = 0, sy = 0, ss = 0, sc = 0, sxx = 0, sxy = 0, syy = 0;
+	for (std::uint32_t n = begin; n < end; ++n)
+	{
+		const auto& c = d[n];
+		if (c.W <= 0) continue;
+		const double x = m_nodes[n].x, y = m_nodes[n].y, phi = m_nodes[n].phi;
+		sw += c.W;
+		sx += c.W * x + c.Sx;
+		sy += c.W * y + c.Sy;
+		ss += c.W * std::sin(phi);
+		sc += c.W * std::cos(phi);
+		sxx += c.W * x * x + 2 * x * c.Sx + c.Qxx;
+		syy += c.W * y * y + 2 * y * c.Sy + c.Qyy;
+		sxy += c.W * x * y + x * c.Sy + y * c.Sx + c.Qxy;
+	}
+	if (!(sw > 0)) throw Error("smoother: a step none of the final particles descends from");
+	PoseGaussian g;
+	g.t = m_stepTimes[step];
+	g.pose = {sx / sw, sy / sw, std::atan2(ss, sc)};
+	double spp = 0, sxp = 0, syp = 0, sp = 0;
+	for (std::uint32_t n = begin; n < end; ++n)
+	{
+		const auto& c = d[n];
+		if (c.W <= 0) continue;
+		const double dp = wrapPi(m_nodes[n].phi - g.pose.phi);
+		sp += c.W * dp;
+		spp += c.W * dp * dp;
+		sxp += (c.W * m_nodes[n].x + c.Sx) * dp;
+		syp += (c.W * m_nodes[n].y + c.Sy) * dp;
+	}
+	g.cov(0, 0) = std::max(0.0, sxx / sw - g.pose.x * g.pose.x);
+	g.cov(1, 1) = std::max(0.0, syy / sw - g.pose.y * g.pose.y);
+	g.cov(0, 1) = g.cov(1, 0) = sxy / sw - g.pose.x * g.pose.y;
+	g.cov(2, 2) = spp / sw;
+	g.cov(0, 2) = g.cov(2, 0) = sxp / sw - g.pose.x * sp / sw;
+	g.cov(1, 2) = g.cov(2, 1) = syp / sw - g.pose.y * sp / sw;
+	return g;
+}
+}  // namespace spf

@@ -1,0 +1,229 @@
+// The smoother's ancestry against a brute-force reference: every final particle's path traced
+// link by link with the faded shifts, every step's weighted moments summed directly. Long
+// enough that extinct lineages are dropped on the way, so the pruning is checked too.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "libspf/localization/ParticleGenealogy.h"
+
+namespace
+{
+using spf::kNoLineage;
+using spf::ParticleGenealogy;
+using spf::PoseGaussian;
+using spf::VineyardParticle;
+
+/** What the reference keeps of every recorded node: pose, parent (in its own numbering) and
+ * the shift that came with it. */
+struct RefNode
+{
+	float x, y, phi;
+	std::size_t parent;
+	float shiftX, shiftY;
+};
+constexpr std::size_t kRoot = static_cast<std::size_t>(-1);
+
+struct Recording
+{
+	std::vector<std::vector<RefNode>> steps;  //!< per step, per particle at that step
+	std::vector<double> times;
+	std::vector<std::size_t> finalNodes;  //!< each final particle's node in the last step
+	std::vector<VineyardParticle> finalParticles;
+	std::vector<double> finalLogWeights;
+};
+
+/** Records the particles as the next step, in the genealogy and in the reference. */
+void recordBoth(ParticleGenealogy& genealogy, Recording& r, double t, std::vector<VineyardParticle>& ps,
+	const std::vector<std::size_t>& refNode)
+{
+	std::vector<RefNode> nodes;
+	for (std::size_t i = 0; i < ps.size(); ++i)
+		nodes.push_back({float(ps[i].x), float(ps[i].y), float(ps[i].phi), refNode[i], float(ps[i].pastShiftX),
+			float(ps[i].pastShiftY)});
+	genealogy.record(t, ps);
+	r.steps.push_back(nodes);
+	r.times.push_back(t);
+}
+
+/** A random recording: random walks, resampling by index, copies with shifts now and then. */
+Recording simulate(ParticleGenealogy& genealogy, std::size_t particles, std::size_t steps, unsigned seed)
+{
+	std::mt19937 rng(seed);
+	std::normal_distribution<double> step(0.0, 0.05);
+	std::uniform_int_distribution<std::size_t> pick(0, particles - 1);
+	std::uniform_real_distribution<double> u(0, 1);
+	Recording r;
+	std::vector<VineyardParticle> ps(particles);
+	std::vector<std::size_t> refNode(particles, kRoot);	 // each particle's node in the reference's last step
+	for (auto& p : ps) p.x = 10 + u(rng), p.y = -5 + u(rng), p.phi = 3.0 * (u(rng) - 0.5);
+	double t = 100;
+	for (std::size_t k = 0; k < steps; ++k)
+	{
+		t += 0.2 + 0.3 * u(rng);
+		recordBoth(genealogy, r, t, ps, refNode);
+		for (std::size_t i = 0; i < particles; ++i) refNode[i] = i;
+		// Resampling by index: each particle becomes a copy of a random one (with its past).
+		if (u(rng) < 0.5)
+		{
+			const auto before = ps;
+			const auto nodesBefore = refNode;
+			for (std::size_t i = 0; i < particles; ++i)
+			{
+				const std::size_t src = pick(rng) % (particles / 2 + 1);  // favour the first half: lineages die
+				ps[i] = before[src];
+				refNode[i] = nodesBefore[src];
+			}
+		}
+		// Hypothesis copies: a shift now and then, its claim about the past carried along.
+		for (auto& p : ps)
+			if (u(rng) < 0.1)
+			{
+				const double sx = u(rng) < 0.5 ? 2.7 : 0.0, sy = sx == 0 ? 1.3 : 0.0;
+				p.x += sx, p.y += sy;
+				p.pastShiftX += sx, p.pastShiftY += sy;
+			}
+		for (auto& p : ps) p.x += step(rng), p.y += step(rng), p.phi = std::remainder(p.phi + step(rng), 2 * M_PI);
+	}
+	// One more record so that the final particles' pending shifts are in a node, then weights.
+	recordBoth(genealogy, r, t + 0.25, ps, refNode);
+	for (std::size_t i = 0; i < particles; ++i)
+	{
+		r.finalNodes.push_back(i);
+		r.finalLogWeights.push_back(-3.0 * u(rng));
+	}
+	r.finalParticles = ps;
+	return r;
+}
+
+/** The reference: every final particle's path walked back, offsets faded per step. */
+std::vector<PoseGaussian> bruteForce(const Recording& r, double tau)
+{
+	const std::size_t steps = r.steps.size();
+	std::vector<double> sw(steps, 0), sx(steps, 0), sy(steps, 0), ss(steps, 0), sc(steps, 0);
+	struct Sample
+	{
+		double w, x, y, phi;
+	};
+	std::vector<std::vector<Sample>> samples(steps);
+	for (std::size_t i = 0; i < r.finalNodes.size(); ++i)
+	{
+		const double w = std::exp(r.finalLogWeights[i]);
+		std::size_t node = r.finalNodes[i];
+		double ox = 0, oy = 0;
+		for (std::size_t k = steps; k-- > 0;)
+		{
+			const RefNode& n = r.steps[k][node];
+			samples[k].push_back({w, n.x + ox, n.y + oy, n.phi});
+			if (n.parent == kRoot) break;
+			const double f = std::exp(-(r.times[k] - r.times[k - 1]) / tau);
+			ox = ox * f + n.shiftX;
+			oy = oy * f + n.shiftY;
+			node = n.parent;
+		}
+	}
+	std::vector<PoseGaussian> out(steps);
+	for (std::size_t k = 0; k < steps; ++k)
+	{
+		double W = 0, mx = 0, my = 0, s = 0, c = 0;
+		for (const auto& e : samples[k]) W += e.w, mx += e.w * e.x, my += e.w * e.y, s += e.w * std::sin(e.phi), c += e.w * std::cos(e.phi);
+		mx /= W, my /= W;
+		const double mphi = std::atan2(s, c);
+		out[k].t = r.times[k];
+		out[k].pose = {mx, my, mphi};
+		out[k].cov.setZero();
+		for (const auto& e : samples[k])
+		{
+			const double d[3] = {e.x - mx, e.y - my, std::remainder(e.phi - mphi, 2 * M_PI)};
+			for (int a = 0; a < 3; ++a)
+				for (int b = 0; b < 3; ++b) out[k].cov(a, b) += e.w / W * d[a] * d[b];
+		}
+	}
+	return out;
+}
+}  // namespace
+
+TEST_CASE("Particle genealogy: smoothed moments equal a brute-force walk of every final path", "[localization]")
+{
+	for (unsigned seed : {1u, 2u, 3u})
+	{
+		constexpr double tau = 5.0;
+		ParticleGenealogy genealogy(tau);
+		const auto r = simulate(genealogy, 20, 400, seed);
+		// The ancestry was pruned on the way (4 020 nodes recorded, most of them extinct).
+		CHECK(genealogy.nodes() < 20 * 401 / 2);
+		const auto smoothed = genealogy.smooth(r.finalParticles, r.finalLogWeights);
+		const auto reference = bruteForce(r, tau);
+		REQUIRE(smoothed.size() == reference.size());
+		double worstMean = 0, worstCov = 0;
+		for (std::size_t k = 0; k < smoothed.size(); ++k)
+		{
+			CHECK(smoothed[k].t == reference[k].t);
+			worstMean = std::max({worstMean, std::abs(smoothed[k].pose.x - reference[k].pose.x),
+				std::abs(smoothed[k].pose.y - reference[k].pose.y),
+				std::abs(std::remainder(smoothed[k].pose.phi - reference[k].pose.phi, 2 * M_PI))});
+			for (int a = 0; a < 3; ++a)
+				for (int b = 0; b < 3; ++b) worstCov = std::max(worstCov, std::abs(smoothed[k].cov(a, b) - reference[k].cov(a, b)));
+		}
+		INFO("seed " << seed << ": worst mean difference " << worstMean << ", covariance " << worstCov);
+		CHECK(worstMean < 1e-9);
+		CHECK(worstCov < 1e-7);
+	}
+}
+
+TEST_CASE("Particle genealogy: a mode that dies later drops out of every earlier step", "[localization]")
+{
+	// Two clusters 1.3 m apart along y for 50 steps; then the second one's weight goes to zero.
+	ParticleGenealogy genealogy(30.0);
+	std::vector<VineyardParticle> ps(10);
+	for (std::size_t i = 0; i < ps.size(); ++i) ps[i].y = i < 5 ? 0.0 : 1.3;
+	for (int k = 0; k < 50; ++k)
+	{
+		genealogy.record(k * 0.3, ps);
+		for (auto& p : ps) p.x += 0.1;
+	}
+	std::vector<double> logW(ps.size(), 0.0);
+	const auto both = genealogy.smooth(ps, logW);
+	for (std::size_t i = 5; i < ps.size(); ++i) logW[i] = -1e4;
+	const auto survivor = genealogy.smooth(ps, logW);
+	REQUIRE(survivor.size() == 50);
+	CHECK(both[10].pose.y == Approx(0.65));
+	for (const auto& g : survivor)
+	{
+		CHECK(g.pose.y == Approx(0.0).margin(1e-12));
+		CHECK(g.cov(1, 1) == Approx(0.0).margin(1e-12));
+	}
+}
+
+TEST_CASE("Particle genealogy: a copy's shift moves its recorded past, fading with age", "[localization]")
+{
+	// One particle standing still; after step 9 a copy one vine along (1.3 m) replaces it.
+	constexpr double tau = 3.0;
+	ParticleGenealogy genealogy(tau);
+	std::vector<VineyardParticle> ps(1);
+	for (int k = 0; k < 10; ++k) genealogy.record(k * 1.0, ps);
+	ps[0].y += 1.3;
+	ps[0].pastShiftY += 1.3;
+	genealogy.record(10.0, ps);
+	const auto g = genealogy.smooth(ps, {0.0});
+	REQUIRE(g.size() == 11);
+	CHECK(g[10].pose.y == Approx(1.3));
+	CHECK(g[9].pose.y == Approx(1.3));	// the step just before the copy: its claim in full
+	CHECK(g[8].pose.y == Approx(1.3 * std::exp(-1.0 / tau)));
+	CHECK(g[0].pose.y == Approx(1.3 * std::exp(-9.0 / tau)));
+}
+
+TEST_CASE("Particle genealogy: refuses a fade time that is not positive and weights that do not match", "[localization]")
+{
+	CHECK_THROWS_WITH(ParticleGenealogy(0.0), Catch::Contains("fade time"));
+	CHECK_THROWS_WITH(ParticleGenealogy(std::nan("")), Catch::Contains("fade time"));
+	ParticleGenealogy genealogy(30.0);
+	std::vector<VineyardParticle> ps(3);
+	genealogy.record(0.0, ps);
+	CHECK_THROWS_WITH(genealogy.smooth(ps, {0.0}), Catch::Contains("differ in number"));
+	std::vector<VineyardParticle> stranger(1);
+	CHECK_THROWS_WITH(genealogy.smooth(stranger, {0.0}), Catch::Contains("outside the recorded ancestry"));
+}
