@@ -34,7 +34,7 @@ void setupLocalize(CLI::App& app)
 	cmd->add_option("--gt", setup->gtPath, "Ground truth TUM: prints the APE at the end");
 	cmd->add_option("--max-frames", setup->maxFrames, "Stop after this many frames (0: all)");
 	cmd->add_flag("--smooth", setup->smooth,
-		"Recorded data: also run the filter backwards and fuse both passes (trajectory_smoothed.tum)");
+		"Recorded data: also write the smoothed trajectory, every step re-estimated with the later observations (trajectory_smoothed.tum)");
 	cmd->add_option("--export-semantic-rawlog", setup->semanticRawlogPath,
 		"Also write the semantic scans + odometry as a rawlog for the stock pf-localization app");
 	cmd->add_option("--export-pf-ini", setup->stockAppIniPath,

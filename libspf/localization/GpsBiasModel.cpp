@@ -53,7 +53,7 @@ void GpsBiasModel::reset()
 
 double GpsBiasModel::predict(double timeS)
 {
-	// |dt|: the smoother runs the recording backwards, and the process is time-reversible.
+	// |dt|: the process is time-reversible, and a stamp that steps back must not make a exceed 1.
 	const double dt = m_lastS ? std::abs(timeS - *m_lastS) : 0.0;
 	m_lastS = timeS;
 	const double a = std::exp(-dt / m_opt.bias_tau_s);
