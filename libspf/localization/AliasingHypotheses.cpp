@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -151,12 +152,15 @@ void AcrossRowEvidence::reset()
 {
 	m_bias.fill({0, 0});
 	m_logEvidence.fill(0);
+	m_lowestOdds.fill(0);
+	m_lowestOddsTime.fill(-std::numeric_limits<double>::infinity());
 }
 
-void AcrossRowEvidence::scoreFix(const mrpt::math::TPoint2D& e, const mrpt::math::TPoint2D& fix, double S,
-	double decay, double P, double weight, double outlierSigmas)
+void AcrossRowEvidence::scoreFix(double timeS, const mrpt::math::TPoint2D& e, const mrpt::math::TPoint2D& fix,
+	double S, double decay, double P, double weight, double outlierSigmas)
 {
 	if (!m_enabled) return;
+	m_lastTime = timeS;
 	const double sign[3] = {0, -1, 1};
 	for (std::size_t k = 0; k < 3; ++k)
 	{
@@ -167,6 +171,9 @@ void AcrossRowEvidence::scoreFix(const mrpt::math::TPoint2D& e, const mrpt::math
 		m_logEvidence[k] += weight * GpsBiasModel::robustLogLikelihood(z2);
 		if (z2 <= outlierSigmas * outlierSigmas) b.x += P / S * rx, b.y += P / S * ry;
 	}
+	for (std::size_t k = 1; k < 3; ++k)
+		if (const double odds = m_logEvidence[k] - m_logEvidence[0]; odds < m_lowestOdds[k])
+			m_lowestOdds[k] = odds, m_lowestOddsTime[k] = timeS;
 }
 
 std::optional<AcrossRowEvidence::Move> AcrossRowEvidence::decisiveMove()
@@ -175,7 +182,8 @@ std::optional<AcrossRowEvidence::Move> AcrossRowEvidence::decisiveMove()
 	const std::size_t best = m_logEvidence[1] > m_logEvidence[2] ? 1 : 2;
 	if (m_logEvidence[best] - m_logEvidence[0] < kDecisiveLogOdds) return std::nullopt;
 	const double sign = best == 1 ? -1 : 1;
-	const Move move{{sign * m_step.x, sign * m_step.y}, {m_bias[best].x - m_bias[0].x, m_bias[best].y - m_bias[0].y}};
+	const Move move{{sign * m_step.x, sign * m_step.y}, {m_bias[best].x - m_bias[0].x, m_bias[best].y - m_bias[0].y},
+		m_lowestOddsTime[best]};
 	// Re-centre: the winner is the track; the old track is the shift back; the shift further
 	// on is unexplored and starts where the old track stood, with its bias moved by the shift.
 	const std::size_t back = best == 1 ? 2 : 1;
@@ -188,6 +196,8 @@ std::optional<AcrossRowEvidence::Move> AcrossRowEvidence::decisiveMove()
 	m_logEvidence[back] = oldEv[0] - ref;
 	m_bias[best] = {oldBias[best].x - move.shift.x, oldBias[best].y - move.shift.y};
 	m_logEvidence[best] = oldEv[0] - ref;
+	// Both shifts start from here: a later move's changepoint is not before this one.
+	for (std::size_t k = 1; k < 3; ++k) m_lowestOdds[k] = m_logEvidence[k], m_lowestOddsTime[k] = m_lastTime;
 	return move;
 }
 }  // namespace spf

@@ -88,15 +88,18 @@ class AcrossRowEvidence
 	bool enabled() const { return m_enabled; }
 	void reset();
 
-	/** A fix: `decay` and `P` (per-axis bias variance before this fix) as the particles got
-	 * them, `weight` the fix's weight in the particles' update (eq. 6's alpha). */
-	void scoreFix(const mrpt::math::TPoint2D& estimate, const mrpt::math::TPoint2D& fix, double S, double decay,
-		double P, double weight, double outlierSigmas);
+	/** A fix at `timeS`: `decay` and `P` (per-axis bias variance before this fix) as the
+	 * particles got them, `weight` the fix's weight in the particles' update (eq. 6's alpha). */
+	void scoreFix(double timeS, const mrpt::math::TPoint2D& estimate, const mrpt::math::TPoint2D& fix, double S,
+		double decay, double P, double weight, double outlierSigmas);
 
 	struct Move
 	{
 		mrpt::math::TPoint2D shift;	 //!< to add to every particle's position
 		mrpt::math::TPoint2D bias;	//!< to add to every particle's bias mean
+		/** Since when the track was off [s]: where the shift's log Bayes factor was lowest (the
+		 * changepoint of its cumulative sum); -inf if it rose from the first fix on. */
+		double since = 0;
 	};
 	/** The move to make when a shift beats the track by kDecisiveLogOdds; the evidence is then
 	 * re-centred on the new track (the old one becomes the shift back). */
@@ -111,5 +114,8 @@ class AcrossRowEvidence
 	// index 0: the track, 1: one row back (-m_step), 2: one row on (+m_step)
 	std::array<mrpt::math::TPoint2D, 3> m_bias;
 	std::array<double, 3> m_logEvidence{};
+	// per shift: the lowest log Bayes factor against the track so far, and when it was reached
+	std::array<double, 3> m_lowestOdds{}, m_lowestOddsTime{};
+	double m_lastTime = 0;
 };
 }  // namespace spf

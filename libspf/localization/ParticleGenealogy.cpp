@@ -63,6 +63,12 @@ void ParticleGenealogy::dropExtinctLineages(std::vector<VineyardParticle>& parti
 	m_nodesAfterDrop = kept;
 }
 
+void ParticleGenealogy::shiftPastSince(double sinceS, const mrpt::math::TPoint2D& shift)
+{
+	if (m_stepTimes.empty()) return;
+	m_pastShifts.push_back({sinceS, m_stepTimes.size() - 1, shift});
+}
+
 double ParticleGenealogy::megabytes() const
 {
 	const double bytes = double(m_nodes.capacity() * sizeof(Node) + m_stepBegin.capacity() * sizeof(std::uint32_t) +
@@ -109,6 +115,9 @@ std::vector<PoseGaussian> ParticleGenealogy::smooth(
 			a.Qxy += f * f * c.Qxy + f * (c.Sx * sy + c.Sy * sx) + c.W * sx * sy;
 		}
 	}
+	for (const auto& m : m_pastShifts)
+		for (std::size_t k = m.lastStep + 1; k-- > 0 && m_stepTimes[k] >= m.sinceS;)
+			out[k].pose.x += m.shift.x, out[k].pose.y += m.shift.y;
 	return out;
 }
 

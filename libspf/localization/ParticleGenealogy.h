@@ -14,6 +14,7 @@
 // (the ancestry coalesces), so memory grows with the length of the recording only slowly.
 
 #include <mrpt/math/CMatrixFixed.h>
+#include <mrpt/math/TPoint2D.h>
 #include <mrpt/math/TPose2D.h>
 
 #include <cstdint>
@@ -40,6 +41,11 @@ class ParticleGenealogy
 	/** Records the particles' poses as the nodes of the step at `timeS`, links each particle
 	 * to its node and clears its pending past shift. */
 	void record(double timeS, std::vector<VineyardParticle>& particles);
+
+	/** The whole set was moved by `shift` after the last recorded step, because its track had
+	 * been off since `sinceS`: every recorded step from then on is shifted in the smoothed
+	 * trajectory (all particles moved, so all their ancestors with them). */
+	void shiftPastSince(double sinceS, const mrpt::math::TPoint2D& shift);
 
 	/** Every recorded step's weighted mean and covariance, each node weighted by the final
 	 * weights of its descendants among `finalParticles` (those last recorded). */
@@ -73,6 +79,13 @@ class ParticleGenealogy
 	std::vector<Node> m_nodes;
 	std::vector<std::uint32_t> m_stepBegin;	 //!< index of each step's first node
 	std::vector<double> m_stepTimes;
+	struct PastShift
+	{
+		double sinceS;
+		std::size_t lastStep;
+		mrpt::math::TPoint2D shift;
+	};
+	std::vector<PastShift> m_pastShifts;
 	std::size_t m_nodesAfterDrop = 0;
 	// scratch for dropExtinctLineages
 	std::vector<std::uint32_t> m_newIndex;

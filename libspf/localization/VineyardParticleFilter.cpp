@@ -178,7 +178,7 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 		LikelihoodBreakdown atEstimate;
 		if (scan) m_map->evaluate(*scan, mrpt::poses::CPose2D(e), &atEstimate);
 		const double alpha = scan ? gpsAlpha(opt, static_cast<int>(atEstimate.nSem)) : 1.0;
-		m_acrossRows.scoreFix({e.x, e.y}, fix->position, S, decay, m_gps.biasVariance(), alpha,
+		m_acrossRows.scoreFix(timeS, {e.x, e.y}, fix->position, S, decay, m_gps.biasVariance(), alpha,
 			m_gps.options().outlier_sigmas);
 	}
 	if (gpsTerm)
@@ -254,8 +254,9 @@ std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenera
 		{
 			p.x += move->shift.x, p.y += move->shift.y;
 			p.biasX += move->bias.x, p.biasY += move->bias.y;
-			p.pastShiftX += move->shift.x, p.pastShiftY += move->shift.y;	 // the track was one row off
 		}
+		// The evidence says since when the track was one row off: the recorded past moves too.
+		if (m_genealogy) m_genealogy->shiftPastSince(move->since, move->shift);
 		return m_particles.size();
 	}
 	const double sb2 = m_gps.options().bias_sigma * m_gps.options().bias_sigma;

@@ -4,7 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "libspf/gps/GpsNoise.h"
 #include "libspf/localization/AliasingHypotheses.h"
@@ -15,8 +17,10 @@ namespace
 const spf::AliasingShifts kShifts{mrpt::math::TPoint2D(2.7, 0), mrpt::math::TPoint2D(0, 1.1)};
 
 /** Feeds `seconds` of 3.4 Hz fixes of a robot driving along y at 0.5 m/s; the estimated track is
- * the true one plus `offset`. Returns the time of the first move (or -1) and the move. */
-std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(double offset, unsigned seed, double seconds)
+ * the true one plus `offset` from `offsetFrom` [s] on. Returns the time of the first move (or -1)
+ * and the move. */
+std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(
+	double offset, unsigned seed, double seconds, double offsetFrom = 0)
 {
 	spf::GpsNoiseParams params;
 	params.kind = spf::GpsNoiseParams::Kind::GaussMarkov;
@@ -34,7 +38,7 @@ std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(double 
 		const mrpt::math::TPoint2D truth(0, 0.5 * t), fix(truth.x + s.east, truth.y + s.north);
 		const double decay = model.predict(t);
 		const double S = model.innovationVariance(s.statedSigma);
-		evidence.scoreFix({truth.x + offset, truth.y}, fix, S, decay, model.biasVariance(), 0.5, opt.outlier_sigmas);
+		evidence.scoreFix(t, {truth.x + (t >= offsetFrom ? offset : 0.0), truth.y}, fix, S, decay, model.biasVariance(), 0.5, opt.outlier_sigmas);
 		model.updateCovariance(S);
 		if (const auto move = evidence.decisiveMove()) return {t, move};
 	}
@@ -63,6 +67,31 @@ TEST_CASE("Across-row evidence: a track one row off is moved back, a right one i
 	CHECK(movedBack == 20);
 	CHECK(latest < 180);  // a few bias correlation times (30 s)
 	CHECK(movedWrong == 0);
+}
+
+TEST_CASE("Across-row evidence: a move says since when the track was off", "[localization]")
+{
+	// Right for the first 120 s, then one row off: the shift's log Bayes factor falls, then
+	// rises; where it was lowest is the changepoint the smoother shifts the past from. The
+	// bias wanders (sigma 1 m, tau 30 s), so the lowest point is often reached a little early.
+	std::vector<double> errors, fromStartSince;
+	for (unsigned seed = 1; seed <= 20; ++seed)
+	{
+		if (const auto [t, move] = firstMove(2.7, seed, 400, 120); move)
+		{
+			errors.push_back(move->since - 120);
+			CHECK(move->since <= t);
+		}
+		if (const auto [t0, fromStart] = firstMove(2.7, seed, 400); fromStart) fromStartSince.push_back(fromStart->since);
+	}
+	std::sort(errors.begin(), errors.end());
+	std::sort(fromStartSince.begin(), fromStartSince.end());
+	INFO("changepoint minus 120 s: " << Catch::Detail::stringify(errors));
+	INFO("off from the start, changepoint: " << Catch::Detail::stringify(fromStartSince));
+	REQUIRE(errors.size() >= 10);  // measured: 12 of 20 moved within 400 s
+	REQUIRE(fromStartSince.size() >= 15);
+	CHECK(std::abs(errors[errors.size() / 2]) < 20);  // measured: median -12 s
+	CHECK(fromStartSince[fromStartSince.size() / 2] < 5);  // the first fix (or before)
 }
 
 TEST_CASE("Across-row evidence: off when the options say so or the map has no rows", "[localization]")

@@ -216,6 +216,20 @@ TEST_CASE("Particle genealogy: a copy's shift moves its recorded past, fading wi
 	CHECK(g[0].pose.y == Approx(1.3 * std::exp(-9.0 / tau)));
 }
 
+TEST_CASE("Particle genealogy: a whole-set move shifts the steps since its changepoint", "[localization]")
+{
+	ParticleGenealogy genealogy(30.0);
+	std::vector<VineyardParticle> ps(4);
+	for (int k = 0; k < 10; ++k) genealogy.record(k * 1.0, ps);
+	genealogy.shiftPastSince(4.5, {2.7, 0});  // off since 4.5 s, moved after the step at 9 s
+	for (auto& p : ps) p.x += 2.7;
+	genealogy.record(10.0, ps);
+	const auto g = genealogy.smooth(ps, std::vector<double>(ps.size(), 0.0));
+	REQUIRE(g.size() == 11);
+	for (int k = 0; k <= 4; ++k) CHECK(g[k].pose.x == Approx(0.0).margin(1e-12));
+	for (int k = 5; k <= 10; ++k) CHECK(g[k].pose.x == Approx(2.7));
+}
+
 TEST_CASE("Particle genealogy: refuses a fade time that is not positive and weights that do not match", "[localization]")
 {
 	CHECK_THROWS_WITH(ParticleGenealogy(0.0), Catch::Contains("fade time"));
