@@ -149,7 +149,7 @@ SemanticScanData SemanticScanBuilder::build(const PlanarScan& scan, const std::v
 		// No return within range (none at all, or a farther one): a free-space beam.
 		const bool farOrNone = !scan.valid[i] || (std::isfinite(r) && r > out.maxRange);
 		if (farOrNone && std::isfinite(scan.angles[i]))
-			freeSpace.push_back({std::numeric_limits<float>::infinity(), scan.angles[i], LandmarkClass::Background});
+			freeSpace.push_back({SemanticBeam::kFreeSpace, scan.angles[i], LandmarkClass::Background});
 		if (!scan.valid[i] || !(r >= m_opts.minRange) || !(r <= out.maxRange)) continue;
 		const SemanticBeam b{float(r), scan.angles[i], classOfReturn(scan, r, scan.angles[i], lms, r2max)};
 		(b.cls == LandmarkClass::Background ? background : out.beams).push_back(b);

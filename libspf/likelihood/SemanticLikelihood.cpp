@@ -233,7 +233,7 @@ void collectRays(const TSemanticLikelihoodOptions& opt, const CObservationSemant
 	{
 		const SemanticBeam& beam = obs.beams[i];
 		const double r = beam.range;
-		const bool freeSpace = r == std::numeric_limits<double>::infinity();
+		const bool freeSpace = beam.isFreeSpace();
 		if (!(freeSpace || (r >= 0.0 && r <= range)) || !std::isfinite(cache.cosB[i])) continue;
 		if (beam.cls == LandmarkClass::Background && !opt.use_background) continue;
 		cache.rayBeam.push_back(std::uint32_t(i));
@@ -299,7 +299,7 @@ double beamLogSum(const WallIndex& index, const TSemanticLikelihoodOptions& opt,
 	for (std::size_t j = 0; j < nRays; ++j)
 	{
 		const SemanticBeam& beam = obs.beams[cache.rayBeam[j]];
-		sum += std::isinf(beam.range) ? scoreFreeSpace(cache.rayHit[j], costs, b) : scoreReturn(beam, cache.rayHit[j], costs, b);
+		sum += beam.isFreeSpace() ? scoreFreeSpace(cache.rayHit[j], costs, b) : scoreReturn(beam, cache.rayHit[j], costs, b);
 	}
 	return sum;
 }

@@ -9,6 +9,7 @@
 #include <mrpt/poses/CPose3D.h>
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "libspf/core/Types.h"
@@ -18,9 +19,14 @@ namespace spf
 {
 struct SemanticBeam
 {
-	float range = 0;  //!< [m], a return within the scan's maxRange
+	/** [m]: a return within the scan's maxRange, or kFreeSpace: no return within the front
+	 * end's labelling range (the beam saw through; docs/likelihood.md, "Free space"). */
+	float range = 0;
 	float bearing = 0;	//!< [rad] in the sensor frame, counter-clockwise from +x
 	LandmarkClass cls = LandmarkClass::Background;
+
+	static constexpr float kFreeSpace = std::numeric_limits<float>::infinity();
+	bool isFreeSpace() const { return range == kFreeSpace; }
 };
 
 /** A landmark the front-end detected (a trunk or post centre), for the point-landmark term. */

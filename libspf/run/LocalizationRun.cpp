@@ -90,7 +90,7 @@ class StepsCsvSink : public IStepSink
 		for (const auto& b : s.scan->beams)
 		{
 			// Free-space beams (no return, range +inf) are counted apart from the background returns.
-			if (std::isinf(b.range)) ++freeBeams;
+			if (b.isFreeSpace()) ++freeBeams;
 			else ++byClass[classIndex(b.cls)];
 		}
 		const auto& e = s.estimate;
@@ -243,7 +243,7 @@ void recordStep(double t, const LocalizerStep& step, LocalizationRunResult& resu
 	const auto& e = step.estimate;
 	result.trajectory.push_back(TumPose::planar(t, e.pose.x, e.pose.y, e.pose.phi));
 	for (const auto& b : step.scan->beams)
-		(std::isinf(b.range) ? result.freeBeams : b.cls == LandmarkClass::Background ? result.backgroundBeams : result.semanticBeams)++;
+		(b.isFreeSpace() ? result.freeBeams : b.cls == LandmarkClass::Background ? result.backgroundBeams : result.semanticBeams)++;
 	times.front.push_back(step.timeFrontEndMs);
 	times.filter.push_back(step.timeFilterMs);
 	times.likelihood.push_back(step.timeLikelihoodMs);

@@ -204,7 +204,7 @@ TEST_CASE("Free-space beams: no return within range, evenly spaced, off by defau
 	const auto out = SemanticScanBuilder(o).build(s, {});
 	std::vector<float> freeBearings;
 	for (const auto& b : out.beams)
-		if (std::isinf(b.range))
+		if (b.isFreeSpace())
 		{
 			CHECK(b.range > 0);
 			CHECK(b.cls == LandmarkClass::Background);

@@ -326,8 +326,8 @@ TEST_CASE("CSemanticWallMap: free-space beams read back from a sensory frame sco
 	const auto read = back->getObservationByClass<CObservationSemanticScan>();
 	REQUIRE(read);
 	REQUIRE(read->beams.size() == returns + 2);
-	CHECK(std::isinf(read->beams[returns].range));
-	CHECK(std::isinf(read->beams[returns + 1].range));
+	CHECK(read->beams[returns].isFreeSpace());
+	CHECK(read->beams[returns + 1].isFreeSpace());
 
 	CObservationSemanticScan returnsOnly = *read;
 	returnsOnly.beams.resize(returns);
