@@ -160,9 +160,10 @@ void CCheckedInputStream::scan(const std::string& path, const LayoutCheck& layou
 	// allocation for it is harmless and the read ends at the end of the data, which the reader
 	// reports as a truncation. An implausible one is refused here.
 	for (const auto& c : cursor.m_claims)
-		if (c.offset + 4 + c.need > m_size && c.value > c.plausible && (!m_defect || c.offset < m_defect->offset))
+		// Compared with what follows the field, not summed with its offset: a need near 2^64 would wrap.
+		if (const std::uint64_t remain = m_size - std::min(m_size, c.offset + 4);
+			c.need > remain && c.value > c.plausible && (!m_defect || c.offset < m_defect->offset))
 		{
-			const std::uint64_t remain = m_size - std::min(m_size, c.offset + 4);
 			m_defect = Defect{
 				c.offset, c.what + " (at byte " + std::to_string(c.offset) + ") needs " + std::to_string(c.need) +
 							  " bytes, only " + std::to_string(remain) +

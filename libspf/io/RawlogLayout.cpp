@@ -66,10 +66,15 @@ std::string printable(const std::string& name)
 	return out;
 }
 
+// Saturating products and sums: a byte count that overflows is as impossible as the largest one.
 std::uint64_t times(std::uint64_t a, std::uint64_t b)
 {
 	return (b != 0 && a > std::numeric_limits<std::uint64_t>::max() / b) ? std::numeric_limits<std::uint64_t>::max()
 																		  : a * b;
+}
+std::uint64_t plus(std::uint64_t a, std::uint64_t b)
+{
+	return a > std::numeric_limits<std::uint64_t>::max() - b ? std::numeric_limits<std::uint64_t>::max() : a + b;
 }
 
 struct DataEnded
@@ -178,7 +183,7 @@ class Walker
 		const std::uint64_t rows = u32(), cols = u32();
 		const auto pixels = times(rows, cols);
 		m_c.claim(
-			at, 4 + times(pixels, unit), pixels, kMaxPixels,
+			at, plus(4, times(pixels, unit)), pixels, kMaxPixels,
 			what + " " + std::to_string(rows) + " x " + std::to_string(cols));
 		skip(times(pixels, unit));
 	}
@@ -278,14 +283,14 @@ class Walker
 			const auto w = static_cast<std::int32_t>(u32()), hgt = static_cast<std::int32_t>(u32());
 			if (w > 0 || hgt > 0) refuse(at, std::string(what) + ": JPEG-compressed colour image");
 			const auto pixels = times(std::uint64_t(std::abs(std::int64_t(w))), std::uint64_t(std::abs(std::int64_t(hgt))));
-			m_c.claim(at, 4 + times(pixels, 3), pixels, kMaxPixels, std::string(what) + " size " + std::to_string(-std::int64_t(w)) + " x " + std::to_string(-std::int64_t(hgt)));
+			m_c.claim(at, plus(4, times(pixels, 3)), pixels, kMaxPixels, std::string(what) + " size " + std::to_string(-std::int64_t(w)) + " x " + std::to_string(-std::int64_t(hgt)));
 			skip(times(pixels, 3));
 		}
 		else  // grey: width, height, origin, data length, depth, a flag, then the data
 		{
 			const auto at = m_c.position();
 			const std::uint64_t w = u32(), hgt = u32();
-			m_c.claim(at, 4 + 4 + 4 + 4 + 1 + times(w, hgt), times(w, hgt), kMaxPixels,
+			m_c.claim(at, plus(4 + 4 + 4 + 4 + 1, times(w, hgt)), times(w, hgt), kMaxPixels,
 					  std::string(what) + " size " + std::to_string(w) + " x " + std::to_string(hgt));
 			skip(4);
 			const auto bytes = count(std::string(what) + " data length", 1, kMaxImageBytes);

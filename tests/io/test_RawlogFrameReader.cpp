@@ -480,6 +480,16 @@ TEST_CASE("rawlog integrity: RGB-D observations and GPS messages: corrupt length
 	};
 	const auto dims = u32Bytes(37) + u32Bytes(41);
 	check(bytes.find(dims, cam), 0x7FFFFFFFu, "3D range scan range image size 2147483647 x 41");
+	{
+		// Rows and columns whose byte count passes 2^64 (fuzz_rawlog: 3435973951 x 3650722367, which
+		// MRPT sizes as negative ints: a SIGSEGV; regression_range_image_overflow.rawlog).
+		auto wide = bytes;
+		putU32(wide, bytes.find(dims, cam) + 4, 0xD9999A3Fu);
+		const auto msg = errorWithField(wide, bytes.find(dims, cam), 0xCCCCCD3Fu, "rgbd_bad.rawlog");
+		CAPTURE(msg);
+		CHECK(msg.find("entry 7") != std::string::npos);
+		CHECK(msg.find("3D range scan range image size 3435973951 x 3650722367") != std::string::npos);
+	}
 	// The pixel labels: a format byte (1), one byte per pixel, the matrix size.
 	const auto labels = bytes.find(std::string("\x01\x01", 2) + dims, cam);
 	check(labels == std::string::npos ? labels : labels + 2, 0x7FFFFFFFu, "3D range scan pixel label image size");
