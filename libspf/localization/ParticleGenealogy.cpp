@@ -1,18 +1,14 @@
 #include "libspf/localization/ParticleGenealogy.h"
 
+#include <mrpt/math/wrap2pi.h>
+
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "libspf/core/Error.h"
 
 namespace spf
 {
-namespace
-{
-double wrapPi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-
-}  // namespace
 
 ParticleGenealogy::ParticleGenealogy(double fadeTimeS) : m_fadeTimeS(fadeTimeS)
 {
@@ -148,7 +144,7 @@ PoseGaussian ParticleGenealogy::summarise(
 	{
 		const auto& c = d[n];
 		if (c.W <= 0) continue;
-		const double dp = wrapPi(m_nodes[n].phi - g.pose.phi);
+		const double dp = mrpt::math::wrapToPi(m_nodes[n].phi - g.pose.phi);
 		sp += c.W * dp;
 		spp += c.W * dp * dp;
 		sxp += (c.W * m_nodes[n].x + c.Sx) * dp;
