@@ -30,6 +30,13 @@ std::string gzErrorText(gzFile f)
 }
 
 constexpr std::size_t kChunk = 1 << 20;
+
+// Sizes are summed saturating: the top value stands for "more than any file holds".
+std::string byteCount(std::uint64_t bytes)
+{
+	return bytes == std::numeric_limits<std::uint64_t>::max() ? std::string("more than 2^64 bytes")
+															  : std::to_string(bytes) + " bytes";
+}
 }  // namespace
 
 bool CCheckCursor::fill(std::size_t n)
@@ -165,8 +172,8 @@ void CCheckedInputStream::scan(const std::string& path, const LayoutCheck& layou
 			c.need > remain && c.value > c.plausible && (!m_defect || c.offset < m_defect->offset))
 		{
 			m_defect = Defect{
-				c.offset, c.what + " (at byte " + std::to_string(c.offset) + ") needs " + std::to_string(c.need) +
-							  " bytes, only " + std::to_string(remain) +
+				c.offset, c.what + " (at byte " + std::to_string(c.offset) + ") needs " + byteCount(c.need) +
+							  ", only " + std::to_string(remain) +
 							  " follow: the file is truncated or corrupt"};
 		}
 	if (const auto& r = cursor.m_refusal; r && (!m_defect || r->first < m_defect->offset))

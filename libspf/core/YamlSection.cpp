@@ -121,7 +121,15 @@ void loadOptionsFromYaml(mrpt::config::CLoadableOptions& options, const YAML::No
 	}
 	catch (const std::exception& e)
 	{
-		throw Error(where + ": " + e.what());
+		// Options name the ini section they were read from (here the internal one) and may start
+		// with their component's name, which `where` already ends with.
+		std::string what = e.what();
+		const std::string internal = std::string(" (section [") + kSection + "])";
+		if (const auto at = what.find(internal); at != std::string::npos) what.erase(at, internal.size());
+		const auto last = where.rfind(": ");
+		const std::string component = (last == std::string::npos ? where : where.substr(last + 2)) + ": ";
+		if (what.rfind(component, 0) == 0) what.erase(0, component.size());
+		throw Error(where + ": " + what);
 	}
 	for (const auto& key : given)
 		if (!cfg.keysRead.count(key)) throw Error(unknownKey(where, key, "parameter"));

@@ -489,6 +489,7 @@ TEST_CASE("rawlog integrity: RGB-D observations and GPS messages: corrupt length
 		CAPTURE(msg);
 		CHECK(msg.find("entry 7") != std::string::npos);
 		CHECK(msg.find("3D range scan range image size 3435973951 x 3650722367") != std::string::npos);
+		CHECK(msg.find("needs more than 2^64 bytes") != std::string::npos);  // not the saturated count
 	}
 	// The pixel labels: a format byte (1), one byte per pixel, the matrix size.
 	const auto labels = bytes.find(std::string("\x01\x01", 2) + dims, cam);

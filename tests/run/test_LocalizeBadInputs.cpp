@@ -66,6 +66,10 @@ void requireCleanError(const CliResult& r, const std::vector<std::string>& mustC
 	CHECK(contains(r.output, "error: "));
 	for (const auto& part : mustContain) CHECK(contains(r.output, part));
 	CHECK_FALSE(contains(r.output, "terminate called"));
+	// Each part of the "where" names one thing once: no section repeated, no internal section name.
+	CHECK_FALSE(contains(r.output, "[options]"));
+	for (const std::string section : {"filter", "motion", "gps", "hypotheses", "likelihood", "frontend"})
+		CHECK_FALSE(contains(r.output, section + ": " + section + ":"));
 }
 
 // The simulated rawlog rewritten without some observations.
