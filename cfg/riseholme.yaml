@@ -29,5 +29,7 @@ likelihood:
   obs_scale: 0.25      # chosen on the first half of rh_run1 (docs/localization.md, "Parameters")
 
 filter: {}
-motion: {}
+motion:
+  translation_scale_walk: 0.01  # per sqrt(m): lets a scale that locked early on a wrong value move back
+                                # (chosen on the first half of rh_run1, docs/localization.md, "Parameters")
 gps: {}                 # white noise + Gauss-Markov bias (paper 2's model), docs/localization.md
