@@ -9,6 +9,7 @@
 #include "CliRange.h"
 #include "CommandRegistry.h"
 #include "MapInput.h"
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/BagConverter.h"
 #include "libspf/io/DatasetImporter.h"
@@ -95,7 +96,7 @@ spf::BagConversion convertBagInto(const ImportArgs& a, spf::ImportOptions& o, Sc
 	b.bag = a.dataset;
 	scratch.keep = !a.bagDataset.empty();
 	scratch.path = scratch.keep ? std::filesystem::path(a.bagDataset) : std::filesystem::path(a.output + ".bag.d");
-	if (scratch.keep && std::filesystem::exists(scratch.path))
+	if (scratch.keep && spf::pathExists(scratch.path))
 		throw spf::Error("--bag-dataset " + a.bagDataset + ": exists; give a new folder for the converted bag");
 	std::filesystem::remove_all(scratch.path);
 	b.outDir = scratch.path.string();

@@ -13,6 +13,7 @@
 #include "BenchGroup.h"
 #include "CommandRegistry.h"
 #include "SimulateSetup.h"
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/AtomicFile.h"
 #include "libspf/core/Error.h"
 #include "libspf/sim/RecordingStats.h"
@@ -40,14 +41,14 @@ struct StatsOptions
 StatsRecording loadRecording(const std::string& path, const std::string& gt, const std::string& survey, int stride)
 {
 	const fs::path p(path);
-	if (fs::is_directory(p))
+	if (spf::isDirectory(p))
 	{
-		if (fs::exists(p / "data.csv"))
+		if (spf::pathExists(p / "data.csv"))
 		{
 			if (survey.empty()) throw Error(path + ": a dataset folder needs --survey");
 			return loadDatasetRecording(path, survey, stride);
 		}
-		if (fs::exists(p / "run.rawlog"))
+		if (spf::pathExists(p / "run.rawlog"))
 			return loadRawlogRecording((p / "run.rawlog").string(), gt.empty() ? (p / "ground_truth.tum").string() : gt,
 				survey.empty() ? (p / "survey.geojson").string() : survey, stride);
 		throw Error(path + ": neither a dataset folder (data.csv) nor a simulator output (run.rawlog)");

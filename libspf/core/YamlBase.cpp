@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 #include "libspf/core/YamlSection.h"
 
@@ -27,8 +28,10 @@ namespace
 YAML::Node loadChain(const std::filesystem::path& path, std::vector<std::filesystem::path>& chain)
 {
 	const std::string name = path.string();
-	if (!std::filesystem::is_regular_file(path)) throw Error(name + ": configuration file not found");
-	const auto canonical = std::filesystem::weakly_canonical(path);
+	if (!isRegularFile(path)) throw Error(name + ": configuration file not found");
+	std::error_code ec;  // a path the system cannot resolve is compared as written
+	auto canonical = std::filesystem::weakly_canonical(path, ec);
+	if (ec) canonical = path;
 	for (const auto& p : chain)
 		if (p == canonical) throw Error(name + ": 'base' chain returns to this file (cycle)");
 	chain.push_back(canonical);

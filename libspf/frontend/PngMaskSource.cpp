@@ -11,6 +11,7 @@
 #include <sstream>
 #include <vector>
 
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 
 namespace spf::frontend
@@ -61,10 +62,10 @@ cv::Mat decodeMaskPng(const std::string& png)
 PngMaskSource::PngMaskSource(std::string directory, PngMaskSourceOptions opts)
 	: m_dir(std::move(directory)), m_opts(opts)
 {
-	if (!fs::is_directory(m_dir)) throw Error(m_dir + ": mask directory does not exist");
+	if (!isDirectory(m_dir)) throw Error(m_dir + ": mask directory does not exist");
 	if (m_opts.indexDigits < 1 || m_opts.indexDigits > 12) throw Error("mask PNG source: indexDigits must be in [1, 12]");
 	const std::string shared = m_dir + "/classes.csv";
-	if (fs::exists(shared)) m_shared = readClassTable(shared);
+	if (pathExists(shared)) m_shared = readClassTable(shared);
 }
 
 namespace
@@ -158,7 +159,7 @@ InstanceMaskSet PngMaskSource::masksFor(const MaskRequest& req)
 	InstanceMaskSet set;
 	set.space = m_opts.space;
 	const std::string png = m_dir + "/" + key + ".png";
-	if (!fs::exists(png))
+	if (!pathExists(png))
 	{
 		if (m_missing.frames++ == 0) m_missing.first = png;
 		return set;
@@ -169,8 +170,8 @@ InstanceMaskSet PngMaskSource::masksFor(const MaskRequest& req)
 	cv::Mat1w ids;
 	img.convertTo(ids, CV_16U);
 	const std::string csv = m_dir + "/" + key + ".csv";
-	const ClassTable table = fs::exists(csv) ? readClassTable(csv) : m_shared ? *m_shared : ClassTable{};
-	if (!fs::exists(csv) && !m_shared) throw Error(png + ": no class table (" + csv + " or classes.csv)");
+	const ClassTable table = pathExists(csv) ? readClassTable(csv) : m_shared ? *m_shared : ClassTable{};
+	if (!pathExists(csv) && !m_shared) throw Error(png + ": no class table (" + csv + " or classes.csv)");
 	std::map<int, std::pair<cv::Mat1b, cv::Rect>> masks;  // id -> mask, bounds
 	for (int r = 0; r < ids.rows; ++r)
 		for (int c = 0; c < ids.cols; ++c)

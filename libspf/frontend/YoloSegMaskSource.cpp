@@ -4,13 +4,14 @@
 
 #include <filesystem>
 
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 
 namespace spf::frontend
 {
 YoloSegMaskSource::YoloSegMaskSource(YoloSegSourceOptions opts) : m_opts(std::move(opts))
 {
-	if (!std::filesystem::exists(m_opts.modelPath)) throw Error(m_opts.modelPath + ": segmentation model not found");
+	if (!pathExists(m_opts.modelPath)) throw Error(m_opts.modelPath + ": segmentation model not found");
 	if (m_opts.inputWidth <= 0 || m_opts.inputHeight <= 0 || m_opts.inputWidth % 32 || m_opts.inputHeight % 32)
 		throw Error("YOLO model input size must be a positive multiple of 32");
 	try

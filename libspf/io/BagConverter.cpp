@@ -12,6 +12,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 
 namespace spf
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 bool isRosBag(const std::string& path)
 {
 	const fs::path p(path);
-	if (fs::is_directory(p)) return fs::exists(p / "metadata.yaml") && !fs::exists(p / "data.csv");
+	if (isDirectory(p)) return pathExists(p / "metadata.yaml") && !pathExists(p / "data.csv");
 	const std::string ext = p.extension().string();
 	return ext == ".bag" || ext == ".db3" || ext == ".mcap";
 }
@@ -88,11 +89,11 @@ std::string str(const nlohmann::json& j, const char* key)
 
 BagConversion convertBag(const BagConvertOptions& o)
 {
-	if (!fs::exists(o.bag)) throw Error(o.bag + ": no such bag file or folder");
-	if (!fs::exists(o.python))
+	if (!pathExists(o.bag)) throw Error(o.bag + ": no such bag file or folder");
+	if (!pathExists(o.python))
 		throw Error(o.bag + ": reading ROS bags needs the project's Python environment (" + o.python +
 					", with rosbags): run `bash scripts/setup.sh`");
-	if (!fs::exists(o.script)) throw Error(o.script + ": the bag converter is missing");
+	if (!pathExists(o.script)) throw Error(o.script + ": the bag converter is missing");
 	std::vector<std::string> argv = {o.python, o.script, "to-dataset", o.bag, o.outDir};
 	auto topic = [&](const char* option, const std::string& value) {
 		if (!value.empty()) argv.insert(argv.end(), {option, value});

@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/InstanceMaskFile.h"
 #include "libspf/io/RawlogWriter.h"
@@ -70,7 +71,7 @@ BuiltFrame buildFrame(
 	const DatasetFrame& f, mrpt::Clock::time_point t, const ImportOptions& opts, double odomYawOffset, bool& missingImages)
 {
 	BuiltFrame b;
-	if (!fs::exists(f.lidarPath))
+	if (!pathExists(f.lidarPath))
 		throw FrameError{SkipReason::MissingLidar, f.lidarPath + ": missing LiDAR file (data.csv line " +
 													   std::to_string(f.line) + ")"};
 	try
@@ -86,16 +87,16 @@ BuiltFrame buildFrame(
 	}
 	b.odometry = makeOdometryObservation(f.odomX, f.odomY, f.odomYaw() + odomYawOffset, t);
 
-	missingImages = f.depthPath.empty() || !fs::exists(f.depthPath);
+	missingImages = f.depthPath.empty() || !pathExists(f.depthPath);
 	if (!missingImages)
 	{
 		const cv::Mat depth = readImage(f.depthPath, cv::IMREAD_ANYDEPTH, "depth");
 		if (depth.type() != CV_16UC1)
 			throw FrameError{SkipReason::BadImage, f.depthPath + ": depth image must be 16-bit single-channel"};
 		cv::Mat color;
-		if (!f.rgbPath.empty() && fs::exists(f.rgbPath)) color = readImage(f.rgbPath, cv::IMREAD_COLOR, "colour");
+		if (!f.rgbPath.empty() && pathExists(f.rgbPath)) color = readImage(f.rgbPath, cv::IMREAD_COLOR, "colour");
 		std::optional<InstanceMask> mask;
-		if (fs::exists(f.maskPath))
+		if (pathExists(f.maskPath))
 		{
 			try
 			{

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 #include "libspf/io/CsvText.h"
 
@@ -277,9 +278,9 @@ DatasetFrame parseRow(const std::vector<std::string>& fields, const CsvColumns& 
 
 DatasetReader::DatasetReader(const std::string& dir, bool strict) : m_dir(dir)
 {
-	if (!fs::is_directory(dir)) throw Error(dir + ": not a dataset folder (no such directory)");
+	if (!isDirectory(dir)) throw Error(dir + ": not a dataset folder (no such directory)");
 	m_csv = (fs::path(dir) / "data.csv").string();
-	if (!fs::exists(m_csv)) throw Error(dir + ": no data.csv (empty or not a dataset folder)");
+	if (!pathExists(m_csv)) throw Error(dir + ": no data.csv (empty or not a dataset folder)");
 	std::ifstream in(m_csv);
 	if (!in) throw Error(m_csv + ": cannot open");
 

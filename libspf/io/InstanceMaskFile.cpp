@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 #include "libspf/core/Types.h"
 #include "libspf/io/CsvText.h"
@@ -82,7 +83,7 @@ InstanceMask readInstanceMaskFile(const std::string& png)
 	bool haveTable = false;
 	for (const auto& candidate :
 		 {fs::path(png).replace_extension(".csv"), fs::path(png).parent_path() / "classes.csv"})
-		if (fs::exists(candidate))
+		if (pathExists(candidate))
 		{
 			table = readClassTable(candidate.string());
 			haveTable = true;

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "libspf/core/PathChecks.h"
 #include "libspf/core/Error.h"
 #include "libspf/core/ExceptionText.h"
 #include "libspf/core/AtomicFile.h"
@@ -417,7 +418,7 @@ void CSemanticWallMap::saveToFile(const std::string& path) const
 
 CSemanticWallMap::Ptr CSemanticWallMap::loadFromFile(const std::string& path)
 {
-	if (!std::filesystem::is_regular_file(path)) throw Error(path + ": cannot open the map file");
+	if (!isRegularFile(path)) throw Error(path + ": cannot open the map file");
 	// The checked stream verifies the gzip trailer and never reads past the data. The object
 	// header is read here (MRPT's layout: 0x80 | name length, class name, version; the data;
 	// end flag 0x88) and the data read by serializeFrom directly, so that its errors reach the

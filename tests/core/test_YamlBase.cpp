@@ -67,6 +67,11 @@ TEST_CASE("base: missing files, cycles and bad values are errors naming the file
 	// a file with a base and in the localiser's own check of its sections.
 	const std::string complexKey = writeFile("bad/complex.yaml", "base: ../cfg/base.yaml\n?  hold_s: 0.5\n");
 	CHECK_THROWS_WITH(spf::loadYamlWithBase(complexKey), Contains("complex.yaml") && Contains("a key must be plain text"));
+	// A base whose name the system refuses (longer than a file name may be; found by
+	// fuzz_camera_config): not found, as spf::Error, not std::filesystem's exception.
+	const std::string longName = writeFile("bad/long.yaml", "base: " + std::string(300, 'u') + ".yaml\n");
+	CHECK_THROWS_AS(spf::loadYamlWithBase(longName), spf::Error);
+	CHECK_THROWS_WITH(spf::loadYamlWithBase(longName), Contains("uuuu.yaml") && Contains("not found"));
 }
 
 TEST_CASE("The ablation configs of the repository resolve onto their bases", "[core]")
