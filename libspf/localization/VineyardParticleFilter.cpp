@@ -35,9 +35,9 @@ void TVineyardFilterOptions::loadFromConfigFile(const mrpt::config::CConfigFileB
 	// Read as doubles first: a negative or fractional count must be refused, not wrapped.
 	const double n = readNumber(source, section, "particles", static_cast<double>(particles));
 	const double n0 = readNumber(source, section, "init_particles", static_cast<double>(init_particles));
-	if (!(n >= 10 && n <= 100000 && n == std::floor(n))) throw Error("particles must be an integer in [10, 100000]");
+	if (!(n >= 10 && n <= 100000 && n == std::floor(n))) throw Error("filter: particles must be an integer in [10, 100000]");
 	if (!(n0 >= 10 && n0 <= 1000000 && n0 == std::floor(n0)))
-		throw Error("init_particles must be an integer in [10, 1000000]");
+		throw Error("filter: init_particles must be an integer in [10, 1000000]");
 	particles = static_cast<std::size_t>(n);
 	init_particles = static_cast<std::size_t>(n0);
 	init_sigma_scale = readNumber(source, section, "init_sigma_scale", init_sigma_scale);
