@@ -183,7 +183,14 @@ struct ScanCache
 	}
 };
 
-thread_local ScanCache t_cache;
+// This thread's scratch, reached through a call that is not inlined: inlined, the compiler
+// recomputes a thread_local's address (a __tls_get_addr call in a shared library) at every use
+// inside the beam loops, about a tenth of the likelihood's time.
+[[gnu::noinline]] ScanCache& threadScanCache()
+{
+	thread_local ScanCache cache;
+	return cache;
+}
 }  // namespace
 
 double gpsAlpha(const TSemanticLikelihoodOptions& opt, int nSem)
@@ -346,7 +353,7 @@ double semanticLogLikelihood(
 		return b.total;
 	}
 	const PlanarPose pose{x, y, phi, std::cos(phi), std::sin(phi)};
-	ScanCache& cache = t_cache;
+	ScanCache& cache = threadScanCache();
 
 	const double sum = beamLogSum(index, opt, obs, pose, cache, b);
 	b.logPObs = b.beamsUsed > 0 ? sum / b.beamsUsed : 0.0;
