@@ -286,19 +286,16 @@ inline double scoreFreeSpace(const RayHit& hit, const BeamCosts& c, LikelihoodBr
 	return c.weight[classIndex(LandmarkClass::Background)] * (-e * e * c.inv2s2);
 }
 
-// Eqs. (3)-(4) before the division by N: the usable beams cast together from the sensor pose
-// (one origin: castFan), each scored against the wall it hits. Returns the sum of
-// omega_c log p(o_i); fills the hit and miss counters and beamsUsed of `b`.
-double beamLogSum(const WallIndex& index, const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs,
-	const PlanarPose& p, ScanCache& cache, LikelihoodBreakdown& b)
+// Eqs. (3)-(4) before the division by N: the usable beams (their world directions already in
+// the cache, collectRays) cast together from the sensor pose (one origin: castFan), each scored
+// against the wall it hits. Returns the sum of omega_c log p(o_i); fills the hit and miss
+// counters and beamsUsed of `b`.
+double beamLogSum(const WallIndex& index, const CObservationSemanticScan& obs, const PlanarPose& p,
+	const BeamCosts& costs, ScanCache& cache, LikelihoodBreakdown& b)
 {
-	// Sensor pose in the map: robot (+) the sensor's planar offset and yaw.
-	const double sx = obs.sensorPose.x(), sy = obs.sensorPose.y(), syaw = obs.sensorPose.yaw();
+	// Sensor pose in the map: robot (+) the sensor's planar offset.
+	const double sx = obs.sensorPose.x(), sy = obs.sensorPose.y();
 	const double ox = p.x + p.c * sx - p.s * sy, oy = p.y + p.s * sx + p.c * sy;
-	const double cs = std::cos(p.phi + syaw), ss = std::sin(p.phi + syaw);
-	const BeamCosts costs(opt, obs);
-
-	collectRays(opt, obs, costs.range, cs, ss, cache);
 	const std::size_t nRays = cache.rayBeam.size();
 	cache.rayHit.resize(nRays);
 	index.castFan(ox, oy, cache.rayDx.data(), cache.rayDy.data(), nRays, costs.range, cache.rayHit.data(), cache.fan);
@@ -338,24 +335,24 @@ std::optional<double> usableGpsSigma(const TSemanticLikelihoodOptions& opt, cons
 }
 }  // namespace
 
-double semanticLogLikelihood(
-	const WallIndex& index, const TSemanticLikelihoodOptions& opt, const GeoOrigin& origin,
-	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
-	LikelihoodBreakdown* breakdown, const LandmarkIndex* landmarks)
+namespace
 {
-	opt.validate();
-	LikelihoodBreakdown b;
-	const double x = robotPose.x(), y = robotPose.y(), phi = robotPose.phi();
-	if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(phi))
-	{
-		b.total = kUnusablePoseLogLikelihood;
-		if (breakdown) *breakdown = b;
-		return b.total;
-	}
-	const PlanarPose pose{x, y, phi, std::cos(phi), std::sin(phi)};
-	ScanCache& cache = threadScanCache();
+// The rays' world directions for a robot heading `phi`: the same for every pose with that
+// heading, so a batch of translated poses collects them once.
+void collectRaysFor(const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs, double phi,
+	const BeamCosts& costs, ScanCache& cache)
+{
+	const double yaw = phi + obs.sensorPose.yaw();
+	collectRays(opt, obs, costs.range, std::cos(yaw), std::sin(yaw), cache);
+}
 
-	const double sum = beamLogSum(index, opt, obs, pose, cache, b);
+// Eq. (6) at one pose whose rays are in the cache.
+double scorePose(const WallIndex& index, const TSemanticLikelihoodOptions& opt, const GeoOrigin& origin,
+	const CObservationSemanticScan& obs, const PlanarPose& pose, const BeamCosts& costs, ScanCache& cache,
+	const LandmarkIndex* landmarks, LikelihoodBreakdown* breakdown)
+{
+	LikelihoodBreakdown b;
+	const double sum = beamLogSum(index, obs, pose, costs, cache, b);
 	b.logPObs = b.beamsUsed > 0 ? sum / b.beamsUsed : 0.0;
 	if (opt.landmark_weight > 0 && landmarks && !landmarks->empty() && !obs.landmarks.empty())
 	{
@@ -370,7 +367,7 @@ double semanticLogLikelihood(
 	if (const auto gpsSigma = usableGpsSigma(opt, obs))
 	{
 		cache.updateGps(obs.gps, origin);
-		const double ex = x - cache.gpsX, ey = y - cache.gpsY;
+		const double ex = pose.x - cache.gpsX, ey = pose.y - cache.gpsY;
 		const double z2 = (ex * ex + ey * ey) / (*gpsSigma * *gpsSigma);
 		const double k2 = opt.gps_outlier_k * opt.gps_outlier_k;
 		b.logPGps = -0.5 * (opt.gps_outlier_k > 0 && z2 > k2 ? k2 : z2);
@@ -381,5 +378,55 @@ double semanticLogLikelihood(
 	if (!std::isfinite(b.total)) b.total = kUnusablePoseLogLikelihood;
 	if (breakdown) *breakdown = b;
 	return b.total;
+}
+
+bool finitePose(const mrpt::poses::CPose2D& p)
+{
+	return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.phi());
+}
+}  // namespace
+
+double semanticLogLikelihood(
+	const WallIndex& index, const TSemanticLikelihoodOptions& opt, const GeoOrigin& origin,
+	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+	LikelihoodBreakdown* breakdown, const LandmarkIndex* landmarks)
+{
+	opt.validate();
+	if (!finitePose(robotPose))
+	{
+		LikelihoodBreakdown b;
+		b.total = kUnusablePoseLogLikelihood;
+		if (breakdown) *breakdown = b;
+		return b.total;
+	}
+	const double phi = robotPose.phi();
+	const PlanarPose pose{robotPose.x(), robotPose.y(), phi, std::cos(phi), std::sin(phi)};
+	ScanCache& cache = threadScanCache();
+	const BeamCosts costs(opt, obs);
+	collectRaysFor(opt, obs, phi, costs, cache);
+	return scorePose(index, opt, origin, obs, pose, costs, cache, landmarks, breakdown);
+}
+
+void semanticLogLikelihoodTranslated(const WallIndex& index, const TSemanticLikelihoodOptions& opt,
+	const GeoOrigin& origin, const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+	const mrpt::math::TPoint2D* translations, std::size_t count, double* out, const LandmarkIndex* landmarks)
+{
+	opt.validate();
+	const double phi = robotPose.phi();
+	ScanCache& cache = threadScanCache();
+	const BeamCosts costs(opt, obs);
+	bool raysCollected = false;
+	for (std::size_t k = 0; k < count; ++k)
+	{
+		const mrpt::poses::CPose2D moved(robotPose.x() + translations[k].x, robotPose.y() + translations[k].y, phi);
+		if (!finitePose(moved))
+		{
+			out[k] = kUnusablePoseLogLikelihood;
+			continue;
+		}
+		if (!raysCollected) collectRaysFor(opt, obs, phi, costs, cache), raysCollected = true;
+		const PlanarPose pose{moved.x(), moved.y(), phi, std::cos(phi), std::sin(phi)};
+		out[k] = scorePose(index, opt, origin, obs, pose, costs, cache, landmarks, nullptr);
+	}
 }
 }  // namespace spf

@@ -3,6 +3,7 @@
 // Exact formulas, the N_sem definition and every option: docs/likelihood.md.
 
 #include <mrpt/config/CLoadableOptions.h>
+#include <mrpt/math/TPoint2D.h>
 #include <mrpt/poses/CPose2D.h>
 
 #include "libspf/geo/GeoOrigin.h"
@@ -102,6 +103,14 @@ double semanticLogLikelihood(
 	const WallIndex& index, const TSemanticLikelihoodOptions& options, const GeoOrigin& origin,
 	const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
 	LikelihoodBreakdown* breakdown = nullptr, const LandmarkIndex* landmarks = nullptr);
+
+/** semanticLogLikelihood at `count` poses: robotPose moved by each of `translations` (map
+ * frame), heading unchanged, into out[0..count). The same values as one call per pose; the rays'
+ * directions, which depend on the heading only, are computed once. */
+void semanticLogLikelihoodTranslated(const WallIndex& index, const TSemanticLikelihoodOptions& options,
+	const GeoOrigin& origin, const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+	const mrpt::math::TPoint2D* translations, std::size_t count, double* out,
+	const LandmarkIndex* landmarks = nullptr);
 
 /** Returned for poses the likelihood cannot evaluate (non-finite coordinates): far below
  * any real value, yet finite so that sums over maps and observations stay finite. */

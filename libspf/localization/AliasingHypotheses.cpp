@@ -119,13 +119,18 @@ std::size_t AliasingHypotheses::inject(std::vector<VineyardParticle>& parts, std
 		const std::size_t dst = m_order[j];
 		const std::size_t src = std::min(n - 1,
 			static_cast<std::size_t>(std::upper_bound(m_cdf.begin(), m_cdf.end(), rng.drawUniform(0.0, acc)) - m_cdf.begin()));
-		const auto& shift = m_shifts[rng.drawUniform32bit() % m_shifts.size()];
+		const bool on = rng.drawUniform32bit() % m_shifts.size() == 0;
+		const auto& shift = m_shifts[on ? 0 : 1];
 		VineyardParticle p = parts[src];
 		p.x += shift.x;
 		p.y += shift.y;
 		p.pastShiftX += shift.x;  // the copy's claim: its source's past was off by the shift
 		p.pastShiftY += shift.y;
-		double lw = logW[src];
+		// What the recent scans say of the claimed past. Seen from the copy, its source's past
+		// is the shift back; a second shift the same way has not been scored.
+		double lw = logW[src] + (on ? p.alongEvidenceOn : p.alongEvidenceBack);
+		if (on) p.alongEvidenceBack = -p.alongEvidenceOn, p.alongEvidenceOn = 0;
+		else p.alongEvidenceOn = -p.alongEvidenceBack, p.alongEvidenceBack = 0;
 		if (priced)
 		{
 			// The copy explains the same fixes: its bias moves the other way.
@@ -139,6 +144,24 @@ std::size_t AliasingHypotheses::inject(std::vector<VineyardParticle>& parts, std
 		logW[dst] = lw;
 	}
 	return k;
+}
+
+void AliasingHypotheses::addShiftEvidence(std::vector<VineyardParticle>& parts, const mrpt::math::TPoint2D& track,
+	const ModeScores& scores, const std::vector<double>& scanWeight, double decay) const
+{
+	if (!makesCopies()) return;
+	const auto& s = m_shifts[0];
+	const double s2 = s.x * s.x + s.y * s.y;
+	constexpr int centre = kScoredModes / 2;
+	for (std::size_t i = 0; i < parts.size(); ++i)
+	{
+		auto& p = parts[i];
+		const double k = std::round(((p.x - track.x) * s.x + (p.y - track.y) * s.y) / s2);
+		const int mode = centre + static_cast<int>(std::clamp(k, -1.0, 1.0));
+		const double own = scores[std::size_t(mode)];
+		p.alongEvidenceOn = decay * p.alongEvidenceOn + scanWeight[i] * (scores[std::size_t(mode + 1)] - own);
+		p.alongEvidenceBack = decay * p.alongEvidenceBack + scanWeight[i] * (scores[std::size_t(mode - 1)] - own);
+	}
 }
 
 AcrossRowEvidence::AcrossRowEvidence(const THypothesisOptions& options, const AliasingShifts& shifts)

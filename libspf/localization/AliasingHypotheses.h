@@ -7,9 +7,12 @@
 //   are there. So every step replaces the least likely share of the set by copies of particles
 //   (drawn by weight) moved by one vine spacing either way; the particle weights judge them.
 //   A copy keeps its source's odometry calibration, and a GPS bias mean shifted by the opposite
-//   amount, so that it explains the past fixes as its source does; its log-weight is its
-//   source's plus the log-ratio of the two bias means under their marginal prior
-//   N(0, sigma_b^2 - P) (GpsBiasModel). No tuned weights: the GPS model prices the shift.
+//   amount, so that it explains the past fixes as its source does. It claims that its source's
+//   past was off by the shift, and pays for the claim: its log-weight is its source's plus the
+//   log-ratio of the two bias means under their marginal prior N(0, sigma_b^2 - P)
+//   (GpsBiasModel), plus what the source's recent scans say of its past moved by the shift
+//   (addShiftEvidence), remembered as long as a bias mean remembers its fixes. No tuned
+//   weights: the GPS and scan models price the shift.
 // - Across the rows, every corridor looks the same to the scan, and only the GPS over time can
 //   tell: a copy one row over explains the fixes of the moment as well as its source (its bias
 //   absorbs the shift) and so was too cheap. AcrossRowEvidence therefore keeps, for the
@@ -61,6 +64,23 @@ class AliasingHypotheses
 	 * copies keep their source's bias and weight). Returns the number of copies made. */
 	std::size_t inject(std::vector<VineyardParticle>& particles, std::vector<double>& logW, double biasMeanVariance,
 		mrpt::random::CRandomGenerator& rng);
+
+	/** Whether copies are made (the map has a vine spacing and `fraction` > 0): then every
+	 * scan is also scored one vine spacing on and back from each particle (addShiftEvidence). */
+	bool makesCopies() const { return !m_shifts.empty() && m_opt.fraction > 0; }
+	/** One vine spacing along the rows, the "on" direction; (0, 0) without copies. */
+	mrpt::math::TPoint2D alongStep() const { return m_shifts.empty() ? mrpt::math::TPoint2D(0, 0) : m_shifts[0]; }
+
+	/** The scan scored at the estimated track moved by k vine spacings, k = -2..2 (index k + 2). */
+	static constexpr int kScoredModes = 5;
+	using ModeScores = std::array<double, kScoredModes>;
+	/** Adds one scan's evidence to each particle's memory of its shifted pasts
+	 * (VineyardParticle::alongEvidenceOn / Back), first faded by `decay`. A particle is taken
+	 * to be on the track's vine nearest to it (its along-row offset from `track`, in vine
+	 * spacings, rounded to -1..1): its evidence is the scan one vine on / back from there
+	 * minus at it, times the weight its update gave the scan (`scanWeight`, 1 - alpha of eq. 6). */
+	void addShiftEvidence(std::vector<VineyardParticle>& particles, const mrpt::math::TPoint2D& track,
+		const ModeScores& scores, const std::vector<double>& scanWeight, double decay) const;
 
    private:
 	THypothesisOptions m_opt;

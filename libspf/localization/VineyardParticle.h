@@ -18,6 +18,10 @@ struct VineyardParticle
 	double rotationScale = 1;  //!< true heading change / odometry heading change
 	double translationScale = 1;  //!< true distance / odometry distance
 	double biasX = 0, biasY = 0;  //!< mean of the GPS bias given this particle's past [m]
+	/** Scan log-evidence of this particle's recent past shifted one vine spacing on (+) / back
+	 * (-) along the rows against the past itself, with the bias mean's memory (AliasingHypotheses):
+	 * what a copy shifted that way claims about its past, and pays for. */
+	double alongEvidenceOn = 0, alongEvidenceBack = 0;
 	// Bookkeeping for the smoother (ParticleGenealogy), not part of the state:
 	std::uint32_t lineage = kNoLineage;	 //!< the node of this particle's last recorded pose
 	double pastShiftX = 0, pastShiftY = 0;	//!< shift a hypothesis move gave it since then [m]

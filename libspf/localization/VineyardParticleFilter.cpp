@@ -4,6 +4,7 @@
 #include <mrpt/core/bits_math.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -97,9 +98,11 @@ void VineyardParticleFilter::initialise(const LocalFix& fix, mrpt::random::CRand
 		p.biasX = p.biasY = 0;
 		p.lineage = kNoLineage;
 		p.pastShiftX = p.pastShiftY = 0;
+		p.alongEvidenceOn = p.alongEvidenceBack = 0;
 	}
 	m_gps.reset();
 	m_acrossRows.reset();
+	m_lastShiftScoreS.reset();
 	m_odometryTurn = 0;
 	m_odometryDistance = 0;
 }
@@ -121,6 +124,8 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	const std::size_t n = m_particles.size();
 	m_logObs.resize(n);
 	m_nSem.resize(n);
+	const bool scoreShifts = scan && m_hypotheses.makesCopies();
+	if (scoreShifts) m_scanWeight.assign(n, 1.0);
 	LikelihoodBreakdown b;
 	for (std::size_t i = 0; i < n; ++i)
 	{
@@ -165,12 +170,14 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 			const double alpha = scan ? gpsAlpha(opt, m_nSem[i]) : 1.0;
 			const double z2 = -2 * GpsBiasModel::logLikelihood(m_particles[i], fix->position, S);
 			inc = (1 - alpha) * m_logObs[i] + alpha * GpsBiasModel::robustLogLikelihood(z2);
+			if (scoreShifts) m_scanWeight[i] = 1 - alpha;
 			if (z2 > k2) ++outliers;
 			else m_gps.updateMean(m_particles[i], fix->position, S);
 		}
 		m_logW[i] += inc;
 	}
 	stats.gpsOutlier = gpsTerm && 2 * outliers > n;
+	if (scoreShifts) scoreShiftedPasts(timeS, *scan);
 	if (gpsTerm && m_acrossRows.enabled())
 	{
 		const auto e = estimate().pose;
@@ -188,6 +195,31 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	}
 	stats.ess = normalisedEss();
 	return stats;
+}
+
+void VineyardParticleFilter::scoreShiftedPasts(double timeS, const CObservationSemanticScan& scan)
+{
+	// The copies along the rows claim their source's past one vine spacing over: the scan is
+	// scored there too, so that a copy pays what its claimed past saw. Scored along the
+	// estimated track, at whole vine spacings from it (the set's along-row modes), not at each
+	// particle: a particle's own score is too sharp to compare with a pose a vine away, and a
+	// straggler in another corridor would otherwise lend its copies its own luck.
+	const auto e = estimate().pose;
+	const auto step = m_hypotheses.alongStep();
+	std::array<mrpt::math::TPoint2D, AliasingHypotheses::kScoredModes> moves;
+	for (int k = 0; k < AliasingHypotheses::kScoredModes; ++k)
+	{
+		const double m = k - AliasingHypotheses::kScoredModes / 2;
+		moves[std::size_t(k)] = {m * step.x, m * step.y};
+	}
+	AliasingHypotheses::ModeScores scores{};
+	m_map->evaluateTranslated(scan, mrpt::poses::CPose2D(e), moves.data(), moves.size(), scores.data());
+	// Remembered as long as a bias mean remembers its fixes: the copy's claim about its past
+	// fades at the same rate in the smoother (ParticleGenealogy).
+	const double decay =
+		m_lastShiftScoreS ? std::exp(-(timeS - *m_lastShiftScoreS) / m_gps.options().bias_tau_s) : 1.0;
+	m_lastShiftScoreS = timeS;
+	m_hypotheses.addShiftEvidence(m_particles, {e.x, e.y}, scores, m_scanWeight, decay);
 }
 
 bool VineyardParticleFilter::scanDue(const mrpt::poses::CPose2D& inc)

@@ -108,6 +108,8 @@ class VineyardParticleFilter
 	const CSemanticWallMap& map() const { return *m_map; }
 
    private:
+	/** Adds this scan's evidence for the pasts the copies along the rows would claim. */
+	void scoreShiftedPasts(double timeS, const CObservationSemanticScan& scan);
 	/** The shifts (a VineyardLayout of the map) computed once for both hypothesis halves. */
 	VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map, const TVineyardFilterOptions& filter,
 		const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps, const THypothesisOptions& hypotheses,
@@ -124,12 +126,14 @@ class VineyardParticleFilter
 	AcrossRowEvidence m_acrossRows;
 	double m_odometryTurn = 0;	//!< total |heading change| of the odometry since initialisation [rad]
 	double m_odometryDistance = 0;	//!< total distance of the odometry since initialisation [m]
+	std::optional<double> m_lastShiftScoreS;  //!< when the shifted pasts were last scored [s]
 	double m_movedSinceScan = 1e9, m_turnedSinceScan = 1e9;	 //!< the first scan is always scored
 	std::vector<VineyardParticle> m_particles;
 	std::vector<double> m_logW;
 	std::optional<ParticleGenealogy> m_genealogy;
 	// scratch, kept to avoid allocation per step
 	std::vector<double> m_scratchW, m_logObs;
+	std::vector<double> m_scanWeight;  //!< the weight each particle's update gave the scan (1 - alpha)
 	std::vector<int> m_nSem;
 	std::vector<VineyardParticle> m_scratchParticles;
 };

@@ -155,6 +155,13 @@ double CSemanticWallMap::evaluate(
 		m_index, likelihoodOptions, m_geometry.origin, obs, robotPose, breakdown, &m_landmarkIndex);
 }
 
+void CSemanticWallMap::evaluateTranslated(const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+	const mrpt::math::TPoint2D* translations, std::size_t count, double* out) const
+{
+	semanticLogLikelihoodTranslated(
+		m_index, likelihoodOptions, m_geometry.origin, obs, robotPose, translations, count, out, &m_landmarkIndex);
+}
+
 // ---------------------------------------------------------------- CMetricMap
 
 void CSemanticWallMap::internal_clear() { setGeometry(MapGeometry{}); }

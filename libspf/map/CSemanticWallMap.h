@@ -38,6 +38,10 @@ class CSemanticWallMap : public mrpt::maps::CMetricMap
 	double evaluate(
 		const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
 		LikelihoodBreakdown* breakdown = nullptr) const;
+	/** evaluate() at `count` poses: robotPose moved by each of `translations` (map frame), its
+	 * heading kept, into out[0..count); the same values, the rays' directions computed once. */
+	void evaluateTranslated(const CObservationSemanticScan& obs, const mrpt::poses::CPose2D& robotPose,
+		const mrpt::math::TPoint2D* translations, std::size_t count, double* out) const;
 
 	/** Writes the map (geometry and origin) as a gz-compressed MRPT serialization. Throws
 	 * spf::Error naming the file. */

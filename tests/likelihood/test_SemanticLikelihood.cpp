@@ -463,3 +463,38 @@ TEST_CASE("Likelihood: free space tells the side of the edge row the robot is on
 	CHECK(withTruth == Approx(0.0).margin(1e-9));
 	CHECK(withMirrored < withTruth - 5.0);
 }
+
+TEST_CASE("Likelihood: a batch of translated poses gives what one call per pose gives", "[likelihood]")
+{
+	std::vector<spf::Landmark> row;
+	for (int i = -3; i <= 3; ++i)
+		row.push_back({double(i) * 0.7, 1.0, i % 3 == 0 ? LandmarkClass::Pole : LandmarkClass::Trunk, 0, std::to_string(i)});
+	const spf::LandmarkIndex landmarks(row);
+	CObservationSemanticScan s;
+	const float inf = std::numeric_limits<float>::infinity();
+	for (int i = 0; i < 72; ++i)
+	{
+		const LandmarkClass c = i % 3 == 0 ? LandmarkClass::Pole : (i % 3 == 1 ? LandmarkClass::Trunk : LandmarkClass::Background);
+		s.beams.push_back({i % 7 == 0 ? inf : 1.5f + 0.02f * float(i % 11), float(i * 5.0 * M_PI / 180.0), c});
+	}
+	s.landmarks.push_back({0.6f, 1.1f, LandmarkClass::Trunk});
+	s.landmarks.push_back({-0.1f, 0.9f, LandmarkClass::Pole});
+	s.sensorPose = mrpt::poses::CPose3D(0.3, -0.1, 0, 0.05, 0, 0);
+	TSemanticLikelihoodOptions o;
+	o.landmark_weight = 2.0;
+	addGps(s, 0.4, -0.2, 1.5);
+	const std::vector<mrpt::math::TPoint2D> moves{{0, 0}, {0.7, 0}, {-0.7, 0}, {0.05, -0.3}, {1e300 * 1e10, 0}};
+	for (const CPose2D& pose : {CPose2D(0, 0, 0), CPose2D(0.2, -0.4, 0.7), CPose2D(-0.5, 0.1, -2.9)})
+	{
+		std::vector<double> batch(moves.size());
+		spf::semanticLogLikelihoodTranslated(kIndex, o, kOrigin, s, pose, moves.data(), moves.size(), batch.data(), &landmarks);
+		for (std::size_t k = 0; k < moves.size(); ++k)
+		{
+			const CPose2D moved(pose.x() + moves[k].x, pose.y() + moves[k].y, pose.phi());
+			// The same arithmetic in the same order: equal, not merely close.
+			CHECK(batch[k] == semanticLogLikelihood(kIndex, o, kOrigin, s, moved, nullptr, &landmarks));
+		}
+		CHECK(batch.back() == spf::kUnusablePoseLogLikelihood);
+		CHECK(batch[1] != batch[0]);  // the moves do change the value
+	}
+}

@@ -127,3 +127,72 @@ TEST_CASE("Aliasing copies: the least likely share is replaced by copies one vin
 		CHECK(logW[i] == Approx(-0.5 * 1.1 * 1.1 / 1.0));	// priced by the bias prior
 	}
 }
+
+TEST_CASE("Aliasing copies: a copy pays what its source's recent scans say of its claimed past", "[localization]")
+{
+	spf::THypothesisOptions opt;
+	opt.fraction = 0.5;
+	spf::AliasingHypotheses hyp(opt, kShifts);
+	REQUIRE(hyp.makesCopies());
+	REQUIRE(hyp.alongStep().y == Approx(1.1));
+	// Every source saw scans that fit 4 nats worse one vine on, 1 nat better one vine back.
+	std::vector<spf::VineyardParticle> parts(100);
+	for (auto& p : parts) p.alongEvidenceOn = -4.0, p.alongEvidenceBack = 1.0;
+	std::vector<double> logW(100, 0.0);
+	for (std::size_t i = 0; i < 50; ++i) logW[i] = -50.0;
+	mrpt::random::CRandomGenerator rng(3);
+	REQUIRE(hyp.inject(parts, logW, 0.0, rng) == 50);  // no bias model: only the scans price
+	int on = 0, back = 0;
+	for (std::size_t i = 0; i < 50; ++i)
+	{
+		if (parts[i].y > 0)
+		{
+			++on;
+			CHECK(logW[i] == Approx(-4.0));
+			// Seen from the copy, its source's past is one vine back: 4 nats better.
+			CHECK(parts[i].alongEvidenceBack == Approx(4.0));
+			CHECK(parts[i].alongEvidenceOn == 0);
+		}
+		else
+		{
+			++back;
+			CHECK(logW[i] == Approx(1.0));
+			CHECK(parts[i].alongEvidenceOn == Approx(-1.0));
+			CHECK(parts[i].alongEvidenceBack == 0);
+		}
+	}
+	CHECK(on > 10);
+	CHECK(back > 10);
+	for (std::size_t i = 50; i < 100; ++i) CHECK(logW[i] == 0);  // the sources are untouched
+}
+
+TEST_CASE("Aliasing copies: the shifted pasts' evidence is the track's, per vine, faded with the bias mean's memory", "[localization]")
+{
+	spf::THypothesisOptions opt;
+	spf::AliasingHypotheses hyp(opt, kShifts);	// one vine: (0, 1.1)
+	// Three particles: on the track's vine, one vine on (y + 1.1, a little off), two vines back
+	// (taken as one back: the scores reach two vines either way of the track).
+	std::vector<spf::VineyardParticle> parts(3);
+	parts[0].y = 0.05;
+	parts[1].y = 1.1 + 0.3;
+	parts[2].y = -2.2;
+	parts[1].x = 0.4;  // across the rows does not matter
+	// The scan at the track moved by -2, -1, 0, +1, +2 vines.
+	const spf::AliasingHypotheses::ModeScores scores{-9.0, -4.0, -1.0, -3.0, -2.0};
+	const std::vector<double> weight{1.0, 0.5, 1.0};
+	hyp.addShiftEvidence(parts, {0, 0}, scores, weight, 1.0);
+	CHECK(parts[0].alongEvidenceOn == Approx(-2.0));   // -3 - (-1)
+	CHECK(parts[0].alongEvidenceBack == Approx(-3.0));	// -4 - (-1)
+	CHECK(parts[1].alongEvidenceOn == Approx(0.5 * 1.0));  // (-2 - (-3)) / 2
+	CHECK(parts[1].alongEvidenceBack == Approx(0.5 * 2.0));	 // (-1 - (-3)) / 2
+	CHECK(parts[2].alongEvidenceOn == Approx(3.0));	 // -1 - (-4)
+	CHECK(parts[2].alongEvidenceBack == Approx(-5.0));	// -9 - (-4)
+	// The next scan: the memory first fades.
+	hyp.addShiftEvidence(parts, {0, 0}, scores, weight, 0.25);
+	CHECK(parts[0].alongEvidenceOn == Approx(-0.5 - 2.0));
+	CHECK(parts[2].alongEvidenceBack == Approx(-1.25 - 5.0));
+	// Off when no copies are made: nothing to pay for.
+	opt.fraction = 0;
+	CHECK_FALSE(spf::AliasingHypotheses(opt, kShifts).makesCopies());
+	CHECK_FALSE(spf::AliasingHypotheses(spf::THypothesisOptions{}, spf::AliasingShifts{}).makesCopies());
+}

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <sstream>
 
 #include "SimulatedScenario.h"
 #include "libspf/run/LocalizationRun.h"
@@ -56,15 +57,26 @@ TEST_CASE("Calibration: a 1.2x over-rotating odometry is learnt, an exact one is
 TEST_CASE("Calibration: an odometry over-reporting distance by 5 % is learnt, an exact one is left alone", "[localization]")
 {
 	// rh_run1's odometry reports 1.05 m per metre driven in every row (net displacement
-	// against RTK, 11 rows: 0.951 +- 0.008).
-	const auto over = localize(simulatedScenario(smallWithOdometryError("scale_error", 0.05), 1), false);
-	const auto exact = localize(simulatedScenario(smallWithOdometryError("scale_error", 0.0), 1), false);
-	INFO("over-reporting: scale " << over.finalTranslationScale << " +- " << over.finalTranslationScaleStd << ", APE "
-								  << *over.apeRmse << " m; exact: scale " << exact.finalTranslationScale << " +- "
-								  << exact.finalTranslationScaleStd << ", APE " << *exact.apeRmse << " m");
+	// against RTK, 11 rows: 0.951 +- 0.008). The small world's route sees two row ends, so one
+	// recording pins the scale to a few per cent only (seeds 1-5: 0.90-0.94 for 1/1.05 = 0.952,
+	// 0.96-1.01 for 1): the mean over three simulated seeds is checked.
+	double over = 0, exact = 0;
+	std::ostringstream scales;
+	for (unsigned seed = 1; seed <= 3; ++seed)
+	{
+		const auto o = localize(simulatedScenario(smallWithOdometryError("scale_error", 0.05), seed), false);
+		const auto e = localize(simulatedScenario(smallWithOdometryError("scale_error", 0.0), seed), false);
+		scales << "seed " << seed << ": over-reporting " << o.finalTranslationScale << " +- " << o.finalTranslationScaleStd
+			   << " (APE " << *o.apeRmse << " m), exact " << e.finalTranslationScale << " +- "
+			   << e.finalTranslationScaleStd << " (APE " << *e.apeRmse << " m); ";
+		over += o.finalTranslationScale / 3;
+		exact += e.finalTranslationScale / 3;
+	}
+	INFO(scales.str());
 	// Learnt about 0.025 low, as on rh_run1 (0.934 against 0.951 measured in the rows).
-	CHECK(over.finalTranslationScale == Approx(1 / 1.05).margin(0.035));
-	CHECK(exact.finalTranslationScale == Approx(1.0).margin(0.035));
+	CHECK(over == Approx(1 / 1.05).margin(0.035));
+	CHECK(exact == Approx(1.0).margin(0.035));
+	CHECK(exact - over > 0.03);	 // the 5 % shows
 }
 
 TEST_CASE("Smoother: later observations make the smoothed trajectory better than the filter's", "[localization]")
