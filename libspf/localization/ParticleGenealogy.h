@@ -35,7 +35,8 @@ struct PoseGaussian
 class ParticleGenealogy
 {
    public:
-	/** `fadeTimeS`: correlation time over which a copy's shift reaches back into its past. */
+	/** `fadeTimeS`: correlation time over which a copy's shift reaches back into its past;
+	 * +infinity (the filter's): all of it. */
 	explicit ParticleGenealogy(double fadeTimeS);
 
 	/** Records the particles' poses as the nodes of the step at `timeS`, links each particle

@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "libspf/core/Error.h"
 #include "libspf/core/NumericRange.h"
@@ -214,8 +215,8 @@ void VineyardParticleFilter::scoreShiftedPasts(double timeS, const CObservationS
 	}
 	AliasingHypotheses::ModeScores scores{};
 	m_map->evaluateTranslated(scan, mrpt::poses::CPose2D(e), moves.data(), moves.size(), scores.data());
-	// Remembered as long as a bias mean remembers its fixes: the copy's claim about its past
-	// fades at the same rate in the smoother (ParticleGenealogy).
+	// Remembered as long as a bias mean remembers its fixes: the horizon over which a copy's
+	// shifted bias explains its source's fixes.
 	const double decay =
 		m_lastShiftScoreS ? std::exp(-(timeS - *m_lastShiftScoreS) / m_gps.options().bias_tau_s) : 1.0;
 	m_lastShiftScoreS = timeS;
@@ -298,8 +299,10 @@ std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenera
 
 void VineyardParticleFilter::keepGenealogy()
 {
-	// The copies' claims about their past reach as far back as their bias means remember.
-	m_genealogy.emplace(m_gps.options().bias_tau_s);
+	// A copy's claim is that its source's whole past was one vine over: the smoother moves all of
+	// it. (The copy paid for the recent part of that past with the scans, AliasingHypotheses;
+	// fading the claim with the bias's tau instead was worse, docs/localization.md.)
+	m_genealogy.emplace(std::numeric_limits<double>::infinity());
 }
 
 std::vector<PoseGaussian> VineyardParticleFilter::smoothedTrajectory() const
