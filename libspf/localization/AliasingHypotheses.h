@@ -66,7 +66,8 @@ class AliasingHypotheses
 		mrpt::random::CRandomGenerator& rng);
 
 	/** Whether copies are made (the map has a vine spacing and `fraction` > 0): then every
-	 * scan is also scored one vine spacing on and back from each particle (addShiftEvidence). */
+	 * scan is also scored along the estimated track, whole vine spacings either way, for the
+	 * pasts the copies claim (addShiftEvidence). */
 	bool makesCopies() const { return !m_shifts.empty() && m_opt.fraction > 0; }
 	/** One vine spacing along the rows, the "on" direction; (0, 0) without copies. */
 	mrpt::math::TPoint2D alongStep() const { return m_shifts.empty() ? mrpt::math::TPoint2D(0, 0) : m_shifts[0]; }

@@ -203,8 +203,8 @@ void VineyardParticleFilter::scoreShiftedPasts(double timeS, const CObservationS
 	// The copies along the rows claim their source's past one vine spacing over: the scan is
 	// scored there too, so that a copy pays what its claimed past saw. Scored along the
 	// estimated track, at whole vine spacings from it (the set's along-row modes), not at each
-	// particle: a particle's own score is too sharp to compare with a pose a vine away, and a
-	// straggler in another corridor would otherwise lend its copies its own luck.
+	// particle: that would cost two more likelihood evaluations per particle, and a straggler
+	// in another corridor would lend its copies its own luck (docs/localization.md).
 	const auto e = estimate().pose;
 	const auto step = m_hypotheses.alongStep();
 	std::array<mrpt::math::TPoint2D, AliasingHypotheses::kScoredModes> moves;
