@@ -412,21 +412,22 @@ void semanticLogLikelihoodTranslated(const WallIndex& index, const TSemanticLike
 	const mrpt::math::TPoint2D* translations, std::size_t count, double* out, const LandmarkIndex* landmarks)
 {
 	opt.validate();
+	// One heading for all the poses: its trigonometry and the rays' directions are shared.
 	const double phi = robotPose.phi();
+	const double c = std::cos(phi), s = std::sin(phi);
 	ScanCache& cache = threadScanCache();
 	const BeamCosts costs(opt, obs);
 	bool raysCollected = false;
 	for (std::size_t k = 0; k < count; ++k)
 	{
-		const mrpt::poses::CPose2D moved(robotPose.x() + translations[k].x, robotPose.y() + translations[k].y, phi);
-		if (!finitePose(moved))
+		const double x = robotPose.x() + translations[k].x, y = robotPose.y() + translations[k].y;
+		if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(phi)))
 		{
 			out[k] = kUnusablePoseLogLikelihood;
 			continue;
 		}
 		if (!raysCollected) collectRaysFor(opt, obs, phi, costs, cache), raysCollected = true;
-		const PlanarPose pose{moved.x(), moved.y(), phi, std::cos(phi), std::sin(phi)};
-		out[k] = scorePose(index, opt, origin, obs, pose, costs, cache, landmarks, nullptr);
+		out[k] = scorePose(index, opt, origin, obs, PlanarPose{x, y, phi, c, s}, costs, cache, landmarks, nullptr);
 	}
 }
 }  // namespace spf

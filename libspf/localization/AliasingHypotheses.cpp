@@ -86,12 +86,14 @@ AliasingShifts aliasingShiftsOf(const MapGeometry& map)
 AliasingHypotheses::AliasingHypotheses(const THypothesisOptions& options, const AliasingShifts& shifts) : m_opt(options)
 {
 	m_opt.validate();
-	auto add = [&](const std::optional<mrpt::math::TPoint2D>& s) {
-		if (!s) return;
-		m_shifts.push_back(*s);
-		m_shifts.push_back({-s->x, -s->y});
-	};
-	add(shifts.alongRows);
+	if (!shifts.alongRows) return;
+	const auto& step = *shifts.alongRows;
+	m_shifts = {step, {-step.x, -step.y}};
+	for (int k = 0; k < kScoredModes; ++k)
+	{
+		const double vines = k - kTrackMode;
+		m_scoredTranslations[std::size_t(k)] = {vines * step.x, vines * step.y};
+	}
 }
 
 std::size_t AliasingHypotheses::inject(std::vector<VineyardParticle>& parts, std::vector<double>& logW,
@@ -152,12 +154,11 @@ void AliasingHypotheses::addShiftEvidence(std::vector<VineyardParticle>& parts, 
 	if (!makesCopies()) return;
 	const auto& s = m_shifts[0];
 	const double s2 = s.x * s.x + s.y * s.y;
-	constexpr int centre = kScoredModes / 2;
 	for (std::size_t i = 0; i < parts.size(); ++i)
 	{
 		auto& p = parts[i];
 		const double k = std::round(((p.x - track.x) * s.x + (p.y - track.y) * s.y) / s2);
-		const int mode = centre + static_cast<int>(std::clamp(k, -1.0, 1.0));
+		const int mode = kTrackMode + static_cast<int>(std::clamp(k, -1.0, 1.0));
 		const double own = scores[std::size_t(mode)];
 		p.alongEvidenceOn = decay * p.alongEvidenceOn + scanWeight[i] * (scores[std::size_t(mode + 1)] - own);
 		p.alongEvidenceBack = decay * p.alongEvidenceBack + scanWeight[i] * (scores[std::size_t(mode - 1)] - own);

@@ -69,12 +69,12 @@ class AliasingHypotheses
 	 * scan is also scored along the estimated track, whole vine spacings either way, for the
 	 * pasts the copies claim (addShiftEvidence). */
 	bool makesCopies() const { return !m_shifts.empty() && m_opt.fraction > 0; }
-	/** One vine spacing along the rows, the "on" direction; (0, 0) without copies. */
-	mrpt::math::TPoint2D alongStep() const { return m_shifts.empty() ? mrpt::math::TPoint2D(0, 0) : m_shifts[0]; }
-
-	/** The scan scored at the estimated track moved by k vine spacings, k = -2..2 (index k + 2). */
+	/** The scan is scored at the estimated track moved by k vine spacings, k = -2..2 (index k + 2). */
 	static constexpr int kScoredModes = 5;
 	using ModeScores = std::array<double, kScoredModes>;
+	using ModeTranslations = std::array<mrpt::math::TPoint2D, kScoredModes>;
+	/** Those translations (all zero without copies). */
+	const ModeTranslations& scoredTranslations() const { return m_scoredTranslations; }
 	/** Adds one scan's evidence to each particle's memory of its shifted pasts
 	 * (VineyardParticle::alongEvidenceOn / Back), first faded by `decay`. A particle is taken
 	 * to be on the track's vine nearest to it (its along-row offset from `track`, in vine
@@ -86,6 +86,8 @@ class AliasingHypotheses
    private:
 	THypothesisOptions m_opt;
 	std::vector<mrpt::math::TPoint2D> m_shifts;	 //!< the shifts a copy may take, both signs
+	ModeTranslations m_scoredTranslations{};
+	static constexpr int kTrackMode = kScoredModes / 2;	 //!< the index of the track itself
 	// scratch, kept to avoid allocation per step
 	std::vector<std::size_t> m_order;
 	std::vector<double> m_cdf;

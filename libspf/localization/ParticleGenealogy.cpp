@@ -10,11 +10,6 @@
 namespace spf
 {
 
-ParticleGenealogy::ParticleGenealogy(double fadeTimeS) : m_fadeTimeS(fadeTimeS)
-{
-	if (!(fadeTimeS > 0)) throw Error("smoother: the fade time must be positive");
-}
-
 void ParticleGenealogy::record(double timeS, std::vector<VineyardParticle>& particles)
 {
 	if (m_nodes.size() + particles.size() >= kNoLineage) throw Error("smoother: too many particles to keep their ancestry");
@@ -86,8 +81,8 @@ std::vector<PoseGaussian> ParticleGenealogy::smooth(
 	}
 	// Parents are recorded in the step before their children: one backward sweep over the
 	// steps hands everything down. A shift s recorded with a node (taken between the two steps)
-	// reaches the parent whole and fades by exp(-dt/tau) per step further back, so an offset o
-	// a descendant sees a node through becomes o f + s at its parent.
+	// moves the parent and everything before it, so an offset o a descendant sees a node
+	// through becomes o + s at its parent.
 	std::vector<PoseGaussian> out(m_stepTimes.size());
 	for (std::size_t k = m_stepTimes.size(); k-- > 0;)
 	{
@@ -95,7 +90,6 @@ std::vector<PoseGaussian> ParticleGenealogy::smooth(
 		const std::uint32_t end = k + 1 < m_stepBegin.size() ? m_stepBegin[k + 1] : static_cast<std::uint32_t>(m_nodes.size());
 		out[k] = summarise(k, begin, end, d);
 		if (k == 0) continue;
-		const double f = std::exp(-(m_stepTimes[k] - m_stepTimes[k - 1]) / m_fadeTimeS);
 		for (std::uint32_t n = begin; n < end; ++n)
 		{
 			const auto& node = m_nodes[n];
@@ -104,11 +98,11 @@ std::vector<PoseGaussian> ParticleGenealogy::smooth(
 			auto& a = d[node.parent];
 			const double sx = node.shiftX, sy = node.shiftY;
 			a.W += c.W;
-			a.Sx += f * c.Sx + c.W * sx;
-			a.Sy += f * c.Sy + c.W * sy;
-			a.Qxx += f * f * c.Qxx + 2 * f * c.Sx * sx + c.W * sx * sx;
-			a.Qyy += f * f * c.Qyy + 2 * f * c.Sy * sy + c.W * sy * sy;
-			a.Qxy += f * f * c.Qxy + f * (c.Sx * sy + c.Sy * sx) + c.W * sx * sy;
+			a.Sx += c.Sx + c.W * sx;
+			a.Sy += c.Sy + c.W * sy;
+			a.Qxx += c.Qxx + 2 * c.Sx * sx + c.W * sx * sx;
+			a.Qyy += c.Qyy + 2 * c.Sy * sy + c.W * sy * sy;
+			a.Qxy += c.Qxy + c.Sx * sy + c.Sy * sx + c.W * sx * sy;
 		}
 	}
 	for (const auto& m : m_pastShifts)

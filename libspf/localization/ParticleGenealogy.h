@@ -7,10 +7,10 @@
 // along a row, contradicted at the row end — drops out of the estimate of every earlier instant.
 //
 // A hypothesis copy (one vine along, or the whole set one row over) claims that its source's
-// past was off by the shift: it keeps the source's weight because its GPS bias mean moved by
-// the shift, i.e. it explains the recent fixes with the track shifted. So its recorded past is
-// shifted too, fading with age at the GPS bias's correlation time: as far back as that claim
-// reaches. Nodes no particle descends from any more are dropped as the recording goes on
+// past was off by the shift: it explains the recent fixes with its GPS bias moved by the shift,
+// and it has paid for what the recent scans saw of that shifted past (AliasingHypotheses). So
+// its whole recorded past is shifted too: if the copy is right, its source was one vine off
+// all along. Nodes no particle descends from any more are dropped as the recording goes on
 // (the ancestry coalesces), so memory grows with the length of the recording only slowly.
 
 #include <mrpt/math/CMatrixFixed.h>
@@ -35,10 +35,6 @@ struct PoseGaussian
 class ParticleGenealogy
 {
    public:
-	/** `fadeTimeS`: correlation time over which a copy's shift reaches back into its past;
-	 * +infinity (the filter's): all of it. */
-	explicit ParticleGenealogy(double fadeTimeS);
-
 	/** Records the particles' poses as the nodes of the step at `timeS`, links each particle
 	 * to its node and clears its pending past shift. */
 	void record(double timeS, std::vector<VineyardParticle>& particles);
@@ -76,7 +72,6 @@ class ParticleGenealogy
 	/** Keeps only the nodes some particle descends from, renumbering links and particles. */
 	void dropExtinctLineages(std::vector<VineyardParticle>& particles);
 
-	double m_fadeTimeS;
 	std::vector<Node> m_nodes;
 	std::vector<std::uint32_t> m_stepBegin;	 //!< index of each step's first node
 	std::vector<double> m_stepTimes;

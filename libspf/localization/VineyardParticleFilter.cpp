@@ -7,7 +7,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <limits>
 
 #include "libspf/core/Error.h"
 #include "libspf/core/NumericRange.h"
@@ -206,13 +205,7 @@ void VineyardParticleFilter::scoreShiftedPasts(double timeS, const CObservationS
 	// particle: that would cost two more likelihood evaluations per particle, and a straggler
 	// in another corridor would lend its copies its own luck (docs/localization.md).
 	const auto e = estimate().pose;
-	const auto step = m_hypotheses.alongStep();
-	std::array<mrpt::math::TPoint2D, AliasingHypotheses::kScoredModes> moves;
-	for (int k = 0; k < AliasingHypotheses::kScoredModes; ++k)
-	{
-		const double m = k - AliasingHypotheses::kScoredModes / 2;
-		moves[std::size_t(k)] = {m * step.x, m * step.y};
-	}
+	const auto& moves = m_hypotheses.scoredTranslations();
 	AliasingHypotheses::ModeScores scores{};
 	m_map->evaluateTranslated(scan, mrpt::poses::CPose2D(e), moves.data(), moves.size(), scores.data());
 	// Remembered as long as a bias mean remembers its fixes: the horizon over which a copy's
@@ -302,7 +295,7 @@ void VineyardParticleFilter::keepGenealogy()
 	// A copy's claim is that its source's whole past was one vine over: the smoother moves all of
 	// it. (The copy paid for the recent part of that past with the scans, AliasingHypotheses;
 	// fading the claim with the bias's tau instead was worse, docs/localization.md.)
-	m_genealogy.emplace(std::numeric_limits<double>::infinity());
+	m_genealogy.emplace();
 }
 
 std::vector<PoseGaussian> VineyardParticleFilter::smoothedTrajectory() const

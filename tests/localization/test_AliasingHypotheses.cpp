@@ -134,7 +134,13 @@ TEST_CASE("Aliasing copies: a copy pays what its source's recent scans say of it
 	opt.fraction = 0.5;
 	spf::AliasingHypotheses hyp(opt, kShifts);
 	REQUIRE(hyp.makesCopies());
-	REQUIRE(hyp.alongStep().y == Approx(1.1));
+	// Scored at whole vine spacings along the rows, the track itself in the middle.
+	const auto& moves = hyp.scoredTranslations();
+	for (int k = 0; k < spf::AliasingHypotheses::kScoredModes; ++k)
+	{
+		CHECK(moves[std::size_t(k)].x == 0);
+		CHECK(moves[std::size_t(k)].y == Approx(1.1 * (k - 2)).margin(1e-12));
+	}
 	// Every source saw scans that fit 4 nats worse one vine on, 1 nat better one vine back.
 	std::vector<spf::VineyardParticle> parts(100);
 	for (auto& p : parts) p.alongEvidenceOn = -4.0, p.alongEvidenceBack = 1.0;

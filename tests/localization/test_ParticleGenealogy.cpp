@@ -1,5 +1,5 @@
 // The smoother's ancestry against a brute-force reference: every final particle's path traced
-// link by link with the faded shifts, every step's weighted moments summed directly. Long
+// link by link with the shifts added up, every step's weighted moments summed directly. Long
 // enough that extinct lineages are dropped on the way, so the pruning is checked too.
 
 #include <catch2/catch.hpp>
@@ -99,8 +99,8 @@ Recording simulate(ParticleGenealogy& genealogy, std::size_t particles, std::siz
 	return r;
 }
 
-/** The reference: every final particle's path walked back, offsets faded per step. */
-std::vector<PoseGaussian> bruteForce(const Recording& r, double tau)
+/** The reference: every final particle's path walked back, adding up the shifts on the way. */
+std::vector<PoseGaussian> bruteForce(const Recording& r)
 {
 	const std::size_t steps = r.steps.size();
 	std::vector<double> sw(steps, 0), sx(steps, 0), sy(steps, 0), ss(steps, 0), sc(steps, 0);
@@ -119,9 +119,8 @@ std::vector<PoseGaussian> bruteForce(const Recording& r, double tau)
 			const RefNode& n = r.steps[k][node];
 			samples[k].push_back({w, n.x + ox, n.y + oy, n.phi});
 			if (n.parent == kRoot) break;
-			const double f = std::exp(-(r.times[k] - r.times[k - 1]) / tau);
-			ox = ox * f + n.shiftX;
-			oy = oy * f + n.shiftY;
+			ox += n.shiftX;
+			oy += n.shiftY;
 			node = n.parent;
 		}
 	}
@@ -150,13 +149,12 @@ TEST_CASE("Particle genealogy: smoothed moments equal a brute-force walk of ever
 {
 	for (unsigned seed : {1u, 2u, 3u})
 	{
-		constexpr double tau = 5.0;
-		ParticleGenealogy genealogy(tau);
+		ParticleGenealogy genealogy;
 		const auto r = simulate(genealogy, 20, 400, seed);
 		// The ancestry was pruned on the way (4 020 nodes recorded, most of them extinct).
 		CHECK(genealogy.nodes() < 20 * 401 / 2);
 		const auto smoothed = genealogy.smooth(r.finalParticles, r.finalLogWeights);
-		const auto reference = bruteForce(r, tau);
+		const auto reference = bruteForce(r);
 		REQUIRE(smoothed.size() == reference.size());
 		double worstMean = 0, worstCov = 0;
 		for (std::size_t k = 0; k < smoothed.size(); ++k)
@@ -177,7 +175,7 @@ TEST_CASE("Particle genealogy: smoothed moments equal a brute-force walk of ever
 TEST_CASE("Particle genealogy: a mode that dies later drops out of every earlier step", "[localization]")
 {
 	// Two clusters 1.3 m apart along y for 50 steps; then the second one's weight goes to zero.
-	ParticleGenealogy genealogy(30.0);
+	ParticleGenealogy genealogy;
 	std::vector<VineyardParticle> ps(10);
 	for (std::size_t i = 0; i < ps.size(); ++i) ps[i].y = i < 5 ? 0.0 : 1.3;
 	for (int k = 0; k < 50; ++k)
@@ -198,27 +196,30 @@ TEST_CASE("Particle genealogy: a mode that dies later drops out of every earlier
 	}
 }
 
-TEST_CASE("Particle genealogy: a copy's shift moves its recorded past, fading with age", "[localization]")
+TEST_CASE("Particle genealogy: a copy's shift moves its whole recorded past, a later copy's adds to it", "[localization]")
 {
-	// One particle standing still; after step 9 a copy one vine along (1.3 m) replaces it.
-	constexpr double tau = 3.0;
-	ParticleGenealogy genealogy(tau);
+	// One particle standing still; after step 9 a copy one vine along (1.3 m) replaces it,
+	// after step 10 a copy of that one vine back.
+	ParticleGenealogy genealogy;
 	std::vector<VineyardParticle> ps(1);
 	for (int k = 0; k < 10; ++k) genealogy.record(k * 1.0, ps);
 	ps[0].y += 1.3;
 	ps[0].pastShiftY += 1.3;
 	genealogy.record(10.0, ps);
-	const auto g = genealogy.smooth(ps, {0.0});
-	REQUIRE(g.size() == 11);
-	CHECK(g[10].pose.y == Approx(1.3));
-	CHECK(g[9].pose.y == Approx(1.3));	// the step just before the copy: its claim in full
-	CHECK(g[8].pose.y == Approx(1.3 * std::exp(-1.0 / tau)));
-	CHECK(g[0].pose.y == Approx(1.3 * std::exp(-9.0 / tau)));
+	const auto once = genealogy.smooth(ps, {0.0});
+	REQUIRE(once.size() == 11);
+	for (const auto& g : once) CHECK(g.pose.y == Approx(1.3));
+	ps[0].y -= 1.3;
+	ps[0].pastShiftY -= 1.3;
+	genealogy.record(11.0, ps);
+	const auto back = genealogy.smooth(ps, {0.0});
+	REQUIRE(back.size() == 12);
+	for (const auto& g : back) CHECK(g.pose.y == Approx(0.0).margin(1e-12));
 }
 
 TEST_CASE("Particle genealogy: a whole-set move shifts the steps since its changepoint", "[localization]")
 {
-	ParticleGenealogy genealogy(30.0);
+	ParticleGenealogy genealogy;
 	std::vector<VineyardParticle> ps(4);
 	for (int k = 0; k < 10; ++k) genealogy.record(k * 1.0, ps);
 	genealogy.shiftPastSince(4.5, {2.7, 0});  // off since 4.5 s, moved after the step at 9 s
@@ -230,11 +231,9 @@ TEST_CASE("Particle genealogy: a whole-set move shifts the steps since its chang
 	for (int k = 5; k <= 10; ++k) CHECK(g[k].pose.x == Approx(2.7));
 }
 
-TEST_CASE("Particle genealogy: refuses a fade time that is not positive and weights that do not match", "[localization]")
+TEST_CASE("Particle genealogy: refuses weights that do not match the particles", "[localization]")
 {
-	CHECK_THROWS_WITH(ParticleGenealogy(0.0), Catch::Contains("fade time"));
-	CHECK_THROWS_WITH(ParticleGenealogy(std::nan("")), Catch::Contains("fade time"));
-	ParticleGenealogy genealogy(30.0);
+	ParticleGenealogy genealogy;
 	std::vector<VineyardParticle> ps(3);
 	genealogy.record(0.0, ps);
 	CHECK_THROWS_WITH(genealogy.smooth(ps, {0.0}), Catch::Contains("differ in number"));
