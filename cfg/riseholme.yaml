@@ -30,6 +30,11 @@ likelihood:
 
 filter: {}
 motion:
+  # This robot's odometry over-rotates every U-turn, by 1.16-1.45x over its recordings
+  # (rh_run1: 1.14-1.25, median 1.18): the true heading change is 0.69-0.86 of the reported one.
+  # The prior is centred in that range, wide enough for ground the robot has not been on.
+  rotation_scale_prior: 0.78
+  rotation_scale_prior_sigma: 0.1
   translation_scale_walk: 0.01  # per sqrt(m): lets a scale that locked early on a wrong value move back
                                 # (chosen on the first half of rh_run1, docs/localization.md, "Parameters")
 gps: {}                 # white noise + Gauss-Markov bias (paper 2's model), docs/localization.md

@@ -107,7 +107,7 @@ TEST_CASE("README quick start: survey -> map -> bag -> localise -> eval on a sim
 	REQUIRE(sh(cli + " eval --ref " + (sim / "ground_truth.tum").string() + " --est out/trajectory.tum --json bag-eval.json",
 			   work, log) == 0);
 	REQUIRE(sh(cli + " localize --map farm.spfmap --rawlog " + (sim / "run.rawlog").string() +
-				   " --config cfg/riseholme.yaml -o sim-out --seed 1",
+				   " --config cfg/lidar.yaml -o sim-out --seed 1",
 			   work, log) == 0);
 	REQUIRE(sh(cli + " eval --ref " + (sim / "ground_truth.tum").string() + " --est sim-out/trajectory.tum --json sim-eval.json",
 			   work, log) == 0);
