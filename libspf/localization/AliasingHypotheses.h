@@ -73,7 +73,7 @@ class AliasingHypotheses
 	static constexpr int kScoredModes = 5;
 	using ModeScores = std::array<double, kScoredModes>;
 	using ModeTranslations = std::array<mrpt::math::TPoint2D, kScoredModes>;
-	/** Those translations (all zero without copies). */
+	/** Those translations (all zero when the map has no vine spacing). */
 	const ModeTranslations& scoredTranslations() const { return m_scoredTranslations; }
 	/** Adds one scan's evidence to each particle's memory of its shifted pasts
 	 * (VineyardParticle::alongEvidenceOn / Back), first faded by `decay`. A particle is taken
