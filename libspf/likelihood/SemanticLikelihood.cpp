@@ -413,6 +413,7 @@ void semanticLogLikelihoodTranslated(const WallIndex& index, const TSemanticLike
 {
 	opt.validate();
 	// One heading for all the poses: its trigonometry and the rays' directions are shared.
+	const bool usable = finitePose(robotPose);
 	const double phi = robotPose.phi();
 	const double c = std::cos(phi), s = std::sin(phi);
 	ScanCache& cache = threadScanCache();
@@ -421,7 +422,7 @@ void semanticLogLikelihoodTranslated(const WallIndex& index, const TSemanticLike
 	for (std::size_t k = 0; k < count; ++k)
 	{
 		const double x = robotPose.x() + translations[k].x, y = robotPose.y() + translations[k].y;
-		if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(phi)))
+		if (!usable || !std::isfinite(x) || !std::isfinite(y))
 		{
 			out[k] = kUnusablePoseLogLikelihood;
 			continue;

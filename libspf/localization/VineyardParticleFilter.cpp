@@ -4,7 +4,6 @@
 #include <mrpt/core/bits_math.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -177,10 +176,13 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 		m_logW[i] += inc;
 	}
 	stats.gpsOutlier = gpsTerm && 2 * outliers > n;
-	if (scoreShifts) scoreShiftedPasts(timeS, *scan);
-	if (gpsTerm && m_acrossRows.enabled())
+	// Both evidences are taken at the estimated track; scoring the shifted pasts leaves the
+	// poses and weights, and so the estimate, as they are.
+	const bool scoreAcross = gpsTerm && m_acrossRows.enabled();
+	const auto e = scoreShifts || scoreAcross ? estimate().pose : mrpt::math::TPose2D();
+	if (scoreShifts) scoreShiftedPasts(timeS, *scan, e);
+	if (scoreAcross)
 	{
-		const auto e = estimate().pose;
 		// The fix weighs in the evidence as in the particles' update (eq. 6, at the estimate).
 		LikelihoodBreakdown atEstimate;
 		if (scan) m_map->evaluate(*scan, mrpt::poses::CPose2D(e), &atEstimate);
@@ -197,14 +199,14 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	return stats;
 }
 
-void VineyardParticleFilter::scoreShiftedPasts(double timeS, const CObservationSemanticScan& scan)
+void VineyardParticleFilter::scoreShiftedPasts(
+	double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& e)
 {
 	// The copies along the rows claim their source's past one vine spacing over: the scan is
 	// scored there too, so that a copy pays what its claimed past saw. Scored along the
 	// estimated track, at whole vine spacings from it (the set's along-row modes), not at each
 	// particle: that would cost two more likelihood evaluations per particle, and a straggler
 	// in another corridor would lend its copies its own luck (docs/localization.md).
-	const auto e = estimate().pose;
 	const auto& moves = m_hypotheses.scoredTranslations();
 	AliasingHypotheses::ModeScores scores{};
 	m_map->evaluateTranslated(scan, mrpt::poses::CPose2D(e), moves.data(), moves.size(), scores.data());

@@ -108,8 +108,9 @@ class VineyardParticleFilter
 	const CSemanticWallMap& map() const { return *m_map; }
 
    private:
-	/** Adds this scan's evidence for the pasts the copies along the rows would claim. */
-	void scoreShiftedPasts(double timeS, const CObservationSemanticScan& scan);
+	/** Adds this scan's evidence for the pasts the copies along the rows would claim, scored
+	 * along the estimated track `track`. */
+	void scoreShiftedPasts(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& track);
 	/** The shifts (a VineyardLayout of the map) computed once for both hypothesis halves. */
 	VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map, const TVineyardFilterOptions& filter,
 		const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps, const THypothesisOptions& hypotheses,

@@ -103,7 +103,6 @@ Recording simulate(ParticleGenealogy& genealogy, std::size_t particles, std::siz
 std::vector<PoseGaussian> bruteForce(const Recording& r)
 {
 	const std::size_t steps = r.steps.size();
-	std::vector<double> sw(steps, 0), sx(steps, 0), sy(steps, 0), ss(steps, 0), sc(steps, 0);
 	struct Sample
 	{
 		double w, x, y, phi;
