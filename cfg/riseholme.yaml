@@ -28,7 +28,12 @@ likelihood:
   landmark_weight: 6.0  # detected trunk/post centres against the surveyed points
   obs_scale: 0.25      # chosen on the first half of rh_run1 (docs/localization.md, "Parameters")
 
-filter: {}
+filter:
+  # More particles change no model: they lower the Monte Carlo error that decides, run by run,
+  # which vine the set enters the first row on and which scales survive the first U-turn.
+  # The most the speed target leaves room for (docs/localization.md, "Parameters").
+  particles: 1000
+  init_particles: 4000
 motion:
   # This robot's odometry over-rotates every U-turn, by 1.16-1.45x over its recordings
   # (rh_run1: 1.14-1.25, median 1.18): the true heading change is 0.69-0.86 of the reported one.
