@@ -1,6 +1,7 @@
 #include "libspf/geometry/WallIndex.h"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 
@@ -393,10 +394,13 @@ void WallIndex::castFan(double ox, double oy, const double* dx, const double* dy
 				const double len2 = g.ex * g.ex + g.ey * g.ey;
 				const double u =
 					len2 > 0.0 ? std::clamp(-(ax * g.ex + ay * g.ey) / len2, 0.0, 1.0) : 0.0;
-				const double dist = std::hypot(ax + u * g.ex, ay + u * g.ey);
+				// (sqrt, not hypot: map coordinates cannot overflow a square, and the bound
+				// below leaves a thousandth of slack for the rounding.)
+				const double cx = ax + u * g.ex, cy = ay + u * g.ey;
+				const double dist = std::sqrt(cx * cx + cy * cy);
 				FanScratch::Candidate cand{};
 				cand.wall = w;
-				cand.dmin = dist * (1.0 - 1e-3) - 2.0 * m_margin - 1e-3 * std::hypot(ax, ay);
+				cand.dmin = dist * (1.0 - 1e-3) - 2.0 * m_margin - 1e-3 * std::sqrt(ax * ax + ay * ay);
 				if (cand.dmin > maxRange) continue;	 // out of range whatever the direction
 				cand.everyDirection = dist <= nearDist;
 				if (!cand.everyDirection)
@@ -417,10 +421,21 @@ void WallIndex::castFan(double ox, double oy, const double* dx, const double* dy
 				fs.candidates.push_back(cand);
 			}
 		}
-	std::sort(fs.candidates.begin(), fs.candidates.end(),
-			  [](const FanScratch::Candidate& a, const FanScratch::Candidate& b) {
-				  return a.dmin < b.dmin;
-			  });
+	// Ascending dmin, sorted as one integer per candidate: the bound rounded down to a float
+	// (still a lower bound; ranges are >= 0, so a negative bound counts as 0), whose bits
+	// order like its value, above the candidate's position.
+	fs.order.clear();
+	for (std::size_t k = 0; k < fs.candidates.size(); ++k)
+	{
+		FanScratch::Candidate& cand = fs.candidates[k];
+		float bound = cand.dmin > 0.0 ? float(cand.dmin) : 0.0f;
+		if (double(bound) > cand.dmin && bound > 0.0f) bound = std::nextafter(bound, 0.0f);
+		cand.dmin = bound;
+		std::uint32_t bits;
+		std::memcpy(&bits, &bound, sizeof bits);
+		fs.order.push_back((std::uint64_t(bits) << 32) | std::uint64_t(k));
+	}
+	std::sort(fs.order.begin(), fs.order.end());
 
 	// Sort them into direction bins (counting pass, then fill), each bin in ascending dmin.
 	auto forEachBin = [](const FanScratch::Candidate& cand, auto&& fn) {
@@ -440,12 +455,15 @@ void WallIndex::castFan(double ox, double oy, const double* dx, const double* dy
 	fs.binFill.assign(fs.binStart.begin(), fs.binStart.end() - 1);
 	fs.binWall.resize(fs.binStart[kFanBins]);
 	fs.binDmin.resize(fs.binStart[kFanBins]);
-	for (const auto& cand : fs.candidates)
+	for (const std::uint64_t key : fs.order)
+	{
+		const FanScratch::Candidate& cand = fs.candidates[std::size_t(key & 0xffffffffu)];
 		forEachBin(cand, [&](int b) {
 			const std::uint32_t at = fs.binFill[b]++;
 			fs.binWall[at] = cand.wall;
 			fs.binDmin[at] = cand.dmin;
 		});
+	}
 
 	const raykernel::Segment* const segments = m_segments.data();
 	for (std::size_t i = 0; i < n; ++i)

@@ -54,6 +54,7 @@ class WallIndex
 		std::vector<std::uint32_t> stamp;  //!< per wall: generation it was last gathered in
 		std::uint32_t generation = 0;
 		std::vector<Candidate> candidates;
+		std::vector<std::uint64_t> order;  //!< candidates by ascending dmin (castFan's sort key)
 		std::vector<std::uint32_t> binStart, binFill;
 		std::vector<std::uint32_t> binWall;	 //!< per direction bin, ascending dmin
 		std::vector<double> binDmin;

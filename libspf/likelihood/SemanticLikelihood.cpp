@@ -139,10 +139,15 @@ namespace
 // cache can never be stale and threads never share it.
 struct ScanCache
 {
-	std::vector<float> bearings;
-	std::vector<double> cosB, sinB;
-	// Per call: the rays of the usable beams (world directions) and their hits.
+	// The scan the ray table was built for (a bitwise copy of its beams, the ray length and
+	// whether background beams are used), and the table: the beams that are cast, with the
+	// cosine and sine of their bearings. Built once per scan; a pose only rotates it.
+	std::vector<SemanticBeam> tableBeams;
+	double tableRange = -1;
+	bool tableUseBackground = false;
 	std::vector<std::uint32_t> rayBeam;
+	std::vector<double> rayCos, raySin;
+	// Per call: the rays' world directions and their hits.
 	std::vector<double> rayDx, rayDy;
 	std::vector<RayHit> rayHit;
 	WallIndex::FanScratch fan;
@@ -151,22 +156,34 @@ struct ScanCache
 	GeoOrigin origin;
 	double gpsX = 0, gpsY = 0;
 
-	void updateBearings(const std::vector<SemanticBeam>& beams)
+	// The beams within the ray length and the free-space beams (range +inf: no return within
+	// max_range, cast to the ray length); other beams beyond it, or unusable, are not part of N.
+	void updateRayTable(const std::vector<SemanticBeam>& beams, double range, bool useBackground)
 	{
 		const std::size_t n = beams.size();
-		bool same = bearings.size() == n;
-		for (std::size_t i = 0; same && i < n; ++i)
-			same = std::memcmp(&bearings[i], &beams[i].bearing, sizeof(float)) == 0;
-		if (same) return;
-		bearings.resize(n);
-		cosB.resize(n);
-		sinB.resize(n);
+		if (tableRange == range && tableUseBackground == useBackground && tableBeams.size() == n &&
+			(n == 0 || std::memcmp(tableBeams.data(), beams.data(), n * sizeof(SemanticBeam)) == 0))
+			return;
+		tableBeams.assign(beams.begin(), beams.end());
+		tableRange = range;
+		tableUseBackground = useBackground;
+		rayBeam.clear();
+		rayCos.clear();
+		raySin.clear();
 		for (std::size_t i = 0; i < n; ++i)
 		{
-			bearings[i] = beams[i].bearing;
-			cosB[i] = std::cos(double(beams[i].bearing));
-			sinB[i] = std::sin(double(beams[i].bearing));
+			const SemanticBeam& beam = beams[i];
+			const double r = beam.range;
+			const double c = std::cos(double(beam.bearing)), s = std::sin(double(beam.bearing));
+			if (!(beam.isFreeSpace() || (r >= 0.0 && r <= range)) || !std::isfinite(c)) continue;
+			if (beam.cls == LandmarkClass::Background && !useBackground) continue;
+			rayBeam.push_back(std::uint32_t(i));
+			rayCos.push_back(c);
+			raySin.push_back(s);
 		}
+		rayDx.resize(rayBeam.size());
+		rayDy.resize(rayBeam.size());
+		rayHit.resize(rayBeam.size());
 	}
 
 	void updateGps(const GeodeticPoint& g, const GeoOrigin& o)
@@ -226,26 +243,20 @@ struct BeamCosts
 	double capped(double dr) const { return (cap > 0 && dr > cap) ? cap : dr; }
 };
 
-// The world directions of the beams that are cast, into the cache: the returns within the ray
-// length and the free-space beams (range +inf: no return within max_range, cast to the ray
-// length); other beams beyond it, or unusable, are not part of N.
+// The world directions of the scan's rays for a sensor heading with cosine cs and sine ss.
 void collectRays(const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs, double range, double cs,
 	double ss, ScanCache& cache)
 {
-	cache.updateBearings(obs.beams);
-	cache.rayBeam.clear();
-	cache.rayDx.clear();
-	cache.rayDy.clear();
-	for (std::size_t i = 0; i < obs.beams.size(); ++i)
+	cache.updateRayTable(obs.beams, range, opt.use_background);
+	const std::size_t n = cache.rayBeam.size();
+	const double* const c = cache.rayCos.data();
+	const double* const s = cache.raySin.data();
+	double* const dx = cache.rayDx.data();
+	double* const dy = cache.rayDy.data();
+	for (std::size_t j = 0; j < n; ++j)
 	{
-		const SemanticBeam& beam = obs.beams[i];
-		const double r = beam.range;
-		const bool freeSpace = beam.isFreeSpace();
-		if (!(freeSpace || (r >= 0.0 && r <= range)) || !std::isfinite(cache.cosB[i])) continue;
-		if (beam.cls == LandmarkClass::Background && !opt.use_background) continue;
-		cache.rayBeam.push_back(std::uint32_t(i));
-		cache.rayDx.push_back(cs * cache.cosB[i] - ss * cache.sinB[i]);
-		cache.rayDy.push_back(ss * cache.cosB[i] + cs * cache.sinB[i]);
+		dx[j] = cs * c[j] - ss * s[j];
+		dy[j] = ss * c[j] + cs * s[j];
 	}
 }
 
@@ -297,7 +308,6 @@ double beamLogSum(const WallIndex& index, const CObservationSemanticScan& obs, c
 	const double sx = obs.sensorPose.x(), sy = obs.sensorPose.y();
 	const double ox = p.x + p.c * sx - p.s * sy, oy = p.y + p.s * sx + p.c * sy;
 	const std::size_t nRays = cache.rayBeam.size();
-	cache.rayHit.resize(nRays);
 	index.castFan(ox, oy, cache.rayDx.data(), cache.rayDy.data(), nRays, costs.range, cache.rayHit.data(), cache.fan);
 	double sum = 0;
 	for (std::size_t j = 0; j < nRays; ++j)

@@ -498,3 +498,24 @@ TEST_CASE("Likelihood: a batch of translated poses gives what one call per pose 
 		CHECK(batch[1] != batch[0]);  // the moves do change the value
 	}
 }
+
+TEST_CASE("Likelihood: a scan edited in place is scored as edited", "[likelihood]")
+{
+	// The beams that are cast are kept per thread between calls; an edit of the same scan
+	// object (same address, same size) must be seen.
+	auto s = scan({{2.0f, 0.0f, LandmarkClass::Pole}, {2.0f, float(M_PI), LandmarkClass::Trunk}});
+	LikelihoodBreakdown b;
+	CHECK(eval(s, {}, CPose2D(0, 0, 0), &b) == Approx(0.0).margin(1e-12));
+	CHECK(b.beamsUsed == 2);
+	s.beams[0].range = 6.0f;  // beyond max_range: no longer cast
+	CHECK(eval(s, {}, CPose2D(0, 0, 0), &b) == Approx(0.0).margin(1e-12));
+	CHECK(b.beamsUsed == 1);
+	s.beams[0].range = 2.0f;
+	s.beams[0].cls = LandmarkClass::Trunk;  // now a wrong-class hit on the pole wall
+	const double wTrunk = TSemanticLikelihoodOptions{}.weight_trunk;
+	CHECK(eval(s, {}, CPose2D(0, 0, 0), &b) == Approx(wTrunk * kPenalty / 2).epsilon(1e-12));
+	CHECK(b.wrongHits == 1);
+	s.beams[1].bearing = float(M_PI / 2);  // to the side: a miss
+	CHECK(eval(s, {}, CPose2D(0, 0, 0), &b) == Approx(wTrunk * kPenalty).epsilon(1e-12));
+	CHECK(b.misses == 1);
+}
