@@ -10,8 +10,12 @@ frontend:
   labelling:
     max_range: 4.0       # [m] returns used (the reference code's 4 m)
     semantic_radius: 0.5 # R_sem [m]
-    max_background_beams: 120
-    free_beams: 240      # beams with no return within max_range: free space (docs/likelihood.md)
+    # Evenly spaced subsets of the background returns and of the beams with no return within
+    # max_range (free space, docs/likelihood.md). Neighbouring beams see the same thing, so these
+    # are a computing budget (docs/localization.md, "Parameters"): halving them from 120 / 240
+    # left rh_run1 as it was and made the simulated traverses better.
+    max_background_beams: 60
+    free_beams: 120
     unknown_class: drop
   map_classifier:
     enabled: true
