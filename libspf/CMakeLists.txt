@@ -31,7 +31,7 @@ function(spf_module name)
   target_compile_definitions(spf_${name} PRIVATE spf_EXPORTS)
   # Calls inside the library go straight to their target and can be inlined (GCC otherwise
   # routes them through the PLT, in case another object interposes the symbol): the ray
-  # casting's helpers are a third of the likelihood's time when called that way.
+  # cast's per-ray result was built by such a call, once for every ray of every particle.
   target_compile_options(spf_${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
   target_link_libraries(spf_${name} PUBLIC spf_external)
   foreach(dep IN LISTS arg_DEPENDS)
