@@ -379,6 +379,7 @@ void WallIndex::castFan(double ox, double oy, const double* dx, const double* dy
 		fs.generation = 1;
 	}
 	fs.candidates.clear();
+	fs.order.clear();
 	const double nearDist = kFanNearMargins * m_margin;
 	for (int iy = iy0; iy <= iy1; ++iy)
 		for (int ix = ix0; ix <= ix1; ++ix)
@@ -418,24 +419,19 @@ void WallIndex::castFan(double ox, double oy, const double* dx, const double* dy
 					cand.width = width + 2.0 * pad;
 					cand.everyDirection = cand.width >= 4.0;
 				}
+				// Its sort key: the bound rounded down to a float (still a lower bound; ranges
+				// are >= 0, so a negative bound counts as 0), whose bits order like its value,
+				// above the candidate's position.
+				float bound = cand.dmin > 0.0 ? float(cand.dmin) : 0.0f;
+				if (double(bound) > cand.dmin && bound > 0.0f) bound = std::nextafter(bound, 0.0f);
+				cand.dmin = bound;
+				std::uint32_t bits;
+				std::memcpy(&bits, &bound, sizeof bits);
+				fs.order.push_back((std::uint64_t(bits) << 32) | std::uint64_t(fs.candidates.size()));
 				fs.candidates.push_back(cand);
 			}
 		}
-	// Ascending dmin, sorted as one integer per candidate: the bound rounded down to a float
-	// (still a lower bound; ranges are >= 0, so a negative bound counts as 0), whose bits
-	// order like its value, above the candidate's position.
-	fs.order.clear();
-	for (std::size_t k = 0; k < fs.candidates.size(); ++k)
-	{
-		FanScratch::Candidate& cand = fs.candidates[k];
-		float bound = cand.dmin > 0.0 ? float(cand.dmin) : 0.0f;
-		if (double(bound) > cand.dmin && bound > 0.0f) bound = std::nextafter(bound, 0.0f);
-		cand.dmin = bound;
-		std::uint32_t bits;
-		std::memcpy(&bits, &bound, sizeof bits);
-		fs.order.push_back((std::uint64_t(bits) << 32) | std::uint64_t(k));
-	}
-	std::sort(fs.order.begin(), fs.order.end());
+	std::sort(fs.order.begin(), fs.order.end());  // ascending dmin
 
 	// Sort them into direction bins (counting pass, then fill), each bin in ascending dmin.
 	auto forEachBin = [](const FanScratch::Candidate& cand, auto&& fn) {

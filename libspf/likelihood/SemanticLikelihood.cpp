@@ -243,23 +243,6 @@ struct BeamCosts
 	double capped(double dr) const { return (cap > 0 && dr > cap) ? cap : dr; }
 };
 
-// The world directions of the scan's rays for a sensor heading with cosine cs and sine ss.
-void collectRays(const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs, double range, double cs,
-	double ss, ScanCache& cache)
-{
-	cache.updateRayTable(obs.beams, range, opt.use_background);
-	const std::size_t n = cache.rayBeam.size();
-	const double* const c = cache.rayCos.data();
-	const double* const s = cache.raySin.data();
-	double* const dx = cache.rayDx.data();
-	double* const dy = cache.rayDy.data();
-	for (std::size_t j = 0; j < n; ++j)
-	{
-		dx[j] = cs * c[j] - ss * s[j];
-		dy[j] = ss * c[j] + cs * s[j];
-	}
-}
-
 // Eq. (3) for one return against the wall its ray hit, weighted by its class; counts it in `b`.
 inline double scoreReturn(const SemanticBeam& beam, const RayHit& hit, const BeamCosts& c, LikelihoodBreakdown& b)
 {
@@ -298,7 +281,7 @@ inline double scoreFreeSpace(const RayHit& hit, const BeamCosts& c, LikelihoodBr
 }
 
 // Eqs. (3)-(4) before the division by N: the usable beams (their world directions already in
-// the cache, collectRays) cast together from the sensor pose (one origin: castFan), each scored
+// the cache, collectRaysFor) cast together from the sensor pose (one origin: castFan), each scored
 // against the wall it hits. Returns the sum of omega_c log p(o_i); fills the hit and miss
 // counters and beamsUsed of `b`.
 double beamLogSum(const WallIndex& index, const CObservationSemanticScan& obs, const PlanarPose& p,
@@ -347,13 +330,25 @@ std::optional<double> usableGpsSigma(const TSemanticLikelihoodOptions& opt, cons
 
 namespace
 {
-// The rays' world directions for a robot heading `phi`: the same for every pose with that
-// heading, so a batch of translated poses collects them once.
+// The rays' world directions for a robot heading `phi` (the scan's ray table turned by the
+// sensor's heading): the same for every pose with that heading, so a batch of translated poses
+// collects them once.
 void collectRaysFor(const TSemanticLikelihoodOptions& opt, const CObservationSemanticScan& obs, double phi,
 	const BeamCosts& costs, ScanCache& cache)
 {
+	cache.updateRayTable(obs.beams, costs.range, opt.use_background);
 	const double yaw = phi + obs.sensorPose.yaw();
-	collectRays(opt, obs, costs.range, std::cos(yaw), std::sin(yaw), cache);
+	const double cs = std::cos(yaw), ss = std::sin(yaw);
+	const std::size_t n = cache.rayBeam.size();
+	const double* const c = cache.rayCos.data();
+	const double* const s = cache.raySin.data();
+	double* const dx = cache.rayDx.data();
+	double* const dy = cache.rayDy.data();
+	for (std::size_t j = 0; j < n; ++j)
+	{
+		dx[j] = cs * c[j] - ss * s[j];
+		dy[j] = ss * c[j] + cs * s[j];
+	}
 }
 
 // Eq. (6) at one pose whose rays are in the cache.
