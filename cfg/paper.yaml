@@ -28,3 +28,4 @@ gps:
 hypotheses:
   fraction: 0           # the paper has no aliasing hypotheses
   across_rows: false
+  reversal: false

@@ -16,7 +16,7 @@ real_seeds: [11, 22, 33]                 # GPS noise seeds = filter seeds
 # alphas are 0.002 instead of 0.2 (of 0.2, 0.05, 0.02, 0.01, 0.005, 0.002 the most stable over
 # filter seeds 1-6; docs/evaluation.md). Both are tuned on the traverse they are evaluated on.
 amcl_tuned_args: "--odom-rotation-scale 0.828 --alpha1 0.002 --alpha2 0.002 --alpha3 0.002 --alpha4 0.002"
-real_ablations: [no-free-space, no-hypotheses, no-across-evidence, no-along-copies, no-calibration, no-rotation-scale, no-translation-scale, white-gps, adaptive-alpha, no-gps, poles-only, trunks-only, no-background, walls-only, points-only]
+real_ablations: [no-free-space, no-hypotheses, no-across-evidence, no-reversal, no-along-copies, no-calibration, no-rotation-scale, no-translation-scale, white-gps, adaptive-alpha, no-gps, poles-only, trunks-only, no-background, walls-only, points-only]
 
 # The lambda_h x lambda_m grid (paper Fig. 4) on the real traverse, derived from real_config.
 # range_error_cap follows lambda_m (a hit never costs more than a miss), as in real_config.

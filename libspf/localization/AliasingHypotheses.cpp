@@ -46,6 +46,7 @@ void THypothesisOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase&
 {
 	fraction = readNumber(source, section, "fraction", fraction);
 	across_rows = readBoolean(source, section, "across_rows", across_rows);
+	reversal = readBoolean(source, section, "reversal", reversal);
 	validate();
 }
 
@@ -53,6 +54,7 @@ void THypothesisOptions::saveToConfigFile(mrpt::config::CConfigFileBase& c, cons
 {
 	MRPT_SAVE_CONFIG_VAR_COMMENT(fraction, "share of the particles replaced by copies one vine along per step");
 	MRPT_SAVE_CONFIG_VAR_COMMENT(across_rows, "move the set one row over on decisive GPS evidence");
+	MRPT_SAVE_CONFIG_VAR_COMMENT(reversal, "turn the set round on decisive GPS evidence");
 }
 
 AliasingShifts aliasingShiftsOf(const MapGeometry& map)
@@ -172,9 +174,9 @@ AcrossRowEvidence::AcrossRowEvidence(const THypothesisOptions& options, const Al
 	reset();
 }
 
-void AcrossRowEvidence::reset()
+void AcrossRowEvidence::reset(const mrpt::math::TPoint2D& trackBias)
 {
-	m_bias.fill({0, 0});
+	m_bias.fill(trackBias);
 	m_logEvidence.fill(0);
 	m_lowestOdds.fill(0);
 	m_lowestOddsTime.fill(-std::numeric_limits<double>::infinity());

@@ -40,6 +40,9 @@ struct THypothesisOptions : public mrpt::config::CLoadableOptions
 	/** Weigh the track one row spacing either way by the GPS evidence, and move the set when a
 	 * shift is decisively better (AcrossRowEvidence). */
 	bool across_rows = true;
+	/** Weigh the track driven the other way by the GPS evidence, and turn the set round when it
+	 * is decisively better (ReversedTrackEvidence). */
+	bool reversal = true;
 
 	void validate() const;
 	void loadFromConfigFile(const mrpt::config::CConfigFileBase& source, const std::string& section) override;
@@ -109,7 +112,8 @@ class AcrossRowEvidence
 	/** Off (never moves the set) without an across-row shift or when options.across_rows is false. */
 	AcrossRowEvidence(const THypothesisOptions& options, const AliasingShifts& shifts);
 	bool enabled() const { return m_enabled; }
-	void reset();
+	/** Forgets every fix; the track's bias estimate (and so the shifts') restarts at `trackBias`. */
+	void reset(const mrpt::math::TPoint2D& trackBias = {0, 0});
 
 	/** A fix at `timeS`: `decay` and `P` (per-axis bias variance before this fix) as the
 	 * particles got them, `weight` the fix's weight in the particles' update (eq. 6's alpha). */

@@ -57,7 +57,13 @@ void ParticleGenealogy::dropExtinctLineages(std::vector<VineyardParticle>& parti
 void ParticleGenealogy::shiftPastSince(double sinceS, const mrpt::math::TPoint2D& shift)
 {
 	if (m_stepTimes.empty()) return;
-	m_pastShifts.push_back({sinceS, m_stepTimes.size() - 1, shift});
+	m_pastMoves.push_back({sinceS, m_stepTimes.size() - 1, false, shift});
+}
+
+void ParticleGenealogy::reflectPastSince(double sinceS, const mrpt::math::TPoint2D& centre)
+{
+	if (m_stepTimes.empty()) return;
+	m_pastMoves.push_back({sinceS, m_stepTimes.size() - 1, true, centre});
 }
 
 double ParticleGenealogy::megabytes() const
@@ -83,11 +89,25 @@ std::vector<PoseGaussian> ParticleGenealogy::smooth(
 	// steps hands everything down. A shift s recorded with a node (taken between the two steps)
 	// moves the parent and everything before it, so an offset o a descendant sees a node
 	// through becomes o + s at its parent.
+	// Offsets are seen in the frame of the latest moves, nodes are recorded in the frame of their
+	// time. A reflection negates offsets (its linear part is -1): on entering the steps it
+	// reflected (going back in time) the offsets handed down are negated, and again on leaving.
+	std::vector<char> negateAt(m_stepTimes.size(), 0);
+	for (const auto& m : m_pastMoves)
+	{
+		if (!m.reflection) continue;
+		negateAt[m.lastStep] ^= 1;
+		std::size_t first = m.lastStep;
+		while (first > 0 && m_stepTimes[first - 1] >= m.sinceS) --first;
+		if (first > 0) negateAt[first - 1] ^= 1;
+	}
 	std::vector<PoseGaussian> out(m_stepTimes.size());
 	for (std::size_t k = m_stepTimes.size(); k-- > 0;)
 	{
 		const std::uint32_t begin = m_stepBegin[k];
 		const std::uint32_t end = k + 1 < m_stepBegin.size() ? m_stepBegin[k + 1] : static_cast<std::uint32_t>(m_nodes.size());
+		if (negateAt[k])
+			for (std::uint32_t n = begin; n < end; ++n) d[n].Sx = -d[n].Sx, d[n].Sy = -d[n].Sy;
 		out[k] = summarise(k, begin, end, d);
 		if (k == 0) continue;
 		for (std::uint32_t n = begin; n < end; ++n)
@@ -105,9 +125,19 @@ std::vector<PoseGaussian> ParticleGenealogy::smooth(
 			a.Qxy += c.Qxy + c.Sx * sy + c.Sy * sx + c.W * sx * sy;
 		}
 	}
-	for (const auto& m : m_pastShifts)
+	for (const auto& m : m_pastMoves)
 		for (std::size_t k = m.lastStep + 1; k-- > 0 && m_stepTimes[k] >= m.sinceS;)
-			out[k].pose.x += m.shift.x, out[k].pose.y += m.shift.y;
+		{
+			auto& g = out[k];
+			if (!m.reflection)
+			{
+				g.pose.x += m.vector.x, g.pose.y += m.vector.y;
+				continue;
+			}
+			g.pose.x = 2 * m.vector.x - g.pose.x, g.pose.y = 2 * m.vector.y - g.pose.y;
+			g.pose.phi = mrpt::math::wrapToPi(g.pose.phi + M_PI);
+			for (int r = 0; r < 2; ++r) g.cov(r, 2) = g.cov(2, r) = -g.cov(r, 2);
+		}
 	return out;
 }
 

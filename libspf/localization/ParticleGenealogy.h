@@ -43,6 +43,10 @@ class ParticleGenealogy
 	 * been off since `sinceS`: every recorded step from then on is shifted in the smoothed
 	 * trajectory (all particles moved, so all their ancestors with them). */
 	void shiftPastSince(double sinceS, const mrpt::math::TPoint2D& shift);
+	/** The whole set was turned round through `centre` (p -> 2 centre - p, heading + pi) after
+	 * the last recorded step, because its track had been driven the wrong way since `sinceS`:
+	 * every recorded step from then on is reflected in the smoothed trajectory. */
+	void reflectPastSince(double sinceS, const mrpt::math::TPoint2D& centre);
 
 	/** Every recorded step's weighted mean and covariance, each node weighted by the final
 	 * weights of its descendants among `finalParticles` (those last recorded). */
@@ -75,13 +79,16 @@ class ParticleGenealogy
 	std::vector<Node> m_nodes;
 	std::vector<std::uint32_t> m_stepBegin;	 //!< index of each step's first node
 	std::vector<double> m_stepTimes;
-	struct PastShift
+	/** A move of the whole set, applied to the recorded steps from `sinceS` to `lastStep`: a
+	 * translation by `vector`, or a point reflection through it. */
+	struct PastMove
 	{
 		double sinceS;
 		std::size_t lastStep;
-		mrpt::math::TPoint2D shift;
+		bool reflection;
+		mrpt::math::TPoint2D vector;
 	};
-	std::vector<PastShift> m_pastShifts;
+	std::vector<PastMove> m_pastMoves;  // in the order they were made
 	std::size_t m_nodesAfterDrop = 0;
 	// scratch for dropExtinctLineages
 	std::vector<std::uint32_t> m_newIndex;

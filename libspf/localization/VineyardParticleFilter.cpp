@@ -73,7 +73,8 @@ VineyardParticleFilter::VineyardParticleFilter(std::shared_ptr<const CSemanticWa
 	  m_motion(motion),
 	  m_gps(gps),
 	  m_hypotheses(hypotheses, shifts),
-	  m_acrossRows(hypotheses, shifts)
+	  m_acrossRows(hypotheses, shifts),
+	  m_reversal(hypotheses.reversal, gps.bias_tau_s)
 {
 	if (!m_map) throw Error("filter: no map");
 	m_opt.validate();
@@ -101,6 +102,7 @@ void VineyardParticleFilter::initialise(const LocalFix& fix, mrpt::random::CRand
 	}
 	m_gps.reset();
 	m_acrossRows.reset();
+	m_reversal.reset();
 	m_lastShiftScoreS.reset();
 	m_odometryTurn = 0;
 	m_odometryDistance = 0;
@@ -178,17 +180,18 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	stats.gpsOutlier = gpsTerm && 2 * outliers > n;
 	// Both evidences are taken at the estimated track; scoring the shifted pasts leaves the
 	// poses and weights, and so the estimate, as they are.
-	const bool scoreAcross = gpsTerm && m_acrossRows.enabled();
-	const auto e = scoreShifts || scoreAcross ? estimate().pose : mrpt::math::TPose2D();
+	const bool scoreTracks = gpsTerm && (m_acrossRows.enabled() || m_reversal.enabled());
+	const auto e = scoreShifts || scoreTracks ? estimate().pose : mrpt::math::TPose2D();
 	if (scoreShifts) scoreShiftedPasts(timeS, *scan, e);
-	if (scoreAcross)
+	if (scoreTracks)
 	{
 		// The fix weighs in the evidence as in the particles' update (eq. 6, at the estimate).
 		LikelihoodBreakdown atEstimate;
 		if (scan) m_map->evaluate(*scan, mrpt::poses::CPose2D(e), &atEstimate);
 		const double alpha = scan ? gpsAlpha(opt, static_cast<int>(atEstimate.nSem)) : 1.0;
-		m_acrossRows.scoreFix(timeS, {e.x, e.y}, fix->position, S, decay, m_gps.biasVariance(), alpha,
-			m_gps.options().outlier_sigmas);
+		const double P = m_gps.biasVariance(), k = m_gps.options().outlier_sigmas;
+		m_acrossRows.scoreFix(timeS, {e.x, e.y}, fix->position, S, decay, P, alpha, k);
+		m_reversal.scoreFix(timeS, {e.x, e.y}, fix->position, S, decay, P, alpha, k);
 	}
 	if (gpsTerm)
 	{
@@ -276,6 +279,29 @@ bool VineyardParticleFilter::resampleIfNeeded(mrpt::random::CRandomGenerator& rn
 
 std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenerator& rng)
 {
+	if (const auto turn = m_reversal.decisiveReversal())
+	{
+		const auto& c = turn->centre;
+		for (auto& p : m_particles)
+		{
+			p.x = 2 * c.x - p.x, p.y = 2 * c.y - p.y;
+			p.phi = wrapPi(p.phi + M_PI);
+			p.biasX += turn->bias.x, p.biasY += turn->bias.y;
+			// What the scans said of pasts one vine along was said of the unturned track.
+			p.alongEvidenceOn = p.alongEvidenceBack = 0;
+		}
+		// The rows either side of the unturned track are no alternatives to the turned one:
+		// the evidence about the turned track's neighbours starts from the fixes it explains.
+		m_acrossRows.reset(turn->biasSince);
+		for (std::size_t k = 0; k < turn->fixes.size(); ++k)
+		{
+			const auto& f = turn->fixes[k];
+			m_acrossRows.scoreFix(f.t, f.estimate, f.fix, f.S, k == 0 ? 1.0 : f.decay, f.P, f.weight,
+				m_gps.options().outlier_sigmas);
+		}
+		if (m_genealogy) m_genealogy->reflectPastSince(turn->since, c);
+		return m_particles.size();
+	}
 	if (const auto move = m_acrossRows.decisiveMove())
 	{
 		for (auto& p : m_particles)

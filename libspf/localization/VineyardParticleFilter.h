@@ -18,6 +18,7 @@
 #include "libspf/localization/GpsBiasModel.h"
 #include "libspf/localization/OdometryMotionModel.h"
 #include "libspf/localization/ParticleGenealogy.h"
+#include "libspf/localization/ReversedTrackEvidence.h"
 #include "libspf/localization/VineyardParticle.h"
 
 namespace spf
@@ -90,7 +91,8 @@ class VineyardParticleFilter
 	/** Systematic resampling to options.particles when the ESS is low; true if it resampled. */
 	bool resampleIfNeeded(mrpt::random::CRandomGenerator& rng);
 
-	/** Moves the whole set one row over when the GPS evidence for it is decisive
+	/** Turns the whole set round when the GPS evidence for the reversed track is decisive
+	 * (ReversedTrackEvidence), else moves it one row over when the evidence for that is
 	 * (AcrossRowEvidence), else replaces the least likely particles by copies one vine spacing
 	 * along the rows (AliasingHypotheses); returns how many particles moved or were replaced. */
 	std::size_t injectHypotheses(mrpt::random::CRandomGenerator& rng);
@@ -125,6 +127,7 @@ class VineyardParticleFilter
 	GpsBiasModel m_gps;
 	AliasingHypotheses m_hypotheses;
 	AcrossRowEvidence m_acrossRows;
+	ReversedTrackEvidence m_reversal;
 	double m_odometryTurn = 0;	//!< total |heading change| of the odometry since initialisation [rad]
 	double m_odometryDistance = 0;	//!< total distance of the odometry since initialisation [m]
 	std::optional<double> m_lastShiftScoreS;  //!< when the shifted pasts were last scored [s]

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <vector>
 
-#include "libspf/gps/GpsNoise.h"
 #include "libspf/localization/AliasingHypotheses.h"
 #include "libspf/localization/GpsBiasModel.h"
+#include "tests/support/GaussMarkovFixes.h"
 
 namespace
 {
@@ -22,10 +22,7 @@ const spf::AliasingShifts kShifts{mrpt::math::TPoint2D(2.7, 0), mrpt::math::TPoi
 std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(
 	double offset, unsigned seed, double seconds, double offsetFrom = 0)
 {
-	spf::GpsNoiseParams params;
-	params.kind = spf::GpsNoiseParams::Kind::GaussMarkov;
-	params.outlierRate = 0;
-	spf::GpsNoiseModel noise(params, seed);
+	auto noise = spf::test::gaussMarkovNoiseWithoutOutliers(seed);
 	spf::TGpsErrorOptions opt;
 	spf::GpsBiasModel model(opt);
 	spf::THypothesisOptions hyp;

@@ -239,3 +239,41 @@ TEST_CASE("Particle genealogy: refuses weights that do not match the particles",
 	std::vector<VineyardParticle> stranger(1);
 	CHECK_THROWS_WITH(genealogy.smooth(stranger, {0.0}), Catch::Contains("outside the recorded ancestry"));
 }
+
+TEST_CASE("Particle genealogy: a turn of the whole set reflects the steps since it, copies' shifts with them", "[localization]")
+{
+	ParticleGenealogy genealogy;
+	std::vector<VineyardParticle> ps(2);
+	ps[0].x = 1, ps[1].x = 3;  // the set at x = 2 on average, heading 0
+	for (int k = 0; k < 10; ++k) genealogy.record(k * 1.0, ps);
+	// Turned round through (4, 1) after the step at 9 s: driven the wrong way since 4.5 s.
+	genealogy.reflectPastSince(4.5, {4, 1});
+	for (auto& p : ps) p.x = 8 - p.x, p.y = 2 - p.y, p.phi = M_PI;
+	genealogy.record(10.0, ps);
+	// Then a copy one vine along: particle 1 replaced by particle 0 moved by +1.1 in y, claiming
+	// its source's past was 1.1 m on in the turned frame.
+	ps[1] = ps[0];
+	ps[1].y += 1.1;
+	ps[1].pastShiftY = 1.1;
+	genealogy.record(11.0, ps);
+	// Only the copy's lineage survives.
+	const auto g = genealogy.smooth(ps, {-1e9, 0.0});
+	REQUIRE(g.size() == 12);
+	// Before the turn's window: the untouched frame, shifted by the copy's claim as is.
+	for (int k = 0; k <= 4; ++k)
+	{
+		CHECK(g[k].pose.x == Approx(1.0));
+		CHECK(g[k].pose.y == Approx(1.1));
+		CHECK(g[k].pose.phi == Approx(0.0).margin(1e-6));
+	}
+	// In it: reflected through (4, 1), the claim in the turned frame.
+	for (int k = 5; k <= 9; ++k)
+	{
+		CHECK(g[k].pose.x == Approx(7.0));
+		CHECK(g[k].pose.y == Approx(2.0 + 1.1));
+		CHECK(std::abs(g[k].pose.phi) == Approx(M_PI).margin(1e-6));
+	}
+	CHECK(g[10].pose.x == Approx(7.0));
+	CHECK(g[10].pose.y == Approx(2.0 + 1.1));
+	CHECK(g[11].pose.y == Approx(2.0 + 1.1));
+}

@@ -32,6 +32,7 @@ NAMES = {
     "smoother": "our filter + smoother (--smooth)",
     "abl-no-hypotheses": "ablation: no aliasing hypotheses",
     "abl-no-across-evidence": "ablation: no move across the rows on GPS evidence",
+    "abl-no-reversal": "ablation: no turning the set round on GPS evidence",
     "abl-no-along-copies": "ablation: no copies along the rows",
     "abl-no-calibration": "ablation: no odometry calibration (rotation and translation scale 1)",
     "abl-no-rotation-scale": "ablation: no rotation scale (1)",
