@@ -92,6 +92,7 @@ LocalizerStep Localizer::step(const RawlogFrame& frame, mrpt::random::CRandomGen
 	out.estimate = m_filter.estimate();
 	out.resampled = m_filter.resampleIfNeeded(rng);
 	out.hypotheses = m_filter.injectHypotheses(rng);
+	out.wholeSetMove = m_filter.lastWholeSetMove();
 	out.timeFilterMs = msSince(t0);
 	out.timeLikelihoodMs = stats.likelihoodMs;
 	out.ess = stats.ess;

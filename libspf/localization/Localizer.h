@@ -41,7 +41,8 @@ struct LocalizerStep
 	double ess = 1;	 //!< normalised ESS of the updated weights
 	bool resampled = false;
 	bool scanScored = false;  //!< the scan weighted the particles (enough motion since the last one)
-	std::size_t hypotheses = 0;	 //!< shifted copies injected this step
+	std::size_t hypotheses = 0;	 //!< shifted copies injected (or particles moved) this step
+	WholeSetMove wholeSetMove = WholeSetMove::None;	 //!< the set moved one row over or turned round this step
 	bool gpsUsed = false, gpsOutlier = false;
 	std::optional<double> gpsResidual;	//!< |estimate - fix| [m] when this step had a fix
 	std::optional<LocalFix> fix;  //!< the fix of this frame in the map frame

@@ -279,8 +279,10 @@ bool VineyardParticleFilter::resampleIfNeeded(mrpt::random::CRandomGenerator& rn
 
 std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenerator& rng)
 {
+	m_lastWholeSetMove = WholeSetMove::None;
 	if (const auto turn = m_reversal.decisiveReversal())
 	{
+		m_lastWholeSetMove = WholeSetMove::TurnedRound;
 		const auto& c = turn->centre;
 		for (auto& p : m_particles)
 		{
@@ -304,6 +306,7 @@ std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenera
 	}
 	if (const auto move = m_acrossRows.decisiveMove())
 	{
+		m_lastWholeSetMove = WholeSetMove::AcrossRows;
 		for (auto& p : m_particles)
 		{
 			p.x += move->shift.x, p.y += move->shift.y;

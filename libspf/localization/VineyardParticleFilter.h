@@ -49,6 +49,14 @@ struct LocalFix
 	double sigma = 1;
 };
 
+/** What the hypothesis step did to the whole set, if anything. */
+enum class WholeSetMove
+{
+	None,
+	AcrossRows,	 //!< moved one row over (AcrossRowEvidence)
+	TurnedRound	 //!< turned round (ReversedTrackEvidence)
+};
+
 struct FilterEstimate
 {
 	mrpt::math::TPose2D pose;  //!< weighted mean, circular mean heading
@@ -96,6 +104,8 @@ class VineyardParticleFilter
 	 * (AcrossRowEvidence), else replaces the least likely particles by copies one vine spacing
 	 * along the rows (AliasingHypotheses); returns how many particles moved or were replaced. */
 	std::size_t injectHypotheses(mrpt::random::CRandomGenerator& rng);
+	/** What the last injectHypotheses() did to the whole set. */
+	WholeSetMove lastWholeSetMove() const { return m_lastWholeSetMove; }
 
 	FilterEstimate estimate() const;
 
@@ -128,6 +138,7 @@ class VineyardParticleFilter
 	AliasingHypotheses m_hypotheses;
 	AcrossRowEvidence m_acrossRows;
 	ReversedTrackEvidence m_reversal;
+	WholeSetMove m_lastWholeSetMove = WholeSetMove::None;
 	double m_odometryTurn = 0;	//!< total |heading change| of the odometry since initialisation [rad]
 	double m_odometryDistance = 0;	//!< total distance of the odometry since initialisation [m]
 	std::optional<double> m_lastShiftScoreS;  //!< when the shifted pasts were last scored [s]

@@ -252,6 +252,8 @@ void recordStep(double t, const LocalizerStep& step, LocalizationRunResult& resu
 	result.maxParticles = std::max(result.maxParticles, e.particles);
 	result.resamplings += step.resampled ? 1 : 0;
 	result.gpsOutliers += step.gpsOutlier ? 1 : 0;
+	result.movesAcrossRows += step.wholeSetMove == WholeSetMove::AcrossRows ? 1 : 0;
+	result.turnsRound += step.wholeSetMove == WholeSetMove::TurnedRound ? 1 : 0;
 	result.finalRotationScale = e.rotationScale;
 	result.finalRotationScaleStd = e.rotationScaleStd;
 	result.finalTranslationScale = e.translationScale;
@@ -327,6 +329,8 @@ nlohmann::ordered_json summaryJson(
 	j["max_particles"] = result.maxParticles;
 	j["resamplings"] = result.resamplings;
 	j["gps_outliers"] = result.gpsOutliers;
+	j["moves_across_rows"] = result.movesAcrossRows;
+	j["turns_round"] = result.turnsRound;
 	j["final_rotation_scale"] = result.finalRotationScale;
 	j["final_rotation_scale_std"] = result.finalRotationScaleStd;
 	j["final_translation_scale"] = result.finalTranslationScale;
@@ -455,11 +459,13 @@ std::string formatRunSummary(const LocalizationRunResult& r)
 	std::snprintf(buf, sizeof(buf),
 		"frames %zu, filter steps %zu, front-end %s, semantic beams %zu, background beams %zu\n"
 		"particles: mean %.0f, max %zu; resamplings %zu, GPS outliers %zu; rotation scale %.3f +- %.3f, translation scale %.3f +- %.3f\n"
+		"whole-set moves on the GPS evidence: %zu one row over, %zu turned round\n"
 		"time per step [ms]: front-end %.3f (p95 %.3f), likelihood %.3f (p95 %.3f), prediction+resampling %.3f "
 		"(p95 %.3f)\n"
 		"wall time %.2f s\n",
 		r.frames, r.steps, r.frontEnd.c_str(), r.semanticBeams, r.backgroundBeams, r.meanParticles, r.maxParticles,
-		r.resamplings, r.gpsOutliers, r.finalRotationScale, r.finalRotationScaleStd, r.finalTranslationScale, r.finalTranslationScaleStd, r.frontEndTime.meanMs,
+		r.resamplings, r.gpsOutliers, r.finalRotationScale, r.finalRotationScaleStd, r.finalTranslationScale, r.finalTranslationScaleStd,
+		r.movesAcrossRows, r.turnsRound, r.frontEndTime.meanMs,
 		r.frontEndTime.p95Ms, r.likelihoodTime.meanMs, r.likelihoodTime.p95Ms, r.predictionResamplingTime.meanMs,
 		r.predictionResamplingTime.p95Ms, r.wallTimeS);
 	s += buf;

@@ -52,6 +52,7 @@ struct LocalizationRunResult
 	double meanParticles = 0;
 	std::size_t maxParticles = 0;
 	std::size_t resamplings = 0, gpsOutliers = 0;
+	std::size_t movesAcrossRows = 0, turnsRound = 0;	//!< whole-set moves on the GPS evidence
 	double finalRotationScale = 1, finalRotationScaleStd = 0;
 	double finalTranslationScale = 1, finalTranslationScaleStd = 0;
 	std::size_t semanticBeams = 0, backgroundBeams = 0;

@@ -264,7 +264,8 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	// summary.json: the documented keys, consistent with the run.
 	nlohmann::json j = nlohmann::json::parse(readFile(out + "/summary.json"));
 	for (const char* key : {"map", "rawlog", "config", "seed", "frontend", "frames", "steps", "semantic_beams",
-			 "background_beams", "free_beams", "mean_particles", "max_particles", "resamplings", "gps_outliers", "final_rotation_scale", "final_translation_scale",
+			 "background_beams", "free_beams", "mean_particles", "max_particles", "resamplings", "gps_outliers",
+			 "moves_across_rows", "turns_round", "final_rotation_scale", "final_translation_scale",
 			 "timing", "ape_rmse_m"})
 		CHECK(j.contains(key));
 	for (const char* key : {"frontend", "filter", "likelihood", "prediction_resampling"})
@@ -275,4 +276,6 @@ TEST_CASE("localize outputs: trajectory.tum, steps.csv and summary.json", "[loca
 	CHECK(j["steps"] == r.steps);
 	CHECK(j["frames"] == r.frames);
 	CHECK(j["ape_rmse_m"].get<double>() == Approx(*r.apeRmse));
+	CHECK(j["moves_across_rows"] == r.movesAcrossRows);
+	CHECK(j["turns_round"] == r.turnsRound);
 }
