@@ -99,7 +99,7 @@ class AliasingHypotheses
 
 /** The GPS evidence for the estimated track shifted by one row spacing either way against the
  * track itself: one Kalman filter of the bias per shift (the particles' Gauss-Markov model, their
- * shared covariance, the same Student-t weights), the log-likelihoods of its innovations summed.
+ * shared covariance, the same Student-t tails), the log-likelihoods of its innovations summed.
  * It remembers what the particles forget: a set that drifted or jumped one corridor over keeps
  * explaining each new fix through its bias, but its whole history of fixes does not fit. */
 class AcrossRowEvidence
@@ -116,9 +116,10 @@ class AcrossRowEvidence
 	void reset(const mrpt::math::TPoint2D& trackBias = {0, 0});
 
 	/** A fix at `timeS`: `decay` and `P` (per-axis bias variance before this fix) as the
-	 * particles got them, `weight` the fix's weight in the particles' update (eq. 6's alpha). */
+	 * particles got them. The fix weighs with the GPS model's own likelihood: eq. (6)'s alpha
+	 * tempers the GPS against the scan in the particles' weights, and no scan enters here. */
 	void scoreFix(double timeS, const mrpt::math::TPoint2D& estimate, const mrpt::math::TPoint2D& fix, double S,
-		double decay, double P, double weight, double outlierSigmas);
+		double decay, double P, double outlierSigmas);
 
 	struct Move
 	{

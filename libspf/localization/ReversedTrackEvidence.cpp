@@ -17,16 +17,16 @@ void ReversedTrackEvidence::reset(const mrpt::math::TPoint2D& trackBias)
 }
 
 void ReversedTrackEvidence::scoreFix(double timeS, const mrpt::math::TPoint2D& e, const mrpt::math::TPoint2D& fix,
-	double S, double decay, double P, double weight, double outlierSigmas)
+	double S, double decay, double P, double outlierSigmas)
 {
 	if (!m_enabled) return;
 	const double k2 = outlierSigmas * outlierSigmas;
 	// The track's own bias filter runs over the whole recording, as the particles' do.
 	m_trackBias.x *= decay, m_trackBias.y *= decay;
-	Fix f{timeS, e, fix, S, decay, P, weight, m_trackBias, 0};
+	Fix f{timeS, e, fix, S, decay, P, m_trackBias, 0};
 	const double rx = fix.x - e.x - m_trackBias.x, ry = fix.y - e.y - m_trackBias.y;
 	const double z2 = (rx * rx + ry * ry) / S;
-	f.trackLogLikelihood = weight * GpsBiasModel::robustLogLikelihood(z2);
+	f.trackLogLikelihood = GpsBiasModel::robustLogLikelihood(z2);
 	if (z2 <= k2) m_trackBias.x += P / S * rx, m_trackBias.y += P / S * ry;
 	m_window.push_back(f);
 	while (m_window.size() > 1 && m_window.front().t < timeS - m_windowS) m_window.pop_front();
@@ -46,7 +46,7 @@ void ReversedTrackEvidence::scoreFix(double timeS, const mrpt::math::TPoint2D& e
 		const double qx = 2 * c.x - w.estimate.x, qy = 2 * c.y - w.estimate.y;
 		const double ax = w.fix.x - qx - b.x, ay = w.fix.y - qy - b.y;
 		const double a2 = (ax * ax + ay * ay) / w.S;
-		odds += w.weight * GpsBiasModel::robustLogLikelihood(a2) - w.trackLogLikelihood;
+		odds += GpsBiasModel::robustLogLikelihood(a2) - w.trackLogLikelihood;
 		if (a2 <= k2) b.x += w.P / w.S * ax, b.y += w.P / w.S * ay;
 	}
 	m_logOdds = odds;
@@ -61,7 +61,7 @@ std::optional<ReversedTrackEvidence::Reversal> ReversedTrackEvidence::decisiveRe
 		m_window.front().trackBiasBefore, {}};
 	r.fixes.reserve(m_window.size());
 	for (const auto& w : m_window)
-		r.fixes.push_back({w.t, {2 * c.x - w.estimate.x, 2 * c.y - w.estimate.y}, w.fix, w.S, w.decay, w.P, w.weight});
+		r.fixes.push_back({w.t, {2 * c.x - w.estimate.x, 2 * c.y - w.estimate.y}, w.fix, w.S, w.decay, w.P});
 	// The turned track is the track now; the evidence for turning it again starts afresh.
 	reset(m_reversedBias);
 	return r;

@@ -35,7 +35,7 @@ class ReversedTrackEvidence
 	/** A fix at `timeS`, with the track's estimate at that instant; the other arguments as
 	 * AcrossRowEvidence::scoreFix takes them. */
 	void scoreFix(double timeS, const mrpt::math::TPoint2D& estimate, const mrpt::math::TPoint2D& fix, double S,
-		double decay, double P, double weight, double outlierSigmas);
+		double decay, double P, double outlierSigmas);
 
 	/** Log Bayes factor of the reversed track against the track, over the window. */
 	double logOdds() const { return m_logOdds; }
@@ -46,7 +46,7 @@ class ReversedTrackEvidence
 	{
 		double t;
 		mrpt::math::TPoint2D estimate, fix;
-		double S, decay, P, weight;
+		double S, decay, P;
 	};
 	struct Reversal
 	{
@@ -65,7 +65,7 @@ class ReversedTrackEvidence
 	{
 		double t;
 		mrpt::math::TPoint2D estimate, fix;
-		double S, decay, P, weight;
+		double S, decay, P;
 		mrpt::math::TPoint2D trackBiasBefore;  //!< the track's bias estimate entering this fix, decayed
 		double trackLogLikelihood;
 	};

@@ -185,13 +185,11 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	if (scoreShifts) scoreShiftedPasts(timeS, *scan, e);
 	if (scoreTracks)
 	{
-		// The fix weighs in the evidence as in the particles' update (eq. 6, at the estimate).
-		LikelihoodBreakdown atEstimate;
-		if (scan) m_map->evaluate(*scan, mrpt::poses::CPose2D(e), &atEstimate);
-		const double alpha = scan ? gpsAlpha(opt, static_cast<int>(atEstimate.nSem)) : 1.0;
+		// The fix weighs with the GPS model's own likelihood: eq. (6)'s alpha tempers the GPS
+		// against the scan in the particles' weights, and these compare tracks on the fixes alone.
 		const double P = m_gps.biasVariance(), k = m_gps.options().outlier_sigmas;
-		m_acrossRows.scoreFix(timeS, {e.x, e.y}, fix->position, S, decay, P, alpha, k);
-		m_reversal.scoreFix(timeS, {e.x, e.y}, fix->position, S, decay, P, alpha, k);
+		m_acrossRows.scoreFix(timeS, {e.x, e.y}, fix->position, S, decay, P, k);
+		m_reversal.scoreFix(timeS, {e.x, e.y}, fix->position, S, decay, P, k);
 	}
 	if (gpsTerm)
 	{
@@ -298,8 +296,7 @@ std::size_t VineyardParticleFilter::injectHypotheses(mrpt::random::CRandomGenera
 		for (std::size_t k = 0; k < turn->fixes.size(); ++k)
 		{
 			const auto& f = turn->fixes[k];
-			m_acrossRows.scoreFix(f.t, f.estimate, f.fix, f.S, k == 0 ? 1.0 : f.decay, f.P, f.weight,
-				m_gps.options().outlier_sigmas);
+			m_acrossRows.scoreFix(f.t, f.estimate, f.fix, f.S, k == 0 ? 1.0 : f.decay, f.P, m_gps.options().outlier_sigmas);
 		}
 		if (m_genealogy) m_genealogy->reflectPastSince(turn->since, c);
 		return m_particles.size();

@@ -35,7 +35,7 @@ std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(
 		const mrpt::math::TPoint2D truth(0, 0.5 * t), fix(truth.x + s.east, truth.y + s.north);
 		const double decay = model.predict(t);
 		const double S = model.innovationVariance(s.statedSigma);
-		evidence.scoreFix(t, {truth.x + (t >= offsetFrom ? offset : 0.0), truth.y}, fix, S, decay, model.biasVariance(), 0.5, opt.outlier_sigmas);
+		evidence.scoreFix(t, {truth.x + (t >= offsetFrom ? offset : 0.0), truth.y}, fix, S, decay, model.biasVariance(), opt.outlier_sigmas);
 		model.updateCovariance(S);
 		if (const auto move = evidence.decisiveMove()) return {t, move};
 	}
@@ -62,7 +62,7 @@ TEST_CASE("Across-row evidence: a track one row off is moved back, a right one i
 		if (wrong) ++movedWrong;
 	}
 	CHECK(movedBack == 20);
-	CHECK(latest < 180);  // a few bias correlation times (30 s)
+	CHECK(latest < 90);  // a few bias correlation times (30 s); 59 s measured
 	CHECK(movedWrong == 0);
 }
 

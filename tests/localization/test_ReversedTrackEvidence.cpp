@@ -61,7 +61,7 @@ Outcome firstReversal(bool reversed, unsigned seed, double seconds, mrpt::math::
 												  : truth;
 		const double decay = model.predict(t);
 		const double S = model.innovationVariance(s.statedSigma);
-		evidence.scoreFix(t, est, fix, S, decay, model.biasVariance(), 0.5, opt.outlier_sigmas);
+		evidence.scoreFix(t, est, fix, S, decay, model.biasVariance(), opt.outlier_sigmas);
 		model.updateCovariance(S);
 		if (auto r = evidence.decisiveReversal()) return {t, r};
 	}
@@ -92,7 +92,7 @@ TEST_CASE("Reversed-track evidence: a track driven the wrong way is turned round
 		if (firstReversal(false, seed, 900).reversal) ++turnedWrong;
 	}
 	CHECK(turned == 20);
-	CHECK(latest < 30);	 // the robot drives off after 10 s: seconds of driving, not a bias time
+	CHECK(latest < 20);	 // the robot drives off after 10 s: seconds of driving, not a bias time
 	CHECK(turnedWrong == 0);
 }
 
@@ -107,7 +107,7 @@ TEST_CASE("Reversed-track evidence: turned, the track's past is mirrored and the
 	for (; t < 60 && !r; t += kDt)
 	{
 		const double x = t < 5 ? 5 : 5 + 0.5 * (t - 5);
-		evidence.scoreFix(t, {10 - x, 0}, {x, 0}, S, 1.0, P, 1.0, 4.0);
+		evidence.scoreFix(t, {10 - x, 0}, {x, 0}, S, 1.0, P, 4.0);
 		r = evidence.decisiveReversal();
 	}
 	REQUIRE(r);
@@ -123,7 +123,7 @@ TEST_CASE("Reversed-track evidence: off, it never turns the set", "[localization
 {
 	spf::ReversedTrackEvidence evidence(false, 30);
 	CHECK_FALSE(evidence.enabled());
-	for (double t = 0; t < 60; t += kDt) evidence.scoreFix(t, {-t, 0}, {t, 0}, 2, 1.0, 1.0, 1.0, 4.0);
+	for (double t = 0; t < 60; t += kDt) evidence.scoreFix(t, {-t, 0}, {t, 0}, 2, 1.0, 1.0, 4.0);
 	CHECK(evidence.logOdds() == 0);
 	CHECK_FALSE(evidence.decisiveReversal());
 }
