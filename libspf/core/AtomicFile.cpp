@@ -54,11 +54,11 @@ void AtomicFile::commit()
 	}
 	if (!m_tmp.empty())
 	{
-		std::error_code ec;
+		std::error_code ec, removed;
 		fs::rename(m_tmp, m_path, ec);
 		if (ec)
 		{
-			fs::remove(m_tmp, ec);
+			fs::remove(m_tmp, removed);	 // its own error code: the message is the rename's
 			throw Error(m_path + ": cannot rename the written file into place (" + ec.message() + ")");
 		}
 	}
@@ -100,7 +100,8 @@ void writeGzipFileAtomically(const std::string& path, const void* data, std::siz
 		fs::rename(tmp, path, ec);
 		if (ec)
 		{
-			fs::remove(tmp, ec);
+			std::error_code removed;
+			fs::remove(tmp, removed);  // its own error code: the message is the rename's
 			throw Error(path + ": cannot rename the written file into place (" + ec.message() + ")");
 		}
 	}

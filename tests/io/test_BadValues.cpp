@@ -50,6 +50,21 @@ TEST_CASE("outputs: AtomicFile leaves nothing under the final name until commit"
 		  std::string::npos);
 }
 
+TEST_CASE("outputs: a commit that cannot rename into place says why and leaves no partial file", "[io]")
+{
+	const std::string path = scratchPath("atomic_rename_") + "out.txt";
+	std::filesystem::remove_all(path);
+	spf::AtomicFile f(path);
+	f.stream() << "content";
+	// The final name became a non-empty directory while the file was written.
+	std::filesystem::create_directories(path + "/inside");
+	const std::string err = spf::test::errorOf([&] { f.commit(); });
+	CHECK(err.find(path + ": cannot rename the written file into place") != std::string::npos);
+	CHECK(err.find("(Success)") == std::string::npos);
+	CHECK_FALSE(std::filesystem::exists(path + ".partial"));
+	std::filesystem::remove_all(path);
+}
+
 TEST_CASE("TUM files: shuffled lines, positions of 1e300 and hex values are refused with the line", "[io]")
 {
 	const std::string path = scratchPath("tumvalues_") + "t.tum";
