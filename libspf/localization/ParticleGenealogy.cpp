@@ -10,11 +10,20 @@
 namespace spf
 {
 
-void ParticleGenealogy::record(double timeS, std::vector<VineyardParticle>& particles)
+void ParticleGenealogy::record(
+	double timeS, std::vector<VineyardParticle>& particles, std::optional<mrpt::math::TPoint2D> track)
 {
 	if (m_nodes.size() + particles.size() >= kNoLineage) throw Error("smoother: too many particles to keep their ancestry");
+	if (!track)
+	{
+		mrpt::math::TPoint2D mean(0, 0);
+		for (const auto& p : particles) mean.x += p.x, mean.y += p.y;
+		const double n = std::max<double>(1, static_cast<double>(particles.size()));
+		track = mrpt::math::TPoint2D(mean.x / n, mean.y / n);
+	}
 	m_stepBegin.push_back(static_cast<std::uint32_t>(m_nodes.size()));
 	m_stepTimes.push_back(timeS);
+	m_stepTracks.push_back(*track);
 	for (auto& p : particles)
 	{
 		const auto self = static_cast<std::uint32_t>(m_nodes.size());
@@ -58,6 +67,22 @@ void ParticleGenealogy::shiftPastSince(double sinceS, const mrpt::math::TPoint2D
 {
 	if (m_stepTimes.empty()) return;
 	m_pastMoves.push_back({sinceS, m_stepTimes.size() - 1, false, shift});
+	for (std::size_t k = 0; k < m_stepTimes.size() && m_stepTimes[k] < sinceS; ++k)
+	{
+		const auto& e = m_stepTracks[k];
+		const std::uint32_t begin = m_stepBegin[k];
+		const std::uint32_t end = k + 1 < m_stepBegin.size() ? m_stepBegin[k + 1] : static_cast<std::uint32_t>(m_nodes.size());
+		for (std::uint32_t n = begin; n < end; ++n)
+		{
+			auto& node = m_nodes[n];
+			const double ox = node.x - e.x, oy = node.y - e.y;
+			// nearer to the track moved back by the shift than to the track itself
+			const double offTrack = ox * ox + oy * oy;
+			const double bx = ox + shift.x, by = oy + shift.y;
+			if (bx * bx + by * by < offTrack)
+				node.x += static_cast<float>(shift.x), node.y += static_cast<float>(shift.y);
+		}
+	}
 }
 
 void ParticleGenealogy::reflectPastSince(double sinceS, const mrpt::math::TPoint2D& centre)
@@ -69,7 +94,7 @@ void ParticleGenealogy::reflectPastSince(double sinceS, const mrpt::math::TPoint
 double ParticleGenealogy::megabytes() const
 {
 	const double bytes = double(m_nodes.capacity() * sizeof(Node) + m_stepBegin.capacity() * sizeof(std::uint32_t) +
-		m_stepTimes.capacity() * sizeof(double) + m_newIndex.capacity() * sizeof(std::uint32_t));
+		m_stepTimes.capacity() * sizeof(double) + m_stepTracks.capacity() * sizeof(mrpt::math::TPoint2D) + m_newIndex.capacity() * sizeof(std::uint32_t));
 	return bytes / (1024.0 * 1024.0);
 }
 

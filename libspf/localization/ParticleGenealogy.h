@@ -18,6 +18,7 @@
 #include <mrpt/math/TPose2D.h>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "libspf/localization/VineyardParticle.h"
@@ -36,12 +37,16 @@ class ParticleGenealogy
 {
    public:
 	/** Records the particles' poses as the nodes of the step at `timeS`, links each particle
-	 * to its node and clears its pending past shift. */
-	void record(double timeS, std::vector<VineyardParticle>& particles);
+	 * to its node and clears its pending past shift. `track`: where the filter's estimate
+	 * stood at this step (default: the particles' mean position). */
+	void record(double timeS, std::vector<VineyardParticle>& particles,
+		std::optional<mrpt::math::TPoint2D> track = std::nullopt);
 
 	/** The whole set was moved by `shift` after the last recorded step, because its track had
 	 * been off since `sinceS`: every recorded step from then on is shifted in the smoothed
-	 * trajectory (all particles moved, so all their ancestors with them). */
+	 * trajectory (all particles moved, so all their ancestors with them). Before `sinceS` the
+	 * track was right, so an ancestor recorded then one shift short of it (a minority of the set
+	 * that was off while the estimate was not) is moved onto it. */
 	void shiftPastSince(double sinceS, const mrpt::math::TPoint2D& shift);
 	/** The whole set was turned round through `centre` (p -> 2 centre - p, heading + pi) after
 	 * the last recorded step, because its track had been driven the wrong way since `sinceS`:
@@ -79,6 +84,7 @@ class ParticleGenealogy
 	std::vector<Node> m_nodes;
 	std::vector<std::uint32_t> m_stepBegin;	 //!< index of each step's first node
 	std::vector<double> m_stepTimes;
+	std::vector<mrpt::math::TPoint2D> m_stepTracks;	 //!< the filter's estimate at each step
 	/** A move of the whole set, applied to the recorded steps from `sinceS` to `lastStep`: a
 	 * translation by `vector`, or a point reflection through it. */
 	struct PastMove

@@ -120,7 +120,13 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 {
 	UpdateStats stats;
 	if (scan && scan->hasGps) throw Error("filter: the semantic scan must not carry the GPS fix (it is scored with its bias)");
-	if (m_genealogy) m_genealogy->record(timeS, m_particles);
+	if (m_genealogy)
+	{
+		// The track the whole-set moves judge the recorded poses against: the estimate as
+		// the set stands before this update.
+		const auto prior = estimate().pose;
+		m_genealogy->record(timeS, m_particles, mrpt::math::TPoint2D(prior.x, prior.y));
+	}
 	const auto t0 = std::chrono::steady_clock::now();
 	const std::size_t n = m_particles.size();
 	m_logObs.resize(n);

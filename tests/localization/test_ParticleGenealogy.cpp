@@ -230,6 +230,26 @@ TEST_CASE("Particle genealogy: a whole-set move shifts the steps since its chang
 	for (int k = 5; k <= 10; ++k) CHECK(g[k].pose.x == Approx(2.7));
 }
 
+TEST_CASE("Particle genealogy: before a move's changepoint, ancestors one row short of the track are moved onto it", "[localization]")
+{
+	ParticleGenealogy genealogy;
+	// Four particles: three on the track (x = 0), one a row short of it (x = -2.7).
+	std::vector<VineyardParticle> ps(4);
+	ps[3].x = -2.7;
+	for (int k = 0; k < 5; ++k) genealogy.record(k * 1.0, ps, mrpt::math::TPoint2D(0, 0));
+	// At 5 s the minority wins: the set is all copies of it, and its estimate is a row off.
+	for (auto& p : ps) p = ps[3];
+	for (int k = 5; k < 10; ++k) genealogy.record(k * 1.0, ps, mrpt::math::TPoint2D(-2.7, 0));
+	// The GPS moves the set back a row: off since 4.5 s.
+	genealogy.shiftPastSince(4.5, {2.7, 0});
+	for (auto& p : ps) p.x += 2.7;
+	genealogy.record(10.0, ps, mrpt::math::TPoint2D(0, 0));
+	const auto g = genealogy.smooth(ps, std::vector<double>(ps.size(), 0.0));
+	REQUIRE(g.size() == 11);
+	// The surviving lineage was the minority all along; on the track before the changepoint too.
+	for (int k = 0; k <= 10; ++k) CHECK(g[k].pose.x == Approx(0.0).margin(1e-6));
+}
+
 TEST_CASE("Particle genealogy: refuses weights that do not match the particles", "[localization]")
 {
 	ParticleGenealogy genealogy;
