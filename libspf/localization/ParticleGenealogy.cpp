@@ -66,10 +66,17 @@ void ParticleGenealogy::dropExtinctLineages(std::vector<VineyardParticle>& parti
 void ParticleGenealogy::shiftPastSince(double sinceS, const mrpt::math::TPoint2D& shift)
 {
 	if (m_stepTimes.empty()) return;
+	// Nodes and tracks are recorded in their own time's frame: where an earlier turn of the
+	// set reflected a step, the shift there is the other way.
+	std::vector<double> sign(m_stepTimes.size(), 1.0);
+	for (const auto& m : m_pastMoves)
+		if (m.reflection)
+			for (std::size_t k = m.lastStep + 1; k-- > 0 && m_stepTimes[k] >= m.sinceS;) sign[k] = -sign[k];
 	m_pastMoves.push_back({sinceS, m_stepTimes.size() - 1, false, shift});
 	for (std::size_t k = 0; k < m_stepTimes.size() && m_stepTimes[k] < sinceS; ++k)
 	{
 		const auto& e = m_stepTracks[k];
+		const mrpt::math::TPoint2D s(sign[k] * shift.x, sign[k] * shift.y);
 		const std::uint32_t begin = m_stepBegin[k];
 		const std::uint32_t end = k + 1 < m_stepBegin.size() ? m_stepBegin[k + 1] : static_cast<std::uint32_t>(m_nodes.size());
 		for (std::uint32_t n = begin; n < end; ++n)
@@ -78,9 +85,8 @@ void ParticleGenealogy::shiftPastSince(double sinceS, const mrpt::math::TPoint2D
 			const double ox = node.x - e.x, oy = node.y - e.y;
 			// nearer to the track moved back by the shift than to the track itself
 			const double offTrack = ox * ox + oy * oy;
-			const double bx = ox + shift.x, by = oy + shift.y;
-			if (bx * bx + by * by < offTrack)
-				node.x += static_cast<float>(shift.x), node.y += static_cast<float>(shift.y);
+			const double bx = ox + s.x, by = oy + s.y;
+			if (bx * bx + by * by < offTrack) node.x += static_cast<float>(s.x), node.y += static_cast<float>(s.y);
 		}
 	}
 }

@@ -184,7 +184,7 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 		m_logW[i] += inc;
 	}
 	stats.gpsOutlier = gpsTerm && 2 * outliers > n;
-	// Both evidences are taken at the estimated track; scoring the shifted pasts leaves the
+	// The evidences are taken at the estimated track; scoring the shifted pasts leaves the
 	// poses and weights, and so the estimate, as they are.
 	const bool scoreTracks = gpsTerm && (m_acrossRows.enabled() || m_reversal.enabled());
 	const auto e = scoreShifts || scoreTracks ? estimate().pose : mrpt::math::TPose2D();

@@ -250,6 +250,27 @@ TEST_CASE("Particle genealogy: before a move's changepoint, ancestors one row sh
 	for (int k = 0; k <= 10; ++k) CHECK(g[k].pose.x == Approx(0.0).margin(1e-6));
 }
 
+TEST_CASE("Particle genealogy: ancestors a row short of the track inside a turned window are moved the turned way", "[localization]")
+{
+	ParticleGenealogy genealogy;
+	// As above, but the whole record is then turned round through the origin: in the turned
+	// frame the minority was a row on the other side (+2.7), and the move back is -2.7.
+	std::vector<VineyardParticle> ps(4);
+	ps[3].x = -2.7;
+	for (int k = 0; k < 5; ++k) genealogy.record(k * 1.0, ps, mrpt::math::TPoint2D(0, 0));
+	for (auto& p : ps) p = ps[3];
+	for (int k = 5; k < 10; ++k) genealogy.record(k * 1.0, ps, mrpt::math::TPoint2D(-2.7, 0));
+	genealogy.reflectPastSince(0.0, {0, 0});
+	for (auto& p : ps) p.x = -p.x, p.y = -p.y, p.phi += M_PI;
+	genealogy.record(10.0, ps, mrpt::math::TPoint2D(2.7, 0));
+	genealogy.shiftPastSince(4.5, {-2.7, 0});
+	for (auto& p : ps) p.x -= 2.7;
+	genealogy.record(11.0, ps, mrpt::math::TPoint2D(0, 0));
+	const auto g = genealogy.smooth(ps, std::vector<double>(ps.size(), 0.0));
+	REQUIRE(g.size() == 12);
+	for (int k = 0; k <= 11; ++k) CHECK(g[k].pose.x == Approx(0.0).margin(1e-6));
+}
+
 TEST_CASE("Particle genealogy: refuses weights that do not match the particles", "[localization]")
 {
 	ParticleGenealogy genealogy;
