@@ -230,16 +230,25 @@ TEST_CASE("Particle genealogy: a whole-set move shifts the steps since its chang
 	for (int k = 5; k <= 10; ++k) CHECK(g[k].pose.x == Approx(2.7));
 }
 
-TEST_CASE("Particle genealogy: before a move's changepoint, ancestors one row short of the track are moved onto it", "[localization]")
+namespace
 {
-	ParticleGenealogy genealogy;
-	// Four particles: three on the track (x = 0), one a row short of it (x = -2.7).
+/** Steps 0-4 s: three particles on the track (x = 0), one a row short of it (x = -2.7); at 5 s
+ * the minority wins, the set is all copies of it and its estimate a row off, to 9 s. */
+std::vector<VineyardParticle> recordMinorityThatWins(ParticleGenealogy& genealogy)
+{
 	std::vector<VineyardParticle> ps(4);
 	ps[3].x = -2.7;
 	for (int k = 0; k < 5; ++k) genealogy.record(k * 1.0, ps, mrpt::math::TPoint2D(0, 0));
-	// At 5 s the minority wins: the set is all copies of it, and its estimate is a row off.
 	for (auto& p : ps) p = ps[3];
 	for (int k = 5; k < 10; ++k) genealogy.record(k * 1.0, ps, mrpt::math::TPoint2D(-2.7, 0));
+	return ps;
+}
+}  // namespace
+
+TEST_CASE("Particle genealogy: before a move's changepoint, ancestors one row short of the track are moved onto it", "[localization]")
+{
+	ParticleGenealogy genealogy;
+	auto ps = recordMinorityThatWins(genealogy);
 	// The GPS moves the set back a row: off since 4.5 s.
 	genealogy.shiftPastSince(4.5, {2.7, 0});
 	for (auto& p : ps) p.x += 2.7;
@@ -255,11 +264,7 @@ TEST_CASE("Particle genealogy: ancestors a row short of the track inside a turne
 	ParticleGenealogy genealogy;
 	// As above, but the whole record is then turned round through the origin: in the turned
 	// frame the minority was a row on the other side (+2.7), and the move back is -2.7.
-	std::vector<VineyardParticle> ps(4);
-	ps[3].x = -2.7;
-	for (int k = 0; k < 5; ++k) genealogy.record(k * 1.0, ps, mrpt::math::TPoint2D(0, 0));
-	for (auto& p : ps) p = ps[3];
-	for (int k = 5; k < 10; ++k) genealogy.record(k * 1.0, ps, mrpt::math::TPoint2D(-2.7, 0));
+	auto ps = recordMinorityThatWins(genealogy);
 	genealogy.reflectPastSince(0.0, {0, 0});
 	for (auto& p : ps) p.x = -p.x, p.y = -p.y, p.phi += M_PI;
 	genealogy.record(10.0, ps, mrpt::math::TPoint2D(2.7, 0));
