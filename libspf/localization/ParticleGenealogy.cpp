@@ -78,7 +78,7 @@ void ParticleGenealogy::shiftPastSince(double sinceS, const mrpt::math::TPoint2D
 		const auto& e = m_stepTracks[k];
 		const mrpt::math::TPoint2D s(sign[k] * shift.x, sign[k] * shift.y);
 		const std::uint32_t begin = m_stepBegin[k];
-		const std::uint32_t end = k + 1 < m_stepBegin.size() ? m_stepBegin[k + 1] : static_cast<std::uint32_t>(m_nodes.size());
+		const std::uint32_t end = stepEnd(k);
 		for (std::uint32_t n = begin; n < end; ++n)
 		{
 			auto& node = m_nodes[n];
@@ -136,7 +136,7 @@ std::vector<PoseGaussian> ParticleGenealogy::smooth(
 	for (std::size_t k = m_stepTimes.size(); k-- > 0;)
 	{
 		const std::uint32_t begin = m_stepBegin[k];
-		const std::uint32_t end = k + 1 < m_stepBegin.size() ? m_stepBegin[k + 1] : static_cast<std::uint32_t>(m_nodes.size());
+		const std::uint32_t end = stepEnd(k);
 		if (negateAt[k])
 			for (std::uint32_t n = begin; n < end; ++n) d[n].Sx = -d[n].Sx, d[n].Sy = -d[n].Sy;
 		out[k] = summarise(k, begin, end, d);

@@ -78,6 +78,11 @@ class ParticleGenealogy
 		double Qxx = 0, Qxy = 0, Qyy = 0;
 	};
 	PoseGaussian summarise(std::size_t step, std::uint32_t begin, std::uint32_t end, const std::vector<Descendants>& d) const;
+	/** One past the last node of step `k`. */
+	std::uint32_t stepEnd(std::size_t k) const
+	{
+		return k + 1 < m_stepBegin.size() ? m_stepBegin[k + 1] : static_cast<std::uint32_t>(m_nodes.size());
+	}
 	/** Keeps only the nodes some particle descends from, renumbering links and particles. */
 	void dropExtinctLineages(std::vector<VineyardParticle>& particles);
 
