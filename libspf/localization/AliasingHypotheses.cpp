@@ -178,6 +178,7 @@ void AcrossRowEvidence::reset(const mrpt::math::TPoint2D& trackBias)
 {
 	m_bias.fill(trackBias);
 	m_logEvidence.fill(0);
+	m_scanLogOdds.fill(0);
 	m_lowestOdds.fill(0);
 	m_lowestOddsTime.fill(-std::numeric_limits<double>::infinity());
 }
@@ -202,6 +203,29 @@ void AcrossRowEvidence::scoreFix(double timeS, const mrpt::math::TPoint2D& e, co
 			m_lowestOdds[k] = odds, m_lowestOddsTime[k] = timeS;
 }
 
+void AcrossRowEvidence::scoreScan(const std::array<double, 3>& scores, double scanWeight, double decay)
+{
+	if (!m_enabled) return;
+	for (std::size_t k = 1; k < 3; ++k) m_scanLogOdds[k] = decay * m_scanLogOdds[k] + scanWeight * (scores[k] - scores[0]);
+}
+
+AcrossRowEvidence::ShiftPosterior AcrossRowEvidence::shiftPosterior() const
+{
+	ShiftPosterior post;
+	if (!m_enabled) return post;
+	// index 0: no shift, 1: one row back (-1), 2: one row on (+1)
+	std::array<double, 3> odds{};
+	for (std::size_t k = 1; k < 3; ++k) odds[k] = m_logEvidence[k] - m_logEvidence[0] + m_scanLogOdds[k];
+	const double top = *std::max_element(odds.begin(), odds.end());
+	const double w0 = std::exp(odds[0] - top), wBack = std::exp(odds[1] - top), wOn = std::exp(odds[2] - top),
+				 sum = w0 + wBack + wOn;
+	const double k = (wOn - wBack) / sum, k2 = (wOn + wBack) / sum;	// E[k], E[k^2], k in {-1, 0, 1}
+	const double var = k2 - k * k;
+	post.mean = {k * m_step.x, k * m_step.y};
+	post.varXX = var * m_step.x * m_step.x, post.varXY = var * m_step.x * m_step.y, post.varYY = var * m_step.y * m_step.y;
+	return post;
+}
+
 std::optional<AcrossRowEvidence::Move> AcrossRowEvidence::decisiveMove()
 {
 	if (!m_enabled) return std::nullopt;
@@ -222,6 +246,9 @@ std::optional<AcrossRowEvidence::Move> AcrossRowEvidence::decisiveMove()
 	m_logEvidence[back] = oldEv[0] - ref;
 	m_bias[best] = {oldBias[best].x - move.shift.x, oldBias[best].y - move.shift.y};
 	m_logEvidence[best] = oldEv[0] - ref;
+	// The scans said nothing yet of the shift further on.
+	m_scanLogOdds[back] = -m_scanLogOdds[best];
+	m_scanLogOdds[best] = 0;
 	// Both shifts start from here: a later move's changepoint is not before this one.
 	for (std::size_t k = 1; k < 3; ++k) m_lowestOdds[k] = m_logEvidence[k], m_lowestOddsTime[k] = m_lastTime;
 	return move;

@@ -112,6 +112,8 @@ class AcrossRowEvidence
 	/** Off (never moves the set) without an across-row shift or when options.across_rows is false. */
 	AcrossRowEvidence(const THypothesisOptions& options, const AliasingShifts& shifts);
 	bool enabled() const { return m_enabled; }
+	/** One row spacing across the rows (zero when off). */
+	const mrpt::math::TPoint2D& step() const { return m_step; }
 	/** Forgets every fix; the track's bias estimate (and so the shifts') restarts at `trackBias`. */
 	void reset(const mrpt::math::TPoint2D& trackBias = {0, 0});
 
@@ -133,6 +135,23 @@ class AcrossRowEvidence
 	 * re-centred on the new track (the old one becomes the shift back). */
 	std::optional<Move> decisiveMove();
 
+	/** A scan's log-likelihoods at the track, one row back and one row on (`scores`), weighed
+	 * by what the particles' updates gave the scan (`scanWeight`, 1 - alpha of eq. 6), added to
+	 * what the earlier scans said, first faded by `decay` (remembered as long as a bias mean
+	 * remembers its fixes, as along the rows). Only shiftPosterior() weighs it: the moves are
+	 * taken on the fixes, which the evidence remembers for the whole recording. */
+	void scoreScan(const std::array<double, 3>& scores, double scanWeight, double decay);
+
+	/** The offset of the true track from the estimated one across the rows, as the evidence
+	 * weighs it: no shift, one row back and one row on, weighted by their odds from the fixes
+	 * and the recent scans (equal prior odds, as for the moves). Zero when off. */
+	struct ShiftPosterior
+	{
+		mrpt::math::TPoint2D mean{0, 0};  //!< the expected shift
+		double varXX = 0, varXY = 0, varYY = 0;	 //!< its covariance
+	};
+	ShiftPosterior shiftPosterior() const;
+
 	/** Log Bayes factors of the shifts (-1 row, +1 row) against the track. */
 	std::pair<double, double> logOdds() const { return {m_logEvidence[1] - m_logEvidence[0], m_logEvidence[2] - m_logEvidence[0]}; }
 
@@ -142,6 +161,7 @@ class AcrossRowEvidence
 	// index 0: the track, 1: one row back (-m_step), 2: one row on (+m_step)
 	std::array<mrpt::math::TPoint2D, 3> m_bias;
 	std::array<double, 3> m_logEvidence{};
+	std::array<double, 3> m_scanLogOdds{};	//!< the recent scans' log Bayes factors against the track (index 0: 0)
 	// per shift: the lowest log Bayes factor against the track so far, and when it was reached
 	std::array<double, 3> m_lowestOdds{}, m_lowestOddsTime{};
 	double m_lastTime = 0;

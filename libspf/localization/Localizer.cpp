@@ -89,7 +89,9 @@ LocalizerStep Localizer::step(const RawlogFrame& frame, mrpt::random::CRandomGen
 	m_filter.predict(increment, rng);
 	out.scanScored = m_filter.scanDue(increment);
 	const auto stats = m_filter.update(frame.stamp(), out.scanScored ? out.scan.get() : nullptr, out.fix);
-	out.estimate = m_filter.estimate();
+	const FilterEstimate ofTheSet = m_filter.estimate();
+	// Before this step's move, whose evidence it weighs.
+	out.estimate = m_filter.overCorridors(ofTheSet);
 	out.resampled = m_filter.resampleIfNeeded(rng);
 	out.hypotheses = m_filter.injectHypotheses(rng);
 	out.wholeSetMove = m_filter.lastWholeSetMove();
@@ -100,9 +102,10 @@ LocalizerStep Localizer::step(const RawlogFrame& frame, mrpt::random::CRandomGen
 	out.gpsOutlier = stats.gpsOutlier;
 	if (out.fix)
 		out.gpsResidual = std::hypot(out.estimate.pose.x - out.fix->position.x, out.estimate.pose.y - out.fix->position.y);
-	m_map->evaluate(*out.scan, mrpt::poses::CPose2D(out.estimate.pose), &out.atEstimate);
+	// The scan is judged, and the next one's classes resolved, where the set is.
+	m_map->evaluate(*out.scan, mrpt::poses::CPose2D(ofTheSet.pose), &out.atEstimate);
 	out.initialised = true;
-	m_prior = out.estimate.pose;
+	m_prior = ofTheSet.pose;
 	return out;
 }
 }  // namespace spf

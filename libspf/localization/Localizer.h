@@ -37,6 +37,7 @@ struct TLocalizerConfig
 struct LocalizerStep
 {
 	bool initialised = false;  //!< false until the first GPS fix arrived
+	/** The set's mean moved by the expected shift across the rows (VineyardParticleFilter::overCorridors). */
 	FilterEstimate estimate;
 	double ess = 1;	 //!< normalised ESS of the updated weights
 	bool resampled = false;
@@ -49,7 +50,7 @@ struct LocalizerStep
 	std::optional<GeodeticPoint> geodeticFix;	//!< the same fix as received
 	std::optional<mrpt::poses::CPose2D> odometryIncrement;
 	CObservationSemanticScan::Ptr scan;	 //!< what the front-end made of the frame (no GPS attached)
-	LikelihoodBreakdown atEstimate;	 //!< the likelihood terms at the estimate
+	LikelihoodBreakdown atEstimate;	 //!< the likelihood terms at the set's own mean
 	double timeFrontEndMs = 0, timeFilterMs = 0, timeLikelihoodMs = 0;
 };
 

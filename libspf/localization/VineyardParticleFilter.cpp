@@ -104,6 +104,7 @@ void VineyardParticleFilter::initialise(const LocalFix& fix, mrpt::random::CRand
 	m_acrossRows.reset();
 	m_reversal.reset();
 	m_lastShiftScoreS.reset();
+	m_lastAcrossScanS.reset();
 	m_odometryTurn = 0;
 	m_odometryDistance = 0;
 }
@@ -168,6 +169,7 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	// estimate, and its weight follows a Student-t, which keeps pulling a set that is far off.
 	const double k2 = m_gps.options().outlier_sigmas * m_gps.options().outlier_sigmas;
 	std::size_t outliers = 0;
+	double scanWeightSum = 0;
 	for (std::size_t i = 0; i < n; ++i)
 	{
 		double inc = m_logObs[i];
@@ -178,17 +180,21 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 			const double z2 = -2 * GpsBiasModel::logLikelihood(m_particles[i], fix->position, S);
 			inc = (1 - alpha) * m_logObs[i] + alpha * GpsBiasModel::robustLogLikelihood(z2);
 			if (scoreShifts) m_scanWeight[i] = 1 - alpha;
+			scanWeightSum += 1 - alpha;
 			if (z2 > k2) ++outliers;
 			else m_gps.updateMean(m_particles[i], fix->position, S);
 		}
+		else scanWeightSum += 1;
 		m_logW[i] += inc;
 	}
 	stats.gpsOutlier = gpsTerm && 2 * outliers > n;
 	// The evidences are taken at the estimated track; scoring the shifted pasts leaves the
 	// poses and weights, and so the estimate, as they are.
 	const bool scoreTracks = gpsTerm && (m_acrossRows.enabled() || m_reversal.enabled());
-	const auto e = scoreShifts || scoreTracks ? estimate().pose : mrpt::math::TPose2D();
+	const bool scoreAcross = scan && m_acrossRows.enabled();
+	const auto e = scoreShifts || scoreTracks || scoreAcross ? estimate().pose : mrpt::math::TPose2D();
 	if (scoreShifts) scoreShiftedPasts(timeS, *scan, e);
+	if (scoreAcross) scoreScanAcrossRows(timeS, *scan, e, n ? scanWeightSum / n : 1.0);
 	if (scoreTracks)
 	{
 		// The fix weighs with the GPS model's own likelihood: eq. (6)'s alpha tempers the GPS
@@ -223,6 +229,21 @@ void VineyardParticleFilter::scoreShiftedPasts(
 		m_lastShiftScoreS ? std::exp(-(timeS - *m_lastShiftScoreS) / m_gps.options().bias_tau_s) : 1.0;
 	m_lastShiftScoreS = timeS;
 	m_hypotheses.addShiftEvidence(m_particles, {e.x, e.y}, scores, m_scanWeight, decay);
+}
+
+void VineyardParticleFilter::scoreScanAcrossRows(
+	double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& e, double scanWeight)
+{
+	// Interior corridors look alike to the scan, the outer ones do not: a shift off the edge of
+	// the vineyard, or from the edge corridor inwards, is seen at once.
+	const auto step = m_acrossRows.step();
+	const std::array<mrpt::math::TPoint2D, 3> moves{mrpt::math::TPoint2D(0, 0), mrpt::math::TPoint2D(-step.x, -step.y), step};
+	std::array<double, 3> scores{};
+	m_map->evaluateTranslated(scan, mrpt::poses::CPose2D(e), moves.data(), moves.size(), scores.data());
+	const double decay =
+		m_lastAcrossScanS ? std::exp(-(timeS - *m_lastAcrossScanS) / m_gps.options().bias_tau_s) : 1.0;
+	m_lastAcrossScanS = timeS;
+	m_acrossRows.scoreScan(scores, scanWeight, decay);
 }
 
 bool VineyardParticleFilter::scanDue(const mrpt::poses::CPose2D& inc)
@@ -336,6 +357,15 @@ std::vector<PoseGaussian> VineyardParticleFilter::smoothedTrajectory() const
 {
 	if (!m_genealogy || m_genealogy->steps() == 0) return {};
 	return m_genealogy->smooth(m_particles, m_logW);
+}
+
+FilterEstimate VineyardParticleFilter::overCorridors(FilterEstimate ofTheSet) const
+{
+	const auto shift = m_acrossRows.shiftPosterior();
+	ofTheSet.pose.x += shift.mean.x, ofTheSet.pose.y += shift.mean.y;
+	ofTheSet.cov(0, 0) += shift.varXX, ofTheSet.cov(1, 1) += shift.varYY;
+	ofTheSet.cov(0, 1) += shift.varXY, ofTheSet.cov(1, 0) += shift.varXY;
+	return ofTheSet;
 }
 
 FilterEstimate VineyardParticleFilter::estimate() const

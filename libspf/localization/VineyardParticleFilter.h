@@ -107,7 +107,13 @@ class VineyardParticleFilter
 	/** What the last injectHypotheses() did to the whole set. */
 	WholeSetMove lastWholeSetMove() const { return m_lastWholeSetMove; }
 
+	/** The set's weighted mean. */
 	FilterEstimate estimate() const;
+	/** `ofTheSet` (estimate()) moved by the expected shift across the rows that the GPS evidence
+	 * gives the set's track, with that shift's spread added to the covariance. The set holds one
+	 * corridor and moves to another only on decisive evidence; until then this is the
+	 * least-squares estimate over the corridors. */
+	FilterEstimate overCorridors(FilterEstimate ofTheSet) const;
 
 	/** From now on every step records the particles' ancestry, for smoothedTrajectory(). */
 	void keepGenealogy();
@@ -123,6 +129,8 @@ class VineyardParticleFilter
 	/** Adds this scan's evidence for the pasts the copies along the rows would claim, scored
 	 * along the estimated track `track`. */
 	void scoreShiftedPasts(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& track);
+	/** Adds this scan's evidence for the track one row either way (AcrossRowEvidence::scoreScan). */
+	void scoreScanAcrossRows(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& track, double scanWeight);
 	/** The shifts (a VineyardLayout of the map) computed once for both hypothesis halves. */
 	VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map, const TVineyardFilterOptions& filter,
 		const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps, const THypothesisOptions& hypotheses,
@@ -142,6 +150,7 @@ class VineyardParticleFilter
 	double m_odometryTurn = 0;	//!< total |heading change| of the odometry since initialisation [rad]
 	double m_odometryDistance = 0;	//!< total distance of the odometry since initialisation [m]
 	std::optional<double> m_lastShiftScoreS;  //!< when the shifted pasts were last scored [s]
+	std::optional<double> m_lastAcrossScanS;  //!< when the scan was last scored one row either way [s]
 	double m_movedSinceScan = 1e9, m_turnedSinceScan = 1e9;	 //!< the first scan is always scored
 	std::vector<VineyardParticle> m_particles;
 	std::vector<double> m_logW;

@@ -16,17 +16,15 @@ namespace
 {
 const spf::AliasingShifts kShifts{mrpt::math::TPoint2D(2.7, 0), mrpt::math::TPoint2D(0, 1.1)};
 
-/** Feeds `seconds` of 3.4 Hz fixes of a robot driving along y at 0.5 m/s; the estimated track is
- * the true one plus `offset` from `offsetFrom` [s] on. Returns the time of the first move (or -1)
- * and the move. */
-std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(
-	double offset, unsigned seed, double seconds, double offsetFrom = 0)
+/** Feeds `evidence` `seconds` of 3.4 Hz fixes of a robot driving along y at 0.5 m/s (Gauss-Markov
+ * noise of `seed`); the estimated track is the true one plus offsetAt(t) across the rows. After
+ * each fix calls afterFix(t, truth, track); stops early when it returns true. */
+template <class Offset, class AfterFix>
+void driveAlongTheRows(spf::AcrossRowEvidence& evidence, unsigned seed, double seconds, Offset offsetAt, AfterFix afterFix)
 {
 	auto noise = spf::test::gaussMarkovNoiseWithoutOutliers(seed);
 	spf::TGpsErrorOptions opt;
 	spf::GpsBiasModel model(opt);
-	spf::THypothesisOptions hyp;
-	spf::AcrossRowEvidence evidence(hyp, kShifts);
 	const double dt = 1 / 3.4;
 	for (int k = 0; k * dt < seconds; ++k)
 	{
@@ -35,13 +33,95 @@ std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(
 		const mrpt::math::TPoint2D truth(0, 0.5 * t), fix(truth.x + s.east, truth.y + s.north);
 		const double decay = model.predict(t);
 		const double S = model.innovationVariance(s.statedSigma);
-		evidence.scoreFix(t, {truth.x + (t >= offsetFrom ? offset : 0.0), truth.y}, fix, S, decay, model.biasVariance(), opt.outlier_sigmas);
+		const mrpt::math::TPoint2D track(truth.x + offsetAt(t), truth.y);
+		evidence.scoreFix(t, track, fix, S, decay, model.biasVariance(), opt.outlier_sigmas);
 		model.updateCovariance(S);
-		if (const auto move = evidence.decisiveMove()) return {t, move};
+		if (afterFix(t, truth, track)) return;
 	}
-	return {-1, std::nullopt};
+}
+
+/** The track is `offset` off from `offsetFrom` [s] on. Returns the time of the first move (or -1)
+ * and the move. */
+std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(
+	double offset, unsigned seed, double seconds, double offsetFrom = 0)
+{
+	spf::AcrossRowEvidence evidence(spf::THypothesisOptions{}, kShifts);
+	std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> first{-1, std::nullopt};
+	driveAlongTheRows(
+		evidence, seed, seconds, [&](double t) { return t >= offsetFrom ? offset : 0.0; },
+		[&](double t, const mrpt::math::TPoint2D&, const mrpt::math::TPoint2D&) {
+			if (const auto move = evidence.decisiveMove()) first = {t, move};
+			return first.second.has_value();
+		});
+	return first;
+}
+
+/** The track `offset` off, no move taken: the RMS distance from the truth of the track moved by
+ * its expected shift (shiftPosterior), over [from, to) s, and the mean standard deviation of the
+ * shift across the rows there. */
+std::pair<double, double> errorOverCorridors(double offset, unsigned seed, double from, double to)
+{
+	spf::AcrossRowEvidence evidence(spf::THypothesisOptions{}, kShifts);
+	double sum2 = 0, sumSigma = 0;
+	int n = 0;
+	driveAlongTheRows(
+		evidence, seed, to, [&](double) { return offset; },
+		[&](double t, const mrpt::math::TPoint2D& truth, const mrpt::math::TPoint2D& track) {
+			if (t < from) return false;
+			const auto post = evidence.shiftPosterior();
+			CHECK(post.varYY == 0);	 // the rows run along y: the shift is across them only
+			sum2 += std::pow(track.x + post.mean.x - truth.x, 2);
+			sumSigma += std::sqrt(post.varXX);
+			++n;
+			return false;
+		});
+	return {std::sqrt(sum2 / n), sumSigma / n};
 }
 }  // namespace
+
+TEST_CASE("Across-row evidence: the expected shift brings a track one row off towards the truth", "[localization]")
+{
+	// No move taken: from the first seconds on, the track moved by its expected shift is near
+	// the truth whether the track is one row off or right.
+	double off2 = 0, right2 = 0, offSigma = 0, rightSigma = 0;
+	const int seeds = 20;
+	for (unsigned seed = 1; seed <= seeds; ++seed)
+	{
+		const auto [offRms, offS] = errorOverCorridors(2.7, seed, 5, 60);
+		const auto [rightRms, rightS] = errorOverCorridors(0, seed, 5, 60);
+		off2 += offRms * offRms, right2 += rightRms * rightRms;
+		offSigma += offS, rightSigma += rightS;
+	}
+	const double offRms = std::sqrt(off2 / seeds), rightRms = std::sqrt(right2 / seeds);
+	INFO("RMS over corridors, 5-60 s: one row off " << offRms << " m, right " << rightRms << " m");
+	INFO("mean shift sigma: one row off " << offSigma / seeds << " m, right " << rightSigma / seeds << " m");
+	CHECK(offRms < 0.6);  // against 2.7 m where the track stands; measured 0.29 m
+	CHECK(rightRms < 0.8);	// the price of weighing both neighbours; measured 0.50 m
+	// Before the first fix, and when off, no shift is expected.
+	const auto none = spf::AcrossRowEvidence(spf::THypothesisOptions{}, kShifts).shiftPosterior();
+	CHECK(none.mean.x == 0);
+	CHECK(none.varXX == Approx(2.0 / 3 * 2.7 * 2.7));  // three equal odds: k in {-1, 0, 1}
+	spf::THypothesisOptions offOptions;
+	offOptions.across_rows = false;
+	const auto off = spf::AcrossRowEvidence(offOptions, kShifts).shiftPosterior();
+	CHECK((off.mean.x == 0 && off.varXX == 0));
+}
+
+TEST_CASE("Across-row evidence: the scans weigh the expected shift, not the moves, and fade", "[localization]")
+{
+	// No fix yet: the three offsets are equally likely. Scans that rule out the shift back (the
+	// edge of the vineyard) leave the track and the shift on, at half a row on average.
+	spf::AcrossRowEvidence evidence(spf::THypothesisOptions{}, kShifts);
+	evidence.scoreScan({-10, -60, -10}, 0.5, 1.0);
+	auto post = evidence.shiftPosterior();
+	CHECK(post.mean.x == Approx(0.5 * 2.7).margin(1e-6));
+	CHECK(post.varXX == Approx(0.25 * 2.7 * 2.7).margin(1e-6));
+	CHECK_FALSE(evidence.decisiveMove());  // 25 nats, but not from the fixes
+	// Faded by a bias correlation time per scan, the old scans' word wears off.
+	for (int k = 0; k < 10; ++k) evidence.scoreScan({0, 0, 0}, 0.5, std::exp(-1.0));
+	post = evidence.shiftPosterior();
+	CHECK(std::abs(post.mean.x) < 0.01);
+}
 
 TEST_CASE("Across-row evidence: a track one row off is moved back, a right one is not", "[localization]")
 {
