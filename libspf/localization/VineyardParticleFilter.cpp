@@ -103,8 +103,7 @@ void VineyardParticleFilter::initialise(const LocalFix& fix, mrpt::random::CRand
 	m_gps.reset();
 	m_acrossRows.reset();
 	m_reversal.reset();
-	m_lastShiftScoreS.reset();
-	m_lastAcrossScanS.reset();
+	m_lastScanScoreS.reset();
 	m_odometryTurn = 0;
 	m_odometryDistance = 0;
 }
@@ -193,8 +192,7 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	const bool scoreTracks = gpsTerm && (m_acrossRows.enabled() || m_reversal.enabled());
 	const bool scoreAcross = scan && m_acrossRows.enabled();
 	const auto e = scoreShifts || scoreTracks || scoreAcross ? estimate().pose : mrpt::math::TPose2D();
-	if (scoreShifts) scoreShiftedPasts(timeS, *scan, e);
-	if (scoreAcross) scoreScanAcrossRows(timeS, *scan, e, n ? scanWeightSum / n : 1.0);
+	if (scoreShifts || scoreAcross) scoreTranslatedScan(timeS, *scan, e, scoreShifts, scoreAcross, n ? scanWeightSum / n : 1.0);
 	if (scoreTracks)
 	{
 		// The fix weighs with the GPS model's own likelihood: eq. (6)'s alpha tempers the GPS
@@ -212,38 +210,46 @@ VineyardParticleFilter::UpdateStats VineyardParticleFilter::update(
 	return stats;
 }
 
-void VineyardParticleFilter::scoreShiftedPasts(
-	double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& e)
+void VineyardParticleFilter::scoreTranslatedScan(double timeS, const CObservationSemanticScan& scan,
+	const mrpt::math::TPose2D& e, bool alongRows, bool acrossRows, double scanWeight)
 {
-	// The copies along the rows claim their source's past one vine spacing over: the scan is
-	// scored there too, so that a copy pays what its claimed past saw. Scored along the
-	// estimated track, at whole vine spacings from it (the set's along-row modes), not at each
-	// particle: that would cost two more likelihood evaluations per particle, and a straggler
-	// in another corridor would lend its copies its own luck (docs/localization.md).
-	const auto& moves = m_hypotheses.scoredTranslations();
-	AliasingHypotheses::ModeScores scores{};
-	m_map->evaluateTranslated(scan, mrpt::poses::CPose2D(e), moves.data(), moves.size(), scores.data());
+	// One evaluation of the scan at the estimated track and at its translations, sharing the
+	// rays' directions:
+	// - whole vine spacings along the rows: the copies along the rows claim their source's past
+	//   one vine spacing over, so a copy pays what its claimed past saw. Scored along the
+	//   estimated track (the set's along-row modes), not at each particle: that would cost two
+	//   more likelihood evaluations per particle, and a straggler in another corridor would
+	//   lend its copies its own luck (docs/localization.md);
+	// - one row spacing either way: interior corridors look alike to the scan, the outer ones
+	//   do not, so a shift off the edge of the vineyard, or from the edge corridor inwards, is
+	//   seen at once.
+	constexpr std::size_t kAlong = AliasingHypotheses::kScoredModes;
+	std::array<mrpt::math::TPoint2D, kAlong + 2> moves{};
+	std::array<double, kAlong + 2> scores{};
+	std::size_t count = 0;
+	if (alongRows)
+		for (const auto& t : m_hypotheses.scoredTranslations()) moves[count++] = t;
+	else moves[count++] = {0, 0};
+	const std::size_t track = alongRows ? kAlong / 2 : 0;  // k = 0 of the along-row modes
+	if (acrossRows)
+	{
+		const auto step = m_acrossRows.step();
+		moves[count++] = {-step.x, -step.y};
+		moves[count++] = step;
+	}
+	m_map->evaluateTranslated(scan, mrpt::poses::CPose2D(e), moves.data(), count, scores.data());
 	// Remembered as long as a bias mean remembers its fixes: the horizon over which a copy's
 	// shifted bias explains its source's fixes.
 	const double decay =
-		m_lastShiftScoreS ? std::exp(-(timeS - *m_lastShiftScoreS) / m_gps.options().bias_tau_s) : 1.0;
-	m_lastShiftScoreS = timeS;
-	m_hypotheses.addShiftEvidence(m_particles, {e.x, e.y}, scores, m_scanWeight, decay);
-}
-
-void VineyardParticleFilter::scoreScanAcrossRows(
-	double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& e, double scanWeight)
-{
-	// Interior corridors look alike to the scan, the outer ones do not: a shift off the edge of
-	// the vineyard, or from the edge corridor inwards, is seen at once.
-	const auto step = m_acrossRows.step();
-	const std::array<mrpt::math::TPoint2D, 3> moves{mrpt::math::TPoint2D(0, 0), mrpt::math::TPoint2D(-step.x, -step.y), step};
-	std::array<double, 3> scores{};
-	m_map->evaluateTranslated(scan, mrpt::poses::CPose2D(e), moves.data(), moves.size(), scores.data());
-	const double decay =
-		m_lastAcrossScanS ? std::exp(-(timeS - *m_lastAcrossScanS) / m_gps.options().bias_tau_s) : 1.0;
-	m_lastAcrossScanS = timeS;
-	m_acrossRows.scoreScan(scores, scanWeight, decay);
+		m_lastScanScoreS ? std::exp(-(timeS - *m_lastScanScoreS) / m_gps.options().bias_tau_s) : 1.0;
+	m_lastScanScoreS = timeS;
+	if (alongRows)
+	{
+		AliasingHypotheses::ModeScores along{};
+		std::copy_n(scores.begin(), kAlong, along.begin());
+		m_hypotheses.addShiftEvidence(m_particles, {e.x, e.y}, along, m_scanWeight, decay);
+	}
+	if (acrossRows) m_acrossRows.scoreScan({scores[track], scores[count - 2], scores[count - 1]}, scanWeight, decay);
 }
 
 bool VineyardParticleFilter::scanDue(const mrpt::poses::CPose2D& inc)

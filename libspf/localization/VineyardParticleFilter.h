@@ -126,11 +126,12 @@ class VineyardParticleFilter
 	const CSemanticWallMap& map() const { return *m_map; }
 
    private:
-	/** Adds this scan's evidence for the pasts the copies along the rows would claim, scored
-	 * along the estimated track `track`. */
-	void scoreShiftedPasts(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& track);
-	/** Adds this scan's evidence for the track one row either way (AcrossRowEvidence::scoreScan). */
-	void scoreScanAcrossRows(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& track, double scanWeight);
+	/** Scores the scan along the estimated track `track` and adds its evidence: for the pasts the
+	 * copies along the rows would claim (`alongRows`, AliasingHypotheses::addShiftEvidence) and
+	 * for the track one row either way (`acrossRows`, AcrossRowEvidence::scoreScan, weighted by
+	 * `scanWeight`). */
+	void scoreTranslatedScan(double timeS, const CObservationSemanticScan& scan, const mrpt::math::TPose2D& track,
+		bool alongRows, bool acrossRows, double scanWeight);
 	/** The shifts (a VineyardLayout of the map) computed once for both hypothesis halves. */
 	VineyardParticleFilter(std::shared_ptr<const CSemanticWallMap> map, const TVineyardFilterOptions& filter,
 		const TOdometryMotionOptions& motion, const TGpsErrorOptions& gps, const THypothesisOptions& hypotheses,
@@ -149,8 +150,7 @@ class VineyardParticleFilter
 	WholeSetMove m_lastWholeSetMove = WholeSetMove::None;
 	double m_odometryTurn = 0;	//!< total |heading change| of the odometry since initialisation [rad]
 	double m_odometryDistance = 0;	//!< total distance of the odometry since initialisation [m]
-	std::optional<double> m_lastShiftScoreS;  //!< when the shifted pasts were last scored [s]
-	std::optional<double> m_lastAcrossScanS;  //!< when the scan was last scored one row either way [s]
+	std::optional<double> m_lastScanScoreS;  //!< when the scan was last scored at the track's translations [s]
 	double m_movedSinceScan = 1e9, m_turnedSinceScan = 1e9;	 //!< the first scan is always scored
 	std::vector<VineyardParticle> m_particles;
 	std::vector<double> m_logW;
