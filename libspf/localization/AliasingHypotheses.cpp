@@ -195,7 +195,7 @@ void AcrossRowEvidence::scoreFix(double timeS, const mrpt::math::TPoint2D& e, co
 		b.x *= decay, b.y *= decay;
 		const double rx = fix.x - e.x - sign[k] * m_step.x - b.x, ry = fix.y - e.y - sign[k] * m_step.y - b.y;
 		const double z2 = (rx * rx + ry * ry) / S;
-		m_logEvidence[k] += GpsBiasModel::robustLogLikelihood(z2);
+		m_logEvidence[k] += GpsBiasModel::trackLogLikelihood(z2, outlierSigmas);
 		if (z2 <= outlierSigmas * outlierSigmas) b.x += P / S * rx, b.y += P / S * ry;
 	}
 	for (std::size_t k = 1; k < 3; ++k)

@@ -98,8 +98,9 @@ class AliasingHypotheses
 };
 
 /** The GPS evidence for the estimated track shifted by one row spacing either way against the
- * track itself: one Kalman filter of the bias per shift (the particles' Gauss-Markov model, their
- * shared covariance, the same Student-t tails), the log-likelihoods of its innovations summed.
+ * track itself: one Kalman filter of the bias per shift (the particles' Gauss-Markov model and
+ * their shared covariance), the log-likelihoods of its innovations summed
+ * (GpsBiasModel::trackLogLikelihood: the model's Gaussian, bounded at outlier_sigmas).
  * It remembers what the particles forget: a set that drifted or jumped one corridor over keeps
  * explaining each new fix through its bias, but its whole history of fixes does not fit. */
 class AcrossRowEvidence

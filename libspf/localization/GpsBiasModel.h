@@ -8,6 +8,7 @@
 #include <mrpt/config/CLoadableOptions.h>
 #include <mrpt/math/TPoint2D.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -65,6 +66,17 @@ class GpsBiasModel
 	{
 		constexpr double nu = 4;
 		return -0.5 * (nu + 2) * std::log1p(z2 / nu);
+	}
+
+	/** The weight of a fix when tracks a row apart are compared on the fixes (AcrossRowEvidence):
+	 * the model's own Gaussian, -z2/2, up to `outlierSigmas`; a fix beyond says no more, as it
+	 * does not move a bias either. The Student-t above is for the particles' weights, where its
+	 * tails keep pulling a set that is far off; between tracks a row apart its sharper core and
+	 * flatter tails discount the fixes that tell them apart. (ReversedTrackEvidence, whose
+	 * tracks are metres apart, keeps the Student-t: docs/localization.md.) */
+	static double trackLogLikelihood(double z2, double outlierSigmas)
+	{
+		return -0.5 * std::min(z2, outlierSigmas * outlierSigmas);
 	}
 
 	/** Kalman update of a particle's bias mean with the fix (after the weights used it). */

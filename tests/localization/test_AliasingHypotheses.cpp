@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -95,8 +96,8 @@ TEST_CASE("Across-row evidence: the expected shift brings a track one row off to
 	const double offRms = std::sqrt(off2 / seeds), rightRms = std::sqrt(right2 / seeds);
 	INFO("RMS over corridors, 5-60 s: one row off " << offRms << " m, right " << rightRms << " m");
 	INFO("mean shift sigma: one row off " << offSigma / seeds << " m, right " << rightSigma / seeds << " m");
-	CHECK(offRms < 0.6);  // against 2.7 m where the track stands; measured 0.29 m
-	CHECK(rightRms < 0.8);	// the price of weighing both neighbours; measured 0.50 m
+	CHECK(offRms < 0.6);  // against 2.7 m where the track stands; measured 0.25 m
+	CHECK(rightRms < 0.8);	// the price of weighing both neighbours; measured 0.46 m
 	// Before the first fix, and when off, no shift is expected.
 	const auto none = spf::AcrossRowEvidence(spf::THypothesisOptions{}, kShifts).shiftPosterior();
 	CHECK(none.mean.x == 0);
@@ -105,6 +106,69 @@ TEST_CASE("Across-row evidence: the expected shift brings a track one row off to
 	offOptions.across_rows = false;
 	const auto off = spf::AcrossRowEvidence(offOptions, kShifts).shiftPosterior();
 	CHECK((off.mean.x == 0 && off.varXX == 0));
+}
+
+TEST_CASE("Across-row evidence: the fixes weigh with the model's Gaussian, and a fix beyond outlier_sigmas says nothing", "[localization]")
+{
+	// Reference: the batch log-likelihood of all the fixes under each track, the white noise
+	// and the Gauss-Markov bias as one Gaussian per axis (covariance sigma_b^2 exp(-|ti - tj| /
+	// tau) + white^2 I), against the evidence's one Kalman filter per track. With no fix beyond
+	// outlier_sigmas the two log Bayes factors are the same (the prediction error
+	// decomposition); a heavy-tailed weight (a Student-t) would not be.
+	for (unsigned seed = 1; seed <= 5; ++seed)
+	{
+		auto noise = spf::test::gaussMarkovNoiseWithoutOutliers(seed);
+		spf::TGpsErrorOptions opt;
+		spf::GpsBiasModel model(opt);
+		spf::AcrossRowEvidence evidence(spf::THypothesisOptions{}, kShifts);
+		const double noOutliers = 1e3, dt = 1 / 3.4, offset = 2.7;
+		std::vector<double> times;
+		std::vector<mrpt::math::TPoint2D> residuals;  // fix minus track
+		double white2 = 0;
+		for (int k = 0; k * dt < 20; ++k)
+		{
+			const double t = k * dt;
+			const auto s = noise.sample(t);
+			const mrpt::math::TPoint2D truth(0, 0.5 * t), fix(truth.x + s.east, truth.y + s.north);
+			const mrpt::math::TPoint2D track(truth.x + offset, truth.y);
+			const double decay = model.predict(t);
+			const double S = model.innovationVariance(s.statedSigma);
+			white2 = S - model.biasVariance();
+			evidence.scoreFix(t, track, fix, S, decay, model.biasVariance(), noOutliers);
+			model.updateCovariance(S);
+			times.push_back(t);
+			residuals.emplace_back(fix.x - track.x, fix.y - track.y);
+		}
+		const auto n = Eigen::Index(times.size());
+		Eigen::MatrixXd cov(n, n);
+		for (Eigen::Index i = 0; i < n; ++i)
+			for (Eigen::Index j = 0; j < n; ++j)
+				cov(i, j) = opt.bias_sigma * opt.bias_sigma * std::exp(-std::abs(times[i] - times[j]) / opt.bias_tau_s) +
+					(i == j ? white2 : 0.0);
+		const Eigen::LLT<Eigen::MatrixXd> chol(cov);
+		REQUIRE(chol.info() == Eigen::Success);
+		auto logLikelihood = [&](double shiftX) {	 // up to the constant all tracks share
+			Eigen::VectorXd rx(n), ry(n);
+			for (Eigen::Index i = 0; i < n; ++i) rx(i) = residuals[i].x - shiftX, ry(i) = residuals[i].y;
+			return -0.5 * (rx.dot(chol.solve(rx)) + ry.dot(chol.solve(ry)));
+		};
+		const auto [back, on] = evidence.logOdds();
+		INFO("seed " << seed);
+		CHECK(back == Approx(logLikelihood(-kShifts.acrossRows->x) - logLikelihood(0)).epsilon(1e-6));
+		CHECK(on == Approx(logLikelihood(kShifts.acrossRows->x) - logLikelihood(0)).epsilon(1e-6));
+		CHECK(back > 0);  // the truth is one row back: the fixes say so after 20 s
+
+		// A fix 100 m off is beyond outlier_sigmas for every track: the odds do not move.
+		spf::AcrossRowEvidence robust(spf::THypothesisOptions{}, kShifts);
+		spf::GpsBiasModel m(opt);
+		m.predict(0);
+		const double S = m.innovationVariance(1.414);
+		robust.scoreFix(0, {0, 0}, {0.3, 0.2}, S, 1, m.biasVariance(), opt.outlier_sigmas);
+		const auto before = robust.logOdds();
+		robust.scoreFix(1, {0, 0.5}, {100, 0.5}, S, std::exp(-1 / opt.bias_tau_s), m.biasVariance(), opt.outlier_sigmas);
+		CHECK(robust.logOdds().first == Approx(before.first).margin(1e-12));
+		CHECK(robust.logOdds().second == Approx(before.second).margin(1e-12));
+	}
 }
 
 TEST_CASE("Across-row evidence: the scans weigh the expected shift, not the moves, and fade", "[localization]")
@@ -135,14 +199,20 @@ TEST_CASE("Across-row evidence: a track one row off is moved back, a right one i
 			++movedBack;
 			latest = std::max(latest, t);
 			// The set's bias mean had absorbed part of the offset (never more): it gives it back.
-			CHECK(move->bias.x >= -0.5);
-			CHECK(move->bias.x <= 2.7 + 0.5);
+			// A move on the first fix (seed 3: its Gaussian weight makes one fix decisive) carries
+			// one-fix bias estimates, which have absorbed nothing yet.
+			INFO("seed " << seed << " moved at " << t << " s");
+			if (t > 0)
+			{
+				CHECK(move->bias.x >= -0.5);
+				CHECK(move->bias.x <= 2.7 + 0.5);
+			}
 		}
 		const auto [t0, wrong] = firstMove(0.0, seed, 300);
 		if (wrong) ++movedWrong;
 	}
 	CHECK(movedBack == 20);
-	CHECK(latest < 90);  // a few bias correlation times (30 s); 59 s measured
+	CHECK(latest < 90);  // a few bias correlation times (30 s); 50 s measured
 	CHECK(movedWrong == 0);
 }
 
