@@ -19,9 +19,10 @@ const spf::AliasingShifts kShifts{mrpt::math::TPoint2D(2.7, 0), mrpt::math::TPoi
 
 /** Feeds `evidence` `seconds` of 3.4 Hz fixes of a robot driving along y at 0.5 m/s (Gauss-Markov
  * noise of `seed`); the estimated track is the true one plus offsetAt(t) across the rows. After
- * each fix calls afterFix(t, truth, track); stops early when it returns true. */
+ * each fix calls afterFix(t, truth, track, fix); stops early when it returns true. */
 template <class Offset, class AfterFix>
-void driveAlongTheRows(spf::AcrossRowEvidence& evidence, unsigned seed, double seconds, Offset offsetAt, AfterFix afterFix)
+void driveAlongTheRows(spf::AcrossRowEvidence& evidence, unsigned seed, double seconds, Offset offsetAt, AfterFix afterFix,
+	double outlierSigmas = spf::TGpsErrorOptions{}.outlier_sigmas)
 {
 	auto noise = spf::test::gaussMarkovNoiseWithoutOutliers(seed);
 	spf::TGpsErrorOptions opt;
@@ -35,9 +36,9 @@ void driveAlongTheRows(spf::AcrossRowEvidence& evidence, unsigned seed, double s
 		const double decay = model.predict(t);
 		const double S = model.innovationVariance(s.statedSigma);
 		const mrpt::math::TPoint2D track(truth.x + offsetAt(t), truth.y);
-		evidence.scoreFix(t, track, fix, S, decay, model.biasVariance(), opt.outlier_sigmas);
+		evidence.scoreFix(t, track, fix, S, decay, model.biasVariance(), outlierSigmas);
 		model.updateCovariance(S);
-		if (afterFix(t, truth, track)) return;
+		if (afterFix(t, truth, track, fix)) return;
 	}
 }
 
@@ -50,7 +51,7 @@ std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> firstMove(
 	std::pair<double, std::optional<spf::AcrossRowEvidence::Move>> first{-1, std::nullopt};
 	driveAlongTheRows(
 		evidence, seed, seconds, [&](double t) { return t >= offsetFrom ? offset : 0.0; },
-		[&](double t, const mrpt::math::TPoint2D&, const mrpt::math::TPoint2D&) {
+		[&](double t, const mrpt::math::TPoint2D&, const mrpt::math::TPoint2D&, const mrpt::math::TPoint2D&) {
 			if (const auto move = evidence.decisiveMove()) first = {t, move};
 			return first.second.has_value();
 		});
@@ -67,7 +68,7 @@ std::pair<double, double> errorOverCorridors(double offset, unsigned seed, doubl
 	int n = 0;
 	driveAlongTheRows(
 		evidence, seed, to, [&](double) { return offset; },
-		[&](double t, const mrpt::math::TPoint2D& truth, const mrpt::math::TPoint2D& track) {
+		[&](double t, const mrpt::math::TPoint2D& truth, const mrpt::math::TPoint2D& track, const mrpt::math::TPoint2D&) {
 			if (t < from) return false;
 			const auto post = evidence.shiftPosterior();
 			CHECK(post.varYY == 0);	 // the rows run along y: the shift is across them only
@@ -117,28 +118,25 @@ TEST_CASE("Across-row evidence: the fixes weigh with the model's Gaussian, and a
 	// decomposition); a heavy-tailed weight (a Student-t) would not be.
 	for (unsigned seed = 1; seed <= 5; ++seed)
 	{
-		auto noise = spf::test::gaussMarkovNoiseWithoutOutliers(seed);
-		spf::TGpsErrorOptions opt;
-		spf::GpsBiasModel model(opt);
+		const spf::TGpsErrorOptions opt;
 		spf::AcrossRowEvidence evidence(spf::THypothesisOptions{}, kShifts);
-		const double noOutliers = 1e3, dt = 1 / 3.4, offset = 2.7;
+		const double noOutliers = 1e3;
 		std::vector<double> times;
 		std::vector<mrpt::math::TPoint2D> residuals;  // fix minus track
-		double white2 = 0;
-		for (int k = 0; k * dt < 20; ++k)
-		{
-			const double t = k * dt;
-			const auto s = noise.sample(t);
-			const mrpt::math::TPoint2D truth(0, 0.5 * t), fix(truth.x + s.east, truth.y + s.north);
-			const mrpt::math::TPoint2D track(truth.x + offset, truth.y);
-			const double decay = model.predict(t);
-			const double S = model.innovationVariance(s.statedSigma);
-			white2 = S - model.biasVariance();
-			evidence.scoreFix(t, track, fix, S, decay, model.biasVariance(), noOutliers);
-			model.updateCovariance(S);
-			times.push_back(t);
-			residuals.emplace_back(fix.x - track.x, fix.y - track.y);
-		}
+		driveAlongTheRows(
+			evidence, seed, 20, [](double) { return 2.7; },
+			[&](double t, const mrpt::math::TPoint2D&, const mrpt::math::TPoint2D& track, const mrpt::math::TPoint2D& fix) {
+				times.push_back(t);
+				residuals.emplace_back(fix.x - track.x, fix.y - track.y);
+				return false;
+			},
+			noOutliers);
+		// The white part of the innovation variance: what the model adds to its bias variance.
+		spf::GpsBiasModel model(opt);
+		model.predict(0);
+		const double white2 =
+			model.innovationVariance(spf::test::gaussMarkovNoiseWithoutOutliers(seed).sample(0).statedSigma) -
+			model.biasVariance();
 		const auto n = Eigen::Index(times.size());
 		Eigen::MatrixXd cov(n, n);
 		for (Eigen::Index i = 0; i < n; ++i)
